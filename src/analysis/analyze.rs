@@ -1,0 +1,242 @@
+//! The pure analysis: corrected trial + settings -> report (SPEC §3–§6).
+
+use crate::analysis::error::AnalysisError;
+use crate::analysis::geometry::CorrectedTrial;
+use crate::analysis::report::Report;
+use crate::analysis::residuals::{Parameter, SensorResiduals, WindowFit, residuals_in_window};
+use crate::analysis::stats::{ParamStats, param_stats};
+use crate::analysis::trial::Series;
+use crate::analysis::window::{ManualSpan, Window, WindowPlan, manual_window, number_windows, tile_series};
+
+/// How reference windows are chosen (SPEC §3).
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub enum WindowMode {
+    /// Tile every reference series, cut at gaps.
+    #[default]
+    Tiled,
+    /// Only the user's spans.
+    Manual(Vec<ManualSpan>),
+}
+
+/// What the user chose. Defaults follow SPEC §3–§4 (W = 40, L = 7).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    /// `None`: the sensor with the most measurements.
+    pub reference: Option<String>,
+    pub order: usize,
+    pub window_len: usize,
+    pub windows: WindowMode,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            reference: None,
+            order: 7,
+            window_len: 40,
+            windows: WindowMode::Tiled,
+        }
+    }
+}
+
+/// SPEC §6 statistics of one sensor, for range, azimuth and elevation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorStats {
+    pub sensor: String,
+    pub params: [ParamStats; 3],
+}
+
+impl SensorStats {
+    #[must_use]
+    pub fn param(&self, parameter: Parameter) -> &ParamStats {
+        &self.params[parameter as usize]
+    }
+}
+
+/// Statistics for residual sets ordered reference first; the first is the reference.
+#[must_use]
+pub fn stats_against_reference(residuals: &[SensorResiduals]) -> Vec<SensorStats> {
+    let Some(reference) = residuals.first() else {
+        return Vec::new();
+    };
+    residuals
+        .iter()
+        .enumerate()
+        .map(|(i, r)| SensorStats {
+            sensor: r.sensor.clone(),
+            params: Parameter::ALL.map(|p| {
+                let against = (i > 0).then(|| reference.values(p));
+                param_stats(r.values(p), against)
+            }),
+        })
+        .collect()
+}
+
+/// One window's fit, residuals and statistics.
+#[derive(Debug, Clone)]
+pub struct WindowAnalysis {
+    pub window: Window,
+    pub fit: WindowFit,
+    /// Reference first, then the other covered sensors in name order.
+    pub residuals: Vec<SensorResiduals>,
+    pub stats: Vec<SensorStats>,
+}
+
+/// Sensor names with the reference first, the rest in byte-wise order.
+#[must_use]
+pub fn reference_first<'a>(reference: &'a str, sensors: &[&'a str]) -> Vec<&'a str> {
+    let mut out = vec![reference];
+    out.extend(sensors.iter().copied().filter(|s| *s != reference));
+    out
+}
+
+/// The reference sensor the settings name, or the SPEC §3 default.
+///
+/// # Errors
+/// An unknown name, or an empty trial.
+pub fn choose_reference(corrected: &CorrectedTrial, settings: &Settings) -> Result<String, AnalysisError> {
+    let trial = &corrected.trial;
+    match &settings.reference {
+        Some(name) => {
+            if trial.measurement_count(name) == 0 {
+                Err(AnalysisError::UnknownReference {
+                    name: name.clone(),
+                    known: trial.sensors().join(", "),
+                })
+            } else {
+                Ok(name.clone())
+            }
+        }
+        None => trial
+            .default_reference()
+            .map(str::to_owned)
+            .ok_or(AnalysisError::EmptyTrial),
+    }
+}
+
+fn corrected_series<'a>(corrected: &'a CorrectedTrial, sensor: &str, target: &str) -> Option<&'a Series> {
+    corrected
+        .series
+        .iter()
+        .find(|s| s.sensor == sensor && s.target == target)
+}
+
+fn check_settings(settings: &Settings) -> Result<(), AnalysisError> {
+    if settings.window_len == 0 {
+        return Err(AnalysisError::InvalidSetting(
+            "window length must be at least 1".into(),
+        ));
+    }
+    if settings.order > 20 {
+        return Err(AnalysisError::InvalidSetting(format!(
+            "polynomial order {} is too high (at most 20)",
+            settings.order
+        )));
+    }
+    Ok(())
+}
+
+/// SPEC §3: the windows in use, numbered, and the skipped ones.
+///
+/// # Errors
+/// Unknown reference or target, a manual window too small, or no usable window.
+pub fn plan_windows(
+    corrected: &CorrectedTrial,
+    reference: &str,
+    settings: &Settings,
+) -> Result<WindowPlan, AnalysisError> {
+    check_settings(settings)?;
+    let mut plan = WindowPlan::default();
+    match &settings.windows {
+        WindowMode::Tiled => {
+            for series in corrected.series.iter().filter(|s| s.sensor == reference) {
+                let tiled = tile_series(series, settings.window_len, settings.order);
+                plan.windows.extend(tiled.windows);
+                plan.skipped.extend(tiled.skipped);
+            }
+        }
+        WindowMode::Manual(spans) => {
+            for span in spans {
+                let series = corrected_series(corrected, reference, &span.target).ok_or_else(|| {
+                    AnalysisError::UnknownTarget {
+                        reference: reference.to_owned(),
+                        target: span.target.clone(),
+                    }
+                })?;
+                plan.windows.push(manual_window(series, span, settings.order)?);
+            }
+        }
+    }
+    if plan.windows.is_empty() {
+        let why = match (&settings.windows, plan.skipped.first()) {
+            (WindowMode::Manual(_), _) => "no manual window given".to_owned(),
+            (WindowMode::Tiled, Some(first)) => format!(
+                "all {} candidate windows were skipped (first: target `{}`, {})",
+                plan.skipped.len(),
+                first.target,
+                first.reason
+            ),
+            (WindowMode::Tiled, None) => format!("reference `{reference}` has no measurements"),
+        };
+        return Err(AnalysisError::NoUsableWindow { why });
+    }
+    number_windows(&mut plan.windows);
+    Ok(plan)
+}
+
+/// Fits one window and computes its residuals and statistics. This is all the work
+/// a changed window needs; the pooled statistics come from [`Report::from_windows`].
+///
+/// # Errors
+/// The normal equations do not factor.
+pub fn analyze_window(
+    corrected: &CorrectedTrial,
+    reference: &str,
+    window: &Window,
+    order: usize,
+) -> Result<WindowAnalysis, AnalysisError> {
+    let fit_failed = || AnalysisError::FitFailed {
+        window: window.number,
+        target: window.target.clone(),
+        parameter: "range, azimuth and elevation",
+    };
+    let reference_series = corrected_series(corrected, reference, &window.target).ok_or_else(fit_failed)?;
+    let fit = WindowFit::new(reference_series, window, order).ok_or_else(fit_failed)?;
+    let sensors = corrected.trial.sensors();
+    let residuals: Vec<SensorResiduals> = reference_first(reference, &sensors)
+        .into_iter()
+        .filter_map(|sensor| corrected_series(corrected, sensor, &window.target))
+        .map(|series| residuals_in_window(series, window, &fit))
+        .filter(|r| !r.is_empty())
+        .collect();
+    let stats = stats_against_reference(&residuals);
+    Ok(WindowAnalysis {
+        window: window.clone(),
+        fit,
+        residuals,
+        stats,
+    })
+}
+
+/// The whole analysis: windows, fits, residuals, pooled statistics, validity.
+///
+/// # Errors
+/// See [`AnalysisError`]: unknown reference or target, bad settings, no usable
+/// window, a manual window too small, a fit failure.
+pub fn analyze(corrected: &CorrectedTrial, settings: &Settings) -> Result<Report, AnalysisError> {
+    let reference = choose_reference(corrected, settings)?;
+    let plan = plan_windows(corrected, &reference, settings)?;
+    let windows = plan
+        .windows
+        .iter()
+        .map(|w| analyze_window(corrected, &reference, w, settings.order))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Report::from_windows(
+        corrected,
+        &reference,
+        settings,
+        windows,
+        plan.skipped,
+    ))
+}

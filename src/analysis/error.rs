@@ -1,0 +1,92 @@
+//! Error types of the logic layer. Messages are written for the trial engineer.
+
+use std::fmt;
+
+/// Where in an input file something went wrong (1-based line and column).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    pub file: String,
+    pub line: u64,
+    pub column: usize,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}", self.file, self.line, self.column)
+    }
+}
+
+/// A file could not be loaded. Displays as `FILE:LINE:COLUMN: message`, or
+/// `FILE: message` where no line applies (missing file, empty file).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum LoadError {
+    #[error("{at}: {message}")]
+    At { at: Location, message: String },
+    #[error("{file}: {message}")]
+    File { file: String, message: String },
+}
+
+impl LoadError {
+    pub(crate) fn at(file: &str, line: u64, column: usize, message: impl Into<String>) -> Self {
+        LoadError::At {
+            at: Location {
+                file: file.to_owned(),
+                line,
+                column,
+            },
+            message: message.into(),
+        }
+    }
+
+    pub(crate) fn file(file: &str, message: impl Into<String>) -> Self {
+        LoadError::File {
+            file: file.to_owned(),
+            message: message.into(),
+        }
+    }
+
+    /// The line the error points at, if it points at one.
+    #[must_use]
+    pub fn line(&self) -> Option<u64> {
+        match self {
+            LoadError::At { at, .. } => Some(at.line),
+            LoadError::File { .. } => None,
+        }
+    }
+}
+
+/// The analysis could not run with these settings on this trial.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AnalysisError {
+    #[error("the trial has no measurements")]
+    EmptyTrial,
+    #[error("unknown reference sensor `{name}` (sensors: {known})")]
+    UnknownReference { name: String, known: String },
+    #[error("reference sensor `{reference}` has no measurements of target `{target}`")]
+    UnknownTarget { reference: String, target: String },
+    #[error(
+        "manual window {target}:{t0}:{t1} holds {points} reference points; order {order} needs at least {needed}"
+    )]
+    ManualWindowTooSmall {
+        target: String,
+        t0: f64,
+        t1: f64,
+        points: usize,
+        order: usize,
+        needed: usize,
+    },
+    #[error("invalid manual window {target}:{t0}:{t1}: start must not be after end")]
+    ManualWindowReversed { target: String, t0: f64, t1: f64 },
+    #[error("no usable window: {why}")]
+    NoUsableWindow { why: String },
+    #[error(
+        "reference fit failed in window {window} (target `{target}`, {parameter}): the normal equations are not positive definite; try a lower order"
+    )]
+    FitFailed {
+        window: usize,
+        target: String,
+        parameter: &'static str,
+    },
+    #[error("invalid setting: {0}")]
+    InvalidSetting(String),
+}

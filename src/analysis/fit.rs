@@ -1,0 +1,179 @@
+//! Polynomial reference fit by Cholesky-solved normal equations (SPEC §4).
+
+use std::f64::consts::{PI, TAU};
+
+use nalgebra::{DMatrix, DVector};
+
+/// The scaled time axis of a window: u = (t − t_c) / h maps the window to [−1, 1].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeScale {
+    pub centre_s: f64,
+    pub half_span_s: f64,
+}
+
+impl TimeScale {
+    /// SPEC §4: t_c = (t_a + t_b)/2, h = (t_b − t_a)/2.
+    #[must_use]
+    pub fn of_window(t_start: f64, t_end: f64) -> Self {
+        TimeScale {
+            centre_s: f64::midpoint(t_start, t_end),
+            half_span_s: (t_end - t_start) / 2.0,
+        }
+    }
+
+    #[must_use]
+    pub fn u(&self, time_s: f64) -> f64 {
+        (time_s - self.centre_s) / self.half_span_s
+    }
+}
+
+/// p̂(t) = Σ c_j u^j (SPEC §4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polynomial {
+    pub scale: TimeScale,
+    pub coefficients: Vec<f64>,
+}
+
+impl Polynomial {
+    #[must_use]
+    pub fn value(&self, time_s: f64) -> f64 {
+        let u = self.scale.u(time_s);
+        self.coefficients.iter().rev().fold(0.0, |acc, &c| acc * u + c)
+    }
+
+    /// dp̂/dt = (1/h) Σ j c_j u^(j−1) (paper Eq. 3).
+    #[must_use]
+    pub fn rate(&self, time_s: f64) -> f64 {
+        let u = self.scale.u(time_s);
+        let derivative = self
+            .coefficients
+            .iter()
+            .enumerate()
+            .skip(1)
+            .rev()
+            .fold(0.0, |acc, (j, &c)| acc * u + j as f64 * c);
+        derivative / self.scale.half_span_s
+    }
+}
+
+/// The Cholesky factor of a window's normal matrix AᵀA, shared by its three fits.
+#[derive(Debug, Clone)]
+pub struct NormalSystem {
+    pub scale: TimeScale,
+    pub order: usize,
+    design: DMatrix<f64>,
+    cholesky: nalgebra::Cholesky<f64, nalgebra::Dyn>,
+}
+
+impl NormalSystem {
+    /// Builds A (A_ij = u_i^j) and factors AᵀA. `None` when AᵀA is not positive definite.
+    #[must_use]
+    pub fn new(times_s: &[f64], order: usize) -> Option<Self> {
+        if times_s.len() <= order {
+            return None;
+        }
+        let (&first, &last) = (times_s.first()?, times_s.last()?);
+        let scale = TimeScale::of_window(first, last);
+        if !(scale.half_span_s > 0.0) {
+            return None;
+        }
+        let design = DMatrix::from_fn(times_s.len(), order + 1, |i, j| {
+            scale.u(times_s[i]).powi(j as i32)
+        });
+        let normal = design.transpose() * &design;
+        let cholesky = normal.cholesky()?;
+        Some(NormalSystem {
+            scale,
+            order,
+            design,
+            cholesky,
+        })
+    }
+
+    /// Least-squares polynomial for `values` at the system's times.
+    #[must_use]
+    pub fn fit(&self, values: &[f64]) -> Polynomial {
+        let rhs = self.design.transpose() * DVector::from_column_slice(values);
+        let solution = self.cholesky.solve(&rhs);
+        Polynomial {
+            scale: self.scale,
+            coefficients: solution.iter().copied().collect(),
+        }
+    }
+
+    /// The lower-triangular factor G with G·Gᵀ = AᵀA (SPEC §9).
+    #[must_use]
+    pub fn factor(&self) -> DMatrix<f64> {
+        self.cholesky.l()
+    }
+}
+
+/// SPEC §4 (paper §2.2.1, simplified): each azimuth moved by a multiple of 2π to lie
+/// within π of the previous, already moved one.
+#[must_use]
+pub fn unwrap_azimuths(azimuths_rad: &[f64]) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::with_capacity(azimuths_rad.len());
+    for &a in azimuths_rad {
+        let moved = match out.last() {
+            None => a,
+            Some(&previous) => {
+                let turns = ((a - previous) / TAU).round();
+                let mut candidate = a - turns * TAU;
+                if candidate - previous > PI {
+                    candidate -= TAU;
+                } else if candidate - previous < -PI {
+                    candidate += TAU;
+                }
+                candidate
+            }
+        };
+        out.push(moved);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_polynomial_is_recovered() {
+        let times: Vec<f64> = (0..20).map(|i| 100.0 + 0.5 * f64::from(i)).collect();
+        let truth = |t: f64| 3.0 - 2.0 * t + 0.25 * t * t;
+        let values: Vec<f64> = times.iter().map(|&t| truth(t)).collect();
+        let system = NormalSystem::new(&times, 3).unwrap();
+        let poly = system.fit(&values);
+        for &t in &times {
+            assert!((poly.value(t) - truth(t)).abs() < 1e-9);
+            assert!((poly.rate(t) - (-2.0 + 0.5 * t)).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn hand_computed_line_fit() {
+        // Points (0,0), (1,1), (2,3): least-squares line y = -1/6 + 1.5 t.
+        let system = NormalSystem::new(&[0.0, 1.0, 2.0], 1).unwrap();
+        let poly = system.fit(&[0.0, 1.0, 3.0]);
+        assert!((poly.value(0.0) + 1.0 / 6.0).abs() < 1e-14);
+        assert!((poly.rate(0.7) - 1.5).abs() < 1e-14);
+        // u = t - 1 here, so the coefficients are (4/3, 3/2).
+        assert!((poly.coefficients[0] - 4.0 / 3.0).abs() < 1e-14);
+        assert!((poly.coefficients[1] - 1.5).abs() < 1e-14);
+    }
+
+    #[test]
+    fn too_few_points_fail_to_factor() {
+        assert!(NormalSystem::new(&[0.0, 1.0, 2.0], 3).is_none());
+        assert!(NormalSystem::new(&[5.0], 0).is_none());
+    }
+
+    #[test]
+    fn unwrap_crosses_north_continuously() {
+        let deg = |d: f64| d.to_radians();
+        let out = unwrap_azimuths(&[deg(358.0), deg(359.5), deg(0.5), deg(2.0), deg(-1.0)]);
+        let expected = [358.0, 359.5, 360.5, 362.0, 359.0];
+        for (o, e) in out.iter().zip(expected) {
+            assert!((o.to_degrees() - e).abs() < 1e-9, "{} vs {e}", o.to_degrees());
+        }
+    }
+}

@@ -1,0 +1,335 @@
+//! Frames and position correction (SPEC §2).
+//!
+//! Inertial frame: x east, y up, z north. Body frame: x starboard, y up, z bow.
+//! Row-vector convention: `o = v_body · M` with `M = B·P·H` (paper Eq. 4–8).
+
+use std::f64::consts::TAU;
+
+use crate::analysis::trial::{AttitudeSample, Sample, Series, Trial};
+
+pub type Vec3 = [f64; 3];
+pub type Mat3 = [[f64; 3]; 3];
+
+/// SPEC §2: polar (r, θ from north clockwise, φ up) to inertial Cartesian.
+#[must_use]
+pub fn cartesian_from_polar(range_m: f64, azimuth_rad: f64, elevation_rad: f64) -> Vec3 {
+    let (sin_el, cos_el) = elevation_rad.sin_cos();
+    let (sin_az, cos_az) = azimuth_rad.sin_cos();
+    [
+        range_m * cos_el * sin_az,
+        range_m * sin_el,
+        range_m * cos_el * cos_az,
+    ]
+}
+
+/// SPEC §2: inertial Cartesian to (r, θ in [0, 2π), φ).
+#[must_use]
+pub fn polar_from_cartesian(q: Vec3) -> (f64, f64, f64) {
+    let [x, y, z] = q;
+    let range = (x * x + y * y + z * z).sqrt();
+    let azimuth = wrap_to_tau(x.atan2(z));
+    let elevation = y.atan2(x.hypot(z));
+    (range, azimuth, elevation)
+}
+
+/// Maps an angle into [0, 2π).
+#[must_use]
+pub fn wrap_to_tau(angle_rad: f64) -> f64 {
+    let wrapped = angle_rad.rem_euclid(TAU);
+    // rem_euclid of a tiny negative number rounds up to exactly 2π.
+    if wrapped >= TAU { 0.0 } else { wrapped }
+}
+
+/// Wraps an angle difference into (−π, π].
+#[must_use]
+pub fn wrap_to_pi(angle_rad: f64) -> f64 {
+    let wrapped = angle_rad - TAU * (angle_rad / TAU).round();
+    if wrapped <= -std::f64::consts::PI {
+        wrapped + TAU
+    } else if wrapped > std::f64::consts::PI {
+        wrapped - TAU
+    } else {
+        wrapped
+    }
+}
+
+fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut out = [[0.0; 3]; 3];
+    for (i, row) in out.iter_mut().enumerate() {
+        for (j, cell) in row.iter_mut().enumerate() {
+            *cell = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    out
+}
+
+/// Row vector times matrix.
+#[must_use]
+pub fn row_times(v: Vec3, m: &Mat3) -> Vec3 {
+    let mut out = [0.0; 3];
+    for (j, cell) in out.iter_mut().enumerate() {
+        *cell = v[0] * m[0][j] + v[1] * m[1][j] + v[2] * m[2][j];
+    }
+    out
+}
+
+/// SPEC §2: `M = B·P·H`, taking body row vectors to the inertial frame.
+#[must_use]
+pub fn inertial_from_body(heading_rad: f64, pitch_rad: f64, roll_rad: f64) -> Mat3 {
+    let (sb, cb) = roll_rad.sin_cos();
+    let (sp, cp) = pitch_rad.sin_cos();
+    let (sh, ch) = heading_rad.sin_cos();
+    let b = [[cb, -sb, 0.0], [sb, cb, 0.0], [0.0, 0.0, 1.0]];
+    let p = [[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]];
+    let h = [[ch, 0.0, -sh], [0.0, 1.0, 0.0], [sh, 0.0, ch]];
+    mat_mul(&mat_mul(&b, &p), &h)
+}
+
+/// Ship attitude at one instant, radians.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attitude {
+    pub heading_rad: f64,
+    pub pitch_rad: f64,
+    pub roll_rad: f64,
+}
+
+/// SPEC §2: attitude at `time_s` by linear interpolation (heading along the shorter
+/// arc); outside the series' span the nearest sample. Returns `(attitude, outside)`.
+#[must_use]
+pub fn attitude_at(series: &[AttitudeSample], time_s: f64) -> (Attitude, bool) {
+    let from_sample = |s: &AttitudeSample| Attitude {
+        heading_rad: s.heading_deg.to_radians(),
+        pitch_rad: s.pitch_deg.to_radians(),
+        roll_rad: s.roll_deg.to_radians(),
+    };
+    let (Some(first), Some(last)) = (series.first(), series.last()) else {
+        return (
+            Attitude {
+                heading_rad: 0.0,
+                pitch_rad: 0.0,
+                roll_rad: 0.0,
+            },
+            false,
+        );
+    };
+    if time_s < first.time_s {
+        return (from_sample(first), true);
+    }
+    if time_s > last.time_s {
+        return (from_sample(last), true);
+    }
+    let upper = series.partition_point(|s| s.time_s <= time_s);
+    if upper >= series.len() {
+        return (from_sample(last), false);
+    }
+    let a = &series[upper - 1];
+    let b = &series[upper];
+    let fraction = (time_s - a.time_s) / (b.time_s - a.time_s);
+    let heading_step = wrap_degrees_180(b.heading_deg - a.heading_deg);
+    let lerp = |x: f64, y: f64| x + fraction * (y - x);
+    (
+        Attitude {
+            heading_rad: (a.heading_deg + fraction * heading_step).to_radians(),
+            pitch_rad: lerp(a.pitch_deg, b.pitch_deg).to_radians(),
+            roll_rad: lerp(a.roll_deg, b.roll_deg).to_radians(),
+        },
+        false,
+    )
+}
+
+/// Wraps a heading difference into (−180°, 180°].
+#[must_use]
+pub fn wrap_degrees_180(delta_deg: f64) -> f64 {
+    let wrapped = delta_deg - 360.0 * (delta_deg / 360.0).round();
+    if wrapped <= -180.0 {
+        wrapped + 360.0
+    } else if wrapped > 180.0 {
+        wrapped - 360.0
+    } else {
+        wrapped
+    }
+}
+
+/// The trial with every measurement referred to the ship's reference point.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CorrectedTrial {
+    pub trial: Trial,
+    /// Same shape and order as `trial.series`, corrected.
+    pub series: Vec<Series>,
+    /// Measurements (of mounted sensors) outside the attitude series' span.
+    pub outside_attitude: usize,
+}
+
+/// SPEC §2: converts each mounted sensor's measurements to the ship's reference
+/// point. Computed once per load; analyses reuse it.
+#[must_use]
+pub fn correct_trial(trial: Trial) -> CorrectedTrial {
+    let mut outside_attitude = 0;
+    let series = trial
+        .series
+        .iter()
+        .map(|series| {
+            let Some(&mount) = trial.mounts.get(&series.sensor) else {
+                return series.clone();
+            };
+            let samples = series
+                .samples
+                .iter()
+                .map(|sample| {
+                    let (attitude, outside) = attitude_at(&trial.attitude, sample.time_s);
+                    outside_attitude += usize::from(outside);
+                    correct_sample(sample, mount, attitude)
+                })
+                .collect();
+            Series {
+                sensor: series.sensor.clone(),
+                target: series.target.clone(),
+                samples,
+            }
+        })
+        .collect();
+    CorrectedTrial {
+        trial,
+        series,
+        outside_attitude,
+    }
+}
+
+/// The sensor's offset from the ship's reference point in the inertial frame.
+#[must_use]
+pub fn offset_in_inertial(mount_body: Vec3, attitude: Attitude) -> Vec3 {
+    row_times(
+        mount_body,
+        &inertial_from_body(attitude.heading_rad, attitude.pitch_rad, attitude.roll_rad),
+    )
+}
+
+fn correct_sample(sample: &Sample, mount_body: Vec3, attitude: Attitude) -> Sample {
+    let offset = offset_in_inertial(mount_body, attitude);
+    let q = cartesian_from_polar(sample.range_m, sample.azimuth_rad, sample.elevation_rad);
+    let (range_m, azimuth_rad, elevation_rad) =
+        polar_from_cartesian([q[0] + offset[0], q[1] + offset[1], q[2] + offset[2]]);
+    Sample {
+        time_s: sample.time_s,
+        range_m,
+        azimuth_rad,
+        elevation_rad,
+        range_rate_mps: sample.range_rate_mps,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn close(a: Vec3, b: Vec3) -> bool {
+        a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12)
+    }
+
+    #[test]
+    fn spec_orientation_checks() {
+        let h90 = inertial_from_body(90f64.to_radians(), 0.0, 0.0);
+        assert!(
+            close(row_times([0.0, 0.0, 1.0], &h90), [1.0, 0.0, 0.0]),
+            "bow -> east"
+        );
+        assert!(
+            close(row_times([1.0, 0.0, 0.0], &h90), [0.0, 0.0, -1.0]),
+            "starboard -> south"
+        );
+        let pitched = inertial_from_body(0.0, 5f64.to_radians(), 0.0);
+        assert!(
+            row_times([0.0, 0.0, 1.0], &pitched)[1] > 0.0,
+            "bow rises with p > 0"
+        );
+        let rolled = inertial_from_body(0.0, 0.0, 5f64.to_radians());
+        assert!(
+            row_times([1.0, 0.0, 0.0], &rolled)[1] < 0.0,
+            "starboard sinks with b > 0"
+        );
+    }
+
+    #[test]
+    fn hand_computed_polar_conversion() {
+        // r = 1000, θ = 90° (east), φ = 30°: x = 1000·cos30 = 866.025..., y = 500, z = 0.
+        let q = cartesian_from_polar(1000.0, 90f64.to_radians(), 30f64.to_radians());
+        assert!((q[0] - 866.025_403_784_438_6).abs() < 1e-9);
+        assert!((q[1] - 500.0).abs() < 1e-9);
+        assert!(q[2].abs() < 1e-9);
+        // Due west is 270°, not −90°.
+        let (_, az, _) = polar_from_cartesian([-1.0, 0.0, 0.0]);
+        assert!((az - 270f64.to_radians()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn heading_interpolates_along_the_shorter_arc() {
+        let series = [
+            AttitudeSample {
+                time_s: 0.0,
+                heading_deg: 350.0,
+                pitch_deg: 0.0,
+                roll_deg: 2.0,
+            },
+            AttitudeSample {
+                time_s: 2.0,
+                heading_deg: 10.0,
+                pitch_deg: 4.0,
+                roll_deg: -2.0,
+            },
+        ];
+        let (mid, outside) = attitude_at(&series, 1.0);
+        assert!(!outside);
+        assert!(
+            wrap_to_tau(mid.heading_rad).abs() < 1e-12 || (wrap_to_tau(mid.heading_rad) - TAU).abs() < 1e-12
+        );
+        assert!((mid.pitch_rad - 2f64.to_radians()).abs() < 1e-15);
+        assert!(mid.roll_rad.abs() < 1e-15);
+        let (before, outside) = attitude_at(&series, -5.0);
+        assert!(outside);
+        assert!((before.heading_rad - 350f64.to_radians()).abs() < 1e-15);
+        let (_, at_end) = attitude_at(&series, 2.0);
+        assert!(!at_end, "the last sample's own time is inside the span");
+    }
+
+    #[test]
+    fn wraps() {
+        assert!((wrap_to_pi(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
+        assert!((wrap_to_pi(-std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
+        assert_eq!(wrap_to_tau(-1e-300), 0.0);
+        assert_eq!(wrap_degrees_180(-180.0), 180.0);
+        assert_eq!(wrap_degrees_180(350.0), -10.0);
+    }
+
+    proptest! {
+        #[test]
+        fn polar_cartesian_polar_is_identity(r in 1.0f64..1e6, az in 0.0f64..TAU, el in -1.5f64..1.5) {
+            let (r2, az2, el2) = polar_from_cartesian(cartesian_from_polar(r, az, el));
+            prop_assert!((r2 - r).abs() <= 1e-9 * r);
+            prop_assert!(wrap_to_pi(az2 - az).abs() < 1e-9);
+            prop_assert!((el2 - el).abs() < 1e-9);
+        }
+
+        #[test]
+        fn rotation_is_orthonormal(h in -7.0f64..7.0, p in -0.5f64..0.5, b in -0.7f64..0.7) {
+            let m = inertial_from_body(h, p, b);
+            for i in 0..3 {
+                for j in 0..3 {
+                    let dot: f64 = (0..3).map(|k| m[i][k] * m[j][k]).sum();
+                    let expected = if i == j { 1.0 } else { 0.0 };
+                    prop_assert!((dot - expected).abs() < 1e-12);
+                }
+            }
+            let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+            prop_assert!((det - 1.0).abs() < 1e-12);
+        }
+
+        #[test]
+        fn azimuth_wrap_at_north(a in -0.1f64..0.1, b in -0.1f64..0.1) {
+            let d = wrap_to_pi(wrap_to_tau(a) - wrap_to_tau(b));
+            prop_assert!((d - (a - b)).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,230 @@
+//! The results table, residuals and fit exports (SPEC §7), written atomically.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::analysis::report::Report;
+use crate::analysis::residuals::Parameter;
+use crate::analysis::stats::ParamStats;
+
+/// SPEC §7 results-table columns, in order.
+pub const RESULTS_COLUMNS: [&str; 22] = [
+    "sensor",
+    "parameter",
+    "unit",
+    "n",
+    "bias",
+    "precision",
+    "std_error",
+    "ci95_low",
+    "ci95_high",
+    "ks_d",
+    "ks_threshold",
+    "ks_pass",
+    "chi2",
+    "chi2_dof",
+    "chi2_threshold",
+    "chi2_pass",
+    "t",
+    "t_dof",
+    "t_crit_01",
+    "t_crit_001",
+    "p_value",
+    "verdict",
+];
+
+/// SPEC §7 residuals-export columns.
+pub const RESIDUALS_COLUMNS: [&str; 7] = [
+    "window",
+    "target",
+    "sensor",
+    "time_s",
+    "range_residual_m",
+    "azimuth_residual_deg",
+    "elevation_residual_deg",
+];
+
+/// SPEC §7 fit-export columns.
+pub const FIT_COLUMNS: [&str; 9] = [
+    "window",
+    "target",
+    "time_s",
+    "range_m",
+    "azimuth_deg",
+    "elevation_deg",
+    "range_rate_mps",
+    "azimuth_rate_deg_s",
+    "elevation_rate_deg_s",
+];
+
+/// The shortest text that parses back to the same f64 (SPEC §7). Rust's `Debug`
+/// output is shortest round-trip and switches to exponent form for tiny and huge
+/// values, so a p-value of 1e-300 stays short.
+#[must_use]
+pub fn format_number(value: f64) -> String {
+    format!("{value:?}")
+}
+
+fn opt<T>(value: Option<T>, f: impl FnOnce(T) -> String) -> String {
+    value.map_or_else(String::new, f)
+}
+
+/// One results-table row for a (sensor, parameter).
+#[must_use]
+pub fn results_row(sensor: &str, parameter: Parameter, stats: &ParamStats) -> Vec<String> {
+    let s = stats.summary;
+    let num = format_number;
+    vec![
+        sensor.to_owned(),
+        parameter.name().to_owned(),
+        parameter.unit().to_owned(),
+        stats.n.to_string(),
+        opt(s, |s| num(s.bias)),
+        opt(s, |s| num(s.precision)),
+        opt(s, |s| num(s.std_error)),
+        opt(s, |s| num(s.ci95_low)),
+        opt(s, |s| num(s.ci95_high)),
+        opt(stats.ks, |k| num(k.d)),
+        opt(stats.ks, |k| num(k.threshold)),
+        opt(stats.ks, |k| k.pass.to_string()),
+        opt(stats.chi2, |c| num(c.statistic)),
+        opt(stats.chi2, |c| c.dof.to_string()),
+        opt(stats.chi2, |c| num(c.threshold)),
+        opt(stats.chi2, |c| c.pass.to_string()),
+        opt(stats.t_test, |t| num(t.t)),
+        opt(stats.t_test, |t| t.dof.to_string()),
+        opt(stats.t_test, |t| num(t.crit_01)),
+        opt(stats.t_test, |t| num(t.crit_001)),
+        opt(stats.t_test, |t| num(t.p_value)),
+        stats.verdict.as_str().to_owned(),
+    ]
+}
+
+/// All results-table rows (SPEC §7 order: reference first, then name order).
+#[must_use]
+pub fn results_rows(report: &Report) -> Vec<Vec<String>> {
+    report
+        .sensors
+        .iter()
+        .flat_map(|s| Parameter::ALL.map(|p| results_row(&s.sensor, p, s.param(p))))
+        .collect()
+}
+
+fn write_table<W: Write>(
+    out: W,
+    header: &[&str],
+    rows: impl IntoIterator<Item = Vec<String>>,
+) -> std::io::Result<()> {
+    let mut writer = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(out);
+    writer.write_record(header)?;
+    for row in rows {
+        writer.write_record(&row)?;
+    }
+    writer.flush()
+}
+
+/// Writes the SPEC §7 results table as CSV.
+///
+/// # Errors
+/// The writer fails.
+pub fn write_results<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
+    write_table(out, &RESULTS_COLUMNS, results_rows(report))
+}
+
+/// Writes the per-window statistics: `window,target,` then the results columns.
+///
+/// # Errors
+/// The writer fails.
+pub fn write_window_stats<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
+    let header: Vec<&str> = ["window", "target"].into_iter().chain(RESULTS_COLUMNS).collect();
+    let rows = report.windows.iter().flat_map(|w| {
+        w.stats.iter().flat_map(move |s| {
+            Parameter::ALL.map(|p| {
+                let mut row = vec![w.window.number.to_string(), w.window.target.clone()];
+                row.extend(results_row(&s.sensor, p, s.param(p)));
+                row
+            })
+        })
+    });
+    write_table(out, &header, rows)
+}
+
+/// Writes the SPEC §7 residuals export.
+///
+/// # Errors
+/// The writer fails.
+pub fn write_residuals<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
+    let rows = report.windows.iter().flat_map(|w| {
+        w.residuals.iter().flat_map(move |r| {
+            (0..r.len()).map(move |i| {
+                vec![
+                    w.window.number.to_string(),
+                    w.window.target.clone(),
+                    r.sensor.clone(),
+                    format_number(r.time_s[i]),
+                    format_number(r.range_m[i]),
+                    format_number(r.azimuth_deg[i]),
+                    format_number(r.elevation_deg[i]),
+                ]
+            })
+        })
+    });
+    write_table(out, &RESIDUALS_COLUMNS, rows)
+}
+
+/// Writes the SPEC §7 fit export, sampled at the reference measurement times.
+///
+/// # Errors
+/// The writer fails.
+pub fn write_fit<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
+    let rows = report.windows.iter().flat_map(|w| {
+        // The reference's residuals sit exactly at the window's reference points.
+        let times = w.residuals.first().map(|r| r.time_s.clone()).unwrap_or_default();
+        times.into_iter().map(move |t| {
+            let fit = &w.fit;
+            let azimuth_deg = crate::analysis::geometry::wrap_to_tau(fit.azimuth_rad.value(t)).to_degrees();
+            vec![
+                w.window.number.to_string(),
+                w.window.target.clone(),
+                format_number(t),
+                format_number(fit.range_m.value(t)),
+                // [0, 360): a value that rounds up to 360 is north.
+                format_number(if azimuth_deg >= 360.0 { 0.0 } else { azimuth_deg }),
+                format_number(fit.elevation_rad.value(t).to_degrees()),
+                format_number(fit.range_m.rate(t)),
+                format_number(fit.azimuth_rad.rate(t).to_degrees()),
+                format_number(fit.elevation_rad.rate(t).to_degrees()),
+            ]
+        })
+    });
+    write_table(out, &FIT_COLUMNS, rows)
+}
+
+/// Writes a file through a temporary file in the same folder, renamed into place,
+/// so a failure never leaves a half-written file or destroys an existing one.
+///
+/// # Errors
+/// Creating, writing, syncing or renaming fails; the target is untouched then.
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let mut temp = tempfile::Builder::new()
+        .prefix(".boresight-")
+        .suffix(".tmp")
+        .tempfile_in(folder)?;
+    {
+        let mut buffered = std::io::BufWriter::new(temp.as_file_mut());
+        write(&mut buffered)?;
+        buffered.flush()?;
+    }
+    temp.as_file().sync_all()?;
+    temp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}

@@ -1,0 +1,285 @@
+//! Reading input files (SPEC §1) and writing exports (SPEC §7).
+
+mod csv_rows;
+pub mod export;
+mod header;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use crate::analysis::error::LoadError;
+use crate::analysis::trial::{AttitudeSample, Sample, Series, Trial};
+use csv_rows::{CsvRows, RowReader};
+use header::{AngleUnit, AttitudeColumns, FileKind, RangeUnit, SensorsColumns, TracksColumns};
+
+pub use csv_rows::parse_plain_decimal;
+
+/// Where a loaded value came from, for duplicate errors that name both places.
+#[derive(Debug, Clone, Copy)]
+struct Origin {
+    file: usize,
+    line: u64,
+    column: usize,
+}
+
+/// Builds a [`Trial`] from several files, merging them (SPEC §1).
+#[derive(Default)]
+pub struct TrialLoader {
+    files: Vec<String>,
+    series: BTreeMap<(String, String), Vec<(Sample, Origin)>>,
+    mounts: BTreeMap<String, ([f64; 3], Origin)>,
+    attitude: Vec<(AttitudeSample, Origin)>,
+}
+
+/// Loads and merges the files at `paths`.
+///
+/// # Errors
+/// The first file that cannot be read or breaks a SPEC §1 rule.
+pub fn load_paths<P: AsRef<Path>>(paths: &[P]) -> Result<Trial, LoadError> {
+    let mut loader = TrialLoader::default();
+    for path in paths {
+        loader.add_path(path.as_ref())?;
+    }
+    loader.finish()
+}
+
+impl TrialLoader {
+    /// Reads one file from disk.
+    ///
+    /// # Errors
+    /// The file cannot be read or breaks a SPEC §1 rule.
+    pub fn add_path(&mut self, path: &Path) -> Result<(), LoadError> {
+        let name = path.display().to_string();
+        if path.is_dir() {
+            return Err(LoadError::file(&name, "is a directory, not a CSV file"));
+        }
+        let bytes =
+            std::fs::read(path).map_err(|e| LoadError::file(&name, format!("cannot read file: {e}")))?;
+        let stem = path
+            .file_stem()
+            .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
+        self.add_bytes(&name, &stem, &bytes)
+    }
+
+    /// Reads one file's contents. `name` is shown in errors; `stem` names the sensor
+    /// of a tracks file without a `sensor` column.
+    ///
+    /// # Errors
+    /// The contents break a SPEC §1 rule.
+    pub fn add_bytes(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
+        let file_index = self.files.len();
+        let mut rows = CsvRows::new(name, bytes);
+        let Some(header_row) = rows.next_row()? else {
+            return Err(LoadError::file(name, "file is empty (no header row)"));
+        };
+        let header: Vec<String> = header_row.fields.iter().map(|f| f.to_ascii_lowercase()).collect();
+        let kind = header::detect_kind(name, header_row.line, &header)?;
+        let mut data_rows = 0usize;
+        while let Some(row) = rows.next_row()? {
+            data_rows += 1;
+            let reader = RowReader {
+                file: name,
+                row: &row,
+                header: &header,
+            };
+            reader.check_width()?;
+            match kind {
+                FileKind::Tracks(cols) => self.add_track_row(&reader, cols, stem, file_index)?,
+                FileKind::Sensors(cols) => self.add_sensor_row(&reader, cols, file_index)?,
+                FileKind::Attitude(cols) => self.add_attitude_row(&reader, cols, file_index)?,
+            }
+        }
+        if data_rows == 0 {
+            return Err(LoadError::at(
+                name,
+                header_row.line,
+                1,
+                "file has a header but no data rows",
+            ));
+        }
+        self.files.push(name.to_owned());
+        Ok(())
+    }
+
+    fn add_track_row(
+        &mut self,
+        reader: &RowReader<'_>,
+        cols: TracksColumns,
+        stem: &str,
+        file: usize,
+    ) -> Result<(), LoadError> {
+        let sensor = match cols.sensor {
+            Some(i) => reader.text(i)?.to_owned(),
+            None => stem.to_owned(),
+        };
+        let target = match cols.target {
+            Some(i) => reader.text(i)?.to_owned(),
+            None => "1".to_owned(),
+        };
+        let time_s = reader.number(cols.time)?;
+        let range = reader.number(cols.range)?;
+        if range < 0.0 {
+            return Err(reader.invalid(cols.range, "is negative; a range must be >= 0"));
+        }
+        let range_m = match cols.range_unit {
+            RangeUnit::Metres => range,
+            RangeUnit::Kilometres => range * 1000.0,
+        };
+        let azimuth_rad = to_radians(reader.number(cols.azimuth)?, cols.azimuth_unit);
+        let elevation = reader.number(cols.elevation)?;
+        let limit = match cols.elevation_unit {
+            AngleUnit::Degrees => 90.0,
+            AngleUnit::Radians => std::f64::consts::FRAC_PI_2,
+        };
+        if elevation.abs() > limit {
+            return Err(reader.invalid(cols.elevation, "is beyond ±90°"));
+        }
+        let elevation_rad = to_radians(elevation, cols.elevation_unit);
+        let range_rate_mps = match cols.range_rate {
+            Some(i) => reader.optional_number(i)?,
+            None => None,
+        };
+        let origin = Origin {
+            file,
+            line: reader.row.line,
+            column: cols.time + 1,
+        };
+        self.series.entry((sensor, target)).or_default().push((
+            Sample {
+                time_s,
+                range_m,
+                azimuth_rad,
+                elevation_rad,
+                range_rate_mps,
+            },
+            origin,
+        ));
+        Ok(())
+    }
+
+    fn add_sensor_row(
+        &mut self,
+        reader: &RowReader<'_>,
+        cols: SensorsColumns,
+        file: usize,
+    ) -> Result<(), LoadError> {
+        let sensor = reader.text(cols.sensor)?.to_owned();
+        let position = [
+            reader.number(cols.x)?,
+            reader.number(cols.y)?,
+            reader.number(cols.z)?,
+        ];
+        let origin = Origin {
+            file,
+            line: reader.row.line,
+            column: cols.sensor + 1,
+        };
+        if let Some((_, first)) = self.mounts.get(&sensor) {
+            return Err(LoadError::at(
+                reader.file,
+                origin.line,
+                origin.column,
+                format!(
+                    "sensor `{sensor}` is given twice in sensors files (first at {})",
+                    self.describe(*first, reader.file)
+                ),
+            ));
+        }
+        self.mounts.insert(sensor, (position, origin));
+        Ok(())
+    }
+
+    fn add_attitude_row(
+        &mut self,
+        reader: &RowReader<'_>,
+        cols: AttitudeColumns,
+        file: usize,
+    ) -> Result<(), LoadError> {
+        let sample = AttitudeSample {
+            time_s: reader.number(cols.time)?,
+            heading_deg: reader.number(cols.heading)?,
+            pitch_deg: reader.number(cols.pitch)?,
+            roll_deg: reader.number(cols.roll)?,
+        };
+        let origin = Origin {
+            file,
+            line: reader.row.line,
+            column: cols.time + 1,
+        };
+        self.attitude.push((sample, origin));
+        Ok(())
+    }
+
+    /// `file:line:column` of an origin; `current` names the file being read (not yet in `files`).
+    fn describe(&self, origin: Origin, current: &str) -> String {
+        describe(&self.files, origin, current)
+    }
+
+    /// Sorts, checks duplicates across files and returns the trial.
+    ///
+    /// # Errors
+    /// The same (sensor, target, time) or the same attitude time appears twice.
+    pub fn finish(self) -> Result<Trial, LoadError> {
+        let TrialLoader {
+            files,
+            series: raw_series,
+            mounts,
+            mut attitude,
+        } = self;
+        let duplicate = |first: Origin, second: Origin, what: String| {
+            let file = files.get(second.file).map_or("?", String::as_str);
+            LoadError::at(
+                file,
+                second.line,
+                second.column,
+                format!("{what} appears twice (first at {})", describe(&files, first, "?")),
+            )
+        };
+        let mut series = Vec::with_capacity(raw_series.len());
+        for ((sensor, target), mut samples) in raw_series {
+            // Stable sort: equal times stay in load order, so the error names the later one.
+            samples.sort_by(|a, b| a.0.time_s.total_cmp(&b.0.time_s));
+            if let Some(pair) = samples.windows(2).find(|p| p[0].0.time_s == p[1].0.time_s) {
+                return Err(duplicate(
+                    pair[0].1,
+                    pair[1].1,
+                    format!(
+                        "measurement of sensor `{sensor}`, target `{target}` at time_s {}",
+                        pair[1].0.time_s
+                    ),
+                ));
+            }
+            series.push(Series {
+                sensor,
+                target,
+                samples: samples.into_iter().map(|(s, _)| s).collect(),
+            });
+        }
+        attitude.sort_by(|a, b| a.0.time_s.total_cmp(&b.0.time_s));
+        if let Some(pair) = attitude.windows(2).find(|p| p[0].0.time_s == p[1].0.time_s) {
+            return Err(duplicate(
+                pair[0].1,
+                pair[1].1,
+                format!("attitude time_s {}", pair[1].0.time_s),
+            ));
+        }
+        Ok(Trial {
+            files,
+            series,
+            mounts: mounts.into_iter().map(|(k, (v, _))| (k, v)).collect(),
+            attitude: attitude.into_iter().map(|(a, _)| a).collect(),
+        })
+    }
+}
+
+fn describe(files: &[String], origin: Origin, current: &str) -> String {
+    let file = files.get(origin.file).map_or(current, String::as_str);
+    format!("{file}:{}:{}", origin.line, origin.column)
+}
+
+fn to_radians(value: f64, unit: AngleUnit) -> f64 {
+    match unit {
+        AngleUnit::Degrees => value.to_radians(),
+        AngleUnit::Radians => value,
+    }
+}

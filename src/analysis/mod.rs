@@ -1,0 +1,21 @@
+//! The logic layer: loading, position correction, windows, fitting, residuals,
+//! statistics, reports, exports and simulation. Nothing here knows about the GUI.
+
+pub mod analyze;
+pub mod distributions;
+pub mod error;
+pub mod fit;
+pub mod geometry;
+pub mod io;
+pub mod report;
+pub mod residuals;
+pub mod simulate;
+pub mod stats;
+pub mod trial;
+pub mod window;
+
+pub use analyze::{Settings, WindowMode, analyze};
+pub use error::{AnalysisError, LoadError};
+pub use geometry::{CorrectedTrial, correct_trial};
+pub use report::Report;
+pub use trial::Trial;

@@ -1,0 +1,142 @@
+//! Residuals of every covered measurement against a window's reference fit (SPEC §5).
+
+use crate::analysis::fit::{NormalSystem, Polynomial, unwrap_azimuths};
+use crate::analysis::geometry::wrap_to_pi;
+use crate::analysis::trial::Series;
+use crate::analysis::window::Window;
+
+/// The three reference fits of one window (SPEC §4). Azimuth and elevation in radians.
+#[derive(Debug, Clone)]
+pub struct WindowFit {
+    pub system: NormalSystem,
+    pub range_m: Polynomial,
+    /// Fitted to the unwrapped azimuths; may leave [0, 2π).
+    pub azimuth_rad: Polynomial,
+    pub elevation_rad: Polynomial,
+}
+
+impl WindowFit {
+    /// Fits the window's reference points; `None` when the normal equations do not factor.
+    #[must_use]
+    pub fn new(reference: &Series, window: &Window, order: usize) -> Option<Self> {
+        let points = &reference.samples[window.first..=window.last];
+        let times: Vec<f64> = points.iter().map(|s| s.time_s).collect();
+        let system = NormalSystem::new(&times, order)?;
+        let ranges: Vec<f64> = points.iter().map(|s| s.range_m).collect();
+        let azimuths: Vec<f64> = points.iter().map(|s| s.azimuth_rad).collect();
+        let elevations: Vec<f64> = points.iter().map(|s| s.elevation_rad).collect();
+        let range_m = system.fit(&ranges);
+        let azimuth_rad = system.fit(&unwrap_azimuths(&azimuths));
+        let elevation_rad = system.fit(&elevations);
+        Some(WindowFit {
+            system,
+            range_m,
+            azimuth_rad,
+            elevation_rad,
+        })
+    }
+}
+
+/// Residuals of one sensor in one window: metres and degrees (SPEC §5).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SensorResiduals {
+    pub sensor: String,
+    pub time_s: Vec<f64>,
+    pub range_m: Vec<f64>,
+    pub azimuth_deg: Vec<f64>,
+    pub elevation_deg: Vec<f64>,
+}
+
+impl SensorResiduals {
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+
+    /// The residuals of one parameter.
+    #[must_use]
+    pub fn values(&self, parameter: Parameter) -> &[f64] {
+        match parameter {
+            Parameter::Range => &self.range_m,
+            Parameter::Azimuth => &self.azimuth_deg,
+            Parameter::Elevation => &self.elevation_deg,
+        }
+    }
+
+    fn extend_from(&mut self, other: &SensorResiduals) {
+        self.time_s.extend_from_slice(&other.time_s);
+        self.range_m.extend_from_slice(&other.range_m);
+        self.azimuth_deg.extend_from_slice(&other.azimuth_deg);
+        self.elevation_deg.extend_from_slice(&other.elevation_deg);
+    }
+
+    /// All residuals of one sensor pooled over several windows.
+    #[must_use]
+    pub fn pooled<'a>(sensor: &str, parts: impl IntoIterator<Item = &'a SensorResiduals>) -> Self {
+        let mut out = SensorResiduals {
+            sensor: sensor.to_owned(),
+            ..SensorResiduals::default()
+        };
+        for part in parts {
+            out.extend_from(part);
+        }
+        out
+    }
+}
+
+/// The measured parameters, in SPEC §7's order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Parameter {
+    Range,
+    Azimuth,
+    Elevation,
+}
+
+impl Parameter {
+    pub const ALL: [Parameter; 3] = [Parameter::Range, Parameter::Azimuth, Parameter::Elevation];
+
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Parameter::Range => "range",
+            Parameter::Azimuth => "azimuth",
+            Parameter::Elevation => "elevation",
+        }
+    }
+
+    #[must_use]
+    pub fn unit(self) -> &'static str {
+        match self {
+            Parameter::Range => "m",
+            Parameter::Azimuth | Parameter::Elevation => "deg",
+        }
+    }
+}
+
+/// SPEC §5: residuals of every measurement of `series` with t_a ≤ t ≤ t_b.
+#[must_use]
+pub fn residuals_in_window(series: &Series, window: &Window, fit: &WindowFit) -> SensorResiduals {
+    let covered = &series.samples[series.index_range(window.t_start, window.t_end)];
+    let mut out = SensorResiduals {
+        sensor: series.sensor.clone(),
+        time_s: Vec::with_capacity(covered.len()),
+        range_m: Vec::with_capacity(covered.len()),
+        azimuth_deg: Vec::with_capacity(covered.len()),
+        elevation_deg: Vec::with_capacity(covered.len()),
+    };
+    for s in covered {
+        let t = s.time_s;
+        out.time_s.push(t);
+        out.range_m.push(s.range_m - fit.range_m.value(t));
+        out.azimuth_deg
+            .push(wrap_to_pi(s.azimuth_rad - fit.azimuth_rad.value(t)).to_degrees());
+        out.elevation_deg
+            .push((s.elevation_rad - fit.elevation_rad.value(t)).to_degrees());
+    }
+    out
+}

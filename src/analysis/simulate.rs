@@ -1,0 +1,441 @@
+//! Seeded trial simulator (SPEC §8). It writes ordinary input files, so simulated
+//! and recorded trials take the same path.
+
+use std::f64::consts::TAU;
+use std::path::Path;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::Serialize;
+
+use crate::analysis::error::LoadError;
+use crate::analysis::geometry::{Attitude, Vec3, offset_in_inertial, polar_from_cartesian};
+use crate::analysis::io::TrialLoader;
+use crate::analysis::io::export::{format_number, write_atomically};
+use crate::analysis::trial::Trial;
+
+/// The built-in scenarios.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scenario {
+    /// Paper §3 data set 1: `low` clearly biased.
+    PaperSet1,
+    /// Paper §3 data set 2: `low` with a bias too small to show.
+    PaperSet2,
+    /// A ship at sea: attitude, lever arms, three sensors, four targets.
+    ShipTrial,
+}
+
+impl Scenario {
+    pub const ALL: [Scenario; 3] = [Scenario::PaperSet1, Scenario::PaperSet2, Scenario::ShipTrial];
+
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Scenario::PaperSet1 => "paper-set1",
+            Scenario::PaperSet2 => "paper-set2",
+            Scenario::ShipTrial => "ship-trial",
+        }
+    }
+
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+/// The set noise and bias of one sensor, as written to `truth.json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SensorTruth {
+    pub name: String,
+    pub kind: String,
+    pub rate_hz: f64,
+    /// Noise σ: range m, azimuth deg, elevation deg.
+    pub noise: [f64; 3],
+    /// Bias: range m, azimuth deg, elevation deg.
+    pub bias: [f64; 3],
+    /// Body-frame mounting position (x starboard, y up, z bow), m.
+    pub mount_m: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TargetTruth {
+    pub id: String,
+    pub description: String,
+    pub start_s: f64,
+    pub end_s: f64,
+}
+
+/// Everything the simulator set, for checking estimates against.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Truth {
+    pub scenario: String,
+    pub seed: u64,
+    pub sensors: Vec<SensorTruth>,
+    pub targets: Vec<TargetTruth>,
+    pub ship_motion: Option<String>,
+}
+
+/// The simulated files (name, CSV text) and the truth behind them.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    pub files: Vec<(String, String)>,
+    pub truth: Truth,
+}
+
+enum Motion {
+    /// p(t) = p0 + v (t − t0) + ½ a (t − t0)²
+    Straight { p0: Vec3, v: Vec3, a: Vec3 },
+    /// A level turn about a centre at constant speed.
+    Orbit {
+        centre: Vec3,
+        radius: f64,
+        omega: f64,
+        phase: f64,
+    },
+}
+
+struct TargetPlan {
+    truth: TargetTruth,
+    motion: Motion,
+    /// Times the reference sensor loses track (start, end).
+    reference_gap: Option<(f64, f64)>,
+}
+
+impl TargetPlan {
+    fn position(&self, t: f64) -> Vec3 {
+        let dt = t - self.truth.start_s;
+        match self.motion {
+            Motion::Straight { p0, v, a } => [0, 1, 2].map(|i| p0[i] + v[i] * dt + 0.5 * a[i] * dt * dt),
+            Motion::Orbit {
+                centre,
+                radius,
+                omega,
+                phase,
+            } => {
+                let angle = phase + omega * dt;
+                [
+                    centre[0] + radius * angle.sin(),
+                    centre[1],
+                    centre[2] + radius * angle.cos(),
+                ]
+            }
+        }
+    }
+}
+
+struct SensorPlan {
+    truth: SensorTruth,
+    phase_s: f64,
+    is_reference: bool,
+}
+
+/// Ship motion of the ship trial: a slow yaw about a base course, pitch and roll.
+fn ship_attitude(t: f64) -> (f64, f64, f64) {
+    let heading = 40.0 + 1.5 * (TAU * t / 60.0).sin();
+    let pitch = 2.0 * (TAU * t / 7.0).sin();
+    let roll = 6.0 * (TAU * t / 11.0 + 0.5).sin();
+    (heading, pitch, roll)
+}
+
+fn paper_plan(low_bias: [f64; 3]) -> (Vec<SensorPlan>, Vec<TargetPlan>) {
+    let sensors = vec![
+        SensorPlan {
+            truth: SensorTruth {
+                name: "high".into(),
+                kind: "fire-control radar (reference)".into(),
+                rate_hz: 2.0,
+                noise: [30.0, 0.2, 0.2],
+                bias: [0.0; 3],
+                mount_m: None,
+            },
+            phase_s: 0.0,
+            is_reference: true,
+        },
+        SensorPlan {
+            truth: SensorTruth {
+                name: "low".into(),
+                kind: "search radar".into(),
+                rate_hz: 1.0,
+                noise: [50.0, 0.3, 0.3],
+                bias: low_bias,
+                mount_m: None,
+            },
+            phase_s: 0.3,
+            is_reference: false,
+        },
+    ];
+    let targets = vec![
+        TargetPlan {
+            truth: TargetTruth {
+                id: "ca".into(),
+                description: "straight line, constant acceleration 4 m/s² from 180 m/s, 2 km altitude".into(),
+                start_s: 0.0,
+                end_s: 160.0,
+            },
+            motion: Motion::Straight {
+                p0: [14_000.0, 2_000.0, 16_000.0],
+                v: [-60.0, 0.0, -170.0],
+                a: [-1.3, 0.0, -3.8],
+            },
+            reference_gap: None,
+        },
+        TargetPlan {
+            truth: TargetTruth {
+                id: "cv".into(),
+                description: "straight line, constant velocity 250 m/s, 1.5 km altitude".into(),
+                start_s: 0.0,
+                end_s: 160.0,
+            },
+            motion: Motion::Straight {
+                p0: [-8_000.0, 1_500.0, 22_000.0],
+                v: [150.0, 0.0, -200.0],
+                a: [0.0; 3],
+            },
+            reference_gap: None,
+        },
+    ];
+    (sensors, targets)
+}
+
+fn ship_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
+    let sensor = |name: &str, kind: &str, rate_hz, noise, bias, mount, phase_s, is_reference| SensorPlan {
+        truth: SensorTruth {
+            name: name.into(),
+            kind: kind.into(),
+            rate_hz,
+            noise,
+            bias,
+            mount_m: Some(mount),
+        },
+        phase_s,
+        is_reference,
+    };
+    let sensors = vec![
+        sensor(
+            "fcr",
+            "fire-control radar (reference)",
+            4.0,
+            [5.0, 0.05, 0.05],
+            [0.0; 3],
+            [0.0, 18.0, 25.0],
+            0.0,
+            true,
+        ),
+        sensor(
+            "eo",
+            "electro-optical tracker with laser range finder",
+            2.0,
+            [8.0, 0.03, 0.03],
+            [-15.0, 0.08, -0.05],
+            [3.0, 14.0, 40.0],
+            0.1,
+            false,
+        ),
+        sensor(
+            "srch",
+            "rotating search radar",
+            0.5,
+            [25.0, 0.25, 0.3],
+            [40.0, -0.4, 0.2],
+            [0.0, 32.0, 5.0],
+            0.7,
+            false,
+        ),
+    ];
+    let straight = |id: &str, description: &str, start_s, end_s, p0, v, a, gap| TargetPlan {
+        truth: TargetTruth {
+            id: id.into(),
+            description: description.into(),
+            start_s,
+            end_s,
+        },
+        motion: Motion::Straight { p0, v, a },
+        reference_gap: gap,
+    };
+    let targets = vec![
+        straight(
+            "T1",
+            "crossing north at 9 km, 120 m/s, 800 m altitude",
+            0.0,
+            100.0,
+            [-6_000.0, 800.0, 9_000.0],
+            [120.0, 0.0, 0.0],
+            [0.0; 3],
+            None,
+        ),
+        straight(
+            "T2",
+            "sea-skimmer inbound from 16 km, 30 m altitude",
+            10.0,
+            110.0,
+            [8_000.0, 30.0, 14_000.0],
+            [-50.0, 0.0, -90.0],
+            [0.0; 3],
+            None,
+        ),
+        TargetPlan {
+            truth: TargetTruth {
+                id: "T3".into(),
+                description: "level orbit of 4 km radius at 3 km altitude, 80 m/s".into(),
+                start_s: 0.0,
+                end_s: 150.0,
+            },
+            motion: Motion::Orbit {
+                centre: [5_000.0, 3_000.0, -12_000.0],
+                radius: 4_000.0,
+                omega: 0.02,
+                phase: 1.0,
+            },
+            reference_gap: None,
+        },
+        straight(
+            "T4",
+            "accelerating outbound, reference loses track for 20 s",
+            20.0,
+            140.0,
+            [2_000.0, 1_200.0, 5_000.0],
+            [90.0, 5.0, 60.0],
+            [1.5, 0.0, 1.0],
+            Some((70.0, 90.0)),
+        ),
+    ];
+    (sensors, targets)
+}
+
+fn csv_line(fields: &[String]) -> String {
+    let mut line = fields.join(",");
+    line.push('\n');
+    line
+}
+
+/// Simulates a scenario with a seed; the same inputs always give the same files.
+#[must_use]
+pub fn simulate(scenario: Scenario, seed: u64) -> Simulation {
+    let (sensors, targets) = match scenario {
+        Scenario::PaperSet1 => paper_plan([100.0, 1.5, 1.5]),
+        Scenario::PaperSet2 => paper_plan([5.0, 0.05, 0.05]),
+        Scenario::ShipTrial => ship_plan(),
+    };
+    let ship_motion = scenario == Scenario::ShipTrial;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut files = Vec::new();
+    for sensor in &sensors {
+        let mut text = String::from("sensor,target,time_s,range_m,azimuth_deg,elevation_deg\n");
+        let step = 1.0 / sensor.truth.rate_hz;
+        for target in &targets {
+            let count =
+                ((target.truth.end_s - target.truth.start_s - sensor.phase_s) / step).floor() as usize + 1;
+            for i in 0..count {
+                let t = target.truth.start_s + sensor.phase_s + i as f64 * step;
+                if sensor.is_reference && target.reference_gap.is_some_and(|(a, b)| t > a && t < b) {
+                    continue;
+                }
+                let p = target.position(t);
+                let offset = match (ship_motion, sensor.truth.mount_m) {
+                    (true, Some(mount)) => {
+                        let (h, pi, r) = ship_attitude(t);
+                        offset_in_inertial(
+                            mount,
+                            Attitude {
+                                heading_rad: h.to_radians(),
+                                pitch_rad: pi.to_radians(),
+                                roll_rad: r.to_radians(),
+                            },
+                        )
+                    }
+                    _ => [0.0; 3],
+                };
+                let (range, az, el) =
+                    polar_from_cartesian([p[0] - offset[0], p[1] - offset[1], p[2] - offset[2]]);
+                let mut noise = || -> f64 { StandardNormal.sample(&mut rng) };
+                let [nr, na, ne] = sensor.truth.noise;
+                let [br, ba, be] = sensor.truth.bias;
+                let range_m = (range + br + nr * noise()).max(0.0);
+                let azimuth_deg = (az.to_degrees() + ba + na * noise()).rem_euclid(360.0);
+                let elevation_deg = (el.to_degrees() + be + ne * noise()).clamp(-90.0, 90.0);
+                text.push_str(&csv_line(&[
+                    sensor.truth.name.clone(),
+                    target.truth.id.clone(),
+                    format_number(t),
+                    format_number(range_m),
+                    format_number(azimuth_deg),
+                    format_number(elevation_deg),
+                ]));
+            }
+        }
+        files.push((format!("{}.csv", sensor.truth.name), text));
+    }
+    if ship_motion {
+        let mut mounts = String::from("sensor,x_m,y_m,z_m\n");
+        for sensor in &sensors {
+            if let Some(m) = sensor.truth.mount_m {
+                mounts.push_str(&csv_line(&[
+                    sensor.truth.name.clone(),
+                    format_number(m[0]),
+                    format_number(m[1]),
+                    format_number(m[2]),
+                ]));
+            }
+        }
+        files.push(("sensors.csv".into(), mounts));
+        let mut attitude = String::from("time_s,heading_deg,pitch_deg,roll_deg\n");
+        let end = targets.iter().map(|t| t.truth.end_s).fold(0.0, f64::max);
+        // 10 Hz from 5 s before the first measurement to 5 s after the last.
+        for i in 0..=((end + 10.0) * 10.0) as usize {
+            let t = -5.0 + i as f64 / 10.0;
+            let (h, p, r) = ship_attitude(t);
+            attitude.push_str(&csv_line(&[
+                format_number(t),
+                format_number(h),
+                format_number(p),
+                format_number(r),
+            ]));
+        }
+        files.push(("attitude.csv".into(), attitude));
+    }
+    let truth = Truth {
+        scenario: scenario.name().into(),
+        seed,
+        sensors: sensors.into_iter().map(|s| s.truth).collect(),
+        targets: targets.into_iter().map(|t| t.truth).collect(),
+        ship_motion: ship_motion.then(|| {
+            "heading 40° ± 1.5° (60 s), pitch ± 2° (7 s), roll ± 6° (11 s), sampled at 10 Hz".to_owned()
+        }),
+    };
+    Simulation { files, truth }
+}
+
+impl Simulation {
+    /// Loads the simulated files as a trial, exactly as if read from disk.
+    ///
+    /// # Errors
+    /// Never for the built-in scenarios; a `LoadError` would mean a simulator bug.
+    pub fn load(&self) -> Result<Trial, LoadError> {
+        let mut loader = TrialLoader::default();
+        for (name, text) in &self.files {
+            let stem = name.trim_end_matches(".csv");
+            loader.add_bytes(name, stem, text.as_bytes())?;
+        }
+        loader.finish()
+    }
+
+    /// Writes the CSV files and `truth.json` into `dir` (created if needed).
+    ///
+    /// # Errors
+    /// The folder cannot be created or a file cannot be written.
+    pub fn write_to(&self, dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
+        std::fs::create_dir_all(dir)?;
+        let mut written = Vec::new();
+        for (name, text) in &self.files {
+            let path = dir.join(name);
+            write_atomically(&path, |out| out.write_all(text.as_bytes()))?;
+            written.push(path);
+        }
+        let truth = serde_json::to_string_pretty(&self.truth).map_err(std::io::Error::other)?;
+        let path = dir.join("truth.json");
+        write_atomically(&path, |out| out.write_all(truth.as_bytes()))?;
+        written.push(path);
+        Ok(written)
+    }
+}

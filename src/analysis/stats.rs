@@ -1,0 +1,320 @@
+//! Bias, precision, K-S, chi-square and the two-sample t-test (SPEC §6).
+
+use crate::analysis::distributions::{chi2_quantile, normal_cdf, normal_quantile, t_quantile, t_two_sided_p};
+
+/// The per-parameter verdict of SPEC §6 / §7.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    Reference,
+    Biased,
+    Unbiased,
+    Undetermined,
+}
+
+impl Verdict {
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Reference => "reference",
+            Verdict::Biased => "biased",
+            Verdict::Unbiased => "unbiased",
+            Verdict::Undetermined => "undetermined",
+        }
+    }
+
+    /// SPEC §6: |t| > T₁ biased; |t| ≤ T₂ unbiased; otherwise undetermined.
+    #[must_use]
+    pub fn from_t(t: f64, crit_01: f64, crit_001: f64) -> Self {
+        if t.abs() > crit_001 {
+            Verdict::Biased
+        } else if t.abs() <= crit_01 {
+            Verdict::Unbiased
+        } else {
+            Verdict::Undetermined
+        }
+    }
+}
+
+/// Mean, sample standard deviation and the bias interval (SPEC §6, Eq. 12–13).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    pub bias: f64,
+    pub precision: f64,
+    pub std_error: f64,
+    pub ci95_low: f64,
+    pub ci95_high: f64,
+}
+
+/// Kolmogorov–Smirnov normality check (SPEC §6, Eq. 15).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KsTest {
+    pub d: f64,
+    pub threshold: f64,
+    pub pass: bool,
+}
+
+/// Chi-square normality check with equiprobable bins (SPEC §6, Eq. 16).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Chi2Test {
+    pub statistic: f64,
+    pub dof: usize,
+    pub threshold: f64,
+    pub pass: bool,
+}
+
+/// Two-sample pooled Student t against the reference (SPEC §6, Eq. 17).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TTest {
+    pub t: f64,
+    pub dof: usize,
+    pub crit_01: f64,
+    pub crit_001: f64,
+    pub p_value: f64,
+}
+
+/// All SPEC §6 statistics of one (sensor, parameter).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamStats {
+    pub n: usize,
+    /// `None` when n < 2.
+    pub summary: Option<Summary>,
+    /// `None` when n < 2 or σ = 0.
+    pub ks: Option<KsTest>,
+    /// `None` when not applicable (n < 20) or σ = 0.
+    pub chi2: Option<Chi2Test>,
+    /// `None` for the reference, when n < 2 or when the pooled variance is 0.
+    pub t_test: Option<TTest>,
+    pub verdict: Verdict,
+}
+
+impl ParamStats {
+    /// K-S and chi-square pass where applicable.
+    #[must_use]
+    pub fn normality_passes(&self) -> bool {
+        self.ks.is_none_or(|k| k.pass) && self.chi2.is_none_or(|c| c.pass)
+    }
+}
+
+/// Sample mean and standard deviation (divisor n − 1); `None` when n < 2.
+#[must_use]
+pub fn mean_and_sd(values: &[f64]) -> Option<(f64, f64)> {
+    let n = values.len();
+    if n < 2 {
+        return None;
+    }
+    let mean = values.iter().sum::<f64>() / n as f64;
+    let ss: f64 = values.iter().map(|v| (v - mean) * (v - mean)).sum();
+    Some((mean, (ss / (n - 1) as f64).sqrt()))
+}
+
+/// SPEC §6: bias, precision, standard error and 95 % interval.
+#[must_use]
+pub fn summarize(values: &[f64]) -> Option<Summary> {
+    let (bias, precision) = mean_and_sd(values)?;
+    let n = values.len() as f64;
+    let std_error = precision / n.sqrt();
+    let half_width = t_quantile(0.975, n - 1.0) * std_error;
+    Some(Summary {
+        bias,
+        precision,
+        std_error,
+        ci95_low: bias - half_width,
+        ci95_high: bias + half_width,
+    })
+}
+
+/// SPEC §6 (Eq. 14): z = (ξ − ξ̄)/σ sorted ascending.
+#[must_use]
+pub fn normalised_sorted(values: &[f64], summary: &Summary) -> Vec<f64> {
+    let mut z: Vec<f64> = values
+        .iter()
+        .map(|v| (v - summary.bias) / summary.precision)
+        .collect();
+    z.sort_by(f64::total_cmp);
+    z
+}
+
+/// SPEC §6: D = max_i max(i/n − Φ(z_(i)), Φ(z_(i)) − (i−1)/n), threshold 1.36/√(n−1).
+#[must_use]
+pub fn ks_test(sorted_z: &[f64]) -> KsTest {
+    let n = sorted_z.len() as f64;
+    let d = sorted_z
+        .iter()
+        .enumerate()
+        .map(|(i, &z)| {
+            let cdf = normal_cdf(z);
+            let i = i as f64 + 1.0;
+            (i / n - cdf).max(cdf - (i - 1.0) / n)
+        })
+        .fold(0.0, f64::max);
+    let threshold = 1.36 / (n - 1.0).sqrt();
+    KsTest {
+        d,
+        threshold,
+        pass: d <= threshold,
+    }
+}
+
+/// SPEC §6: k = min(20, ⌊n/5⌋) equiprobable bins; `None` below n = 20.
+#[must_use]
+pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
+    let n = sorted_z.len();
+    if n < 20 {
+        return None;
+    }
+    let k = (n / 5).min(20);
+    let edges: Vec<f64> = (1..k).map(|j| normal_quantile(j as f64 / k as f64)).collect();
+    let mut observed = vec![0usize; k];
+    for &z in sorted_z {
+        // A value equal to an edge falls in the upper bin.
+        observed[edges.partition_point(|&e| e <= z)] += 1;
+    }
+    let expected = n as f64 / k as f64;
+    let statistic = observed
+        .iter()
+        .map(|&o| (o as f64 - expected).powi(2) / expected)
+        .sum();
+    let dof = k - 3;
+    let threshold = chi2_quantile(0.99, dof as f64);
+    Some(Chi2Test {
+        statistic,
+        dof,
+        threshold,
+        pass: statistic < threshold,
+    })
+}
+
+/// SPEC §6 (Eq. 17): sensor 1 against the reference (sensor 2). `None` when either
+/// has fewer than 2 values or the pooled variance is 0.
+#[must_use]
+pub fn t_test(sensor: &[f64], reference: &[f64]) -> Option<TTest> {
+    let (mean1, sd1) = mean_and_sd(sensor)?;
+    let (mean2, sd2) = mean_and_sd(reference)?;
+    let (n1, n2) = (sensor.len() as f64, reference.len() as f64);
+    let dof = sensor.len() + reference.len() - 2;
+    let pooled = ((n1 - 1.0) * sd1 * sd1 + (n2 - 1.0) * sd2 * sd2) / dof as f64;
+    let variance = pooled * (1.0 / n1 + 1.0 / n2);
+    if !(variance > 0.0) {
+        return None;
+    }
+    let t = (mean1 - mean2) / variance.sqrt();
+    let nu = dof as f64;
+    Some(TTest {
+        t,
+        dof,
+        crit_01: t_quantile(1.0 - 0.005, nu),
+        crit_001: t_quantile(1.0 - 0.0005, nu),
+        p_value: t_two_sided_p(t, nu),
+    })
+}
+
+/// Every SPEC §6 statistic of one (sensor, parameter). `reference` is `None` for the
+/// reference sensor itself.
+#[must_use]
+pub fn param_stats(values: &[f64], reference: Option<&[f64]>) -> ParamStats {
+    let n = values.len();
+    let summary = summarize(values);
+    let (ks, chi2) = match &summary {
+        Some(s) if s.precision > 0.0 => {
+            let z = normalised_sorted(values, s);
+            (Some(ks_test(&z)), chi2_test(&z))
+        }
+        _ => (None, None),
+    };
+    let (t_test, verdict) = match reference {
+        None => (None, Verdict::Reference),
+        Some(reference) => match t_test(values, reference) {
+            Some(t) => (Some(t), Verdict::from_t(t.t, t.crit_01, t.crit_001)),
+            None => (None, Verdict::Undetermined),
+        },
+    };
+    ParamStats {
+        n,
+        summary,
+        ks,
+        chi2,
+        t_test,
+        verdict,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SAMPLE: [f64; 24] = [
+        0.3, -1.2, 0.8, 2.1, -0.4, 0.0, 1.5, -2.2, 0.9, -0.7, 0.2, 1.1, -1.6, 0.6, -0.1, 0.4, -0.9, 1.8,
+        -0.3, 0.7, -1.1, 0.5, 1.3, -0.5,
+    ];
+
+    #[test]
+    fn summary_matches_numpy() {
+        // numpy: x.mean(), x.std(ddof=1); scipy.stats.t.ppf(0.975, 23)
+        let s = summarize(&SAMPLE).unwrap();
+        assert!((s.bias - 0.133_333_333_333_333_36).abs() < 1e-15);
+        assert!((s.precision - 1.084_943_062_688_251).abs() < 1e-14);
+        let half = 2.068_657_610_419_048_6 * 1.084_943_062_688_251 / 24f64.sqrt();
+        assert!((s.ci95_high - (s.bias + half)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn ks_matches_scipy() {
+        let s = summarize(&SAMPLE).unwrap();
+        let z = normalised_sorted(&SAMPLE, &s);
+        // scipy.stats.kstest((x - x.mean()) / x.std(ddof=1), "norm").statistic
+        let ks = ks_test(&z);
+        assert!((ks.d - 0.066_165_117_935_758_8).abs() < 1e-12, "{}", ks.d);
+        assert!((ks.threshold - 1.36 / 23f64.sqrt()).abs() < 1e-15);
+        assert!(ks.pass);
+    }
+
+    #[test]
+    fn chi2_bins_and_threshold() {
+        let s = summarize(&SAMPLE).unwrap();
+        let z = normalised_sorted(&SAMPLE, &s);
+        let chi2 = chi2_test(&z).unwrap();
+        // n = 24: k = 4 bins, edges norm.ppf([.25, .5, .75]); dof 1; chi2.ppf(0.99, 1).
+        assert_eq!(chi2.dof, 1);
+        assert!((chi2.threshold - 6.634_896_601_021_214_5).abs() < 1e-12);
+        // Counts per bin computed by hand from z: see the python below.
+        // np.histogram(z, [-inf, -0.6745, 0, 0.6745, inf]) -> [6, 5, 7, 6]; E = 6
+        assert!(
+            (chi2.statistic - (0.0 + 1.0 + 1.0 + 0.0) / 6.0).abs() < 1e-12,
+            "{}",
+            chi2.statistic
+        );
+        assert!(chi2_test(&z[..19]).is_none());
+    }
+
+    #[test]
+    fn t_test_matches_scipy() {
+        let other: Vec<f64> = SAMPLE.iter().map(|v| v * 1.5 + 0.9).collect();
+        // scipy.stats.ttest_ind(other, x, equal_var=True)
+        let t = t_test(&other, &SAMPLE).unwrap();
+        assert_eq!(t.dof, 46);
+        assert!((t.t - 2.421_217_121_483_428).abs() < 1e-9, "{}", t.t);
+        assert!(
+            (t.p_value - 0.019_471_347_451_795_025).abs() < 1e-12,
+            "{}",
+            t.p_value
+        );
+        // scipy.stats.t.ppf(0.995, 46) = 2.6870134922422158, t.ppf(0.9995, 46) = 3.5149572054818425
+        assert!((t.crit_01 - 2.687_013_492_242_215_8).abs() < 1e-11);
+        assert!((t.crit_001 - 3.514_957_205_481_842_5).abs() < 1e-11);
+        assert_eq!(Verdict::from_t(t.t, t.crit_01, t.crit_001), Verdict::Unbiased);
+        assert_eq!(Verdict::from_t(3.0, t.crit_01, t.crit_001), Verdict::Undetermined);
+        assert_eq!(Verdict::from_t(-3.6, t.crit_01, t.crit_001), Verdict::Biased);
+    }
+
+    #[test]
+    fn degenerate_inputs() {
+        let one = param_stats(&[1.0], Some(&SAMPLE));
+        assert_eq!(one.n, 1);
+        assert!(one.summary.is_none() && one.t_test.is_none());
+        assert_eq!(one.verdict, Verdict::Undetermined);
+        let constant = param_stats(&[2.0; 30], Some(&[2.0; 30]));
+        assert_eq!(constant.summary.unwrap().precision, 0.0);
+        assert!(constant.ks.is_none() && constant.chi2.is_none() && constant.t_test.is_none());
+        assert_eq!(constant.verdict, Verdict::Undetermined);
+    }
+}

@@ -1,0 +1,107 @@
+//! The loaded data of a trial: measurements per (sensor, target), mounting
+//! positions and the ship's attitude series (SPEC §1).
+
+use std::collections::BTreeMap;
+
+/// One measurement in SI units: metres, radians, seconds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub time_s: f64,
+    pub range_m: f64,
+    pub azimuth_rad: f64,
+    pub elevation_rad: f64,
+    /// Doppler range rate from the sensor's centre (SPEC §10.1), when the file has one.
+    pub range_rate_mps: Option<f64>,
+}
+
+/// All measurements of one sensor on one target, sorted by time (times distinct).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    pub sensor: String,
+    pub target: String,
+    pub samples: Vec<Sample>,
+}
+
+impl Series {
+    /// The index range of samples with `t0 <= time <= t1`.
+    #[must_use]
+    pub fn index_range(&self, t0: f64, t1: f64) -> std::ops::Range<usize> {
+        let start = self.samples.partition_point(|s| s.time_s < t0);
+        let end = self.samples.partition_point(|s| s.time_s <= t1);
+        start..end.max(start)
+    }
+}
+
+/// A sensor's centre in the body frame (x starboard, y up, z bow), metres.
+pub type MountBody = [f64; 3];
+
+/// One attitude sample, angles in degrees as in the file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttitudeSample {
+    pub time_s: f64,
+    pub heading_deg: f64,
+    pub pitch_deg: f64,
+    pub roll_deg: f64,
+}
+
+/// Everything loaded: measurements, optional mounting positions, optional attitude.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trial {
+    /// Names of the files that made the trial, in load order.
+    pub files: Vec<String>,
+    /// Sorted by (sensor, target), byte-wise.
+    pub series: Vec<Series>,
+    pub mounts: BTreeMap<String, MountBody>,
+    /// Sorted by time; empty when no attitude file was loaded.
+    pub attitude: Vec<AttitudeSample>,
+}
+
+impl Trial {
+    /// Sensor names in byte-wise order.
+    #[must_use]
+    pub fn sensors(&self) -> Vec<&str> {
+        let mut names: Vec<&str> = self.series.iter().map(|s| s.sensor.as_str()).collect();
+        names.dedup();
+        names
+    }
+
+    /// Target ids in byte-wise order.
+    #[must_use]
+    pub fn targets(&self) -> Vec<&str> {
+        let mut names: Vec<&str> = self.series.iter().map(|s| s.target.as_str()).collect();
+        names.sort_unstable();
+        names.dedup();
+        names
+    }
+
+    /// Number of measurements of one sensor over all targets.
+    #[must_use]
+    pub fn measurement_count(&self, sensor: &str) -> usize {
+        self.series
+            .iter()
+            .filter(|s| s.sensor == sensor)
+            .map(|s| s.samples.len())
+            .sum()
+    }
+
+    /// The series of one sensor and target.
+    #[must_use]
+    pub fn series_of(&self, sensor: &str, target: &str) -> Option<&Series> {
+        self.series
+            .iter()
+            .find(|s| s.sensor == sensor && s.target == target)
+    }
+
+    /// SPEC §3: the sensor with the most measurements, ties broken by name order.
+    #[must_use]
+    pub fn default_reference(&self) -> Option<&str> {
+        let mut best: Option<(&str, usize)> = None;
+        for name in self.sensors() {
+            let count = self.measurement_count(name);
+            if best.is_none_or(|(_, c)| count > c) {
+                best = Some((name, count));
+            }
+        }
+        best.map(|(name, _)| name)
+    }
+}

@@ -1,0 +1,286 @@
+//! The headless commands: `analyze` and `simulate`. Thin callers of the logic layer.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::analysis::io::export::{
+    write_atomically, write_fit, write_residuals, write_results, write_window_stats,
+};
+use crate::analysis::io::load_paths;
+use crate::analysis::residuals::Parameter;
+use crate::analysis::simulate::{Scenario, simulate};
+use crate::analysis::window::ManualSpan;
+use crate::analysis::{Report, Settings, WindowMode, analyze, correct_trial};
+
+/// Exit status for a file that cannot be loaded.
+pub const EXIT_LOAD_ERROR: u8 = 2;
+/// Exit status for an analysis that cannot run with these settings.
+pub const EXIT_ANALYSIS_ERROR: u8 = 3;
+/// Exit status for an output that cannot be written.
+pub const EXIT_WRITE_ERROR: u8 = 4;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "boresight",
+    version,
+    about = "Ship sensor bias and precision workbench. Without a command, opens the GUI."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Analyse tracks, sensors and attitude files; the results table goes to stdout.
+    Analyze(AnalyzeArgs),
+    /// Write a simulated trial (tracks, sensors, attitude, truth.json) into a folder.
+    Simulate(SimulateArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    /// Input CSV files (tracks, sensors, attitude; the kind is read from the header).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Reference sensor (default: the one with the most measurements).
+    #[arg(long)]
+    pub reference: Option<String>,
+    /// Polynomial order L of the reference fit.
+    #[arg(long, default_value_t = 7)]
+    pub order: usize,
+    /// Tiled window length W (reference points).
+    #[arg(long, default_value_t = 40)]
+    pub window: usize,
+    /// Manual window TARGET:T0:T1 (seconds); repeat for several. Replaces tiling.
+    #[arg(long = "span", value_parser = parse_span)]
+    pub spans: Vec<ManualSpan>,
+    /// Write the results table here instead of stdout.
+    #[arg(long)]
+    pub results: Option<PathBuf>,
+    /// Write the residuals export here.
+    #[arg(long)]
+    pub residuals: Option<PathBuf>,
+    /// Write the fit export here.
+    #[arg(long)]
+    pub fit: Option<PathBuf>,
+    /// Write per-window statistics here.
+    #[arg(long = "window-stats")]
+    pub window_stats: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// paper-set1, paper-set2 or ship-trial.
+    #[arg(value_parser = parse_scenario)]
+    pub scenario: Scenario,
+    /// Output folder (created if needed).
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+fn parse_scenario(text: &str) -> Result<Scenario, String> {
+    Scenario::from_name(text).ok_or_else(|| {
+        let names: Vec<&str> = Scenario::ALL.iter().map(|s| s.name()).collect();
+        format!("unknown scenario `{text}` (known: {})", names.join(", "))
+    })
+}
+
+/// `TARGET:T0:T1`; the target may itself contain `:`.
+fn parse_span(text: &str) -> Result<ManualSpan, String> {
+    let mut parts = text.rsplitn(3, ':');
+    let (Some(t1), Some(t0), Some(target)) = (parts.next(), parts.next(), parts.next()) else {
+        return Err(format!("`{text}` is not TARGET:T0:T1"));
+    };
+    let number = |s: &str| {
+        crate::analysis::io::parse_plain_decimal(s.trim())
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("`{s}` in `{text}` is not a number"))
+    };
+    if target.is_empty() {
+        return Err(format!("`{text}` has no target"));
+    }
+    Ok(ManualSpan {
+        target: target.to_owned(),
+        t0: number(t0)?,
+        t1: number(t1)?,
+    })
+}
+
+/// Runs a parsed command and returns the process exit status.
+#[must_use]
+pub fn run(command: Command) -> ExitCode {
+    match command {
+        Command::Analyze(args) => run_analyze(&args),
+        Command::Simulate(args) => run_simulate(&args),
+    }
+}
+
+fn run_simulate(args: &SimulateArgs) -> ExitCode {
+    let simulation = simulate(args.scenario, args.seed);
+    match simulation.write_to(&args.out) {
+        Ok(paths) => {
+            eprintln!(
+                "boresight: wrote {} files of scenario {} (seed {}) to {}",
+                paths.len(),
+                args.scenario.name(),
+                args.seed,
+                args.out.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("boresight: cannot write into {}: {e}", args.out.display());
+            ExitCode::from(EXIT_WRITE_ERROR)
+        }
+    }
+}
+
+/// Writes one export of a report.
+type WriteFn = fn(&Report, &mut dyn Write) -> std::io::Result<()>;
+
+fn run_analyze(args: &AnalyzeArgs) -> ExitCode {
+    let trial = match load_paths(&args.files) {
+        Ok(trial) => trial,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(EXIT_LOAD_ERROR);
+        }
+    };
+    let corrected = correct_trial(trial);
+    let settings = Settings {
+        reference: args.reference.clone(),
+        order: args.order,
+        window_len: args.window,
+        windows: if args.spans.is_empty() {
+            WindowMode::Tiled
+        } else {
+            WindowMode::Manual(args.spans.clone())
+        },
+    };
+    let report = match analyze(&corrected, &settings) {
+        Ok(report) => report,
+        Err(e) => {
+            eprintln!("boresight: analysis error: {e}");
+            return ExitCode::from(EXIT_ANALYSIS_ERROR);
+        }
+    };
+    let outputs: [(Option<&Path>, WriteFn); 4] = [
+        (args.residuals.as_deref(), |r, w| write_residuals(r, w)),
+        (args.fit.as_deref(), |r, w| write_fit(r, w)),
+        (args.window_stats.as_deref(), |r, w| write_window_stats(r, w)),
+        (args.results.as_deref(), |r, w| write_results(r, w)),
+    ];
+    for (path, write) in outputs {
+        if let Some(path) = path
+            && let Err(e) = write_atomically(path, |out| write(&report, out))
+        {
+            eprintln!("boresight: cannot write {}: {e}", path.display());
+            return ExitCode::from(EXIT_WRITE_ERROR);
+        }
+    }
+    if args.results.is_none() {
+        let stdout = std::io::stdout();
+        if let Err(e) = write_results(&report, stdout.lock()) {
+            eprintln!("boresight: cannot write the results to stdout: {e}");
+            return ExitCode::from(EXIT_WRITE_ERROR);
+        }
+    }
+    eprint!("{}", summary(&report));
+    ExitCode::SUCCESS
+}
+
+/// The short human summary the CLI prints to stderr.
+#[must_use]
+pub fn summary(report: &Report) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let mode = match &report.settings.windows {
+        WindowMode::Tiled => format!("tiled, W = {}", report.settings.window_len),
+        WindowMode::Manual(spans) => format!("{} manual", spans.len()),
+    };
+    let _ = writeln!(
+        s,
+        "reference `{}`, order {}, windows {mode}",
+        report.reference, report.settings.order
+    );
+    let _ = writeln!(
+        s,
+        "windows: {} used, {} skipped",
+        report.windows.len(),
+        report.skipped.len()
+    );
+    for skip in &report.skipped {
+        let _ = writeln!(
+            s,
+            "  skipped: target `{}` {}..{} s: {}",
+            skip.target, skip.t_start, skip.t_end, skip.reason
+        );
+    }
+    if report.outside_attitude > 0 {
+        let _ = writeln!(
+            s,
+            "warning: {} measurements lie outside the attitude series; the nearest attitude sample was used",
+            report.outside_attitude
+        );
+    }
+    if !report.uncovered.is_empty() {
+        let _ = writeln!(
+            s,
+            "warning: no window covers any measurement of: {}",
+            report.uncovered.join(", ")
+        );
+    }
+    if report.validity.valid {
+        let _ = writeln!(
+            s,
+            "reference fit: valid (K-S and chi-square pass for range, azimuth, elevation)"
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "reference fit: NOT valid: {}; try another order or window length",
+            report.validity.failures.join("; ")
+        );
+    }
+    for sensor in report.sensors.iter().skip(1) {
+        let verdicts: Vec<String> = Parameter::ALL
+            .iter()
+            .map(|&p| {
+                let stats = sensor.param(p);
+                match stats.summary {
+                    Some(sum) => format!(
+                        "{} {} (bias {:.4} {}, precision {:.4})",
+                        p.name(),
+                        stats.verdict.as_str(),
+                        sum.bias,
+                        p.unit(),
+                        sum.precision
+                    ),
+                    None => format!("{} {} (n = {})", p.name(), stats.verdict.as_str(), stats.n),
+                }
+            })
+            .collect();
+        let _ = writeln!(s, "  {}: {}", sensor.sensor, verdicts.join(", "));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spans_parse_with_colons_in_the_target() {
+        let span = parse_span("air:1:10.5:20").unwrap();
+        assert_eq!((span.target.as_str(), span.t0, span.t1), ("air:1", 10.5, 20.0));
+        assert!(parse_span("10:20").is_err());
+        assert!(parse_span("a:x:20").is_err());
+        assert!(parse_span(":1:2").is_err());
+    }
+}
