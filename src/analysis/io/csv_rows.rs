@@ -149,7 +149,7 @@ impl RowReader<'_> {
                 self.file,
                 self.row.line,
                 width + 1,
-                format!("row has {got} fields but the header has {width}"),
+                format!("row has more fields ({got}) than the header ({width})"),
             ));
         }
         if got < width {

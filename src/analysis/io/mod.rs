@@ -70,7 +70,7 @@ impl TrialLoader {
         let file_index = self.files.len();
         let mut rows = CsvRows::new(name, bytes);
         let Some(header_row) = rows.next_row()? else {
-            return Err(LoadError::file(name, "file is empty (no header row)"));
+            return Err(LoadError::at(name, 1, 1, "file is empty (no header row)"));
         };
         let header: Vec<String> = header_row.fields.iter().map(|f| f.to_ascii_lowercase()).collect();
         let kind = header::detect_kind(name, header_row.line, &header)?;
@@ -125,6 +125,9 @@ impl TrialLoader {
             RangeUnit::Metres => range,
             RangeUnit::Kilometres => range * 1000.0,
         };
+        if !range_m.is_finite() {
+            return Err(reader.invalid(cols.range, "is too large to convert to metres"));
+        }
         let azimuth_rad = to_radians(reader.number(cols.azimuth)?, cols.azimuth_unit);
         let elevation = reader.number(cols.elevation)?;
         let limit = match cols.elevation_unit {

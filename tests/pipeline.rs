@@ -1,0 +1,202 @@
+//! The whole analysis on simulated trials: agreement with an independent
+//! implementation, recovery of the set biases, invariances.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
+
+mod common;
+
+use boresight::analysis::residuals::Parameter;
+use boresight::analysis::simulate::{Scenario, simulate};
+use boresight::analysis::stats::Verdict;
+use boresight::analysis::{Settings, analyze, correct_trial};
+use common::{assert_tables_agree, corrected, report, results_csv};
+
+/// Golden tables from `bench/peer/analyze.py` (numpy/scipy, written from SPEC.md
+/// alone); each file's first line is the command that produced it.
+#[test]
+fn results_agree_with_the_independent_numpy_implementation() {
+    let cases = [
+        (
+            Scenario::ShipTrial,
+            1,
+            7,
+            40,
+            include_str!("data/peer/ship-trial-seed1-L7-W40.csv"),
+        ),
+        (
+            Scenario::ShipTrial,
+            1,
+            5,
+            25,
+            include_str!("data/peer/ship-trial-seed1-L5-W25.csv"),
+        ),
+        (
+            Scenario::ShipTrial,
+            2,
+            3,
+            12,
+            include_str!("data/peer/ship-trial-seed2-L3-W12.csv"),
+        ),
+        (
+            Scenario::PaperSet1,
+            1,
+            7,
+            40,
+            include_str!("data/peer/paper-set1-seed1-L7-W40.csv"),
+        ),
+        (
+            Scenario::PaperSet2,
+            3,
+            9,
+            50,
+            include_str!("data/peer/paper-set2-seed3-L9-W50.csv"),
+        ),
+    ];
+    for (scenario, seed, order, window, expected) in cases {
+        let ours = results_csv(&report(scenario, seed, order, window));
+        assert_tables_agree(
+            &ours,
+            expected,
+            &format!("{} seed {seed} L{order} W{window}", scenario.name()),
+        );
+    }
+}
+
+/// Bias within 4 standard errors of the set value (sensor's and reference's SE
+/// combined), precision within 15 % of the set noise.
+fn check_recovery(scenario: Scenario, seed: u64) -> Vec<Verdict> {
+    let simulation = simulate(scenario, seed);
+    let report = analyze(&correct_trial(simulation.load().unwrap()), &Settings::default()).unwrap();
+    let low = simulation.truth.sensors.iter().find(|s| s.name == "low").unwrap();
+    let mut verdicts = Vec::new();
+    for (i, p) in Parameter::ALL.into_iter().enumerate() {
+        let ours = report.stats("low", p).unwrap();
+        let reference = report.stats("high", p).unwrap();
+        let (s, r) = (ours.summary.unwrap(), reference.summary.unwrap());
+        let combined_se = s.std_error.hypot(r.std_error);
+        assert!(
+            (s.bias - low.bias[i]).abs() <= 4.0 * combined_se,
+            "{} {}: bias {} vs set {} (SE {combined_se})",
+            scenario.name(),
+            p.name(),
+            s.bias,
+            low.bias[i]
+        );
+        assert!(
+            (s.precision / low.noise[i] - 1.0).abs() <= 0.15,
+            "{} {}: precision {} vs set {}",
+            scenario.name(),
+            p.name(),
+            s.precision,
+            low.noise[i]
+        );
+        verdicts.push(ours.verdict);
+    }
+    verdicts
+}
+
+#[test]
+fn paper_set1_finds_the_large_bias_in_every_parameter() {
+    assert_eq!(check_recovery(Scenario::PaperSet1, 1), vec![Verdict::Biased; 3]);
+}
+
+#[test]
+fn paper_set2_estimates_the_small_bias() {
+    check_recovery(Scenario::PaperSet2, 1);
+}
+
+#[test]
+fn shifting_all_times_changes_no_result() {
+    let base = report(Scenario::ShipTrial, 1, 7, 40);
+    let mut trial = simulate(Scenario::ShipTrial, 1).load().unwrap();
+    for series in &mut trial.series {
+        for s in &mut series.samples {
+            s.time_s += 5000.0;
+        }
+    }
+    for a in &mut trial.attitude {
+        a.time_s += 5000.0;
+    }
+    let shifted = analyze(&correct_trial(trial), &Settings::default()).unwrap();
+    assert_eq!(base.windows.len(), shifted.windows.len());
+    for (a, b) in base.sensors.iter().zip(&shifted.sensors) {
+        for p in Parameter::ALL {
+            let (x, y) = (a.param(p), b.param(p));
+            assert_eq!(x.n, y.n);
+            assert_eq!(x.verdict, y.verdict);
+            let (sx, sy) = (x.summary.unwrap(), y.summary.unwrap());
+            // Times lose about 1e-12 s of resolution at 5000 s; results move far less than 1e-6.
+            assert!(
+                (sx.bias - sy.bias).abs() <= 1e-6 * sx.precision,
+                "{} {}",
+                a.sensor,
+                p.name()
+            );
+            assert!((sx.precision - sy.precision).abs() <= 1e-6 * sx.precision);
+        }
+    }
+}
+
+#[test]
+fn simulated_files_reload_to_the_same_trial_from_disk() {
+    let simulation = simulate(Scenario::ShipTrial, 4);
+    let dir = tempfile::tempdir().unwrap();
+    let paths = simulation.write_to(dir.path()).unwrap();
+    let csvs: Vec<_> = paths
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect();
+    let from_disk = boresight::analysis::io::load_paths(&csvs).unwrap();
+    let in_memory = simulation.load().unwrap();
+    assert_eq!(from_disk.series, in_memory.series);
+    assert_eq!(from_disk.mounts, in_memory.mounts);
+    assert_eq!(from_disk.attitude, in_memory.attitude);
+}
+
+/// Largest |estimated − set bias| in combined standard errors, over sensors and parameters.
+fn worst_bias_error(
+    report: &boresight::analysis::Report,
+    truth: &boresight::analysis::simulate::Truth,
+) -> f64 {
+    let mut worst = 0.0f64;
+    for sensor in truth.sensors.iter().filter(|s| s.name != report.reference) {
+        for (i, p) in Parameter::ALL.into_iter().enumerate() {
+            let s = report.stats(&sensor.name, p).unwrap().summary.unwrap();
+            let r = report.stats(&report.reference, p).unwrap().summary.unwrap();
+            worst = worst.max((s.bias - sensor.bias[i]).abs() / s.std_error.hypot(r.std_error));
+        }
+    }
+    worst
+}
+
+#[test]
+fn lever_arm_correction_recovers_the_ship_trial_biases() {
+    let simulation = simulate(Scenario::ShipTrial, 1);
+    let with = correct_trial(simulation.load().unwrap());
+    let mut unmounted = with.trial.clone();
+    unmounted.mounts.clear();
+    let settings = Settings::default();
+    let corrected_error = worst_bias_error(&analyze(&with, &settings).unwrap(), &simulation.truth);
+    let uncorrected_error = worst_bias_error(
+        &analyze(&correct_trial(unmounted), &settings).unwrap(),
+        &simulation.truth,
+    );
+    assert!(
+        corrected_error <= 4.0,
+        "corrected: worst bias error {corrected_error} SE"
+    );
+    assert!(
+        uncorrected_error > 10.0,
+        "without lever arms the biases should be off: {uncorrected_error} SE"
+    );
+}
+
+#[test]
+fn one_window_reanalysed_alone_matches_the_full_run() {
+    let trial = corrected(Scenario::ShipTrial, 1);
+    let full = report(Scenario::ShipTrial, 1, 7, 40);
+    let third = &full.windows[2];
+    let alone =
+        boresight::analysis::analyze::analyze_window(&trial, &full.reference, &third.window, 7).unwrap();
+    assert_eq!(alone.residuals, third.residuals);
+    assert_eq!(alone.stats, third.stats);
+}
