@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 
 use crate::analysis::io::export::{
-    write_atomically, write_fit, write_residuals, write_results, write_window_stats,
+    write_atomically, write_fit, write_per_target, write_residuals, write_results, write_window_stats,
 };
 use crate::analysis::io::load_paths;
 use crate::analysis::residuals::Parameter;
@@ -67,9 +67,12 @@ pub struct AnalyzeArgs {
     /// Write the fit export here.
     #[arg(long)]
     pub fit: Option<PathBuf>,
-    /// Write per-window statistics here.
+    /// Write per-window statistics here (`window,target,` + results columns).
     #[arg(long = "window-stats")]
     pub window_stats: Option<PathBuf>,
+    /// Write statistics per target here (`target,` + results columns).
+    #[arg(long = "per-target")]
+    pub per_target: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -170,7 +173,8 @@ fn run_analyze(args: &AnalyzeArgs) -> ExitCode {
             return ExitCode::from(EXIT_ANALYSIS_ERROR);
         }
     };
-    let outputs: [(Option<&Path>, WriteFn); 4] = [
+    let outputs: [(Option<&Path>, WriteFn); 5] = [
+        (args.per_target.as_deref(), |r, w| write_per_target(r, w)),
         (args.residuals.as_deref(), |r, w| write_residuals(r, w)),
         (args.fit.as_deref(), |r, w| write_fit(r, w)),
         (args.window_stats.as_deref(), |r, w| write_window_stats(r, w)),

@@ -8,6 +8,11 @@ use crate::analysis::residuals::{Parameter, SensorResiduals};
 use crate::analysis::stats::ParamStats;
 use crate::analysis::window::SkippedWindow;
 
+fn sorted(mut names: Vec<&str>) -> Vec<&str> {
+    names.sort_unstable();
+    names
+}
+
 /// Whether the reference fit is sound (SPEC §6), and if not, why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FitValidity {
@@ -107,6 +112,46 @@ impl Report {
             outside_attitude: corrected.outside_attitude,
             validity,
         }
+    }
+
+    /// Statistics pooled per target (like the paper's Tables 1–2), targets in byte order.
+    #[must_use]
+    pub fn by_target(&self) -> Vec<(String, Vec<SensorStats>)> {
+        let mut targets: Vec<&str> = self.windows.iter().map(|w| w.window.target.as_str()).collect();
+        targets.dedup(); // windows are ordered by target
+        targets
+            .into_iter()
+            .map(|target| {
+                let windows: Vec<&WindowAnalysis> = self
+                    .windows
+                    .iter()
+                    .filter(|w| w.window.target == target)
+                    .collect();
+                let mut sensors: Vec<&str> = Vec::new();
+                for w in &windows {
+                    for r in &w.residuals {
+                        if !sensors.contains(&r.sensor.as_str()) {
+                            sensors.push(&r.sensor);
+                        }
+                    }
+                }
+                let rest: Vec<&str> = sensors.iter().copied().filter(|s| *s != self.reference).collect();
+                let mut ordered = vec![self.reference.as_str()];
+                ordered.extend(sorted(rest));
+                let pooled: Vec<SensorResiduals> = ordered
+                    .into_iter()
+                    .map(|sensor| {
+                        SensorResiduals::pooled(
+                            sensor,
+                            windows
+                                .iter()
+                                .flat_map(|w| w.residuals.iter().filter(move |r| r.sensor == sensor)),
+                        )
+                    })
+                    .collect();
+                (target.to_owned(), stats_against_reference(&pooled))
+            })
+            .collect()
     }
 
     /// The pooled statistics of one sensor and parameter.

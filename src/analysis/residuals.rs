@@ -140,3 +140,67 @@ pub fn residuals_in_window(series: &Series, window: &Window, fit: &WindowFit) ->
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::trial::Sample;
+
+    fn sample(time_s: f64, range_m: f64, azimuth_deg: f64, elevation_deg: f64) -> Sample {
+        Sample {
+            time_s,
+            range_m,
+            azimuth_rad: azimuth_deg.to_radians(),
+            elevation_rad: elevation_deg.to_radians(),
+            range_rate_mps: None,
+        }
+    }
+
+    #[test]
+    fn residuals_wrap_azimuth_across_north_and_cover_the_closed_span() {
+        // A reference on a straight line through north: 359.0, 359.5, 0.0, 0.5, 1.0 deg.
+        let reference = Series {
+            sensor: "ref".into(),
+            target: "1".into(),
+            samples: (0..5)
+                .map(|i| {
+                    sample(
+                        f64::from(i),
+                        1000.0 + f64::from(i),
+                        (359.0 + 0.5 * f64::from(i)) % 360.0,
+                        2.0,
+                    )
+                })
+                .collect(),
+        };
+        let window = Window {
+            number: 1,
+            target: "1".into(),
+            first: 0,
+            last: 4,
+            t_start: 0.0,
+            t_end: 4.0,
+        };
+        let fit = WindowFit::new(&reference, &window, 1).unwrap();
+        // Another sensor at t = 2 reads 359.9 deg (fit: 360.0 = 0.0) and 3 m long; t = 4.5 is outside.
+        let other = Series {
+            sensor: "b".into(),
+            target: "1".into(),
+            samples: vec![
+                sample(0.0, 1003.0, 359.0, 2.1),
+                sample(2.0, 1005.0, 359.9, 2.0),
+                sample(4.5, 1.0, 1.0, 1.0),
+            ],
+        };
+        let r = residuals_in_window(&other, &window, &fit);
+        assert_eq!(r.time_s, vec![0.0, 2.0], "t_a <= t <= t_b");
+        assert!((r.range_m[1] - 3.0).abs() < 1e-9);
+        assert!((r.azimuth_deg[1] + 0.1).abs() < 1e-9, "{}", r.azimuth_deg[1]);
+        assert!((r.elevation_deg[0] - 0.1).abs() < 1e-9);
+        let own = residuals_in_window(&reference, &window, &fit);
+        assert!(
+            own.azimuth_deg.iter().all(|a| a.abs() < 1e-9),
+            "a line fits a line exactly"
+        );
+    }
+}

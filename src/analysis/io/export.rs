@@ -151,6 +151,22 @@ pub fn write_window_stats<W: Write>(report: &Report, out: W) -> std::io::Result<
     write_table(out, &header, rows)
 }
 
+/// Writes the results table per target: `target,` then the results columns.
+///
+/// # Errors
+/// The writer fails.
+pub fn write_per_target<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
+    let header: Vec<&str> = std::iter::once("target").chain(RESULTS_COLUMNS).collect();
+    let rows = report.by_target().into_iter().flat_map(|(target, sensors)| {
+        sensors
+            .into_iter()
+            .flat_map(|s| Parameter::ALL.map(|p| results_row(&s.sensor, p, s.param(p))))
+            .map(move |row| std::iter::once(target.clone()).chain(row).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    });
+    write_table(out, &header, rows)
+}
+
 /// Writes the SPEC §7 residuals export.
 ///
 /// # Errors
