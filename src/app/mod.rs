@@ -1,77 +1,455 @@
-//! The workbench window. For now it opens on the built-in demo trial and shows the
-//! results table; the interactive views follow.
+//! The workbench window: a side panel of controls and tabbed views over one trial.
+//! Drawing code returns [`Action`]s; the workbench carries them out afterwards.
 
-use crate::analysis::io::export::{RESULTS_COLUMNS, results_rows};
-use crate::analysis::simulate::{Scenario, simulate};
-use crate::analysis::{Report, Settings, analyze, correct_trial};
+pub mod controls;
+pub mod decimate;
+pub mod dialogs;
+pub mod plots;
+pub mod results_view;
+pub mod session;
+pub mod settings;
+pub mod sweep;
+
+use std::path::PathBuf;
+use std::sync::mpsc::Receiver;
+use std::time::{Duration, Instant};
+
+use controls::{Action, ExportKind, ShotKind, SpanForm};
+use dialogs::{FileDialogs, RfdDialogs};
+use session::Session;
+use settings::{UiSettings, View};
+
+use crate::analysis::io::export::{write_atomically, write_fit, write_residuals, write_results};
 
 /// The demo trial the window opens on.
 pub const DEMO_SEED: u64 = 1;
 
-/// What the window shows.
+/// A dialog answer this quick means no dialog was shown (no desktop portal).
+const NO_DIALOG_WITHIN: Duration = Duration::from_millis(400);
+
+enum PendingDialog {
+    Open(Receiver<Option<Vec<PathBuf>>>, Instant),
+    Save(Receiver<Option<PathBuf>>, Instant, SaveTarget),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum SaveTarget {
+    Csv(ExportKind),
+    Png(ShotKind),
+}
+
+/// A message at the bottom of the window.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Notice {
+    pub text: String,
+    pub is_error: bool,
+}
+
+/// The whole application state.
 pub struct Workbench {
-    title: String,
-    outcome: Result<Report, String>,
+    pub settings: UiSettings,
+    pub session: Session,
+    pub notice: Option<Notice>,
+    pub typed_paths: String,
+    span_form: SpanForm,
+    dialogs: Box<dyn FileDialogs>,
+    pending_dialog: Option<PendingDialog>,
+    sweep: Option<sweep::Sweep>,
+    /// Where the current view was drawn, for plot screenshots (points).
+    view_rect: Option<egui::Rect>,
+    pending_shot: Option<(PathBuf, ShotKind)>,
+    shot_in_flight: Option<(Receiver<std::sync::Arc<egui::ColorImage>>, PathBuf, ShotKind)>,
 }
 
 impl Workbench {
     /// The workbench on the built-in simulated ship trial.
     #[must_use]
     pub fn demo() -> Self {
-        let simulation = simulate(Scenario::ShipTrial, DEMO_SEED);
-        let outcome = simulation.load().map_err(|e| e.to_string()).and_then(|trial| {
-            analyze(&correct_trial(trial), &Settings::default()).map_err(|e| e.to_string())
+        Self::with(UiSettings::default(), Box::new(RfdDialogs))
+    }
+
+    /// A workbench with given settings and dialogs (tests inject both).
+    #[must_use]
+    pub fn with(settings: UiSettings, dialogs: Box<dyn FileDialogs>) -> Self {
+        let mut workbench = Workbench {
+            settings,
+            session: Session::demo(),
+            notice: None,
+            typed_paths: String::new(),
+            span_form: SpanForm::default(),
+            dialogs,
+            pending_dialog: None,
+            sweep: None,
+            view_rect: None,
+            pending_shot: None,
+            shot_in_flight: None,
+        };
+        workbench.refresh();
+        workbench
+    }
+
+    /// Replaces the dialogs (tests).
+    pub fn set_dialogs(&mut self, dialogs: Box<dyn FileDialogs>) {
+        self.dialogs = dialogs;
+    }
+
+    /// Starts or collects the analysis for the current settings.
+    pub fn refresh(&mut self) {
+        self.session.poll();
+        if let Some(loaded) = &self.session.loaded {
+            let sensors = loaded.corrected.trial.sensors();
+            // A remembered reference that this trial lacks falls back to the default.
+            if self
+                .settings
+                .reference
+                .as_deref()
+                .is_some_and(|r| !sensors.contains(&r))
+            {
+                self.settings.reference = None;
+            }
+            if self
+                .settings
+                .target_filter
+                .as_deref()
+                .is_some_and(|t| !loaded.corrected.trial.targets().contains(&t))
+            {
+                self.settings.target_filter = None;
+            }
+        }
+        self.session.ensure_analysis(&self.settings.analysis());
+    }
+
+    fn notify(&mut self, text: impl Into<String>, is_error: bool) {
+        self.notice = Some(Notice {
+            text: text.into(),
+            is_error,
         });
-        Workbench {
-            title: format!("demo trial: {} (seed {DEMO_SEED})", Scenario::ShipTrial.name()),
-            outcome,
-        }
     }
 
-    /// Draws the whole window.
-    pub fn ui(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Boresight");
-        ui.label(&self.title);
-        match &self.outcome {
-            Err(message) => {
-                ui.colored_label(egui::Color32::RED, message);
-            }
-            Ok(report) => results_ui(ui, report),
-        }
+    fn typed_path_list(&self) -> Vec<PathBuf> {
+        self.typed_paths
+            .split(';')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .map(PathBuf::from)
+            .collect()
     }
-}
 
-fn results_ui(ui: &mut egui::Ui, report: &Report) {
-    ui.label(format!(
-        "reference {}, order {}, {} windows; reference fit {}",
-        report.reference,
-        report.settings.order,
-        report.windows.len(),
-        if report.validity.valid {
-            "valid"
-        } else {
-            "NOT valid"
-        }
-    ));
-    egui::ScrollArea::both().show(ui, |ui| {
-        egui::Grid::new("results").striped(true).show(ui, |ui| {
-            for column in RESULTS_COLUMNS {
-                ui.strong(column);
+    /// Carries out one action.
+    pub fn apply(&mut self, action: &Action) {
+        match *action {
+            Action::OpenDialog => {
+                self.pending_dialog =
+                    Some(PendingDialog::Open(self.dialogs.pick_csv_files(), Instant::now()));
             }
-            ui.end_row();
-            for row in results_rows(report) {
-                for cell in row {
-                    ui.label(cell);
+            Action::OpenTypedPaths => {
+                let paths = self.typed_path_list();
+                if paths.is_empty() {
+                    self.notify("Type one or more paths (separated by ;) first.", true);
+                } else {
+                    self.open_paths(paths);
                 }
-                ui.end_row();
+            }
+            Action::LoadDemo => {
+                self.session.load_demo();
+                self.notify("Loaded the demo trial.", false);
+            }
+            Action::ClearTrial => {
+                self.session.clear();
+                self.notify("Trial cleared.", false);
+            }
+            Action::Export(kind) => self.start_save(SaveTarget::Csv(kind)),
+            Action::Screenshot(kind) => self.start_save(SaveTarget::Png(kind)),
+        }
+    }
+
+    fn start_save(&mut self, target: SaveTarget) {
+        if self.session.report.is_none() && matches!(target, SaveTarget::Csv(_)) {
+            self.notify("Nothing to export: no analysis results yet.", true);
+            return;
+        }
+        if let Some(path) = self.typed_path_list().into_iter().next() {
+            self.save_to(target, path);
+            return;
+        }
+        let (name, extension) = match target {
+            SaveTarget::Csv(kind) => (kind.default_name(), "csv"),
+            SaveTarget::Png(ShotKind::Window) => ("boresight.png", "png"),
+            SaveTarget::Png(ShotKind::Plot) => ("plot.png", "png"),
+        };
+        self.pending_dialog = Some(PendingDialog::Save(
+            self.dialogs.pick_save_path(name, extension),
+            Instant::now(),
+            target,
+        ));
+    }
+
+    /// Opens paths the same way the dialog's answer does.
+    pub fn open_paths(&mut self, paths: Vec<PathBuf>) {
+        let count = paths.len();
+        self.session.open_files(paths);
+        if let Some(error) = &self.session.load_error {
+            let kept = if self.session.loaded.is_some() {
+                " The trial already loaded stays."
+            } else {
+                ""
+            };
+            self.notify(format!("Load failed: {error}.{kept}"), true);
+        } else if self.session.load_progress().is_none() {
+            self.notify(format!("Loaded {count} file(s)."), false);
+        }
+        self.refresh();
+    }
+
+    fn save_to(&mut self, target: SaveTarget, path: PathBuf) {
+        match target {
+            SaveTarget::Csv(kind) => {
+                let Some(report) = self.session.report.clone() else {
+                    return;
+                };
+                let result = write_atomically(&path, |out| match kind {
+                    ExportKind::Results => write_results(&report, out),
+                    ExportKind::Residuals => write_residuals(&report, out),
+                    ExportKind::Fit => write_fit(&report, out),
+                });
+                match result {
+                    Ok(()) => self.notify(format!("Wrote {}", path.display()), false),
+                    Err(e) => self.notify(format!("Could not write {}: {e}", path.display()), true),
+                }
+            }
+            SaveTarget::Png(kind) => self.pending_shot = Some((path, kind)),
+        }
+    }
+
+    fn poll_dialog(&mut self) {
+        let Some(pending) = self.pending_dialog.take() else {
+            return;
+        };
+        let no_dialog = "No file dialog could open here (no desktop portal?). Type the path in the box in the side panel and press the button again.";
+        match pending {
+            PendingDialog::Open(receiver, started) => match receiver.try_recv() {
+                Ok(Some(paths)) => self.open_paths(paths),
+                Ok(None) if started.elapsed() < NO_DIALOG_WITHIN => self.notify(no_dialog, true),
+                Ok(None) | Err(std::sync::mpsc::TryRecvError::Disconnected) => {}
+                Err(std::sync::mpsc::TryRecvError::Empty) => {
+                    self.pending_dialog = Some(PendingDialog::Open(receiver, started));
+                }
+            },
+            PendingDialog::Save(receiver, started, target) => match receiver.try_recv() {
+                Ok(Some(path)) => self.save_to(target, path),
+                Ok(None) if started.elapsed() < NO_DIALOG_WITHIN => self.notify(no_dialog, true),
+                Ok(None) | Err(std::sync::mpsc::TryRecvError::Disconnected) => {}
+                Err(std::sync::mpsc::TryRecvError::Empty) => {
+                    self.pending_dialog = Some(PendingDialog::Save(receiver, started, target));
+                }
+            },
+        }
+    }
+
+    fn handle_screenshots(&mut self, ctx: &egui::Context) {
+        if let Some((path, kind)) = self.pending_shot.take() {
+            let (sender, receiver) = std::sync::mpsc::channel();
+            ctx.request_screenshot(move |image| {
+                let _ = sender.send(image);
+            });
+            self.shot_in_flight = Some((receiver, path, kind));
+        }
+        let Some((receiver, path, kind)) = self.shot_in_flight.take() else {
+            return;
+        };
+        let image = match receiver.try_recv() {
+            Ok(image) => image,
+            Err(std::sync::mpsc::TryRecvError::Empty) => {
+                self.shot_in_flight = Some((receiver, path, kind));
+                ctx.request_repaint();
+                return;
+            }
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                self.notify("The screenshot could not be taken here.", true);
+                return;
+            }
+        };
+        let image = match (kind, self.view_rect) {
+            (ShotKind::Plot, Some(rect)) => image.region(&rect, Some(ctx.pixels_per_point())),
+            _ => (*image).clone(),
+        };
+        match save_png(&path, &image) {
+            Ok(()) => self.notify(format!("Wrote {}", path.display()), false),
+            Err(e) => self.notify(format!("Could not write {}: {e}", path.display()), true),
+        }
+    }
+
+    /// Draws the whole window and carries out what the user asked for.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        self.poll_dialog();
+        self.handle_screenshots(&ctx);
+        self.handle_dropped_files(&ctx);
+        let mut actions = Vec::new();
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.heading("Boresight");
+                    controls::files_ui(ui, &mut self.typed_paths, &mut actions);
+                    if let Some(progress) = self.session.load_progress() {
+                        ui.add(egui::ProgressBar::new(progress).text("loading…").animate(true));
+                    }
+                    ui.separator();
+                    controls::trial_ui(ui, &self.session);
+                    ui.separator();
+                    controls::analysis_ui(ui, &self.session, &mut self.settings, &mut self.span_form);
+                });
+            });
+        egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
+        egui::CentralPanel::default().show(ui, |ui| {
+            ui.horizontal_wrapped(|ui| {
+                for view in View::ALL {
+                    ui.selectable_value(&mut self.settings.view, view, view.label());
+                }
+            });
+            ui.separator();
+            self.view_rect = Some(ui.available_rect_before_wrap());
+            self.view_ui(ui);
+        });
+        for action in &actions {
+            self.apply(action);
+        }
+        self.refresh();
+        let waiting = self.session.analysing() || self.session.load_progress().is_some();
+        if waiting || self.pending_dialog.is_some() || self.shot_in_flight.is_some() {
+            ctx.request_repaint_after(Duration::from_millis(50));
+        }
+    }
+
+    fn status_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            if self.session.analysing() {
+                ui.spinner();
+                ui.label("analysing…");
+            }
+            if let Some(error) = &self.session.analysis_error {
+                ui.colored_label(results_view::BIASED, format!("Analysis error: {error}"));
+            }
+            if let Some(notice) = &self.notice {
+                let colour = if notice.is_error {
+                    results_view::BIASED
+                } else {
+                    ui.visuals().text_color()
+                };
+                ui.colored_label(colour, &notice.text);
             }
         });
-    });
+    }
+
+    fn view_ui(&mut self, ui: &mut egui::Ui) {
+        let Some(loaded) = &self.session.loaded else {
+            ui.label("No trial loaded.");
+            return;
+        };
+        let corrected = std::sync::Arc::clone(&loaded.corrected);
+        let report = self.session.report.clone();
+        if self.settings.view == View::Tracks {
+            if let Some(span) = plots::tracks_ui(ui, &corrected, report.as_deref(), &mut self.settings) {
+                self.settings.manual_spans.push(span);
+            }
+            return;
+        }
+        if self.settings.view == View::Plan {
+            plots::plan_ui(ui, &corrected, &self.settings);
+            return;
+        }
+        let Some(report) = report else {
+            ui.label("No results: see the message below.");
+            return;
+        };
+        if let Some(why) = skipped_summary(&report) {
+            ui.colored_label(results_view::UNDETERMINED, why);
+        }
+        match self.settings.view {
+            View::Results => {
+                if results_view::results_ui(ui, &report, self.settings.angle_unit) {
+                    ui.ctx()
+                        .copy_text(results_view::table_as_tsv(&report, self.settings.angle_unit));
+                    self.notify("Results table copied as tab-separated text.", false);
+                }
+            }
+            View::Residuals => plots::residuals_ui(ui, &report, &mut self.settings),
+            View::Histograms => plots::histograms_ui(ui, &report, &mut self.settings),
+            View::KsTest => plots::ks_ui(ui, &report, &mut self.settings),
+            View::OrderSweep => {
+                let settings = self.settings.analysis();
+                if self.sweep.as_ref().is_none_or(|s| s.settings != settings) {
+                    self.sweep = Some(sweep::compute_sweep(&corrected, &settings));
+                }
+                if let Some(sweep) = &self.sweep {
+                    sweep::sweep_ui(ui, sweep, self.settings.angle_unit);
+                }
+            }
+            View::Tracks | View::Plan => {}
+        }
+    }
+
+    fn handle_dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
+        if !dropped.is_empty() {
+            self.open_paths(dropped);
+        }
+    }
 }
 
-impl eframe::App for Workbench {
+fn skipped_summary(report: &crate::analysis::Report) -> Option<String> {
+    let mut parts = Vec::new();
+    if !report.skipped.is_empty() {
+        parts.push(format!(
+            "{} window(s) skipped (too few points)",
+            report.skipped.len()
+        ));
+    }
+    if !report.uncovered.is_empty() {
+        parts.push(format!("no window covers: {}", report.uncovered.join(", ")));
+    }
+    (!parts.is_empty()).then(|| parts.join("; "))
+}
+
+fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> std::io::Result<()> {
+    let [width, height] = image.size;
+    let rgba: Vec<u8> = image.pixels.iter().flat_map(egui::Color32::to_array).collect();
+    let mut encoded = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut encoded)
+        .write_image(
+            &rgba,
+            width as u32,
+            height as u32,
+            image::ExtendedColorType::Rgba8,
+        )
+        .map_err(std::io::Error::other)?;
+    write_atomically(path, |out| out.write_all(&encoded))
+}
+
+use image::ImageEncoder as _;
+
+/// Persisted settings key in eframe storage.
+const SETTINGS_KEY: &str = "boresight-settings";
+
+struct EframeApp {
+    workbench: Workbench,
+}
+
+impl eframe::App for EframeApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        egui::CentralPanel::default().show(ui, |ui| self.ui(ui));
+        self.workbench.ui(ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, SETTINGS_KEY, &self.workbench.settings);
     }
 }
 
@@ -82,13 +460,22 @@ impl eframe::App for Workbench {
 pub fn run() -> eframe::Result {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
-            .with_inner_size([1400.0, 900.0])
-            .with_title("Boresight"),
+            .with_inner_size([1500.0, 920.0])
+            .with_title("Boresight")
+            .with_drag_and_drop(true),
         ..Default::default()
     };
     eframe::run_native(
         "Boresight",
         options,
-        Box::new(|_cc| Ok(Box::new(Workbench::demo()))),
+        Box::new(|cc| {
+            let settings = cc
+                .storage
+                .and_then(|s| eframe::get_value(s, SETTINGS_KEY))
+                .unwrap_or_default();
+            Ok(Box::new(EframeApp {
+                workbench: Workbench::with(settings, Box::new(RfdDialogs)),
+            }))
+        }),
     )
 }

@@ -1,0 +1,317 @@
+//! The side panel: the trial, files, analysis settings and manual windows.
+
+use super::session::Session;
+use super::settings::{AngleUnit, UiSettings};
+use crate::analysis::CorrectedTrial;
+use crate::analysis::window::{ManualSpan, median};
+
+/// What the user asked for; carried out by the workbench outside the drawing code.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Action {
+    OpenDialog,
+    OpenTypedPaths,
+    LoadDemo,
+    ClearTrial,
+    Export(ExportKind),
+    Screenshot(ShotKind),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExportKind {
+    Results,
+    Residuals,
+    Fit,
+}
+
+impl ExportKind {
+    #[must_use]
+    pub fn default_name(self) -> &'static str {
+        match self {
+            ExportKind::Results => "results.csv",
+            ExportKind::Residuals => "residuals.csv",
+            ExportKind::Fit => "fit.csv",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShotKind {
+    Window,
+    Plot,
+}
+
+/// Text fields of the "add a manual window" form.
+#[derive(Debug, Clone, Default)]
+pub struct SpanForm {
+    pub target: String,
+    pub t0: String,
+    pub t1: String,
+    pub error: Option<String>,
+}
+
+impl SpanForm {
+    fn parse(&self) -> Result<ManualSpan, String> {
+        let number = |s: &str, what: &str| {
+            crate::analysis::io::parse_plain_decimal(s.trim())
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("{what}: `{s}` is not a number"))
+        };
+        if self.target.is_empty() {
+            return Err("choose a target".into());
+        }
+        let span = ManualSpan {
+            target: self.target.clone(),
+            t0: number(&self.t0, "start")?,
+            t1: number(&self.t1, "end")?,
+        };
+        if span.t0 > span.t1 {
+            return Err("the start is after the end".into());
+        }
+        Ok(span)
+    }
+}
+
+/// Files, the typed-path fallback, exports.
+pub fn files_ui(ui: &mut egui::Ui, typed_paths: &mut String, actions: &mut Vec<Action>) {
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .button("Open…")
+            .on_hover_text("Add tracks, sensors or attitude CSV files")
+            .clicked()
+        {
+            actions.push(Action::OpenDialog);
+        }
+        if ui
+            .button("Demo")
+            .on_hover_text("Load the built-in simulated ship trial")
+            .clicked()
+        {
+            actions.push(Action::LoadDemo);
+        }
+        if ui.button("Clear").on_hover_text("Unload the trial").clicked() {
+            actions.push(Action::ClearTrial);
+        }
+    });
+    ui.horizontal(|ui| {
+        let label = ui.label("Paths");
+        ui.add(
+            egui::TextEdit::singleline(typed_paths)
+                .hint_text("paths, separated by ;")
+                .desired_width(170.0),
+        )
+        .labelled_by(label.id)
+        .on_hover_text(
+            "Type file paths here when no file dialog can open; exports use the first one as the output path",
+        );
+        if ui.button("Open").on_hover_text("Open the typed paths").clicked() {
+            actions.push(Action::OpenTypedPaths);
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Export:");
+        for (label, kind) in [
+            ("results", ExportKind::Results),
+            ("residuals", ExportKind::Residuals),
+            ("fit", ExportKind::Fit),
+        ] {
+            if ui
+                .button(label)
+                .on_hover_text(format!("Write the {label} CSV"))
+                .clicked()
+            {
+                actions.push(Action::Export(kind));
+            }
+        }
+        if ui
+            .button("PNG window")
+            .on_hover_text("Screenshot of the whole window")
+            .clicked()
+        {
+            actions.push(Action::Screenshot(ShotKind::Window));
+        }
+        if ui
+            .button("PNG plot")
+            .on_hover_text("Screenshot of the current view only")
+            .clicked()
+        {
+            actions.push(Action::Screenshot(ShotKind::Plot));
+        }
+    });
+}
+
+fn rate_hz(corrected: &CorrectedTrial, sensor: &str) -> Option<f64> {
+    let mut steps: Vec<f64> = corrected
+        .trial
+        .series
+        .iter()
+        .filter(|s| s.sensor == sensor)
+        .flat_map(|s| s.samples.windows(2).map(|p| p[1].time_s - p[0].time_s))
+        .collect();
+    median(&mut steps).filter(|s| *s > 0.0).map(|s| 1.0 / s)
+}
+
+/// What is loaded: files, sensors, targets, attitude, warnings.
+pub fn trial_ui(ui: &mut egui::Ui, session: &Session) {
+    let Some(loaded) = &session.loaded else {
+        ui.label("No trial loaded. Open files or load the demo.");
+        return;
+    };
+    let trial = &loaded.corrected.trial;
+    egui::CollapsingHeader::new(format!("Files ({})", loaded.sources.len()))
+        .default_open(false)
+        .show(ui, |ui| {
+            for source in &loaded.sources {
+                ui.label(source.name());
+            }
+        });
+    egui::CollapsingHeader::new(format!("Sensors ({})", trial.sensors().len()))
+        .default_open(true)
+        .show(ui, |ui| {
+            egui::Grid::new("sensors-grid").striped(true).show(ui, |ui| {
+                ui.strong("sensor");
+                ui.strong("n");
+                ui.strong("rate");
+                ui.strong("mount (x, y, z) m");
+                ui.end_row();
+                for sensor in trial.sensors() {
+                    ui.label(sensor);
+                    ui.label(trial.measurement_count(sensor).to_string());
+                    ui.label(rate_hz(&loaded.corrected, sensor).map_or("-".into(), |r| format!("{r:.2} Hz")));
+                    ui.label(trial.mounts.get(sensor).map_or("none".into(), |m| {
+                        format!("{:.1}, {:.1}, {:.1}", m[0], m[1], m[2])
+                    }));
+                    ui.end_row();
+                }
+            });
+        });
+    ui.label(format!("Targets: {}", trial.targets().join(", ")));
+    ui.label(if trial.attitude.is_empty() {
+        "Attitude: none (level ship, heading 0)".to_owned()
+    } else {
+        format!("Attitude: {} samples", trial.attitude.len())
+    });
+    if let Some(warning) = &session.load_warning {
+        ui.colored_label(super::results_view::UNDETERMINED, format!("Warning: {warning}"));
+    }
+}
+
+/// Reference, target filter, order, window length, tiled or manual windows.
+pub fn analysis_ui(ui: &mut egui::Ui, session: &Session, settings: &mut UiSettings, form: &mut SpanForm) {
+    let Some(loaded) = &session.loaded else {
+        return;
+    };
+    let trial = &loaded.corrected.trial;
+    let sensors = trial.sensors();
+    let default_reference = trial.default_reference().unwrap_or_default().to_owned();
+    let shown_reference = settings
+        .reference
+        .clone()
+        .unwrap_or_else(|| format!("{default_reference} (default)"));
+    egui::ComboBox::from_label("Reference")
+        .selected_text(shown_reference)
+        .show_ui(ui, |ui| {
+            ui.selectable_value(
+                &mut settings.reference,
+                None,
+                format!("{default_reference} (default)"),
+            );
+            for sensor in &sensors {
+                ui.selectable_value(&mut settings.reference, Some((*sensor).to_owned()), *sensor);
+            }
+        });
+    let targets = trial.targets();
+    egui::ComboBox::from_label("Target")
+        .selected_text(settings.target_filter.clone().unwrap_or_else(|| "all".into()))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut settings.target_filter, None, "all");
+            for target in &targets {
+                ui.selectable_value(&mut settings.target_filter, Some((*target).to_owned()), *target);
+            }
+        });
+    ui.add(egui::Slider::new(&mut settings.order, 0..=12).text("Order L"))
+        .on_hover_text("Polynomial order of the reference fit (paper: 7)");
+    ui.add_enabled(
+        !settings.manual_windows,
+        egui::Slider::new(&mut settings.window_len, 3..=200).text("Window W"),
+    )
+    .on_hover_text("Reference points per tiled window (paper: 30-50)");
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut settings.manual_windows, false, "Tiled");
+        ui.radio_value(&mut settings.manual_windows, true, "Manual");
+    });
+    if settings.manual_windows {
+        manual_windows_ui(ui, settings, form, &targets);
+    }
+    ui.horizontal(|ui| {
+        ui.label("Angles:");
+        ui.radio_value(&mut settings.angle_unit, AngleUnit::Degrees, "deg");
+        ui.radio_value(&mut settings.angle_unit, AngleUnit::Milliradians, "mrad");
+    });
+}
+
+fn manual_windows_ui(ui: &mut egui::Ui, settings: &mut UiSettings, form: &mut SpanForm, targets: &[&str]) {
+    ui.checkbox(
+        &mut settings.drag_adds_window,
+        "Drag on the track plot adds a window",
+    );
+    let mut remove = None;
+    egui::Grid::new("manual-windows").striped(true).show(ui, |ui| {
+        for (i, span) in settings.manual_spans.iter().enumerate() {
+            ui.label(format!("{}: {:.2} – {:.2} s", span.target, span.t0, span.t1));
+            if ui
+                .small_button("remove")
+                .on_hover_text("Remove this window")
+                .clicked()
+            {
+                remove = Some(i);
+            }
+            ui.end_row();
+        }
+    });
+    if let Some(i) = remove {
+        settings.manual_spans.remove(i);
+    }
+    if form.target.is_empty() {
+        form.target = settings
+            .target_filter
+            .clone()
+            .or_else(|| targets.first().map(|t| (*t).to_owned()))
+            .unwrap_or_default();
+    }
+    egui::ComboBox::from_label("New window's target")
+        .selected_text(form.target.clone())
+        .width(60.0)
+        .show_ui(ui, |ui| {
+            for target in targets {
+                ui.selectable_value(&mut form.target, (*target).to_owned(), *target);
+            }
+        });
+    ui.horizontal(|ui| {
+        let from = ui.label("from");
+        ui.add(
+            egui::TextEdit::singleline(&mut form.t0)
+                .hint_text("s")
+                .desired_width(50.0),
+        )
+        .labelled_by(from.id);
+        let to = ui.label("to");
+        ui.add(
+            egui::TextEdit::singleline(&mut form.t1)
+                .hint_text("s")
+                .desired_width(50.0),
+        )
+        .labelled_by(to.id);
+        if ui.button("Add window").clicked() {
+            match form.parse() {
+                Ok(span) => {
+                    settings.manual_spans.push(span);
+                    form.error = None;
+                }
+                Err(e) => form.error = Some(e),
+            }
+        }
+    });
+    if let Some(error) = &form.error {
+        ui.colored_label(super::results_view::BIASED, error);
+    }
+}

@@ -1,0 +1,556 @@
+//! The plot views: tracks with fits and windows, residuals, histograms, K-S, plan.
+
+use egui::Color32;
+use egui_plot::{Bar, BarChart, HLine, Legend, Line, Plot, PlotPoint, PlotPoints, Points, Span, Text, VLine};
+
+use super::decimate::decimate;
+use super::settings::{AngleUnit, UiSettings};
+use crate::analysis::distributions::normal_cdf;
+use crate::analysis::geometry::{cartesian_from_polar, wrap_to_tau};
+use crate::analysis::residuals::{Parameter, SensorResiduals};
+use crate::analysis::stats::normalised_sorted;
+use crate::analysis::window::ManualSpan;
+use crate::analysis::{CorrectedTrial, Report};
+
+const PALETTE: [Color32; 8] = [
+    Color32::from_rgb(31, 119, 180),
+    Color32::from_rgb(255, 127, 14),
+    Color32::from_rgb(44, 160, 44),
+    Color32::from_rgb(214, 39, 40),
+    Color32::from_rgb(148, 103, 189),
+    Color32::from_rgb(140, 86, 75),
+    Color32::from_rgb(227, 119, 194),
+    Color32::from_rgb(23, 190, 207),
+];
+
+/// A stable colour per sensor (its index in the trial's name order).
+#[must_use]
+pub fn sensor_colour(corrected: &CorrectedTrial, sensor: &str) -> Color32 {
+    let index = corrected
+        .trial
+        .sensors()
+        .iter()
+        .position(|s| *s == sensor)
+        .unwrap_or(0);
+    PALETTE[index % PALETTE.len()]
+}
+
+fn parameter_of(index: usize) -> Parameter {
+    Parameter::ALL[index.min(2)]
+}
+
+/// A measured or fitted value as plotted: m, or angles in the chosen unit.
+fn shown(p: Parameter, value_si: f64, unit: AngleUnit) -> f64 {
+    match p {
+        Parameter::Range => value_si,
+        Parameter::Azimuth | Parameter::Elevation => unit.from_degrees(value_si.to_degrees()),
+    }
+}
+
+fn axis_label(p: Parameter, unit: AngleUnit) -> String {
+    match p {
+        Parameter::Range => "range (m)".into(),
+        Parameter::Azimuth => format!("azimuth ({})", unit.label()),
+        Parameter::Elevation => format!("elevation ({})", unit.label()),
+    }
+}
+
+/// Decimates to the plot's current pixel columns.
+fn visible(plot_ui: &egui_plot::PlotUi<'_>, points: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let bounds = plot_ui.plot_bounds();
+    let columns = plot_ui.response().rect.width().max(1.0) as usize;
+    let (lo, hi) = (bounds.min()[0], bounds.max()[0]);
+    if lo.is_finite() && hi.is_finite() && hi > lo {
+        decimate(points, lo, hi, columns)
+    } else {
+        let (first, last) = (
+            points.first().map_or(0.0, |p| p[0]),
+            points.last().map_or(1.0, |p| p[0]),
+        );
+        decimate(points, first, last, columns)
+    }
+}
+
+fn track_value(p: Parameter, s: &crate::analysis::trial::Sample, unit: AngleUnit) -> f64 {
+    match p {
+        Parameter::Range => s.range_m,
+        Parameter::Azimuth => shown(p, wrap_to_tau(s.azimuth_rad), unit),
+        Parameter::Elevation => shown(p, s.elevation_rad, unit),
+    }
+}
+
+/// The target of the measurement of `sensor` at (t, y), for the hover label.
+fn target_at(
+    corrected: &CorrectedTrial,
+    sensor: &str,
+    t: f64,
+    y: f64,
+    p: Parameter,
+    unit: AngleUnit,
+) -> Option<String> {
+    corrected
+        .series
+        .iter()
+        .filter(|s| s.sensor == sensor)
+        .filter_map(|s| {
+            let i = s.samples.partition_point(|m| m.time_s < t);
+            let m = s.samples.get(i).filter(|m| m.time_s == t)?;
+            Some(((track_value(p, m, unit) - y).abs(), s.target.clone()))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, target)| target)
+}
+
+/// Track view. Returns a manual window the user dragged out, if any.
+pub fn tracks_ui(
+    ui: &mut egui::Ui,
+    corrected: &std::sync::Arc<CorrectedTrial>,
+    report: Option<&Report>,
+    settings: &mut UiSettings,
+) -> Option<ManualSpan> {
+    ui.horizontal(|ui| {
+        for (i, p) in Parameter::ALL.iter().enumerate() {
+            ui.radio_value(&mut settings.track_parameter, i, p.name());
+        }
+        ui.separator();
+        ui.label("Click a window to select it; click a legend entry to hide a sensor; double-click resets the view.");
+    });
+    let p = parameter_of(settings.track_parameter);
+    let unit = settings.angle_unit;
+    let filter = settings.target_filter.clone();
+    let keep = |target: &str| filter.as_deref().is_none_or(|f| f == target);
+    let drag_adds = settings.drag_adds_window && settings.manual_windows;
+    let selected = settings.selected_window;
+    let y_name = axis_label(p, unit);
+    let lookup = std::sync::Arc::clone(corrected);
+    let plot = Plot::new("tracks-plot")
+        .legend(Legend::default())
+        .x_axis_label("time (s)")
+        .y_axis_label(y_name.clone())
+        .allow_drag(!drag_adds)
+        .allow_boxed_zoom(!drag_adds)
+        .label_formatter(move |pos| match pos {
+            egui_plot::HoverPosition::NearDataPoint {
+                plot_name, position, ..
+            } => {
+                let target = target_at(&lookup, plot_name, position.x, position.y, p, unit);
+                Some(match target {
+                    Some(target) => format!(
+                        "sensor {plot_name}\ntarget {target}\nt = {:.3} s\n{y_name} = {:.5}",
+                        position.x, position.y
+                    ),
+                    None => format!(
+                        "{plot_name}\nt = {:.3} s\n{y_name} = {:.5}",
+                        position.x, position.y
+                    ),
+                })
+            }
+            egui_plot::HoverPosition::Elsewhere { position } => Some(format!("t = {:.2} s", position.x)),
+        });
+    let response = plot.show(ui, |plot_ui| {
+        if let Some(report) = report {
+            for w in report.windows.iter().filter(|w| keep(&w.window.target)) {
+                let fill = if selected == Some(w.window.number) {
+                    Color32::from_rgba_unmultiplied(255, 200, 0, 50)
+                } else if w.window.number % 2 == 0 {
+                    Color32::from_rgba_unmultiplied(128, 128, 128, 28)
+                } else {
+                    Color32::from_rgba_unmultiplied(128, 128, 128, 12)
+                };
+                plot_ui.add(Span::new("", w.window.t_start..=w.window.t_end).fill(fill));
+            }
+        }
+        // Points first, fits on top, so the fitted line stays visible through dense tracks.
+        for series in corrected.series.iter().filter(|s| keep(&s.target)) {
+            let points: Vec<[f64; 2]> = series
+                .samples
+                .iter()
+                .map(|s| [s.time_s, track_value(p, s, unit)])
+                .collect();
+            let colour = sensor_colour(corrected, &series.sensor);
+            let shown_points = visible(plot_ui, &points);
+            // One legend entry per sensor: items with the same name toggle together.
+            plot_ui.points(
+                Points::new(series.sensor.clone(), shown_points)
+                    .color(colour)
+                    .radius(1.8)
+                    .id(("pts", &series.sensor, &series.target)),
+            );
+        }
+        if let Some(report) = report {
+            for w in report.windows.iter().filter(|w| keep(&w.window.target)) {
+                let steps = 60;
+                let mut segment: Vec<[f64; 2]> = Vec::new();
+                let mut last_y: Option<f64> = None;
+                for k in 0..=steps {
+                    let t = w.window.t_start
+                        + (w.window.t_end - w.window.t_start) * f64::from(k) / f64::from(steps);
+                    let y = match p {
+                        Parameter::Range => w.fit.range_m.value(t),
+                        Parameter::Azimuth => shown(p, wrap_to_tau(w.fit.azimuth_rad.value(t)), unit),
+                        Parameter::Elevation => shown(p, w.fit.elevation_rad.value(t), unit),
+                    };
+                    // A fitted azimuth crossing north is drawn as two pieces, not a jump.
+                    if p == Parameter::Azimuth
+                        && last_y.is_some_and(|l| (l - y).abs() > unit.from_degrees(180.0))
+                    {
+                        plot_ui.line(
+                            Line::new("reference fit", std::mem::take(&mut segment))
+                                .color(Color32::WHITE)
+                                .width(1.2),
+                        );
+                    }
+                    segment.push([t, y]);
+                    last_y = Some(y);
+                }
+                plot_ui.line(
+                    Line::new("reference fit", segment)
+                        .color(Color32::WHITE)
+                        .width(1.2),
+                );
+            }
+            if let Some(number) = selected
+                && let Some(w) = report
+                    .windows
+                    .iter()
+                    .find(|w| w.window.number == number && keep(&w.window.target))
+                && let Some(series) = corrected
+                    .series
+                    .iter()
+                    .find(|s| s.sensor == report.reference && s.target == w.window.target)
+            {
+                let pts: Vec<[f64; 2]> = series.samples[w.window.first..=w.window.last]
+                    .iter()
+                    .map(|s| [s.time_s, track_value(p, s, unit)])
+                    .collect();
+                plot_ui.points(
+                    Points::new(format!("window {number}"), pts)
+                        .color(Color32::from_rgb(255, 200, 0))
+                        .radius(3.5),
+                );
+            }
+        }
+        plot_ui.pointer_coordinate()
+    });
+    let pointer = response.inner;
+    let plot_response = &response.response;
+    let drag_key = egui::Id::unique("tracks-drag-start");
+    if drag_adds {
+        if plot_response.drag_started()
+            && let Some(start) = pointer
+        {
+            ui.data_mut(|d| d.insert_temp(drag_key, start.x));
+        }
+        if plot_response.drag_stopped() {
+            let start: Option<f64> = ui.data_mut(|d| d.remove_temp(drag_key));
+            if let (Some(start), Some(end)) = (start, pointer.map(|p| p.x)) {
+                let (t0, t1) = if start <= end { (start, end) } else { (end, start) };
+                let target = settings
+                    .target_filter
+                    .clone()
+                    .or_else(|| busiest_target(corrected, report, t0, t1));
+                if let Some(target) = target {
+                    return Some(ManualSpan { target, t0, t1 });
+                }
+            }
+        }
+    }
+    if plot_response.clicked()
+        && let (Some(report), Some(at)) = (report, pointer)
+    {
+        settings.selected_window = report
+            .windows
+            .iter()
+            .filter(|w| keep(&w.window.target))
+            .find(|w| w.window.t_start <= at.x && at.x <= w.window.t_end)
+            .map(|w| w.window.number);
+    }
+    None
+}
+
+/// The target whose reference series has the most points in [t0, t1].
+fn busiest_target(corrected: &CorrectedTrial, report: Option<&Report>, t0: f64, t1: f64) -> Option<String> {
+    let reference = report
+        .map(|r| r.reference.clone())
+        .or_else(|| corrected.trial.default_reference().map(str::to_owned))?;
+    corrected
+        .series
+        .iter()
+        .filter(|s| s.sensor == reference)
+        .map(|s| (s.index_range(t0, t1).len(), s.target.clone()))
+        .filter(|(n, _)| *n > 0)
+        .max_by_key(|(n, _)| *n)
+        .map(|(_, t)| t)
+}
+
+/// One sensor's residuals pooled over the windows shown (target filter applied).
+#[must_use]
+pub fn focus_residuals(report: &Report, sensor: &str, target: Option<&str>) -> SensorResiduals {
+    SensorResiduals::pooled(
+        sensor,
+        report
+            .windows
+            .iter()
+            .filter(|w| target.is_none_or(|t| t == w.window.target))
+            .flat_map(|w| w.residuals.iter().filter(|r| r.sensor == sensor)),
+    )
+}
+
+/// Picks the sensor the residual views show.
+pub fn focus_sensor_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) -> String {
+    let names: Vec<String> = report.sensors.iter().map(|s| s.sensor.clone()).collect();
+    let current = settings
+        .focus_sensor
+        .clone()
+        .filter(|s| names.contains(s))
+        .or_else(|| names.get(1).or(names.first()).cloned())
+        .unwrap_or_default();
+    let mut chosen = current.clone();
+    egui::ComboBox::from_label("Sensor")
+        .selected_text(&chosen)
+        .show_ui(ui, |ui| {
+            for name in &names {
+                ui.selectable_value(&mut chosen, name.clone(), name);
+            }
+        });
+    settings.focus_sensor = Some(chosen.clone());
+    chosen
+}
+
+fn residual_unit(p: Parameter, unit: AngleUnit) -> f64 {
+    match p {
+        Parameter::Range => 1.0,
+        _ => unit.from_degrees(1.0),
+    }
+}
+
+/// Residuals against time for one sensor, each parameter, with the bias line.
+pub fn residuals_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) {
+    let sensor = focus_sensor_ui(ui, report, settings);
+    let residuals = focus_residuals(report, &sensor, settings.target_filter.as_deref());
+    let unit = settings.angle_unit;
+    let height = (ui.available_height() / 3.0 - 8.0).max(80.0);
+    for p in Parameter::ALL {
+        let scale = residual_unit(p, unit);
+        let mut points: Vec<[f64; 2]> = residuals
+            .time_s
+            .iter()
+            .zip(residuals.values(p))
+            .map(|(&t, &v)| [t, v * scale])
+            .collect();
+        points.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        let stats = report.stats(&sensor, p);
+        let name = format!(
+            "{} residual ({})",
+            p.name(),
+            if p == Parameter::Range { "m" } else { unit.label() }
+        );
+        Plot::new(("residual-plot", p.name()))
+            .height(height)
+            .legend(Legend::default())
+            .x_axis_label("time (s)")
+            .y_axis_label(name.clone())
+            .link_axis(egui::Id::unique("residual-x"), [true, false])
+            .show(ui, |plot_ui| {
+                let shown_points = visible(plot_ui, &points);
+                plot_ui.points(Points::new(format!("{sensor} · residuals"), shown_points).radius(1.8));
+                if let Some(summary) = stats.and_then(|s| s.summary) {
+                    plot_ui.hline(
+                        HLine::new(format!("bias {:.4}", summary.bias * scale), summary.bias * scale)
+                            .color(Color32::RED)
+                            .width(2.0),
+                    );
+                    plot_ui.hline(HLine::new("", 0.0).color(Color32::GRAY));
+                }
+            });
+    }
+}
+
+/// Histogram of each parameter's residuals with the fitted normal density.
+pub fn histograms_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) {
+    let sensor = focus_sensor_ui(ui, report, settings);
+    let residuals = focus_residuals(report, &sensor, settings.target_filter.as_deref());
+    let unit = settings.angle_unit;
+    let width = (ui.available_width() / 3.0 - 8.0).max(120.0);
+    let height = (ui.available_height() - 30.0).max(150.0);
+    ui.horizontal(|ui| {
+        for p in Parameter::ALL {
+            let scale = residual_unit(p, unit);
+            let values: Vec<f64> = residuals.values(p).iter().map(|v| v * scale).collect();
+            let Some((mean, sd)) = crate::analysis::stats::mean_and_sd(&values) else {
+                ui.label(format!("{}: fewer than 2 residuals", p.name()));
+                continue;
+            };
+            let (lo, hi) = values
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                });
+            let bins = ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 40);
+            let bin_width = ((hi - lo) / bins as f64).max(f64::MIN_POSITIVE);
+            let mut counts = vec![0usize; bins];
+            for v in &values {
+                counts[(((v - lo) / bin_width) as usize).min(bins - 1)] += 1;
+            }
+            let bars: Vec<Bar> = counts
+                .iter()
+                .enumerate()
+                .map(|(i, &c)| Bar::new(lo + (i as f64 + 0.5) * bin_width, c as f64).width(bin_width))
+                .collect();
+            let unit_label = if p == Parameter::Range { "m" } else { unit.label() };
+            let n = values.len() as f64;
+            let density: Vec<[f64; 2]> = (0..=120)
+                .map(|k| {
+                    let x = lo + (hi - lo) * f64::from(k) / 120.0;
+                    let z = (x - mean) / sd;
+                    [
+                        x,
+                        n * bin_width * (-0.5 * z * z).exp() / (sd * (2.0 * std::f64::consts::PI).sqrt()),
+                    ]
+                })
+                .collect();
+            ui.vertical(|ui| {
+                ui.label(format!(
+                    "{}: bias {mean:.4} {unit_label}, precision {sd:.4} {unit_label}, n = {}",
+                    p.name(),
+                    values.len()
+                ));
+                Plot::new(("histogram", p.name()))
+                    .width(width)
+                    .height(height)
+                    .x_axis_label(format!("residual ({unit_label})"))
+                    .y_axis_label("count")
+                    .show(ui, |plot_ui| {
+                        plot_ui.bar_chart(
+                            BarChart::new("residuals", bars).color(Color32::from_rgb(31, 119, 180)),
+                        );
+                        plot_ui.line(Line::new("normal fit", density).color(Color32::RED).width(2.0));
+                        plot_ui.vline(VLine::new("bias", mean).color(Color32::DARK_RED));
+                        let top = counts.iter().copied().max().unwrap_or(1) as f64;
+                        plot_ui.text(Text::new(
+                            "",
+                            PlotPoint::new(mean, top * 1.05),
+                            format!("bias {mean:.4}\nσ {sd:.4}"),
+                        ));
+                    });
+            });
+        }
+    });
+}
+
+/// Empirical CDF of the normalised residuals against Φ, with D marked.
+pub fn ks_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) {
+    let sensor = focus_sensor_ui(ui, report, settings);
+    let residuals = focus_residuals(report, &sensor, settings.target_filter.as_deref());
+    let width = (ui.available_width() / 3.0 - 8.0).max(120.0);
+    let height = (ui.available_height() - 30.0).max(150.0);
+    ui.horizontal(|ui| {
+        for p in Parameter::ALL {
+            let values = residuals.values(p);
+            let Some(summary) = crate::analysis::stats::summarize(values).filter(|s| s.precision > 0.0)
+            else {
+                ui.label(format!("{}: not applicable (n < 2 or σ = 0)", p.name()));
+                continue;
+            };
+            let z = normalised_sorted(values, &summary);
+            let n = z.len() as f64;
+            let mut steps = Vec::with_capacity(2 * z.len());
+            let mut worst = (0.0, 0.0, 0.0, 0.0);
+            for (i, &zi) in z.iter().enumerate() {
+                let (below, above) = (i as f64 / n, (i as f64 + 1.0) / n);
+                steps.push([zi, below]);
+                steps.push([zi, above]);
+                let cdf = normal_cdf(zi);
+                for edf in [below, above] {
+                    if (edf - cdf).abs() > worst.0 {
+                        worst = ((edf - cdf).abs(), zi, edf, cdf);
+                    }
+                }
+            }
+            let threshold = 1.36 / (n - 1.0).sqrt();
+            let theory: Vec<[f64; 2]> = (0..=120)
+                .map(|k| {
+                    let x = -4.0 + 8.0 * f64::from(k) / 120.0;
+                    [x, normal_cdf(x)]
+                })
+                .collect();
+            ui.vertical(|ui| {
+                let verdict = if worst.0 <= threshold { "pass" } else { "FAIL" };
+                ui.label(format!(
+                    "{}: D = {:.4}, threshold 1.36/√(n−1) = {threshold:.4}: {verdict}",
+                    p.name(),
+                    worst.0
+                ));
+                Plot::new(("ks", p.name()))
+                    .width(width)
+                    .height(height)
+                    .legend(Legend::default())
+                    .x_axis_label("normalised residual z")
+                    .y_axis_label("cumulative probability")
+                    .show(ui, |plot_ui| {
+                        plot_ui
+                            .line(Line::new("empirical CDF", steps).color(Color32::from_rgb(31, 119, 180)));
+                        plot_ui.line(Line::new("Φ(z)", theory).color(Color32::GRAY));
+                        plot_ui.line(
+                            Line::new(
+                                format!("D = {:.4}", worst.0),
+                                vec![[worst.1, worst.2], [worst.1, worst.3]],
+                            )
+                            .color(Color32::RED)
+                            .width(3.0),
+                        );
+                    });
+            });
+        }
+    });
+}
+
+/// The corrected tracks from above, east and north around the ship.
+pub fn plan_ui(ui: &mut egui::Ui, corrected: &CorrectedTrial, settings: &UiSettings) {
+    let filter = settings.target_filter.clone();
+    Plot::new("plan-plot")
+        .data_aspect(1.0)
+        .legend(Legend::default())
+        .x_axis_label("east (km)")
+        .y_axis_label("north (km)")
+        .label_formatter(|pos| match pos {
+            egui_plot::HoverPosition::NearDataPoint {
+                plot_name, position, ..
+            } => Some(format!(
+                "{plot_name}\neast {:.3} km\nnorth {:.3} km",
+                position.x, position.y
+            )),
+            egui_plot::HoverPosition::Elsewhere { position } => {
+                Some(format!("east {:.2} km, north {:.2} km", position.x, position.y))
+            }
+        })
+        .show(ui, |plot_ui| {
+            for series in corrected
+                .series
+                .iter()
+                .filter(|s| filter.as_deref().is_none_or(|f| f == s.target))
+            {
+                let points: Vec<[f64; 2]> = series
+                    .samples
+                    .iter()
+                    .map(|s| {
+                        let q = cartesian_from_polar(s.range_m, s.azimuth_rad, s.elevation_rad);
+                        [q[0] / 1000.0, q[2] / 1000.0]
+                    })
+                    .collect();
+                let step = (points.len() / 4000).max(1);
+                let thinned: Vec<[f64; 2]> = points.into_iter().step_by(step).collect();
+                plot_ui.points(
+                    Points::new(series.sensor.clone(), PlotPoints::new(thinned))
+                        .color(sensor_colour(corrected, &series.sensor))
+                        .radius(1.5),
+                );
+            }
+            plot_ui.points(
+                Points::new("ship", vec![[0.0, 0.0]])
+                    .shape(egui_plot::MarkerShape::Diamond)
+                    .radius(6.0)
+                    .color(Color32::BLACK),
+            );
+        });
+}

@@ -1,0 +1,131 @@
+//! What the workbench remembers between runs. Results are recomputed, never stored.
+
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::window::ManualSpan;
+use crate::analysis::{Settings, WindowMode};
+
+/// How angles are shown on screen (exports stay in SPEC units, degrees).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum AngleUnit {
+    #[default]
+    Degrees,
+    Milliradians,
+}
+
+impl AngleUnit {
+    /// Converts a value in degrees to this unit.
+    #[must_use]
+    pub fn from_degrees(self, degrees: f64) -> f64 {
+        match self {
+            AngleUnit::Degrees => degrees,
+            AngleUnit::Milliradians => degrees.to_radians() * 1000.0,
+        }
+    }
+
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            AngleUnit::Degrees => "deg",
+            AngleUnit::Milliradians => "mrad",
+        }
+    }
+}
+
+/// The central views.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum View {
+    Tracks,
+    Residuals,
+    Histograms,
+    KsTest,
+    #[default]
+    Results,
+    OrderSweep,
+    Plan,
+}
+
+impl View {
+    pub const ALL: [View; 7] = [
+        View::Results,
+        View::Tracks,
+        View::Residuals,
+        View::Histograms,
+        View::KsTest,
+        View::OrderSweep,
+        View::Plan,
+    ];
+
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            View::Tracks => "Tracks",
+            View::Residuals => "Residuals",
+            View::Histograms => "Histograms",
+            View::KsTest => "K-S",
+            View::Results => "Results",
+            View::OrderSweep => "Order sweep",
+            View::Plan => "Plan view",
+        }
+    }
+}
+
+/// Persisted UI state (eframe storage).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct UiSettings {
+    pub reference: Option<String>,
+    pub order: usize,
+    pub window_len: usize,
+    pub manual_windows: bool,
+    pub manual_spans: Vec<ManualSpan>,
+    /// Only this target in the plots (`None`: all).
+    pub target_filter: Option<String>,
+    pub angle_unit: AngleUnit,
+    pub view: View,
+    /// 0 range, 1 azimuth, 2 elevation.
+    pub track_parameter: usize,
+    /// The sensor the residual, histogram and K-S views show.
+    pub focus_sensor: Option<String>,
+    /// Window highlighted in the track view (number).
+    pub selected_window: Option<usize>,
+    /// Dragging on the track plot adds a manual window instead of panning.
+    pub drag_adds_window: bool,
+}
+
+impl Default for UiSettings {
+    fn default() -> Self {
+        let analysis = Settings::default();
+        UiSettings {
+            reference: None,
+            order: analysis.order,
+            window_len: analysis.window_len,
+            manual_windows: false,
+            manual_spans: Vec::new(),
+            target_filter: None,
+            angle_unit: AngleUnit::Degrees,
+            view: View::Results,
+            track_parameter: 0,
+            focus_sensor: None,
+            selected_window: None,
+            drag_adds_window: false,
+        }
+    }
+}
+
+impl UiSettings {
+    /// The analysis settings these UI settings ask for.
+    #[must_use]
+    pub fn analysis(&self) -> Settings {
+        Settings {
+            reference: self.reference.clone(),
+            order: self.order,
+            window_len: self.window_len,
+            windows: if self.manual_windows {
+                WindowMode::Manual(self.manual_spans.clone())
+            } else {
+                WindowMode::Tiled
+            },
+        }
+    }
+}

@@ -1,0 +1,210 @@
+//! The workbench driven through its real widgets, headless (egui_kittest).
+#![cfg(feature = "gui")]
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
+
+use std::path::PathBuf;
+
+use boresight::analysis::residuals::Parameter;
+use boresight::analysis::stats::Verdict;
+use boresight::app::Workbench;
+use boresight::app::dialogs::FixedDialogs;
+use boresight::app::settings::UiSettings;
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+fn workbench(open: Option<Vec<PathBuf>>, save: Option<PathBuf>) -> Workbench {
+    Workbench::with(UiSettings::default(), Box::new(FixedDialogs { open, save }))
+}
+
+fn harness(app: Workbench) -> Harness<'static, Workbench> {
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1500.0, 950.0))
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    harness.run();
+    harness
+}
+
+fn verdict(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> Verdict {
+    h.state()
+        .session
+        .report
+        .as_ref()
+        .unwrap()
+        .stats(sensor, p)
+        .unwrap()
+        .verdict
+}
+
+fn bias(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> f64 {
+    h.state()
+        .session
+        .report
+        .as_ref()
+        .unwrap()
+        .stats(sensor, p)
+        .unwrap()
+        .summary
+        .unwrap()
+        .bias
+}
+
+#[test]
+fn demo_trial_shows_the_results_table_with_its_verdicts() {
+    let h = harness(workbench(None, None));
+    for sensor in ["eo", "srch"] {
+        for p in Parameter::ALL {
+            assert_eq!(verdict(&h, sensor, p), Verdict::Biased, "{sensor} {}", p.name());
+        }
+    }
+    // The verdicts are on screen, not only in the state.
+    assert_eq!(h.get_all_by_label("biased").count(), 6);
+    assert_eq!(h.get_all_by_label("reference").count(), 3);
+    assert!(h.query_by_label_contains("Reference fit valid").is_some());
+}
+
+#[test]
+fn moving_the_order_slider_changes_the_table() {
+    let mut h = harness(workbench(None, None));
+    let before = bias(&h, "eo", Parameter::Range);
+    h.get_by_role_and_label(Role::Slider, "Order L")
+        .set_value_accesskit(4.0);
+    h.run();
+    let report = h.state().session.report.clone().unwrap();
+    assert_eq!(report.settings.order, 4);
+    assert_ne!(bias(&h, "eo", Parameter::Range), before);
+}
+
+#[test]
+fn choosing_another_reference_changes_the_reference_row() {
+    let mut h = harness(workbench(None, None));
+    h.get_by_role_and_label(Role::ComboBox, "Reference").click();
+    h.run();
+    h.get_by_role_and_label(Role::Button, "eo").click();
+    h.run();
+    let report = h.state().session.report.clone().unwrap();
+    assert_eq!(report.reference, "eo");
+    assert_eq!(report.sensors[0].sensor, "eo");
+    assert_eq!(verdict(&h, "eo", Parameter::Range), Verdict::Reference);
+}
+
+#[test]
+fn typing_a_manual_window_changes_n() {
+    let mut h = harness(workbench(None, None));
+    let tiled_n = h
+        .state()
+        .session
+        .report
+        .as_ref()
+        .unwrap()
+        .stats("fcr", Parameter::Range)
+        .unwrap()
+        .n;
+    h.get_by_label("Manual").click();
+    h.run();
+    for (field, value) in [("from", "20"), ("to", "40")] {
+        h.get_by_role_and_label(Role::TextInput, field).focus();
+        h.run();
+        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
+        h.run();
+    }
+    h.get_by_label("Add window").click();
+    h.run();
+    let report = h.state().session.report.clone().unwrap();
+    assert_eq!(report.windows.len(), 1);
+    let window = &report.windows[0].window;
+    assert!(window.t_start >= 20.0 && window.t_end <= 40.0);
+    let n = report.stats("fcr", Parameter::Range).unwrap().n;
+    assert_eq!(n, window.len());
+    assert!(n < tiled_n);
+}
+
+#[test]
+fn a_malformed_file_shows_the_error_and_keeps_the_trial() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(
+        &bad,
+        "time_s,range_m,azimuth_deg,elevation_deg\n1,100,2,3\n2,oops,2,3\n",
+    )
+    .unwrap();
+    let mut h = harness(workbench(Some(vec![bad.clone()]), None));
+    let before = h.state().session.loaded.as_ref().unwrap().corrected.series.len();
+    h.get_by_label("Open…").click();
+    h.run();
+    let notice = h.state().notice.clone().unwrap();
+    assert!(notice.is_error);
+    assert!(
+        notice.text.contains(&format!("{}:3:2:", bad.display())),
+        "{}",
+        notice.text
+    );
+    assert!(
+        h.query_by_label_contains("bad.csv:3:2").is_some(),
+        "the message is on screen"
+    );
+    assert_eq!(
+        h.state().session.loaded.as_ref().unwrap().corrected.series.len(),
+        before
+    );
+    assert!(h.state().session.report.is_some(), "results stay");
+}
+
+#[test]
+fn exporting_the_results_writes_the_same_bytes_as_the_cli() {
+    let dir = tempfile::tempdir().unwrap();
+    let exported = dir.path().join("gui-results.csv");
+    let mut h = harness(workbench(None, Some(exported.clone())));
+    h.get_by_label("results").click();
+    h.run();
+    let gui_bytes = std::fs::read(&exported).unwrap();
+
+    let simulation = boresight::analysis::simulate::simulate(
+        boresight::analysis::simulate::Scenario::ShipTrial,
+        boresight::app::DEMO_SEED,
+    );
+    let inputs = simulation.write_to(&dir.path().join("inputs")).unwrap();
+    let cli_results = dir.path().join("cli-results.csv");
+    let mut args = vec![
+        "analyze".to_owned(),
+        "--results".to_owned(),
+        cli_results.display().to_string(),
+    ];
+    args.extend(
+        inputs
+            .iter()
+            .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+            .map(|p| p.display().to_string()),
+    );
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_boresight"))
+        .args(&args)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    assert_eq!(gui_bytes, std::fs::read(&cli_results).unwrap());
+}
+
+#[test]
+fn every_view_draws_without_panicking() {
+    let mut h = harness(workbench(None, None));
+    for view in [
+        "Tracks",
+        "Residuals",
+        "Histograms",
+        "K-S",
+        "Order sweep",
+        "Plan view",
+        "Results",
+    ] {
+        h.get_by_label(view).click();
+        h.run();
+    }
+    assert!(
+        h.query_by_label_contains("L = 9").is_none(),
+        "back on the results view"
+    );
+}
