@@ -201,10 +201,63 @@ fn every_view_draws_without_panicking() {
         "Results",
     ] {
         h.get_by_label(view).click();
-        h.run();
+        // The sweep shows a spinner while it runs, so step instead of running to rest.
+        h.run_steps(5);
     }
     assert!(
         h.query_by_label_contains("L = 9").is_none(),
         "back on the results view"
     );
+}
+
+#[test]
+fn dragging_across_the_track_plot_adds_a_manual_window() {
+    let settings = UiSettings {
+        manual_windows: true,
+        drag_adds_window: true,
+        view: boresight::app::settings::View::Tracks,
+        ..UiSettings::default()
+    };
+    let mut h = harness(Workbench::with(
+        settings,
+        Box::new(FixedDialogs {
+            open: None,
+            save: None,
+        }),
+    ));
+    let (from, to) = (egui::pos2(650.0, 500.0), egui::pos2(850.0, 500.0));
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=10 {
+        h.hover_at(from + (to - from) * (k as f32 / 10.0));
+        h.step();
+    }
+    h.drop_at(to);
+    h.run();
+    let spans = h.state().settings.manual_spans.clone();
+    assert_eq!(spans.len(), 1, "{spans:?}");
+    assert!(spans[0].t0 < spans[0].t1);
+    let report = h.state().session.report.clone().unwrap();
+    assert_eq!(report.windows.len(), 1);
+    assert_eq!(report.windows[0].window.target, spans[0].target);
+}
+
+#[test]
+fn the_order_sweep_shows_each_order_with_its_validity() {
+    let mut h = harness(workbench(None, None));
+    h.get_by_label("Order sweep").click();
+    // The sweep runs off the UI thread; keep drawing until it arrives.
+    for _ in 0..200 {
+        h.step();
+        if h.query_by_label_contains("L = 9").is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    for order in ["L = 3", "L = 5", "L = 7 (current)", "L = 9"] {
+        assert!(h.query_by_label(order).is_some(), "{order}");
+    }
+    assert_eq!(h.get_all_by_label("valid").count(), 4, "fit validity per order");
 }

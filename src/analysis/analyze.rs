@@ -170,7 +170,9 @@ pub fn plan_windows(
     }
     if plan.windows.is_empty() {
         let why = match (&settings.windows, plan.skipped.first()) {
-            (WindowMode::Manual(_), _) => "no manual window given".to_owned(),
+            (WindowMode::Manual(_), _) => {
+                "no manual window given: add one (type its span, or drag across the track plot)".to_owned()
+            }
             (WindowMode::Tiled, Some(first)) => format!(
                 "all {} candidate windows were skipped (first: target `{}`, {})",
                 plan.skipped.len(),

@@ -55,10 +55,14 @@ pub struct Workbench {
     dialogs: Box<dyn FileDialogs>,
     pending_dialog: Option<PendingDialog>,
     sweep: Option<sweep::Sweep>,
+    track_points: Option<plots::TrackPoints>,
+    sweep_job: Option<(Receiver<sweep::Sweep>, crate::analysis::Settings)>,
     /// Where the current view was drawn, for plot screenshots (points).
     view_rect: Option<egui::Rect>,
     pending_shot: Option<(PathBuf, ShotKind)>,
     shot_in_flight: Option<(Receiver<std::sync::Arc<egui::ColorImage>>, PathBuf, ShotKind)>,
+    /// CPU time of the last frame and the slowest one, ms (shown in the status bar).
+    frame_ms: (f64, f64),
 }
 
 impl Workbench {
@@ -80,9 +84,12 @@ impl Workbench {
             dialogs,
             pending_dialog: None,
             sweep: None,
+            track_points: None,
+            sweep_job: None,
             view_rect: None,
             pending_shot: None,
             shot_in_flight: None,
+            frame_ms: (0.0, 0.0),
         };
         workbench.refresh();
         workbench
@@ -281,6 +288,7 @@ impl Workbench {
 
     /// Draws the whole window and carries out what the user asked for.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let started = Instant::now();
         let ctx = ui.ctx().clone();
         self.poll_dialog();
         self.handle_screenshots(&ctx);
@@ -317,6 +325,8 @@ impl Workbench {
             self.apply(action);
         }
         self.refresh();
+        let elapsed = started.elapsed().as_secs_f64() * 1000.0;
+        self.frame_ms = (elapsed, self.frame_ms.1.max(elapsed));
         let waiting = self.session.analysing() || self.session.load_progress().is_some();
         if waiting || self.pending_dialog.is_some() || self.shot_in_flight.is_some() {
             ctx.request_repaint_after(Duration::from_millis(50));
@@ -340,6 +350,13 @@ impl Workbench {
                 };
                 ui.colored_label(colour, &notice.text);
             }
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                ui.weak(format!(
+                    "frame {:.1} ms (slowest {:.0} ms)",
+                    self.frame_ms.0, self.frame_ms.1
+                ))
+                .on_hover_text("Time the last frame took to build, and the slowest frame so far");
+            });
         });
     }
 
@@ -351,7 +368,13 @@ impl Workbench {
         let corrected = std::sync::Arc::clone(&loaded.corrected);
         let report = self.session.report.clone();
         if self.settings.view == View::Tracks {
-            if let Some(span) = plots::tracks_ui(ui, &corrected, report.as_deref(), &mut self.settings) {
+            if let Some(span) = plots::tracks_ui(
+                ui,
+                &corrected,
+                report.as_deref(),
+                &mut self.settings,
+                &mut self.track_points,
+            ) {
                 self.settings.manual_spans.push(span);
             }
             return;
@@ -379,9 +402,13 @@ impl Workbench {
             View::Histograms => plots::histograms_ui(ui, &report, &mut self.settings),
             View::KsTest => plots::ks_ui(ui, &report, &mut self.settings),
             View::OrderSweep => {
-                let settings = self.settings.analysis();
-                if self.sweep.as_ref().is_none_or(|s| s.settings != settings) {
-                    self.sweep = Some(sweep::compute_sweep(&corrected, &settings));
+                self.poll_sweep(&corrected);
+                if self.sweep_job.is_some() {
+                    ui.horizontal(|ui| {
+                        ui.spinner();
+                        ui.label("computing the order sweep…");
+                    });
+                    ui.ctx().request_repaint_after(Duration::from_millis(50));
                 }
                 if let Some(sweep) = &self.sweep {
                     sweep::sweep_ui(ui, sweep, self.settings.angle_unit);
@@ -389,6 +416,37 @@ impl Workbench {
             }
             View::Tracks | View::Plan => {}
         }
+    }
+
+    /// Starts the sweep for the current settings off the UI thread (five analyses can
+    /// take seconds on a big trial) and collects it when done.
+    fn poll_sweep(&mut self, corrected: &std::sync::Arc<crate::analysis::CorrectedTrial>) {
+        let settings = self.settings.analysis();
+        if let Some((receiver, job_settings)) = &self.sweep_job {
+            match receiver.try_recv() {
+                Ok(sweep) => {
+                    self.sweep = Some(sweep);
+                    self.sweep_job = None;
+                }
+                Err(std::sync::mpsc::TryRecvError::Empty) if *job_settings == settings => return,
+                // Finished abnormally, or computed for settings no longer current.
+                Err(_) => self.sweep_job = None,
+            }
+        }
+        let current = self
+            .sweep
+            .as_ref()
+            .is_some_and(|s| s.settings == settings && std::sync::Arc::ptr_eq(&s.trial, corrected));
+        if current || self.sweep_job.is_some() {
+            return;
+        }
+        let (sender, receiver) = std::sync::mpsc::channel();
+        let trial = std::sync::Arc::clone(corrected);
+        let job_settings = settings.clone();
+        std::thread::spawn(move || {
+            let _ = sender.send(sweep::compute_sweep(&trial, &job_settings));
+        });
+        self.sweep_job = Some((receiver, settings));
     }
 
     fn handle_dropped_files(&mut self, ctx: &egui::Context) {

@@ -101,12 +101,56 @@ fn target_at(
         .map(|(_, target)| target)
 }
 
+/// The track view's points, built once per trial, parameter and unit rather than
+/// on every frame (a million points take tens of milliseconds to gather).
+pub struct TrackPoints {
+    trial: std::sync::Weak<CorrectedTrial>,
+    parameter: Parameter,
+    unit: AngleUnit,
+    /// (sensor, target, [time, value]) per series, in trial order.
+    series: Vec<(String, String, Vec<[f64; 2]>)>,
+}
+
+impl TrackPoints {
+    fn for_trial(corrected: &std::sync::Arc<CorrectedTrial>, parameter: Parameter, unit: AngleUnit) -> Self {
+        TrackPoints {
+            trial: std::sync::Arc::downgrade(corrected),
+            parameter,
+            unit,
+            series: corrected
+                .series
+                .iter()
+                .map(|s| {
+                    let points = s
+                        .samples
+                        .iter()
+                        .map(|m| [m.time_s, track_value(parameter, m, unit)])
+                        .collect();
+                    (s.sensor.clone(), s.target.clone(), points)
+                })
+                .collect(),
+        }
+    }
+
+    fn is_for(
+        &self,
+        corrected: &std::sync::Arc<CorrectedTrial>,
+        parameter: Parameter,
+        unit: AngleUnit,
+    ) -> bool {
+        self.parameter == parameter
+            && self.unit == unit
+            && std::ptr::eq(self.trial.as_ptr(), std::sync::Arc::as_ptr(corrected))
+    }
+}
+
 /// Track view. Returns a manual window the user dragged out, if any.
 pub fn tracks_ui(
     ui: &mut egui::Ui,
     corrected: &std::sync::Arc<CorrectedTrial>,
     report: Option<&Report>,
     settings: &mut UiSettings,
+    cache: &mut Option<TrackPoints>,
 ) -> Option<ManualSpan> {
     ui.horizontal(|ui| {
         for (i, p) in Parameter::ALL.iter().enumerate() {
@@ -122,6 +166,10 @@ pub fn tracks_ui(
     let drag_adds = settings.drag_adds_window && settings.manual_windows;
     let selected = settings.selected_window;
     let y_name = axis_label(p, unit);
+    if cache.as_ref().is_none_or(|c| !c.is_for(corrected, p, unit)) {
+        *cache = Some(TrackPoints::for_trial(corrected, p, unit));
+    }
+    let track_points = cache.as_ref().map_or(&[][..], |c| c.series.as_slice());
     let lookup = std::sync::Arc::clone(corrected);
     let plot = Plot::new("tracks-plot")
         .legend(Legend::default())
@@ -148,43 +196,49 @@ pub fn tracks_ui(
             egui_plot::HoverPosition::Elsewhere { position } => Some(format!("t = {:.2} s", position.x)),
         });
     let response = plot.show(ui, |plot_ui| {
-        if let Some(report) = report {
-            for w in report.windows.iter().filter(|w| keep(&w.window.target)) {
+        let bounds = plot_ui.plot_bounds();
+        let (x_lo, x_hi) = (bounds.min()[0], bounds.max()[0]);
+        let columns = plot_ui.response().rect.width().max(1.0);
+        let in_view = |w: &&crate::analysis::analyze::WindowAnalysis| {
+            keep(&w.window.target)
+                && !(x_hi.is_finite() && (w.window.t_start > x_hi || w.window.t_end < x_lo))
+        };
+        let visible_windows = report.map_or(0, |r| r.windows.iter().filter(in_view).count());
+        // With more than one window per four pixel columns, shading and fits would only
+        // paint the plot over: they appear once the user zooms in.
+        let shade = visible_windows as f32 <= columns / 4.0;
+        // Fit lines share the plot's pixel budget: fewer samples per window when many show.
+        let steps = ((2.0 * columns) as usize / visible_windows.max(1)).clamp(2, 60);
+        if let Some(report) = report.filter(|_| shade) {
+            for w in report.windows.iter().filter(in_view) {
                 let fill = if selected == Some(w.window.number) {
                     Color32::from_rgba_unmultiplied(255, 200, 0, 50)
                 } else if w.window.number % 2 == 0 {
-                    Color32::from_rgba_unmultiplied(128, 128, 128, 28)
+                    Color32::from_rgba_unmultiplied(120, 150, 200, 40)
                 } else {
-                    Color32::from_rgba_unmultiplied(128, 128, 128, 12)
+                    Color32::from_rgba_unmultiplied(120, 150, 200, 22)
                 };
                 plot_ui.add(Span::new("", w.window.t_start..=w.window.t_end).fill(fill));
             }
         }
         // Points first, fits on top, so the fitted line stays visible through dense tracks.
-        for series in corrected.series.iter().filter(|s| keep(&s.target)) {
-            let points: Vec<[f64; 2]> = series
-                .samples
-                .iter()
-                .map(|s| [s.time_s, track_value(p, s, unit)])
-                .collect();
-            let colour = sensor_colour(corrected, &series.sensor);
-            let shown_points = visible(plot_ui, &points);
+        for (sensor, target, points) in track_points.iter().filter(|(_, t, _)| keep(t)) {
+            let colour = sensor_colour(corrected, sensor);
+            let shown_points = visible(plot_ui, points);
             // One legend entry per sensor: items with the same name toggle together.
             plot_ui.points(
-                Points::new(series.sensor.clone(), shown_points)
+                Points::new(sensor.clone(), shown_points)
                     .color(colour)
                     .radius(1.8)
-                    .id(("pts", &series.sensor, &series.target)),
+                    .id(("pts", sensor, target)),
             );
         }
-        if let Some(report) = report {
-            for w in report.windows.iter().filter(|w| keep(&w.window.target)) {
-                let steps = 60;
+        if let Some(report) = report.filter(|_| shade) {
+            for w in report.windows.iter().filter(in_view) {
                 let mut segment: Vec<[f64; 2]> = Vec::new();
                 let mut last_y: Option<f64> = None;
                 for k in 0..=steps {
-                    let t = w.window.t_start
-                        + (w.window.t_end - w.window.t_start) * f64::from(k) / f64::from(steps);
+                    let t = w.window.t_start + (w.window.t_end - w.window.t_start) * k as f64 / steps as f64;
                     let y = match p {
                         Parameter::Range => w.fit.range_m.value(t),
                         Parameter::Azimuth => shown(p, wrap_to_tau(w.fit.azimuth_rad.value(t)), unit),
@@ -239,16 +293,16 @@ pub fn tracks_ui(
         if plot_response.drag_started()
             && let Some(start) = pointer
         {
-            ui.data_mut(|d| d.insert_temp(drag_key, start.x));
+            ui.data_mut(|d| d.insert_temp(drag_key, [start.x, start.y]));
         }
         if plot_response.drag_stopped() {
-            let start: Option<f64> = ui.data_mut(|d| d.remove_temp(drag_key));
-            if let (Some(start), Some(end)) = (start, pointer.map(|p| p.x)) {
+            let start: Option<[f64; 2]> = ui.data_mut(|d| d.remove_temp(drag_key));
+            if let (Some([start, start_y]), Some(end)) = (start, pointer.map(|p| p.x)) {
                 let (t0, t1) = if start <= end { (start, end) } else { (end, start) };
                 let target = settings
                     .target_filter
                     .clone()
-                    .or_else(|| busiest_target(corrected, report, t0, t1));
+                    .or_else(|| nearest_target(corrected, report, start, start_y, p, unit));
                 if let Some(target) = target {
                     return Some(ManualSpan { target, t0, t1 });
                 }
@@ -268,8 +322,15 @@ pub fn tracks_ui(
     None
 }
 
-/// The target whose reference series has the most points in [t0, t1].
-fn busiest_target(corrected: &CorrectedTrial, report: Option<&Report>, t0: f64, t1: f64) -> Option<String> {
+/// The target whose reference track passes nearest to where the drag started.
+fn nearest_target(
+    corrected: &CorrectedTrial,
+    report: Option<&Report>,
+    t: f64,
+    y: f64,
+    p: Parameter,
+    unit: AngleUnit,
+) -> Option<String> {
     let reference = report
         .map(|r| r.reference.clone())
         .or_else(|| corrected.trial.default_reference().map(str::to_owned))?;
@@ -277,10 +338,20 @@ fn busiest_target(corrected: &CorrectedTrial, report: Option<&Report>, t0: f64, 
         .series
         .iter()
         .filter(|s| s.sensor == reference)
-        .map(|s| (s.index_range(t0, t1).len(), s.target.clone()))
-        .filter(|(n, _)| *n > 0)
-        .max_by_key(|(n, _)| *n)
-        .map(|(_, t)| t)
+        .filter_map(|s| {
+            let i = s.samples.partition_point(|m| m.time_s < t);
+            let before = i.checked_sub(1).and_then(|k| s.samples.get(k));
+            let nearest = [before, s.samples.get(i)]
+                .into_iter()
+                .flatten()
+                .min_by(|a, b| (a.time_s - t).abs().total_cmp(&(b.time_s - t).abs()))?;
+            // A track that does not exist near t is not a candidate.
+            let span = s.samples.last()?.time_s - s.samples.first()?.time_s;
+            ((nearest.time_s - t).abs() <= 0.05 * span.max(1.0))
+                .then(|| ((track_value(p, nearest, unit) - y).abs(), s.target.clone()))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, target)| target)
 }
 
 /// One sensor's residuals pooled over the windows shown (target filter applied).

@@ -16,13 +16,14 @@ pub struct SweepColumn {
 
 /// Results of the sweep for the settings it was computed with.
 pub struct Sweep {
+    pub trial: std::sync::Arc<CorrectedTrial>,
     pub settings: Settings,
     pub columns: Vec<SweepColumn>,
 }
 
 /// Analyses the trial at each sweep order (and the current one).
 #[must_use]
-pub fn compute_sweep(corrected: &CorrectedTrial, settings: &Settings) -> Sweep {
+pub fn compute_sweep(corrected: &std::sync::Arc<CorrectedTrial>, settings: &Settings) -> Sweep {
     let mut orders = SWEEP_ORDERS.to_vec();
     if !orders.contains(&settings.order) {
         orders.push(settings.order);
@@ -40,6 +41,7 @@ pub fn compute_sweep(corrected: &CorrectedTrial, settings: &Settings) -> Sweep {
         })
         .collect();
     Sweep {
+        trial: std::sync::Arc::clone(corrected),
         settings: settings.clone(),
         columns,
     }
