@@ -25,7 +25,7 @@ fn harness(app: Workbench) -> Harness<'static, Workbench> {
     harness
 }
 
-fn verdict(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> Verdict {
+fn stats(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> boresight::analysis::stats::ParamStats {
     h.state()
         .session
         .report
@@ -33,20 +33,15 @@ fn verdict(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> Verdict {
         .unwrap()
         .stats(sensor, p)
         .unwrap()
-        .verdict
+        .clone()
+}
+
+fn verdict(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> Verdict {
+    stats(h, sensor, p).verdict
 }
 
 fn bias(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> f64 {
-    h.state()
-        .session
-        .report
-        .as_ref()
-        .unwrap()
-        .stats(sensor, p)
-        .unwrap()
-        .summary
-        .unwrap()
-        .bias
+    stats(h, sensor, p).summary.unwrap().bias
 }
 
 #[test]

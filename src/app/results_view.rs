@@ -5,7 +5,7 @@ use egui::{Color32, RichText};
 
 use super::settings::AngleUnit;
 use crate::analysis::Report;
-use crate::analysis::io::export::RESULTS_COLUMNS;
+use crate::analysis::io::export::{Cell, RESULTS_COLUMNS, results_cells};
 use crate::analysis::residuals::Parameter;
 use crate::analysis::stats::{ParamStats, Verdict};
 
@@ -68,42 +68,21 @@ pub fn display_rows(report: &Report, unit: AngleUnit) -> Vec<Vec<String>> {
 }
 
 fn display_row(sensor: &str, p: Parameter, stats: &ParamStats, unit: AngleUnit) -> Vec<String> {
-    let scale = |v: f64| match p {
-        Parameter::Range => v,
-        Parameter::Azimuth | Parameter::Elevation => unit.from_degrees(v),
-    };
-    let unit_label = match p {
-        Parameter::Range => "m",
-        Parameter::Azimuth | Parameter::Elevation => unit.label(),
-    };
-    let s = stats.summary;
-    let f = |v: Option<f64>| v.map_or_else(String::new, short);
-    let b = |v: Option<bool>| v.map_or_else(String::new, |v| if v { "pass".into() } else { "FAIL".into() });
-    let i = |v: Option<usize>| v.map_or_else(String::new, |v| v.to_string());
-    vec![
-        sensor.to_owned(),
-        p.name().to_owned(),
-        unit_label.to_owned(),
-        stats.n.to_string(),
-        f(s.map(|s| scale(s.bias))),
-        f(s.map(|s| scale(s.precision))),
-        f(s.map(|s| scale(s.std_error))),
-        f(s.map(|s| scale(s.ci95_low))),
-        f(s.map(|s| scale(s.ci95_high))),
-        f(stats.ks.map(|k| k.d)),
-        f(stats.ks.map(|k| k.threshold)),
-        b(stats.ks.map(|k| k.pass)),
-        f(stats.chi2.map(|c| c.statistic)),
-        i(stats.chi2.map(|c| c.dof)),
-        f(stats.chi2.map(|c| c.threshold)),
-        b(stats.chi2.map(|c| c.pass)),
-        f(stats.t_test.map(|t| t.t)),
-        i(stats.t_test.map(|t| t.dof)),
-        f(stats.t_test.map(|t| t.crit_01)),
-        f(stats.t_test.map(|t| t.crit_001)),
-        f(stats.t_test.map(|t| t.p_value)),
-        stats.verdict.as_str().to_owned(),
-    ]
+    let angle = p != Parameter::Range;
+    results_cells(sensor, p, stats)
+        .into_iter()
+        .enumerate()
+        .map(|(column, cell)| match cell {
+            // The unit column follows the angle unit shown.
+            Cell::Text(_) if column == 2 && angle => unit.label().to_owned(),
+            Cell::Text(text) => text.to_owned(),
+            Cell::Count(n) => n.to_string(),
+            Cell::Measure(v) if angle => short(unit.from_degrees(v)),
+            Cell::Measure(v) | Cell::Number(v) => short(v),
+            Cell::Flag(pass) => if pass { "pass" } else { "FAIL" }.to_owned(),
+            Cell::Empty => String::new(),
+        })
+        .collect()
 }
 
 /// Tab-separated text of the shown table, header first (pastes into a spreadsheet).

@@ -65,39 +65,70 @@ pub fn format_number(value: f64) -> String {
     format!("{value:?}")
 }
 
-fn opt<T>(value: Option<T>, f: impl FnOnce(T) -> String) -> String {
-    value.map_or_else(String::new, f)
+/// One field of a results-table row, before formatting: the CSV writes numbers in
+/// full (SPEC §7), the GUI shortens them and converts angle units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cell<'a> {
+    Text(&'a str),
+    Count(usize),
+    /// A number in the row's unit (m or deg): bias, precision, SE, interval.
+    Measure(f64),
+    /// A unit-free number: test statistics, thresholds, p-values.
+    Number(f64),
+    Flag(bool),
+    Empty,
 }
 
-/// One results-table row for a (sensor, parameter).
+/// The SPEC §7 fields of one (sensor, parameter), in column order.
+#[must_use]
+pub fn results_cells<'a>(sensor: &'a str, parameter: Parameter, stats: &ParamStats) -> Vec<Cell<'a>> {
+    let s = stats.summary;
+    let measure = |f: fn(&crate::analysis::stats::Summary) -> f64| {
+        s.as_ref().map_or(Cell::Empty, |s| Cell::Measure(f(s)))
+    };
+    let number = |v: Option<f64>| v.map_or(Cell::Empty, Cell::Number);
+    let count = |v: Option<usize>| v.map_or(Cell::Empty, Cell::Count);
+    let flag = |v: Option<bool>| v.map_or(Cell::Empty, Cell::Flag);
+    let (ks, chi2, t) = (stats.ks, stats.chi2, stats.t_test);
+    vec![
+        Cell::Text(sensor),
+        Cell::Text(parameter.name()),
+        Cell::Text(parameter.unit()),
+        Cell::Count(stats.n),
+        measure(|s| s.bias),
+        measure(|s| s.precision),
+        measure(|s| s.std_error),
+        measure(|s| s.ci95_low),
+        measure(|s| s.ci95_high),
+        number(ks.map(|k| k.d)),
+        number(ks.map(|k| k.threshold)),
+        flag(ks.map(|k| k.pass)),
+        number(chi2.map(|c| c.statistic)),
+        count(chi2.map(|c| c.dof)),
+        number(chi2.map(|c| c.threshold)),
+        flag(chi2.map(|c| c.pass)),
+        number(t.map(|t| t.t)),
+        count(t.map(|t| t.dof)),
+        number(t.map(|t| t.crit_01)),
+        number(t.map(|t| t.crit_001)),
+        number(t.map(|t| t.p_value)),
+        Cell::Text(stats.verdict.as_str()),
+    ]
+}
+
+/// One results-table row for a (sensor, parameter), formatted as SPEC §7 says.
 #[must_use]
 pub fn results_row(sensor: &str, parameter: Parameter, stats: &ParamStats) -> Vec<String> {
-    let s = stats.summary;
-    let num = format_number;
-    vec![
-        sensor.to_owned(),
-        parameter.name().to_owned(),
-        parameter.unit().to_owned(),
-        stats.n.to_string(),
-        opt(s, |s| num(s.bias)),
-        opt(s, |s| num(s.precision)),
-        opt(s, |s| num(s.std_error)),
-        opt(s, |s| num(s.ci95_low)),
-        opt(s, |s| num(s.ci95_high)),
-        opt(stats.ks, |k| num(k.d)),
-        opt(stats.ks, |k| num(k.threshold)),
-        opt(stats.ks, |k| k.pass.to_string()),
-        opt(stats.chi2, |c| num(c.statistic)),
-        opt(stats.chi2, |c| c.dof.to_string()),
-        opt(stats.chi2, |c| num(c.threshold)),
-        opt(stats.chi2, |c| c.pass.to_string()),
-        opt(stats.t_test, |t| num(t.t)),
-        opt(stats.t_test, |t| t.dof.to_string()),
-        opt(stats.t_test, |t| num(t.crit_01)),
-        opt(stats.t_test, |t| num(t.crit_001)),
-        opt(stats.t_test, |t| num(t.p_value)),
-        stats.verdict.as_str().to_owned(),
-    ]
+    results_cells(sensor, parameter, stats)
+        .into_iter()
+        .map(|cell| match cell {
+            Cell::Text(text) => text.to_owned(),
+            Cell::Count(n) => n.to_string(),
+            Cell::Measure(v) | Cell::Number(v) => format_number(v),
+            Cell::Flag(b) => b.to_string(),
+            Cell::Empty => String::new(),
+        })
+        .collect()
 }
 
 /// All results-table rows (SPEC §7 order: reference first, then name order).
