@@ -51,129 +51,82 @@ fn expect_load_error(files: &[(&str, &[u8])], at: (&str, u64, usize), fragment: 
     );
 }
 
-fn tracks(rows: &str) -> Vec<u8> {
-    format!("{TRACKS_HEADER}{rows}").into_bytes()
+/// Runs `analyze` on one existing file; exit 2 with one line `FILE:LINE:COLUMN: ...`.
+fn expect_load_error_at(path: &Path, line: u64, column: usize, fragment: &str) {
+    let out = boresight(&["analyze", &path.display().to_string()]);
+    let message = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{}: {message}", path.display());
+    assert_eq!(message.lines().count(), 1, "one line: {message}");
+    let prefix = format!("{}:{line}:{column}: ", path.display());
+    assert!(
+        message.starts_with(&prefix),
+        "expected `{prefix}...`, got `{message}`"
+    );
+    assert!(
+        message.contains(fragment),
+        "`{message}` should mention `{fragment}`"
+    );
+}
+
+/// `tests/data/bad/`: one file per SPEC §1 rule (and damage seen in real exports),
+/// each with the line, column and message it must give (`expected.tsv`).
+#[test]
+fn every_malformed_file_in_the_corpus_gives_its_error() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bad");
+    let manifest = std::fs::read_to_string(dir.join("expected.tsv")).unwrap();
+    let mut checked = 0;
+    for entry in manifest.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
+        let fields: Vec<&str> = entry.split('\t').collect();
+        let [name, line, column, fragment] = fields[..] else {
+            panic!("bad manifest line `{entry}`");
+        };
+        expect_load_error_at(
+            &dir.join(name),
+            line.parse().unwrap(),
+            column.parse().unwrap(),
+            fragment,
+        );
+        checked += 1;
+    }
+    let files = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "csv"))
+        .count();
+    assert_eq!(checked, files, "every corpus file has an expected error");
 }
 
 #[test]
-fn every_spec_load_rule_exits_2_naming_file_line_and_column() {
-    let cases: Vec<(Vec<u8>, u64, usize, &str)> = vec![
-        (tracks("1,nan,2,3\n"), 2, 2, "not a number"),
-        (tracks("1,inf,2,3\n"), 2, 2, "not a number"),
-        (tracks("1,1e999,2,3\n"), 2, 2, "not a finite number"),
-        (tracks("1,-5,2,3\n"), 2, 2, "negative"),
-        (tracks("1,100,2,90.5\n"), 2, 4, "beyond"),
-        (tracks("1,100,2,abc\n"), 2, 4, "not a number"),
-        (tracks("1,100,0x10,3\n"), 2, 3, "not a number"),
-        (tracks("1,1_000,2,3\n"), 2, 2, "not a number"),
-        (tracks("1,\"1,5\",2,3\n"), 2, 2, "not a number"),
-        (tracks("1,100,2\n"), 2, 4, "missing"),
-        (tracks("1,,2,3\n"), 2, 2, "empty"),
-        (tracks("1,100,2,3,4\n"), 2, 5, "more fields"),
-        (tracks("1,100,2,3\n2,100,2,3\n3,100,2\n"), 4, 4, "missing"),
-        (TRACKS_HEADER.as_bytes().to_vec(), 1, 1, "no data rows"),
-        (Vec::new(), 1, 1, "empty"),
-        (b"# only a comment\n\n".to_vec(), 1, 1, "empty"),
-        (
-            b"time_s,range_m,azimuth_deg\n1,2,3\n".to_vec(),
-            1,
-            1,
-            "elevation_deg|elevation_rad",
-        ),
-        (
-            b"time_s,range_m,range_km,azimuth_deg,elevation_deg\n1,2,3,4,5\n".to_vec(),
-            1,
-            3,
-            "twice",
-        ),
-        (
-            b"time_s,range_m,azimuth_deg,elevation_deg,elevation_deg\n1,2,3,4,5\n".to_vec(),
-            1,
-            5,
-            "twice",
-        ),
-        (
-            b"sensor,time_s,range_m,azimuth_deg,elevation_deg\n,1,100,2,3\n".to_vec(),
-            2,
-            1,
-            "empty",
-        ),
-        (
-            b"target,time_s,range_m,azimuth_deg,elevation_deg\n\"\",1,100,2,3\n".to_vec(),
-            2,
-            1,
-            "empty",
-        ),
-        (
-            b"time_s,range_m,azimuth_rad,elevation_rad\n1,100,2,1.6\n".to_vec(),
-            2,
-            4,
-            "beyond",
-        ),
-        (
-            b"# comment\n\ntime_s,range_m,azimuth_deg,elevation_deg\n# again\n1,100,2,x\n".to_vec(),
-            5,
-            4,
-            "not a number",
-        ),
-        (
-            b"time_s,range_m,azimuth_deg,elevation_deg\r\n1,100,2,3\r\n2,100,2,oops\r\n".to_vec(),
-            3,
-            4,
-            "not a number",
-        ),
-        (
-            b"\xEF\xBB\xBFtime_s,range_m,azimuth_deg,elevation_deg\n1,100,2,3\n1,100,2,3\n".to_vec(),
-            3,
-            1,
-            "twice",
-        ),
-        (
-            b"time_s,range_m,azimuth_deg,elevation_deg\n1,100,\xFF,3\n".to_vec(),
-            2,
-            3,
-            "UTF-8",
-        ),
-        (
-            b"time_s,range_m,azimuth_deg,elevation_deg\n1,100,\"2\n2,100,2,3\n".to_vec(),
-            2,
-            3,
-            "not closed",
-        ),
-        (
-            b"time_s,range_m,azimuth_deg,elevation_deg,range_rate_mps\n1,100,2,3,nan\n".to_vec(),
-            2,
-            5,
-            "not a number",
-        ),
-        (
-            b"time_s,range_m,azimuth_deg,elevation_deg,range_rate_mps\n1,100,2,3\n".to_vec(),
-            2,
-            5,
-            "missing",
-        ),
-        (
-            b"sensor,x_m,y_m,z_m\na,1,2,3\nb,1,2,3\na,4,5,6\n".to_vec(),
-            4,
-            1,
-            "twice",
-        ),
-        (
-            b"time_s,heading_deg,pitch_deg,roll_deg\n0,1,2,3\n1,1,2,3\n0,5,5,5\n".to_vec(),
-            4,
-            1,
-            "twice",
-        ),
-        (
-            b"time_s,heading_deg,pitch_deg,roll_deg\n0,1,nan,3\n".to_vec(),
-            2,
-            3,
-            "not a number",
-        ),
-    ];
-    for (text, line, column, fragment) in &cases {
-        expect_load_error(&[("bad.csv", text)], ("bad.csv", *line, *column), fragment);
+fn oversized_fields_lines_and_column_counts_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let huge_field = format!("{TRACKS_HEADER}1,100,2,3\n2,{},2,3\n", "9".repeat(5 << 20));
+    let path = write(dir.path(), "huge-field.csv", huge_field.as_bytes());
+    expect_load_error_at(&path, 3, 1, "longer than");
+    let wide = format!("{TRACKS_HEADER}{}\n", vec!["1"; 100_000].join(","));
+    let path = write(dir.path(), "wide.csv", wide.as_bytes());
+    expect_load_error_at(&path, 2, 1025, "more than 1024 fields");
+}
+
+#[test]
+fn an_unreadable_file_is_a_file_level_error() {
+    use std::os::unix::fs::PermissionsExt as _;
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(
+        dir.path(),
+        "secret.csv",
+        format!("{TRACKS_HEADER}1,2,3,4\n").as_bytes(),
+    );
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o000)).unwrap();
+    if std::fs::read(&path).is_ok() {
+        // Running as root: permissions do not stop reading, so there is nothing to test.
+        return;
     }
+    let out = boresight(&["analyze", &path.display().to_string()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).starts_with(&format!("{}: cannot read file", path.display())),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]

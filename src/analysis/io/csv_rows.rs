@@ -9,83 +9,134 @@ pub struct Row {
     pub fields: Vec<String>,
 }
 
-/// Reads SPEC §1 CSV: `#` comments in the first column, blank lines skipped, a
-/// UTF-8 byte-order mark ignored, LF or CRLF line ends, fields trimmed, RFC 4180
-/// quoting within a line.
-///
-/// The `csv` crate's own line numbers drift when it skips comment lines, so comment
-/// and blank lines are removed first and each kept line's physical number recorded;
-/// since a record may not span lines, the k-th record is the k-th kept line.
-pub struct CsvRows<'a> {
+/// The longest physical line accepted, in bytes; longer is an error, not a memory blow-up.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+/// The largest magnitude of any number in a file (after unit conversion for ranges):
+/// squares and sums of such values stay finite, so no statistic can overflow.
+pub const MAX_MAGNITUDE: f64 = 1e15;
+/// The most fields accepted on one line.
+pub const MAX_COLUMNS: usize = 1024;
+
+/// Reads SPEC §1 CSV line by line from any buffered reader: `#` comments in the first
+/// column, blank lines skipped, a UTF-8 byte-order mark ignored, LF or CRLF line
+/// ends, fields trimmed, RFC 4180 quoting within a line (a quote must close on its
+/// own line). Memory is bounded by the longest line, not the file size.
+pub struct CsvRows<'a, R> {
     file: &'a str,
-    reader: csv::Reader<std::io::Cursor<Vec<u8>>>,
-    physical_lines: Vec<u64>,
-    next_record: usize,
-    record: csv::ByteRecord,
+    input: R,
+    line_number: u64,
+    line: Vec<u8>,
+    parser: csv_core::Reader,
+    output: Vec<u8>,
+    ends: Vec<usize>,
 }
 
 const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 
-impl<'a> CsvRows<'a> {
-    pub fn new(file: &'a str, bytes: &[u8]) -> Self {
-        let bytes = bytes.strip_prefix(UTF8_BOM).unwrap_or(bytes);
-        let mut kept = Vec::with_capacity(bytes.len());
-        let mut physical_lines = Vec::new();
-        for (index, line) in bytes.split(|&b| b == b'\n').enumerate() {
-            let line = line.strip_suffix(b"\r").unwrap_or(line);
-            if line.first() == Some(&b'#') || line.trim_ascii().is_empty() {
-                continue;
-            }
-            kept.extend_from_slice(line);
-            kept.push(b'\n');
-            physical_lines.push(index as u64 + 1);
-        }
-        let reader = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .flexible(true)
-            .trim(csv::Trim::All)
-            .terminator(csv::Terminator::Any(b'\n'))
-            .from_reader(std::io::Cursor::new(kept));
+impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
+    pub fn new(file: &'a str, input: R) -> Self {
         CsvRows {
             file,
-            reader,
-            physical_lines,
-            next_record: 0,
-            record: csv::ByteRecord::new(),
+            input,
+            line_number: 0,
+            line: Vec::new(),
+            parser: csv_core::Reader::new(),
+            output: Vec::new(),
+            ends: vec![0; MAX_COLUMNS + 1],
+        }
+    }
+
+    /// Reads one physical line into `self.line` (without its end); false at the end.
+    fn read_line(&mut self) -> Result<bool, LoadError> {
+        self.line.clear();
+        loop {
+            let available = self
+                .input
+                .fill_buf()
+                .map_err(|e| LoadError::file(self.file, format!("cannot read file: {e}")))?;
+            if available.is_empty() {
+                return Ok(!self.line.is_empty());
+            }
+            let (chunk, found_end) = match available.iter().position(|&b| b == b'\n') {
+                Some(i) => (&available[..i], true),
+                None => (available, false),
+            };
+            if self.line.len() + chunk.len() > MAX_LINE_BYTES {
+                return Err(LoadError::at(
+                    self.file,
+                    self.line_number + 1,
+                    1,
+                    format!("line is longer than {MAX_LINE_BYTES} bytes"),
+                ));
+            }
+            self.line.extend_from_slice(chunk);
+            let used = chunk.len() + usize::from(found_end);
+            self.input.consume(used);
+            if found_end {
+                return Ok(true);
+            }
         }
     }
 
     /// The next row, or `None` at the end of the file.
     pub fn next_row(&mut self) -> Result<Option<Row>, LoadError> {
-        let more = self
-            .reader
-            .read_byte_record(&mut self.record)
-            .map_err(|e| LoadError::file(self.file, format!("cannot read CSV: {e}")))?;
-        if !more {
-            return Ok(None);
+        loop {
+            if !self.read_line()? {
+                return Ok(None);
+            }
+            self.line_number += 1;
+            if self.line.last() == Some(&b'\r') {
+                self.line.pop();
+            }
+            if self.line_number == 1 && self.line.starts_with(UTF8_BOM) {
+                self.line.drain(..UTF8_BOM.len());
+            }
+            if self.line.first() == Some(&b'#') || self.line.trim_ascii().is_empty() {
+                continue;
+            }
+            return self.parse_line().map(Some);
         }
-        let line = self
-            .physical_lines
-            .get(self.next_record)
-            .copied()
-            .unwrap_or_else(|| self.physical_lines.last().copied().unwrap_or(1));
-        self.next_record += 1;
-        let mut fields = Vec::with_capacity(self.record.len());
-        for (index, raw) in self.record.iter().enumerate() {
-            let column = index + 1;
-            let text = std::str::from_utf8(raw)
-                .map_err(|_| LoadError::at(self.file, line, column, "field is not valid UTF-8"))?;
-            if text.contains('\n') {
+    }
+
+    fn parse_line(&mut self) -> Result<Row, LoadError> {
+        let line = self.line_number;
+        // The terminator completes the record; without it csv_core waits for more input.
+        self.line.push(b'\n');
+        self.output.resize(self.line.len(), 0);
+        self.parser.reset();
+        let (result, _, _, field_count) =
+            self.parser
+                .read_record(&self.line, &mut self.output, &mut self.ends);
+        match result {
+            csv_core::ReadRecordResult::Record => {}
+            csv_core::ReadRecordResult::OutputEndsFull => {
                 return Err(LoadError::at(
                     self.file,
                     line,
-                    column,
+                    MAX_COLUMNS + 1,
+                    format!("line has more than {MAX_COLUMNS} fields"),
+                ));
+            }
+            _ => {
+                // The fields before the open quote are complete; the open one is next.
+                return Err(LoadError::at(
+                    self.file,
+                    line,
+                    field_count + 1,
                     "quoted field is not closed on its line (a field may not span lines)",
                 ));
             }
+        }
+        let mut fields = Vec::with_capacity(field_count);
+        let mut start = 0;
+        for (index, &end) in self.ends[..field_count].iter().enumerate() {
+            let raw = self.output[start..end].trim_ascii();
+            start = end;
+            let text = std::str::from_utf8(raw)
+                .map_err(|_| LoadError::at(self.file, line, index + 1, "field is not valid UTF-8"))?;
             fields.push(text.to_owned());
         }
-        Ok(Some(Row { line, fields }))
+        Ok(Row { line, fields })
     }
 }
 
@@ -200,6 +251,15 @@ impl RowReader<'_> {
                 ),
             ));
         }
+        if parsed.abs() > MAX_MAGNITUDE {
+            return Err(self.error(
+                index,
+                format!(
+                    "column `{}`: `{value}` is beyond ±1e15, too large to be a measurement",
+                    self.header[index]
+                ),
+            ));
+        }
         Ok(Some(parsed))
     }
 
@@ -264,14 +324,14 @@ mod tests {
 
     #[test]
     fn quoted_fields_are_unquoted_and_trimmed() {
-        let mut rows = CsvRows::new("f.csv", b"a,\"b,c\" , d\n");
+        let mut rows = CsvRows::new("f.csv", &b"a,\"b,c\" , d\n"[..]);
         let row = rows.next_row().unwrap().unwrap();
         assert_eq!(row.fields, vec!["a", "b,c", "d"]);
     }
 
     #[test]
     fn multi_line_quoted_field_is_an_error() {
-        let mut rows = CsvRows::new("f.csv", b"a,b\n\"x\ny\",2\n");
+        let mut rows = CsvRows::new("f.csv", &b"a,b\n\"x\ny\",2\n"[..]);
         rows.next_row().unwrap();
         let err = rows.next_row().unwrap_err();
         assert_eq!(err.line(), Some(2));

@@ -67,8 +67,22 @@ impl TrialLoader {
     /// # Errors
     /// The contents break a SPEC §1 rule.
     pub fn add_bytes(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
+        self.add_reader(name, stem, bytes)
+    }
+
+    /// Reads one file from a buffered reader, streaming: memory grows with the rows
+    /// kept, not with the file.
+    ///
+    /// # Errors
+    /// The input cannot be read or breaks a SPEC §1 rule.
+    pub fn add_reader<R: std::io::BufRead>(
+        &mut self,
+        name: &str,
+        stem: &str,
+        input: R,
+    ) -> Result<(), LoadError> {
         let file_index = self.files.len();
-        let mut rows = CsvRows::new(name, bytes);
+        let mut rows = CsvRows::new(name, input);
         let Some(header_row) = rows.next_row()? else {
             return Err(LoadError::at(name, 1, 1, "file is empty (no header row)"));
         };
@@ -125,8 +139,8 @@ impl TrialLoader {
             RangeUnit::Metres => range,
             RangeUnit::Kilometres => range * 1000.0,
         };
-        if !range_m.is_finite() {
-            return Err(reader.invalid(cols.range, "is too large to convert to metres"));
+        if range_m > csv_rows::MAX_MAGNITUDE {
+            return Err(reader.invalid(cols.range, "km is beyond 1e15 m, too large to be a measurement"));
         }
         let azimuth_rad = to_radians(reader.number(cols.azimuth)?, cols.azimuth_unit);
         let elevation = reader.number(cols.elevation)?;
