@@ -256,3 +256,26 @@ fn the_order_sweep_shows_each_order_with_its_validity() {
     }
     assert_eq!(h.get_all_by_label("valid").count(), 4, "fit validity per order");
 }
+
+#[test]
+fn loading_reports_progress_in_bytes() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    let dir = tempfile::tempdir().unwrap();
+    let simulation =
+        boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::PaperSet1, 2);
+    let paths: Vec<PathBuf> = simulation
+        .write_to(dir.path())
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect();
+    let total: u64 = paths.iter().map(|p| std::fs::metadata(p).unwrap().len()).sum();
+    let sources: Vec<_> = paths
+        .into_iter()
+        .map(boresight::app::session::Source::File)
+        .collect();
+    let read = Arc::new(AtomicU64::new(0));
+    boresight::app::session::load_sources(&sources, &read).unwrap();
+    assert_eq!(read.load(Ordering::Relaxed), total);
+}

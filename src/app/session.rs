@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
 use crate::analysis::io::TrialLoader;
@@ -45,10 +45,10 @@ pub struct Loaded {
     pub is_demo: bool,
 }
 
-/// Progress of a background load: files done out of all.
+/// Progress of a background load: bytes read out of all.
 pub struct LoadProgress {
-    pub done: Arc<AtomicUsize>,
-    pub total: usize,
+    pub done: Arc<AtomicU64>,
+    pub total: u64,
 }
 
 type LoadOutcome = Result<(Vec<Source>, CorrectedTrial), LoadError>;
@@ -57,8 +57,8 @@ type LoadOutcome = Result<(Vec<Source>, CorrectedTrial), LoadError>;
 ///
 /// # Errors
 /// The first source that breaks a SPEC §1 rule.
-pub fn load_sources(sources: &[Source], done: &AtomicUsize) -> Result<CorrectedTrial, LoadError> {
-    let mut loader = TrialLoader::default();
+pub fn load_sources(sources: &[Source], bytes_read: &Arc<AtomicU64>) -> Result<CorrectedTrial, LoadError> {
+    let mut loader = TrialLoader::with_progress(Arc::clone(bytes_read));
     for source in sources {
         match source {
             Source::File(path) => loader.add_path(path)?,
@@ -67,7 +67,6 @@ pub fn load_sources(sources: &[Source], done: &AtomicUsize) -> Result<CorrectedT
                 loader.add_bytes(name, stem, bytes)?;
             }
         }
-        done.fetch_add(1, Ordering::Relaxed);
     }
     Ok(correct_trial(loader.finish()?))
 }
@@ -134,8 +133,8 @@ impl Session {
         self.load_error = None;
         let total_bytes: u64 = sources.iter().map(Source::size).sum();
         let progress = LoadProgress {
-            done: Arc::new(AtomicUsize::new(0)),
-            total: sources.len(),
+            done: Arc::new(AtomicU64::new(0)),
+            total: total_bytes,
         };
         if total_bytes <= INLINE_LOAD_BYTES {
             let outcome = load_sources(&sources, &progress.done).map(|c| (sources, c));

@@ -25,6 +25,8 @@ struct Origin {
 /// Builds a [`Trial`] from several files, merging them (SPEC §1).
 #[derive(Default)]
 pub struct TrialLoader {
+    /// Bytes consumed so far over all files, for a progress bar.
+    progress: Option<std::sync::Arc<std::sync::atomic::AtomicU64>>,
     files: Vec<String>,
     series: BTreeMap<(String, String), Vec<(Sample, Origin)>>,
     mounts: BTreeMap<String, ([f64; 3], Origin)>,
@@ -43,7 +45,41 @@ pub fn load_paths<P: AsRef<Path>>(paths: &[P]) -> Result<Trial, LoadError> {
     loader.finish()
 }
 
+/// Counts the bytes a loader consumes, so a GUI can show how far a big file is.
+struct CountingReader<R> {
+    inner: R,
+    counter: Option<std::sync::Arc<std::sync::atomic::AtomicU64>>,
+}
+
+impl<R: std::io::Read> std::io::Read for CountingReader<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        self.inner.read(buf)
+    }
+}
+
+impl<R: std::io::BufRead> std::io::BufRead for CountingReader<R> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        self.inner.fill_buf()
+    }
+
+    fn consume(&mut self, amount: usize) {
+        if let Some(counter) = &self.counter {
+            counter.fetch_add(amount as u64, std::sync::atomic::Ordering::Relaxed);
+        }
+        self.inner.consume(amount);
+    }
+}
+
 impl TrialLoader {
+    /// A loader that adds the bytes it reads to `counter`.
+    #[must_use]
+    pub fn with_progress(counter: std::sync::Arc<std::sync::atomic::AtomicU64>) -> Self {
+        TrialLoader {
+            progress: Some(counter),
+            ..TrialLoader::default()
+        }
+    }
+
     /// Reads one file from disk.
     ///
     /// # Errors
@@ -82,6 +118,10 @@ impl TrialLoader {
         input: R,
     ) -> Result<(), LoadError> {
         let file_index = self.files.len();
+        let input = CountingReader {
+            inner: input,
+            counter: self.progress.clone(),
+        };
         let mut rows = CsvRows::new(name, input);
         let Some(header_row) = rows.next_row()? else {
             return Err(LoadError::at(name, 1, 1, "file is empty (no header row)"));
@@ -238,6 +278,7 @@ impl TrialLoader {
     /// The same (sensor, target, time) or the same attitude time appears twice.
     pub fn finish(self) -> Result<Trial, LoadError> {
         let TrialLoader {
+            progress: _,
             files,
             series: raw_series,
             mounts,
