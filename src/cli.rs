@@ -39,6 +39,18 @@ pub enum Command {
     Analyze(AnalyzeArgs),
     /// Write a simulated trial (tracks, sensors, attitude, truth.json) into a folder.
     Simulate(SimulateArgs),
+    /// Time loading, correction, analysis, one-window re-analysis and the order sweep.
+    Bench(BenchArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Input CSV files, as for `analyze`.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Repetitions of each step; the table shows the fastest.
+    #[arg(long, default_value_t = 3)]
+    pub repeat: usize,
 }
 
 #[derive(Debug, Args)]
@@ -77,9 +89,11 @@ pub struct AnalyzeArgs {
 
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// paper-set1, paper-set2 or ship-trial.
-    #[arg(value_parser = parse_scenario)]
-    pub scenario: Scenario,
+    /// paper-set1, paper-set2, ship-trial, or large (with --rows).
+    pub scenario: String,
+    /// Measurements to write for `large`.
+    #[arg(long, default_value_t = 1_000_000)]
+    pub rows: u64,
     /// Output folder (created if needed).
     #[arg(long)]
     pub out: PathBuf,
@@ -121,17 +135,142 @@ pub fn run(command: Command) -> ExitCode {
     match command {
         Command::Analyze(args) => run_analyze(&args),
         Command::Simulate(args) => run_simulate(&args),
+        Command::Bench(args) => run_bench(&args),
     }
 }
 
+/// The fastest of `repeat` runs of `f`, in seconds, and its last result.
+fn fastest<T>(repeat: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut best = f64::INFINITY;
+    let mut last = None;
+    for _ in 0..repeat.max(1) {
+        let start = std::time::Instant::now();
+        let value = f();
+        best = best.min(start.elapsed().as_secs_f64());
+        last = Some(value);
+    }
+    (best, last.expect("repeat is at least 1"))
+}
+
+fn run_bench(args: &BenchArgs) -> ExitCode {
+    let bytes: u64 = args
+        .files
+        .iter()
+        .map(|p| std::fs::metadata(p).map_or(0, |m| m.len()))
+        .sum();
+    let (load_s, loaded) = fastest(args.repeat, || load_paths(&args.files));
+    let trial = match loaded {
+        Ok(trial) => trial,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(EXIT_LOAD_ERROR);
+        }
+    };
+    let rows: usize = trial.series.iter().map(|s| s.samples.len()).sum::<usize>() + trial.attitude.len();
+    let (correct_s, corrected) = fastest(args.repeat, || correct_trial(trial.clone()));
+    let settings = Settings::default();
+    let (analyze_s, report) = fastest(args.repeat, || analyze(&corrected, &settings));
+    let report = match report {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("boresight: analysis error: {e}");
+            return ExitCode::from(EXIT_ANALYSIS_ERROR);
+        }
+    };
+    let middle = &report.windows[report.windows.len() / 2];
+    let (window_s, _) = fastest(args.repeat.max(20), || {
+        crate::analysis::analyze::analyze_window(
+            &corrected,
+            &report.reference,
+            &middle.window,
+            settings.order,
+        )
+    });
+    let (pool_s, _) = fastest(args.repeat, || {
+        Report::from_windows(
+            &corrected,
+            &report.reference,
+            &settings,
+            report.windows.clone(),
+            Vec::new(),
+        )
+    });
+    let (order_s, _) = fastest(args.repeat, || {
+        analyze(
+            &corrected,
+            &Settings {
+                order: 5,
+                ..settings.clone()
+            },
+        )
+    });
+    let (sweep_s, _) = fastest(1, || {
+        [3, 5, 7, 9].map(|order| {
+            analyze(
+                &corrected,
+                &Settings {
+                    order,
+                    ..settings.clone()
+                },
+            )
+            .is_ok()
+        })
+    });
+    let mb = bytes as f64 / 1e6;
+    println!("step,seconds,throughput");
+    println!(
+        "load ({mb:.1} MB, {rows} rows),{load_s:.4},{:.1} MB/s {:.2} M rows/s",
+        mb / load_s,
+        rows as f64 / load_s / 1e6
+    );
+    println!(
+        "position correction,{correct_s:.4},{:.2} M rows/s",
+        rows as f64 / correct_s / 1e6
+    );
+    println!(
+        "tiled analysis ({} windows),{analyze_s:.4},",
+        report.windows.len()
+    );
+    println!("change order 7 -> 5 (full re-analysis),{order_s:.4},");
+    println!("re-analyse one window,{window_s:.6},");
+    println!("re-pool all windows,{pool_s:.4},");
+    println!("order sweep 3/5/7/9,{sweep_s:.4},");
+    ExitCode::SUCCESS
+}
+
 fn run_simulate(args: &SimulateArgs) -> ExitCode {
-    let simulation = simulate(args.scenario, args.seed);
+    if args.scenario == "large" {
+        return match crate::analysis::simulate_large::write_large_trial(&args.out, args.rows, args.seed) {
+            Ok(paths) => {
+                eprintln!(
+                    "boresight: wrote {} files of scenario large ({} rows, seed {}) to {}",
+                    paths.len(),
+                    args.rows,
+                    args.seed,
+                    args.out.display()
+                );
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("boresight: cannot write into {}: {e}", args.out.display());
+                ExitCode::from(EXIT_WRITE_ERROR)
+            }
+        };
+    }
+    let scenario = match parse_scenario(&args.scenario) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("boresight: {e}, or large");
+            return ExitCode::from(2);
+        }
+    };
+    let simulation = simulate(scenario, args.seed);
     match simulation.write_to(&args.out) {
         Ok(paths) => {
             eprintln!(
                 "boresight: wrote {} files of scenario {} (seed {}) to {}",
                 paths.len(),
-                args.scenario.name(),
+                scenario.name(),
                 args.seed,
                 args.out.display()
             );

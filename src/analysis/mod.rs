@@ -10,6 +10,7 @@ pub mod io;
 pub mod report;
 pub mod residuals;
 pub mod simulate;
+pub mod simulate_large;
 pub mod stats;
 pub mod trial;
 pub mod window;
