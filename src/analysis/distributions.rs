@@ -35,8 +35,32 @@ fn students_t(dof: f64) -> Option<StudentsT> {
 }
 
 /// The Student t quantile t_{p, ν} for real ν > 0 (ν = ∞ gives the normal quantile).
+///
+/// Memoised per thread: a tiled analysis asks for the same few (p, ν) pairs in every
+/// window, and each costs several incomplete-beta evaluations.
 #[must_use]
 pub fn t_quantile(p: f64, dof: f64) -> f64 {
+    thread_local! {
+        static CACHE: std::cell::RefCell<std::collections::HashMap<(u64, u64), f64>> =
+            std::cell::RefCell::new(std::collections::HashMap::new());
+    }
+    let key = (p.to_bits(), dof.to_bits());
+    if let Some(hit) = CACHE.with(|c| c.borrow().get(&key).copied()) {
+        return hit;
+    }
+    let value = t_quantile_uncached(p, dof);
+    CACHE.with(|c| {
+        let mut cache = c.borrow_mut();
+        // Real-valued ν (Satterthwaite) rarely repeats: keep the cache bounded.
+        if cache.len() > 100_000 {
+            cache.clear();
+        }
+        cache.insert(key, value);
+    });
+    value
+}
+
+fn t_quantile_uncached(p: f64, dof: f64) -> f64 {
     if dof.is_infinite() {
         return normal_quantile(p);
     }

@@ -155,6 +155,19 @@ pub fn ks_test(sorted_z: &[f64]) -> KsTest {
     }
 }
 
+thread_local! {
+    /// Bin edges Φ⁻¹(j/k) for k = 0..=20 (empty below 4): the same in every window.
+    static EDGES: Vec<Vec<f64>> = (0..=20usize)
+        .map(|k| if k < 4 { Vec::new() } else { (1..k).map(|j| normal_quantile(j as f64 / k as f64)).collect() })
+        .collect();
+    /// χ²₀.₉₉(dof) for dof = 0..=17 (0 unused).
+    static CHI2_THRESHOLDS: Vec<f64> = (0..=17usize).map(|dof| if dof == 0 { f64::NAN } else { chi2_quantile(0.99, dof as f64) }).collect();
+}
+
+fn equiprobable_edges(k: usize) -> Vec<f64> {
+    EDGES.with(|e| e[k].clone())
+}
+
 /// SPEC §6: k = min(20, ⌊n/5⌋) equiprobable bins; `None` below n = 20.
 #[must_use]
 pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
@@ -163,7 +176,7 @@ pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
         return None;
     }
     let k = (n / 5).min(20);
-    let edges: Vec<f64> = (1..k).map(|j| normal_quantile(j as f64 / k as f64)).collect();
+    let edges = equiprobable_edges(k);
     let mut observed = vec![0usize; k];
     for &z in sorted_z {
         // A value equal to an edge falls in the upper bin.
@@ -175,7 +188,7 @@ pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
         .map(|&o| (o as f64 - expected).powi(2) / expected)
         .sum();
     let dof = k - 3;
-    let threshold = chi2_quantile(0.99, dof as f64);
+    let threshold = CHI2_THRESHOLDS.with(|t| t[dof]);
     Some(Chi2Test {
         statistic,
         dof,
