@@ -91,7 +91,9 @@ impl Flight {
             };
             let end = (t + length).min(start_s + duration);
             leg.start_s = t;
-            *legs.last_mut().expect("legs start non-empty") = leg;
+            if let Some(last) = legs.last_mut() {
+                *last = leg;
+            }
             let (position, heading) = Self::advance(&leg, speed, end - t);
             // Keep targets within radar cover: turn back towards the ship when far out.
             let distance = position[0].hypot(position[2]);
@@ -154,7 +156,6 @@ fn ship_attitude(t: f64) -> (f64, f64, f64) {
 pub fn write_large_trial(dir: &Path, rows: u64, seed: u64) -> std::io::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let total_rate: f64 = SENSORS.iter().map(|s| s.rate_hz).sum();
     let mut writers = Vec::new();
     let mut paths = Vec::new();
     for sensor in &SENSORS {
@@ -204,7 +205,6 @@ pub fn write_large_trial(dir: &Path, rows: u64, seed: u64) -> std::io::Result<Ve
             }
         }
         target += 1;
-        let _ = total_rate;
     }
     for w in &mut writers {
         w.flush()?;

@@ -12,6 +12,8 @@ pub mod sweep;
 
 use std::path::PathBuf;
 use std::sync::mpsc::Receiver;
+
+use image::ImageEncoder as _;
 use std::time::{Duration, Instant};
 
 use controls::{Action, ExportKind, ShotKind, SpanForm};
@@ -491,8 +493,6 @@ fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> std::io::Result
         .map_err(std::io::Error::other)?;
     write_atomically(path, |out| out.write_all(&encoded))
 }
-
-use image::ImageEncoder as _;
 
 /// Persisted settings key in eframe storage.
 const SETTINGS_KEY: &str = "boresight-settings";

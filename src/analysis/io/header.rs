@@ -103,7 +103,7 @@ struct Found {
 }
 
 impl Found {
-    fn find(&self, want: fn(Quantity) -> bool) -> Option<(usize, Quantity)> {
+    fn find(&self, want: impl Fn(Quantity) -> bool) -> Option<(usize, Quantity)> {
         self.quantities.iter().copied().find(|&(_, q)| want(q))
     }
 }
@@ -141,47 +141,46 @@ pub fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind,
         ("pitch_deg", found.find(|q| q == Quantity::Pitch).is_some()),
         ("roll_deg", found.find(|q| q == Quantity::Roll).is_some()),
     ];
-    let complete = |set: &[(&str, bool)]| set.iter().all(|&(_, ok)| ok);
 
-    let kind = if complete(&tracks) {
-        let (range_col, range_q) = range.expect("checked above");
-        let (az_col, az_q) = azimuth.expect("checked above");
-        let (el_col, el_q) = elevation.expect("checked above");
-        let Quantity::Range(range_unit) = range_q else {
-            unreachable!()
-        };
-        let Quantity::Azimuth(azimuth_unit) = az_q else {
-            unreachable!()
-        };
-        let Quantity::Elevation(elevation_unit) = el_q else {
-            unreachable!()
-        };
+    let find = |q: Quantity| column(found.find(|x| x == q));
+    let kind = if let (
+        Some(time),
+        Some((range, Quantity::Range(range_unit))),
+        Some((az, Quantity::Azimuth(azimuth_unit))),
+        Some((el, Quantity::Elevation(elevation_unit))),
+    ) = (column(time), range, azimuth, elevation)
+    {
         FileKind::Tracks(TracksColumns {
-            time: column(time).expect("checked above"),
-            range: range_col,
+            time,
+            range,
             range_unit,
-            azimuth: az_col,
+            azimuth: az,
             azimuth_unit,
-            elevation: el_col,
+            elevation: el,
             elevation_unit,
-            sensor: column(found.find(|q| q == Quantity::Sensor)),
-            target: column(found.find(|q| q == Quantity::Target)),
-            range_rate: column(found.find(|q| q == Quantity::RangeRate)),
+            sensor: find(Quantity::Sensor),
+            target: find(Quantity::Target),
+            range_rate: find(Quantity::RangeRate),
         })
-    } else if complete(&attitude) {
+    } else if let (Some(time), Some(heading), Some(pitch), Some(roll)) = (
+        column(time),
+        find(Quantity::Heading),
+        find(Quantity::Pitch),
+        find(Quantity::Roll),
+    ) {
         FileKind::Attitude(AttitudeColumns {
-            time: column(time).expect("checked above"),
-            heading: column(found.find(|q| q == Quantity::Heading)).expect("checked above"),
-            pitch: column(found.find(|q| q == Quantity::Pitch)).expect("checked above"),
-            roll: column(found.find(|q| q == Quantity::Roll)).expect("checked above"),
+            time,
+            heading,
+            pitch,
+            roll,
         })
-    } else if complete(&sensors) {
-        FileKind::Sensors(SensorsColumns {
-            sensor: column(found.find(|q| q == Quantity::Sensor)).expect("checked above"),
-            x: column(found.find(|q| q == Quantity::X)).expect("checked above"),
-            y: column(found.find(|q| q == Quantity::Y)).expect("checked above"),
-            z: column(found.find(|q| q == Quantity::Z)).expect("checked above"),
-        })
+    } else if let (Some(sensor), Some(x), Some(y), Some(z)) = (
+        find(Quantity::Sensor),
+        find(Quantity::X),
+        find(Quantity::Y),
+        find(Quantity::Z),
+    ) {
+        FileKind::Sensors(SensorsColumns { sensor, x, y, z })
     } else {
         let candidates = [
             ("tracks", &tracks),
