@@ -105,6 +105,19 @@ impl Workbench {
     /// Starts or collects the analysis for the current settings.
     pub fn refresh(&mut self) {
         self.session.poll();
+        // Inline and background loads report the same way, once.
+        match self.session.take_load_outcome() {
+            Some(Ok(files)) => self.notify(format!("Loaded {files} file(s)."), false),
+            Some(Err(error)) => {
+                let kept = if self.session.loaded.is_some() {
+                    " The trial already loaded stays."
+                } else {
+                    ""
+                };
+                self.notify(format!("Load failed: {error}.{kept}"), true);
+            }
+            None => {}
+        }
         if let Some(loaded) = &self.session.loaded {
             let sensors = loaded.corrected.trial.sensors();
             // A remembered reference that this trial lacks falls back to the default.
@@ -159,10 +172,7 @@ impl Workbench {
                     self.open_paths(paths);
                 }
             }
-            Action::LoadDemo => {
-                self.session.load_demo();
-                self.notify("Loaded the demo trial.", false);
-            }
+            Action::LoadDemo => self.session.load_demo(),
             Action::ClearTrial => {
                 self.session.clear();
                 self.notify("Trial cleared.", false);
@@ -195,18 +205,7 @@ impl Workbench {
 
     /// Opens paths the same way the dialog's answer does.
     pub fn open_paths(&mut self, paths: Vec<PathBuf>) {
-        let count = paths.len();
         self.session.open_files(paths);
-        if let Some(error) = &self.session.load_error {
-            let kept = if self.session.loaded.is_some() {
-                " The trial already loaded stays."
-            } else {
-                ""
-            };
-            self.notify(format!("Load failed: {error}.{kept}"), true);
-        } else if self.session.load_progress().is_none() {
-            self.notify(format!("Loaded {count} file(s)."), false);
-        }
         self.refresh();
     }
 

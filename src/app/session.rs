@@ -84,6 +84,8 @@ pub struct Session {
     pub load_warning: Option<String>,
     pending_load: Option<(Receiver<LoadOutcome>, LoadProgress, bool)>,
     pending_analysis: Option<(Receiver<Result<Report, String>>, Settings)>,
+    /// How the last load ended (files loaded, or the error), until the UI takes it.
+    load_outcome: Option<Result<usize, String>>,
 }
 
 impl Session {
@@ -153,6 +155,7 @@ impl Session {
     fn finish_load(&mut self, outcome: LoadOutcome, is_demo: bool) {
         match outcome {
             Ok((sources, corrected)) => {
+                self.load_outcome = Some(Ok(sources.len()));
                 self.load_warning = (corrected.outside_attitude > 0).then(|| {
                     format!(
                         "{} measurements lie outside the attitude series; the nearest attitude sample was used",
@@ -167,8 +170,16 @@ impl Session {
                 self.analysed = None;
                 self.report = None;
             }
-            Err(e) => self.load_error = Some(e.to_string()),
+            Err(e) => {
+                self.load_error = Some(e.to_string());
+                self.load_outcome = Some(Err(e.to_string()));
+            }
         }
+    }
+
+    /// How the last load ended, once: for a message in the UI.
+    pub fn take_load_outcome(&mut self) -> Option<Result<usize, String>> {
+        self.load_outcome.take()
     }
 
     /// Progress of a load under way, as a fraction.
@@ -197,6 +208,7 @@ impl Session {
                 Err(TryRecvError::Disconnected) => {
                     self.pending_load = None;
                     self.load_error = Some("loading stopped unexpectedly".into());
+                    self.load_outcome = Some(Err("loading stopped unexpectedly".into()));
                 }
                 Err(TryRecvError::Empty) => {}
             }
