@@ -239,38 +239,27 @@ fn run_bench(args: &BenchArgs) -> ExitCode {
 }
 
 fn run_simulate(args: &SimulateArgs) -> ExitCode {
-    if args.scenario == "large" {
-        return match crate::analysis::simulate_large::write_large_trial(&args.out, args.rows, args.seed) {
-            Ok(paths) => {
-                eprintln!(
-                    "boresight: wrote {} files of scenario large ({} rows, seed {}) to {}",
-                    paths.len(),
-                    args.rows,
-                    args.seed,
-                    args.out.display()
-                );
-                ExitCode::SUCCESS
-            }
+    let (written, what) = if args.scenario == "large" {
+        let written = crate::analysis::simulate_large::write_large_trial(&args.out, args.rows, args.seed);
+        (written, format!("large ({} rows)", args.rows))
+    } else {
+        let scenario = match parse_scenario(&args.scenario) {
+            Ok(s) => s,
             Err(e) => {
-                eprintln!("boresight: cannot write into {}: {e}", args.out.display());
-                ExitCode::from(EXIT_WRITE_ERROR)
+                eprintln!("boresight: {e}, or large");
+                return ExitCode::from(2);
             }
         };
-    }
-    let scenario = match parse_scenario(&args.scenario) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("boresight: {e}, or large");
-            return ExitCode::from(2);
-        }
+        (
+            simulate(scenario, args.seed).write_to(&args.out),
+            scenario.name().to_owned(),
+        )
     };
-    let simulation = simulate(scenario, args.seed);
-    match simulation.write_to(&args.out) {
+    match written {
         Ok(paths) => {
             eprintln!(
-                "boresight: wrote {} files of scenario {} (seed {}) to {}",
+                "boresight: wrote {} files of scenario {what} (seed {}) to {}",
                 paths.len(),
-                scenario.name(),
                 args.seed,
                 args.out.display()
             );
