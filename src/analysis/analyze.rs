@@ -1,5 +1,7 @@
 //! The pure analysis: corrected trial + settings -> report (SPEC §3–§6).
 
+use rayon::prelude::*;
+
 use crate::analysis::error::AnalysisError;
 use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::report::Report;
@@ -61,7 +63,7 @@ pub fn stats_against_reference(residuals: &[SensorResiduals]) -> Vec<SensorStats
         return Vec::new();
     };
     residuals
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(i, r)| SensorStats {
             sensor: r.sensor.clone(),
@@ -231,7 +233,7 @@ pub fn analyze(corrected: &CorrectedTrial, settings: &Settings) -> Result<Report
     let plan = plan_windows(corrected, &reference, settings)?;
     let windows = plan
         .windows
-        .iter()
+        .par_iter()
         .map(|w| analyze_window(corrected, &reference, w, settings.order))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Report::from_windows(
