@@ -1,0 +1,205 @@
+#!/usr/bin/env python3
+"""The SPEC.md §1-§7 analysis the way a competent engineer would write it with pandas,
+numpy and scipy: vectorised loading and position correction, one least-squares fit
+per window. Used as the performance peer (`boresight bench` is the Rust side); its
+results table matches `analyze.py` and Boresight on the simulated trials.
+Only valid input is handled.
+
+    python3 bench/peer/analyze_fast.py FILES... [--order L] [--window W] [--reference NAME]
+"""
+import argparse
+import csv
+import os
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+TAU = 2 * np.pi
+
+
+def load(paths):
+    tracks, mounts, attitude = [], {}, []
+    for path in paths:
+        df = pd.read_csv(path, comment="#", skipinitialspace=True, dtype={"sensor": str, "target": str})
+        df.columns = [c.strip().lower() for c in df.columns]
+        cols = set(df.columns)
+        if {"time_s", "heading_deg"} <= cols:
+            attitude.append(df[["time_s", "heading_deg", "pitch_deg", "roll_deg"]])
+        elif {"x_m", "y_m", "z_m"} <= cols and "time_s" not in cols:
+            for row in df.itertuples():
+                mounts[str(row.sensor)] = np.array([row.x_m, row.y_m, row.z_m], dtype=float)
+        else:
+            out = pd.DataFrame({"time_s": df["time_s"].astype(float)})
+            out["sensor"] = df["sensor"].astype(str) if "sensor" in cols else os.path.splitext(os.path.basename(path))[0]
+            out["target"] = df["target"].astype(str) if "target" in cols else "1"
+            out["r"] = df["range_m"] if "range_m" in cols else df["range_km"] * 1000.0
+            out["az"] = np.radians(df["azimuth_deg"]) if "azimuth_deg" in cols else df["azimuth_rad"]
+            out["el"] = np.radians(df["elevation_deg"]) if "elevation_deg" in cols else df["elevation_rad"]
+            tracks.append(out)
+    tracks = pd.concat(tracks, ignore_index=True).sort_values(["sensor", "target", "time_s"], kind="stable")
+    att = pd.concat(attitude).sort_values("time_s").to_numpy(float) if attitude else None
+    return tracks.reset_index(drop=True), mounts, att
+
+
+def correct(tracks, mounts, att):
+    """SPEC §2, vectorised per sensor."""
+    for sensor, v in mounts.items():
+        rows = (tracks["sensor"] == sensor).to_numpy()
+        if not rows.any():
+            continue
+        t = tracks.loc[rows, "time_s"].to_numpy()
+        if att is None:
+            h = p = b = np.zeros_like(t)
+        else:
+            heading = np.unwrap(att[:, 1], period=360.0)
+            h, p, b = (np.radians(np.interp(t, att[:, 0], col)) for col in (heading, att[:, 2], att[:, 3]))
+        cb, sb, cp, sp, ch, sh = np.cos(b), np.sin(b), np.cos(p), np.sin(p), np.cos(h), np.sin(h)
+        # Row vector v times B·P·H, expanded.
+        x = v[0] * cb + v[1] * sb
+        y1 = -v[0] * sb + v[1] * cb
+        y = y1 * cp + v[2] * sp
+        z1 = -y1 * sp + v[2] * cp
+        o = np.stack([x * ch + z1 * sh, y, -x * sh + z1 * ch], axis=1)
+        r, az, el = (tracks.loc[rows, c].to_numpy() for c in ("r", "az", "el"))
+        q = np.stack([r * np.cos(el) * np.sin(az), r * np.sin(el), r * np.cos(el) * np.cos(az)], axis=1) + o
+        tracks.loc[rows, "r"] = np.linalg.norm(q, axis=1)
+        tracks.loc[rows, "az"] = np.mod(np.arctan2(q[:, 0], q[:, 2]), TAU)
+        tracks.loc[rows, "el"] = np.arctan2(q[:, 1], np.hypot(q[:, 0], q[:, 2]))
+    return tracks
+
+
+def tiles(times, W, L):
+    steps = np.diff(times)
+    if len(steps) == 0:
+        return []
+    cuts = np.concatenate([[0], np.nonzero(steps > 5 * np.median(steps))[0] + 1, [len(times)]])
+    out = []
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        m = b - a
+        k = m // W
+        if k == 0:
+            if m >= L + 2:
+                out.append((a, b - 1))
+            continue
+        for j in range(k):
+            lo = a + j * W
+            hi = b - 1 if j == k - 1 else lo + W - 1
+            if hi - lo + 1 >= L + 2:
+                out.append((lo, hi))
+    return out
+
+
+def stats_row(x, ref):
+    n = len(x)
+    row = {"n": n}
+    if n < 2:
+        row["verdict"] = "reference" if ref is None else "undetermined"
+        return row
+    mean, sd = x.mean(), x.std(ddof=1)
+    se = sd / np.sqrt(n)
+    q = stats.t.ppf(0.975, n - 1)
+    row.update(bias=mean, precision=sd, std_error=se, ci95_low=mean - q * se, ci95_high=mean + q * se)
+    if sd > 0:
+        z = np.sort((x - mean) / sd)
+        cdf = stats.norm.cdf(z)
+        i = np.arange(1, n + 1)
+        d = max(np.max(i / n - cdf), np.max(cdf - (i - 1) / n))
+        row.update(ks_d=d, ks_threshold=1.36 / np.sqrt(n - 1), ks_pass=d <= 1.36 / np.sqrt(n - 1))
+        if n >= 20:
+            k = min(20, n // 5)
+            counts = np.bincount(np.searchsorted(stats.norm.ppf(np.arange(1, k) / k), z, side="right"), minlength=k)
+            chi2 = float(np.sum((counts - n / k) ** 2 / (n / k)))
+            thr = stats.chi2.ppf(0.99, k - 3)
+            row.update(chi2=chi2, chi2_dof=k - 3, chi2_threshold=thr, chi2_pass=chi2 < thr)
+    if ref is None:
+        row["verdict"] = "reference"
+        return row
+    n2, nu = len(ref), n + len(ref) - 2
+    var = ((n - 1) * sd**2 + (n2 - 1) * ref.std(ddof=1) ** 2) / nu * (1 / n + 1 / n2)
+    if var <= 0:
+        row["verdict"] = "undetermined"
+        return row
+    t = (mean - ref.mean()) / np.sqrt(var)
+    t1, t2 = stats.t.ppf(1 - 0.0005, nu), stats.t.ppf(1 - 0.005, nu)
+    row.update(t=t, t_dof=nu, t_crit_01=t2, t_crit_001=t1, p_value=2 * stats.t.sf(abs(t), nu))
+    row["verdict"] = "biased" if abs(t) > t1 else ("unbiased" if abs(t) <= t2 else "undetermined")
+    return row
+
+
+def analyze(paths, reference=None, L=7, W=40):
+    tracks, mounts, att = load(paths)
+    tracks = correct(tracks, mounts, att)
+    counts = tracks.groupby("sensor").size()
+    sensors = sorted(counts.index, key=lambda s: s.encode())
+    if reference is None:
+        best = counts.max()
+        reference = min((s for s in sensors if counts[s] == best), key=lambda s: s.encode())
+    order = [reference] + [s for s in sensors if s != reference]
+    series = {key: g[["time_s", "r", "az", "el"]].to_numpy() for key, g in tracks.groupby(["sensor", "target"], sort=False)}
+    pooled = {s: [[], [], []] for s in order}
+    for target in sorted({t for s, t in series if s == reference}, key=lambda t: t.encode()):
+        ref = series[(reference, target)]
+        others = [(s, series[(s, target)]) for s in order if (s, target) in series]
+        for a, b in tiles(ref[:, 0], W, L):
+            w = ref[a : b + 1]
+            t0, t1 = w[0, 0], w[-1, 0]
+            tc, h = (t0 + t1) / 2, (t1 - t0) / 2
+            A = np.vander((w[:, 0] - tc) / h, L + 1, increasing=True)
+            G = np.linalg.cholesky(A.T @ A)
+            az = np.unwrap(w[:, 2])
+            Y = np.stack([w[:, 1], az, w[:, 3]], axis=1)
+            C = np.linalg.solve(G.T, np.linalg.solve(G, A.T @ Y))
+            for s, m in others:
+                lo, hi = np.searchsorted(m[:, 0], [t0, t1], side="left")[0], np.searchsorted(m[:, 0], t1, side="right")
+                if hi <= lo:
+                    continue
+                c = m[lo:hi]
+                fit = np.vander((c[:, 0] - tc) / h, L + 1, increasing=True) @ C
+                dz = c[:, 2] - fit[:, 1]
+                pooled[s][0].append(c[:, 1] - fit[:, 0])
+                pooled[s][1].append(np.degrees(dz - TAU * np.round(dz / TAU)))
+                pooled[s][2].append(np.degrees(c[:, 3] - fit[:, 2]))
+    rows = []
+    refres = [np.concatenate(p) for p in pooled[reference]]
+    for s in order:
+        if not pooled[s][0]:
+            continue
+        for p, (name, unit) in enumerate([("range", "m"), ("azimuth", "deg"), ("elevation", "deg")]):
+            row = stats_row(np.concatenate(pooled[s][p]), None if s == reference else refres[p])
+            row.update(sensor=s, parameter=name, unit=unit)
+            rows.append(row)
+    return rows
+
+
+COLUMNS = "sensor,parameter,unit,n,bias,precision,std_error,ci95_low,ci95_high,ks_d,ks_threshold,ks_pass,chi2,chi2_dof,chi2_threshold,chi2_pass,t,t_dof,t_crit_01,t_crit_001,p_value,verdict".split(",")
+
+
+def fmt(v):
+    if v is None:
+        return ""
+    if isinstance(v, (bool, np.bool_)):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, str):
+        return v
+    return repr(float(v))
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("files", nargs="+")
+    parser.add_argument("--reference")
+    parser.add_argument("--order", type=int, default=7)
+    parser.add_argument("--window", type=int, default=40)
+    args = parser.parse_args()
+    start = time.perf_counter()
+    rows = analyze(args.files, args.reference, args.order, args.window)
+    out = csv.writer(sys.stdout, lineterminator="\n")
+    out.writerow(COLUMNS)
+    for row in rows:
+        out.writerow([fmt(row.get(c)) for c in COLUMNS])
+    print(f"analyze_fast: {time.perf_counter() - start:.2f} s after start-up", file=sys.stderr)
