@@ -60,9 +60,37 @@ pub fn t_quantile(p: f64, dof: f64) -> f64 {
     value
 }
 
+/// From here on the t quantile comes from its asymptotic expansion in ν: statrs'
+/// incomplete beta loses accuracy there (1.4e-9 relative at ν = 1e7, against scipy).
+const LARGE_DOF: f64 = 1e4;
+
+/// Cornish–Fisher expansion of the t quantile in the normal quantile z (Abramowitz &
+/// Stegun 26.7.5), to 1/ν⁴; for ν ≥ 1e4 and moderate z the next term is below 1e-16.
+fn t_from_normal(z: f64, nu: f64) -> f64 {
+    let z2 = z * z;
+    let g1 = z * (z2 + 1.0) / 4.0;
+    let g2 = z * ((5.0 * z2 + 16.0) * z2 + 3.0) / 96.0;
+    let g3 = z * (((3.0 * z2 + 19.0) * z2 + 17.0) * z2 - 15.0) / 384.0;
+    let g4 = z * ((((79.0 * z2 + 776.0) * z2 + 1482.0) * z2 - 1920.0) * z2 - 945.0) / 92_160.0;
+    z + (g1 + (g2 + (g3 + g4 / nu) / nu) / nu) / nu
+}
+
+/// d t / d z of [`t_from_normal`].
+fn t_from_normal_slope(z: f64, nu: f64) -> f64 {
+    let z2 = z * z;
+    let d1 = (3.0 * z2 + 1.0) / 4.0;
+    let d2 = ((25.0 * z2 + 48.0) * z2 + 3.0) / 96.0;
+    let d3 = (((21.0 * z2 + 95.0) * z2 + 51.0) * z2 - 15.0) / 384.0;
+    let d4 = ((((711.0 * z2 + 5432.0) * z2 + 7410.0) * z2 - 5760.0) * z2 - 945.0) / 92_160.0;
+    1.0 + (d1 + (d2 + (d3 + d4 / nu) / nu) / nu) / nu
+}
+
 fn t_quantile_uncached(p: f64, dof: f64) -> f64 {
     if dof.is_infinite() {
         return normal_quantile(p);
+    }
+    if dof >= LARGE_DOF {
+        return t_from_normal(normal_quantile(p), dof);
     }
     let Some(t) = students_t(dof) else {
         return f64::NAN;
@@ -76,6 +104,20 @@ fn t_quantile_uncached(p: f64, dof: f64) -> f64 {
 pub fn t_two_sided_p(t_stat: f64, dof: f64) -> f64 {
     if dof.is_infinite() {
         return 2.0 * normal_sf(t_stat.abs());
+    }
+    let t = t_stat.abs();
+    // The expansion converges while z²/ν is small; beyond, the p-value is far below
+    // anything a verdict depends on, and statrs' tail is used.
+    if dof >= LARGE_DOF && t * t <= dof / 100.0 {
+        let mut z = t;
+        for _ in 0..8 {
+            let step = (t_from_normal(z, dof) - t) / t_from_normal_slope(z, dof);
+            z -= step;
+            if step.abs() <= 1e-16 * z.abs().max(1.0) {
+                break;
+            }
+        }
+        return 2.0 * normal_sf(z);
     }
     students_t(dof).map_or(f64::NAN, |t| 2.0 * t.sf(t_stat.abs()))
 }
@@ -141,6 +183,76 @@ mod tests {
                 rel(got, expected) < 1e-11,
                 "t.ppf({q}, {df}) = {got}, scipy {expected}"
             );
+        }
+    }
+
+    #[test]
+    fn t_quantiles_and_p_values_stay_accurate_at_huge_degrees_of_freedom() {
+        // scipy.stats.t.ppf(q, df) for q = 0.9995, 0.995, 0.975, then
+        // 2 * scipy.stats.t.sf(3.0, df) and 2 * scipy.stats.t.sf(12.0, df).
+        // Pooled tests over a million residuals reach such ν.
+        let cases = [
+            (
+                1e4,
+                [
+                    3.291_499_965_941_635_5,
+                    2.576_321_046_668_528_2,
+                    1.960_201_239_890_626,
+                ],
+                [0.002_706_448_189_997_666, 5.979_779_607_811_25e-33],
+            ),
+            (
+                1e5,
+                [
+                    3.290_624_031_411_913_7,
+                    2.575_878_469_908_375,
+                    1.959_987_707_534_609_5,
+                ],
+                [0.002_700_460_884_064_723_4, 3.744_505_811_956_419e-33],
+            ),
+            (
+                906_284.0,
+                [
+                    3.290_537_467_375_488_6,
+                    2.575_834_728_512_098_6,
+                    1.959_966_602_123_884_8,
+                ],
+                [0.002_699_869_415_770_696, 3.573_626_408_370_204_6e-33],
+            ),
+            (
+                1e7,
+                [
+                    3.290_527_704_465_253_2,
+                    2.575_829_795_203_748_8,
+                    1.959_964_221_767_205,
+                ],
+                [0.002_699_802_711_037_163_5, 3.554_832_050_934_646e-33],
+            ),
+            (
+                1e8,
+                [
+                    3.290_526_828_789_235,
+                    2.575_829_352_714_377_4,
+                    1.959_964_008_262_766_3,
+                ],
+                [0.002_699_796_728_037_493_5, 3.553_150_964_269_021e-33],
+            ),
+        ];
+        for (df, quantiles, p_values) in cases {
+            for (q, expected) in [0.9995, 0.995, 0.975].into_iter().zip(quantiles) {
+                let got = t_quantile_uncached(q, df);
+                assert!(
+                    rel(got, expected) < 1e-12,
+                    "t.ppf({q}, {df}) = {got}, scipy {expected}"
+                );
+            }
+            for (t, expected) in [3.0, 12.0].into_iter().zip(p_values) {
+                let got = t_two_sided_p(t, df);
+                assert!(
+                    rel(got, expected) < 1e-10,
+                    "p({t}, {df}) = {got}, scipy {expected}"
+                );
+            }
         }
     }
 
