@@ -2,11 +2,34 @@
 
 use crate::analysis::error::LoadError;
 
-/// One non-comment, non-blank record with its 1-based physical line.
-#[derive(Debug)]
+/// One non-comment, non-blank record with its 1-based physical line. The fields
+/// live in one reused buffer: no allocation per field or per row.
+#[derive(Debug, Default)]
 pub struct Row {
     pub line: u64,
-    pub fields: Vec<String>,
+    text: String,
+    ends: Vec<usize>,
+}
+
+impl Row {
+    /// Number of fields.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.ends.len()
+    }
+
+    /// Field `index` (trimmed, unquoted).
+    #[must_use]
+    pub fn field(&self, index: usize) -> &str {
+        let start = if index == 0 { 0 } else { self.ends[index - 1] };
+        &self.text[start..self.ends[index]]
+    }
+
+    /// All fields, for the header.
+    #[must_use]
+    pub fn fields(&self) -> Vec<&str> {
+        (0..self.len()).map(|i| self.field(i)).collect()
+    }
 }
 
 /// The longest physical line accepted, in bytes; longer is an error, not a memory blow-up.
@@ -29,6 +52,7 @@ pub struct CsvRows<'a, R> {
     parser: csv_core::Reader,
     output: Vec<u8>,
     ends: Vec<usize>,
+    row: Row,
 }
 
 const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
@@ -43,6 +67,7 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
             parser: csv_core::Reader::new(),
             output: Vec::new(),
             ends: vec![0; MAX_COLUMNS + 1],
+            row: Row::default(),
         }
     }
 
@@ -79,7 +104,7 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
     }
 
     /// The next row, or `None` at the end of the file.
-    pub fn next_row(&mut self) -> Result<Option<Row>, LoadError> {
+    pub fn next_row(&mut self) -> Result<Option<&Row>, LoadError> {
         loop {
             if !self.read_line()? {
                 return Ok(None);
@@ -94,11 +119,12 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
             if self.line.first() == Some(&b'#') || self.line.trim_ascii().is_empty() {
                 continue;
             }
-            return self.parse_line().map(Some);
+            self.parse_line()?;
+            return Ok(Some(&self.row));
         }
     }
 
-    fn parse_line(&mut self) -> Result<Row, LoadError> {
+    fn parse_line(&mut self) -> Result<(), LoadError> {
         let line = self.line_number;
         // The terminator completes the record; without it csv_core waits for more input.
         self.line.push(b'\n');
@@ -127,16 +153,19 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
                 ));
             }
         }
-        let mut fields = Vec::with_capacity(field_count);
+        self.row.line = line;
+        self.row.text.clear();
+        self.row.ends.clear();
         let mut start = 0;
         for (index, &end) in self.ends[..field_count].iter().enumerate() {
             let raw = self.output[start..end].trim_ascii();
             start = end;
             let text = std::str::from_utf8(raw)
                 .map_err(|_| LoadError::at(self.file, line, index + 1, "field is not valid UTF-8"))?;
-            fields.push(text.to_owned());
+            self.row.text.push_str(text);
+            self.row.ends.push(self.row.text.len());
         }
-        Ok(Row { line, fields })
+        Ok(())
     }
 }
 
@@ -194,7 +223,7 @@ impl RowReader<'_> {
     /// Errors when the row has more fields than the header, or fewer.
     pub fn check_width(&self) -> Result<(), LoadError> {
         let width = self.header.len();
-        let got = self.row.fields.len();
+        let got = self.row.len();
         if got > width {
             return Err(LoadError::at(
                 self.file,
@@ -223,7 +252,7 @@ impl RowReader<'_> {
 
     /// A required text field: must be non-empty.
     pub fn text(&self, index: usize) -> Result<&str, LoadError> {
-        let value = self.row.fields[index].as_str();
+        let value = self.row.field(index);
         if value.is_empty() {
             return Err(self.error(index, format!("column `{}` is empty", self.header[index])));
         }
@@ -232,7 +261,7 @@ impl RowReader<'_> {
 
     /// An optional number: `None` for an empty field.
     pub fn optional_number(&self, index: usize) -> Result<Option<f64>, LoadError> {
-        let value = self.row.fields[index].as_str();
+        let value = self.row.field(index);
         if value.is_empty() {
             return Ok(None);
         }
@@ -275,7 +304,8 @@ impl RowReader<'_> {
             index,
             format!(
                 "column `{}`: `{}` {what}",
-                self.header[index], self.row.fields[index]
+                self.header[index],
+                self.row.field(index)
             ),
         )
     }
@@ -310,7 +340,10 @@ mod tests {
         let mut rows = CsvRows::new("f.csv", text.as_bytes());
         let mut seen = Vec::new();
         while let Some(row) = rows.next_row().unwrap() {
-            seen.push((row.line, row.fields));
+            seen.push((
+                row.line,
+                row.fields().iter().map(|f| (*f).to_owned()).collect::<Vec<_>>(),
+            ));
         }
         assert_eq!(
             seen,
@@ -326,7 +359,7 @@ mod tests {
     fn quoted_fields_are_unquoted_and_trimmed() {
         let mut rows = CsvRows::new("f.csv", &b"a,\"b,c\" , d\n"[..]);
         let row = rows.next_row().unwrap().unwrap();
-        assert_eq!(row.fields, vec!["a", "b,c", "d"]);
+        assert_eq!(row.fields(), vec!["a", "b,c", "d"]);
     }
 
     #[test]

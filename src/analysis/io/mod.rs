@@ -126,14 +126,19 @@ impl TrialLoader {
         let Some(header_row) = rows.next_row()? else {
             return Err(LoadError::at(name, 1, 1, "file is empty (no header row)"));
         };
-        let header: Vec<String> = header_row.fields.iter().map(|f| f.to_ascii_lowercase()).collect();
-        let kind = header::detect_kind(name, header_row.line, &header)?;
+        let header: Vec<String> = header_row
+            .fields()
+            .iter()
+            .map(|f| f.to_ascii_lowercase())
+            .collect();
+        let header_line = header_row.line;
+        let kind = header::detect_kind(name, header_line, &header)?;
         let mut data_rows = 0usize;
         while let Some(row) = rows.next_row()? {
             data_rows += 1;
             let reader = RowReader {
                 file: name,
-                row: &row,
+                row,
                 header: &header,
             };
             reader.check_width()?;
@@ -146,7 +151,7 @@ impl TrialLoader {
         if data_rows == 0 {
             return Err(LoadError::at(
                 name,
-                header_row.line,
+                header_line,
                 1,
                 "file has a header but no data rows",
             ));
