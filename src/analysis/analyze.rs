@@ -62,15 +62,22 @@ pub fn stats_against_reference(residuals: &[SensorResiduals]) -> Vec<SensorStats
     let Some(reference) = residuals.first() else {
         return Vec::new();
     };
+    // One task per (sensor, parameter): the reference's series dominate, so splitting
+    // by sensor alone would leave one core with most of the sorting.
+    let stats: Vec<ParamStats> = (0..residuals.len() * 3)
+        .into_par_iter()
+        .map(|task| {
+            let (i, p) = (task / 3, Parameter::ALL[task % 3]);
+            let against = (i > 0).then(|| reference.values(p));
+            param_stats(residuals[i].values(p), against)
+        })
+        .collect();
     residuals
-        .par_iter()
-        .enumerate()
-        .map(|(i, r)| SensorStats {
+        .iter()
+        .zip(stats.chunks_exact(3))
+        .map(|(r, chunk)| SensorStats {
             sensor: r.sensor.clone(),
-            params: Parameter::ALL.map(|p| {
-                let against = (i > 0).then(|| reference.values(p));
-                param_stats(r.values(p), against)
-            }),
+            params: [chunk[0].clone(), chunk[1].clone(), chunk[2].clone()],
         })
         .collect()
 }
