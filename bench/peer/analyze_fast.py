@@ -3,7 +3,7 @@
 numpy and scipy: vectorised loading and position correction, one least-squares fit
 per window. Used as the performance peer (`boresight bench` is the Rust side); its
 results table matches `analyze.py` and Boresight on the simulated trials.
-Only valid input is handled.
+Only valid input is handled. Statistics and table format come from analyze.py.
 
     python3 bench/peer/analyze_fast.py FILES... [--order L] [--window W] [--reference NAME]
 """
@@ -15,7 +15,11 @@ import time
 
 import numpy as np
 import pandas as pd
-from scipy import stats
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# The statistics and the table format are the row-by-row cross-check's (already
+# vectorised); only loading, correction and the fits differ.
+from analyze import COLUMNS, fmt, param_stats  # noqa: E402
 
 TAU = 2 * np.pi
 
@@ -92,43 +96,6 @@ def tiles(times, W, L):
     return out
 
 
-def stats_row(x, ref):
-    n = len(x)
-    row = {"n": n}
-    if n < 2:
-        row["verdict"] = "reference" if ref is None else "undetermined"
-        return row
-    mean, sd = x.mean(), x.std(ddof=1)
-    se = sd / np.sqrt(n)
-    q = stats.t.ppf(0.975, n - 1)
-    row.update(bias=mean, precision=sd, std_error=se, ci95_low=mean - q * se, ci95_high=mean + q * se)
-    if sd > 0:
-        z = np.sort((x - mean) / sd)
-        cdf = stats.norm.cdf(z)
-        i = np.arange(1, n + 1)
-        d = max(np.max(i / n - cdf), np.max(cdf - (i - 1) / n))
-        row.update(ks_d=d, ks_threshold=1.36 / np.sqrt(n - 1), ks_pass=d <= 1.36 / np.sqrt(n - 1))
-        if n >= 20:
-            k = min(20, n // 5)
-            counts = np.bincount(np.searchsorted(stats.norm.ppf(np.arange(1, k) / k), z, side="right"), minlength=k)
-            chi2 = float(np.sum((counts - n / k) ** 2 / (n / k)))
-            thr = stats.chi2.ppf(0.99, k - 3)
-            row.update(chi2=chi2, chi2_dof=k - 3, chi2_threshold=thr, chi2_pass=chi2 < thr)
-    if ref is None:
-        row["verdict"] = "reference"
-        return row
-    n2, nu = len(ref), n + len(ref) - 2
-    var = ((n - 1) * sd**2 + (n2 - 1) * ref.std(ddof=1) ** 2) / nu * (1 / n + 1 / n2)
-    if var <= 0:
-        row["verdict"] = "undetermined"
-        return row
-    t = (mean - ref.mean()) / np.sqrt(var)
-    t1, t2 = stats.t.ppf(1 - 0.0005, nu), stats.t.ppf(1 - 0.005, nu)
-    row.update(t=t, t_dof=nu, t_crit_01=t2, t_crit_001=t1, p_value=2 * stats.t.sf(abs(t), nu))
-    row["verdict"] = "biased" if abs(t) > t1 else ("unbiased" if abs(t) <= t2 else "undetermined")
-    return row
-
-
 def analyze(paths, reference=None, L=7, W=40):
     tracks, mounts, att = load(paths)
     tracks = correct(tracks, mounts, att)
@@ -168,25 +135,10 @@ def analyze(paths, reference=None, L=7, W=40):
         if not pooled[s][0]:
             continue
         for p, (name, unit) in enumerate([("range", "m"), ("azimuth", "deg"), ("elevation", "deg")]):
-            row = stats_row(np.concatenate(pooled[s][p]), None if s == reference else refres[p])
+            row = param_stats(np.concatenate(pooled[s][p]), None if s == reference else refres[p])
             row.update(sensor=s, parameter=name, unit=unit)
             rows.append(row)
     return rows
-
-
-COLUMNS = "sensor,parameter,unit,n,bias,precision,std_error,ci95_low,ci95_high,ks_d,ks_threshold,ks_pass,chi2,chi2_dof,chi2_threshold,chi2_pass,t,t_dof,t_crit_01,t_crit_001,p_value,verdict".split(",")
-
-
-def fmt(v):
-    if v is None:
-        return ""
-    if isinstance(v, (bool, np.bool_)):
-        return "true" if v else "false"
-    if isinstance(v, (int, np.integer)):
-        return str(int(v))
-    if isinstance(v, str):
-        return v
-    return repr(float(v))
 
 
 if __name__ == "__main__":
