@@ -279,3 +279,32 @@ fn analysis_errors_exit_3() {
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(stderr(&out).contains("windows: 2 used"), "{}", stderr(&out));
 }
+
+#[test]
+fn a_failed_export_exits_4_and_leaves_existing_files_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = simulate("paper-set1", dir.path());
+    let out_dir = tempfile::tempdir().unwrap();
+    let existing = out_dir.path().join("results.csv");
+    std::fs::write(&existing, "keep me").unwrap();
+    let missing_folder = out_dir.path().join("no/such/folder/residuals.csv");
+    let (results, residuals) = (
+        existing.display().to_string(),
+        missing_folder.display().to_string(),
+    );
+    let mut args = vec!["analyze", "--residuals", &residuals, "--results", &results];
+    args.extend(files.iter().map(String::as_str));
+    let out = boresight(&args);
+    assert_eq!(out.status.code(), Some(4), "{}", stderr(&out));
+    assert!(stderr(&out).contains("cannot write"), "{}", stderr(&out));
+    assert_eq!(
+        std::fs::read_to_string(&existing).unwrap(),
+        "keep me",
+        "nothing written after the failure"
+    );
+    assert_eq!(
+        std::fs::read_dir(out_dir.path()).unwrap().count(),
+        1,
+        "no temporary file left"
+    );
+}
