@@ -7,7 +7,6 @@ use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::report::Report;
 use crate::analysis::residuals::{Parameter, SensorResiduals, WindowFit, residuals_in_window};
 use crate::analysis::stats::{ParamStats, param_stats};
-use crate::analysis::trial::Series;
 use crate::analysis::window::{ManualSpan, Window, WindowPlan, manual_window, number_windows, tile_series};
 
 /// How reference windows are chosen (SPEC §3).
@@ -124,13 +123,6 @@ pub fn choose_reference(corrected: &CorrectedTrial, settings: &Settings) -> Resu
     }
 }
 
-fn corrected_series<'a>(corrected: &'a CorrectedTrial, sensor: &str, target: &str) -> Option<&'a Series> {
-    corrected
-        .series
-        .iter()
-        .find(|s| s.sensor == sensor && s.target == target)
-}
-
 fn check_settings(settings: &Settings) -> Result<(), AnalysisError> {
     if settings.window_len == 0 {
         return Err(AnalysisError::InvalidSetting(
@@ -167,7 +159,7 @@ pub fn plan_windows(
         }
         WindowMode::Manual(spans) => {
             for span in spans {
-                let series = corrected_series(corrected, reference, &span.target).ok_or_else(|| {
+                let series = corrected.series_of(reference, &span.target).ok_or_else(|| {
                     AnalysisError::UnknownTarget {
                         reference: reference.to_owned(),
                         target: span.target.clone(),
@@ -212,12 +204,14 @@ pub fn analyze_window(
         target: window.target.clone(),
         parameter: "range, azimuth and elevation",
     };
-    let reference_series = corrected_series(corrected, reference, &window.target).ok_or_else(fit_failed)?;
+    let reference_series = corrected
+        .series_of(reference, &window.target)
+        .ok_or_else(fit_failed)?;
     let fit = WindowFit::new(reference_series, window, order).ok_or_else(fit_failed)?;
     let sensors = corrected.trial.sensors();
     let residuals: Vec<SensorResiduals> = reference_first(reference, &sensors)
         .into_iter()
-        .filter_map(|sensor| corrected_series(corrected, sensor, &window.target))
+        .filter_map(|sensor| corrected.series_of(sensor, &window.target))
         .map(|series| residuals_in_window(series, window, &fit))
         .filter(|r| !r.is_empty())
         .collect();

@@ -160,6 +160,16 @@ pub struct CorrectedTrial {
     pub outside_attitude: usize,
 }
 
+impl CorrectedTrial {
+    /// The corrected series of one sensor and target.
+    #[must_use]
+    pub fn series_of(&self, sensor: &str, target: &str) -> Option<&Series> {
+        self.series
+            .iter()
+            .find(|s| s.sensor == sensor && s.target == target)
+    }
+}
+
 /// SPEC §2: converts each mounted sensor's measurements to the ship's reference
 /// point. Computed once per load; analyses reuse it.
 #[must_use]

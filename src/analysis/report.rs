@@ -8,9 +8,23 @@ use crate::analysis::residuals::{Parameter, SensorResiduals};
 use crate::analysis::stats::ParamStats;
 use crate::analysis::window::SkippedWindow;
 
-fn sorted(mut names: Vec<&str>) -> Vec<&str> {
-    names.sort_unstable();
-    names
+/// Each named sensor's residuals pooled over `windows`, in the given order; the names
+/// no window covers come back separately.
+fn pool_by_sensor(windows: &[&WindowAnalysis], sensors: &[&str]) -> (Vec<SensorResiduals>, Vec<String>) {
+    let mut pooled = Vec::new();
+    let mut uncovered = Vec::new();
+    for &sensor in sensors {
+        let parts: Vec<&SensorResiduals> = windows
+            .iter()
+            .flat_map(|w| w.residuals.iter().filter(|r| r.sensor == sensor))
+            .collect();
+        if parts.is_empty() {
+            uncovered.push(sensor.to_owned());
+        } else {
+            pooled.push(SensorResiduals::pooled(sensor, parts));
+        }
+    }
+    (pooled, uncovered)
 }
 
 /// Whether the reference fit is sound (SPEC §6), and if not, why.
@@ -81,19 +95,8 @@ impl Report {
         skipped: Vec<SkippedWindow>,
     ) -> Self {
         let all_sensors = corrected.trial.sensors();
-        let mut pooled = Vec::new();
-        let mut uncovered = Vec::new();
-        for sensor in reference_first(reference, &all_sensors) {
-            let parts: Vec<&SensorResiduals> = windows
-                .iter()
-                .flat_map(|w| w.residuals.iter().filter(|r| r.sensor == sensor))
-                .collect();
-            if parts.is_empty() {
-                uncovered.push(sensor.to_owned());
-            } else {
-                pooled.push(SensorResiduals::pooled(sensor, parts));
-            }
-        }
+        let all_windows: Vec<&WindowAnalysis> = windows.iter().collect();
+        let (pooled, uncovered) = pool_by_sensor(&all_windows, &reference_first(reference, &all_sensors));
         let sensors = stats_against_reference(&pooled);
         let validity = sensors.first().map_or(
             FitValidity {
@@ -117,6 +120,8 @@ impl Report {
     /// Statistics pooled per target (like the paper's Tables 1–2), targets in byte order.
     #[must_use]
     pub fn by_target(&self) -> Vec<(String, Vec<SensorStats>)> {
+        // Every sensor covered for a target is among the pooled sensors, in their order.
+        let names: Vec<&str> = self.sensors.iter().map(|s| s.sensor.as_str()).collect();
         let mut targets: Vec<&str> = self.windows.iter().map(|w| w.window.target.as_str()).collect();
         targets.dedup(); // windows are ordered by target
         targets
@@ -127,28 +132,7 @@ impl Report {
                     .iter()
                     .filter(|w| w.window.target == target)
                     .collect();
-                let mut sensors: Vec<&str> = Vec::new();
-                for w in &windows {
-                    for r in &w.residuals {
-                        if !sensors.contains(&r.sensor.as_str()) {
-                            sensors.push(&r.sensor);
-                        }
-                    }
-                }
-                let rest: Vec<&str> = sensors.iter().copied().filter(|s| *s != self.reference).collect();
-                let mut ordered = vec![self.reference.as_str()];
-                ordered.extend(sorted(rest));
-                let pooled: Vec<SensorResiduals> = ordered
-                    .into_iter()
-                    .map(|sensor| {
-                        SensorResiduals::pooled(
-                            sensor,
-                            windows
-                                .iter()
-                                .flat_map(|w| w.residuals.iter().filter(move |r| r.sensor == sensor)),
-                        )
-                    })
-                    .collect();
+                let (pooled, _) = pool_by_sensor(&windows, &names);
                 (target.to_owned(), stats_against_reference(&pooled))
             })
             .collect()

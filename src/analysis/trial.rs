@@ -84,14 +84,6 @@ impl Trial {
             .sum()
     }
 
-    /// The series of one sensor and target.
-    #[must_use]
-    pub fn series_of(&self, sensor: &str, target: &str) -> Option<&Series> {
-        self.series
-            .iter()
-            .find(|s| s.sensor == sensor && s.target == target)
-    }
-
     /// SPEC §3: the sensor with the most measurements, ties broken by name order.
     #[must_use]
     pub fn default_reference(&self) -> Option<&str> {

@@ -268,10 +268,7 @@ pub fn tracks_ui(
                     .windows
                     .iter()
                     .find(|w| w.window.number == number && keep(&w.window.target))
-                && let Some(series) = corrected
-                    .series
-                    .iter()
-                    .find(|s| s.sensor == report.reference && s.target == w.window.target)
+                && let Some(series) = corrected.series_of(&report.reference, &w.window.target)
             {
                 let pts: Vec<[f64; 2]> = series.samples[w.window.first..=w.window.last]
                     .iter()
