@@ -243,7 +243,7 @@ impl TrialLoader {
                 origin.column,
                 format!(
                     "sensor `{sensor}` is given twice in sensors files (first at {})",
-                    self.describe(*first, reader.file)
+                    describe(&self.files, *first, reader.file)
                 ),
             ));
         }
@@ -270,11 +270,6 @@ impl TrialLoader {
         };
         self.attitude.push((sample, origin));
         Ok(())
-    }
-
-    /// `file:line:column` of an origin; `current` names the file being read (not yet in `files`).
-    fn describe(&self, origin: Origin, current: &str) -> String {
-        describe(&self.files, origin, current)
     }
 
     /// Sorts, checks duplicates across files and returns the trial.
@@ -335,6 +330,7 @@ impl TrialLoader {
     }
 }
 
+/// `file:line:column` of an origin; `current` names the file being read (not yet in `files`).
 fn describe(files: &[String], origin: Origin, current: &str) -> String {
     let file = files.get(origin.file).map_or(current, String::as_str);
     format!("{file}:{}:{}", origin.line, origin.column)
