@@ -13,7 +13,8 @@ use crate::analysis::io::load_paths;
 use crate::analysis::residuals::Parameter;
 use crate::analysis::simulate::{Scenario, simulate};
 use crate::analysis::window::ManualSpan;
-use crate::analysis::{Report, Settings, WindowMode, analyze, correct_trial};
+use crate::analysis::analyze::reanalyze;
+use crate::analysis::{CorrectedTrial, Report, Settings, WindowMode, analyze, correct_trial};
 
 /// Exit status for a file that cannot be loaded.
 pub const EXIT_LOAD_ERROR: u8 = 2;
@@ -204,6 +205,7 @@ fn run_bench(args: &BenchArgs) -> ExitCode {
             },
         )
     });
+    let (edit_s, manual_windows) = bench_manual_edit(&corrected, &report, args.repeat.max(20));
     let (sweep_s, _) = fastest(1, || {
         [3, 5, 7, 9].map(|order| {
             analyze(
@@ -234,8 +236,41 @@ fn run_bench(args: &BenchArgs) -> ExitCode {
     println!("change order 7 -> 5 (full re-analysis),{order_s:.4},");
     println!("re-analyse one window,{window_s:.6},");
     println!("re-pool all windows,{pool_s:.4},");
+    println!("edit one of {manual_windows} manual windows (re-fit it and re-pool),{edit_s:.6},");
     println!("order sweep 3/5/7/9,{sweep_s:.4},");
     ExitCode::SUCCESS
+}
+
+/// Times what the workbench does when the user drags one of a few hand-picked windows:
+/// 20 manual spans spread over the trial, then one of them moved by a second.
+fn bench_manual_edit(corrected: &CorrectedTrial, tiled: &Report, repeat: usize) -> (f64, usize) {
+    let step = (tiled.windows.len() / 20).max(1);
+    let spans: Vec<ManualSpan> = tiled
+        .windows
+        .iter()
+        .step_by(step)
+        .map(|w| ManualSpan {
+            target: w.window.target.clone(),
+            t0: w.window.t_start,
+            t1: w.window.t_end,
+        })
+        .collect();
+    let count = spans.len();
+    let settings = Settings {
+        windows: WindowMode::Manual(spans.clone()),
+        ..tiled.settings.clone()
+    };
+    let Ok(before) = analyze(corrected, &settings) else {
+        return (f64::NAN, count);
+    };
+    let mut edited = spans;
+    edited[count / 2].t1 += 1.0;
+    let after = Settings {
+        windows: WindowMode::Manual(edited),
+        ..settings
+    };
+    let (seconds, _) = fastest(repeat, || reanalyze(corrected, &after, Some(&before)));
+    (seconds, count)
 }
 
 fn run_simulate(args: &SimulateArgs) -> ExitCode {

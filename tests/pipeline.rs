@@ -198,5 +198,50 @@ fn one_window_reanalysed_alone_matches_the_full_run() {
     let alone =
         boresight::analysis::analyze::analyze_window(&trial, &full.reference, &third.window, 7).unwrap();
     assert_eq!(alone.residuals, third.residuals);
-    assert_eq!(alone.stats, third.stats);
+    assert_eq!(alone.stats(), third.stats());
+}
+
+fn window_stats_csv(report: &boresight::analysis::Report) -> String {
+    let mut out = Vec::new();
+    boresight::analysis::io::export::write_window_stats(report, &mut out).unwrap();
+    String::from_utf8(out).unwrap()
+}
+
+#[test]
+fn reanalysis_after_editing_one_manual_window_matches_a_fresh_analysis() {
+    use boresight::analysis::WindowMode;
+    use boresight::analysis::analyze::reanalyze;
+    use boresight::analysis::window::ManualSpan;
+    let trial = corrected(Scenario::ShipTrial, 1);
+    let tiled = report(Scenario::ShipTrial, 1, 7, 40);
+    let spans: Vec<ManualSpan> = tiled
+        .windows
+        .iter()
+        .step_by(3)
+        .map(|w| ManualSpan {
+            target: w.window.target.clone(),
+            t0: w.window.t_start,
+            t1: w.window.t_end,
+        })
+        .collect();
+    let manual = |spans: Vec<ManualSpan>, order| Settings {
+        order,
+        windows: WindowMode::Manual(spans),
+        ..Settings::default()
+    };
+    let before = analyze(&trial, &manual(spans.clone(), 7)).unwrap();
+    let mut edited = spans;
+    // Widen one window so it takes in more reference points, and move another's start
+    // before the first window of its target so the numbering changes.
+    edited[1].t1 += 30.0;
+    edited[4].t0 -= 500.0;
+    for order in [7, 5] {
+        let settings = manual(edited.clone(), order);
+        let fresh = analyze(&trial, &settings).unwrap();
+        let reused = reanalyze(&trial, &settings, Some(&before)).unwrap();
+        assert_eq!(results_csv(&reused), results_csv(&fresh), "order {order}");
+        assert_eq!(window_stats_csv(&reused), window_stats_csv(&fresh), "order {order}");
+        let numbers: Vec<usize> = reused.windows.iter().map(|w| w.window.number).collect();
+        assert_eq!(numbers, (1..=fresh.windows.len()).collect::<Vec<_>>());
+    }
 }

@@ -1,5 +1,7 @@
 //! The pure analysis: corrected trial + settings -> report (SPEC §3–§6).
 
+use std::collections::HashMap;
+
 use rayon::prelude::*;
 
 use crate::analysis::error::AnalysisError;
@@ -88,7 +90,16 @@ pub struct WindowAnalysis {
     pub fit: WindowFit,
     /// Reference first, then the other covered sensors in name order.
     pub residuals: Vec<SensorResiduals>,
-    pub stats: Vec<SensorStats>,
+}
+
+impl WindowAnalysis {
+    /// SPEC §6 statistics within this window, against the reference's residuals in it.
+    /// Computed on demand: the pooled table does not need them, and they would cost a
+    /// full re-analysis a third of its time.
+    #[must_use]
+    pub fn stats(&self) -> Vec<SensorStats> {
+        stats_against_reference(&self.residuals)
+    }
 }
 
 /// Sensor names with the reference first, the rest in byte-wise order.
@@ -188,7 +199,7 @@ pub fn plan_windows(
     Ok(plan)
 }
 
-/// Fits one window and computes its residuals and statistics. This is all the work
+/// Fits one window and computes its residuals. This is all the work
 /// a changed window needs; the pooled statistics come from [`Report::from_windows`].
 ///
 /// # Errors
@@ -215,12 +226,10 @@ pub fn analyze_window(
         .map(|series| residuals_in_window(series, window, &fit))
         .filter(|r| !r.is_empty())
         .collect();
-    let stats = stats_against_reference(&residuals);
     Ok(WindowAnalysis {
         window: window.clone(),
         fit,
         residuals,
-        stats,
     })
 }
 
@@ -230,12 +239,41 @@ pub fn analyze_window(
 /// See [`AnalysisError`]: unknown reference or target, bad settings, no usable
 /// window, a manual window too small, a fit failure.
 pub fn analyze(corrected: &CorrectedTrial, settings: &Settings) -> Result<Report, AnalysisError> {
+    reanalyze(corrected, settings, None)
+}
+
+/// [`analyze`], reusing the windows of `previous` that are unchanged (same reference,
+/// order, target and reference points), so editing one manual window fits only that
+/// window; the pooled statistics are always recomputed.
+///
+/// # Errors
+/// As [`analyze`].
+pub fn reanalyze(
+    corrected: &CorrectedTrial,
+    settings: &Settings,
+    previous: Option<&Report>,
+) -> Result<Report, AnalysisError> {
     let reference = choose_reference(corrected, settings)?;
     let plan = plan_windows(corrected, &reference, settings)?;
+    let reusable: HashMap<(&str, usize, usize), &WindowAnalysis> = previous
+        .filter(|p| p.reference == reference && p.settings.order == settings.order)
+        .map(|p| {
+            p.windows
+                .iter()
+                .map(|w| ((w.window.target.as_str(), w.window.first, w.window.last), w))
+                .collect()
+        })
+        .unwrap_or_default();
     let windows = plan
         .windows
         .par_iter()
-        .map(|w| analyze_window(corrected, &reference, w, settings.order))
+        .map(|w| match reusable.get(&(w.target.as_str(), w.first, w.last)) {
+            Some(old) => Ok(WindowAnalysis {
+                window: w.clone(),
+                ..(*old).clone()
+            }),
+            None => analyze_window(corrected, &reference, w, settings.order),
+        })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Report::from_windows(
         corrected,

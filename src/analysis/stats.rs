@@ -130,7 +130,7 @@ pub fn normalised_sorted(values: &[f64], summary: &Summary) -> Vec<f64> {
         .iter()
         .map(|v| (v - summary.bias) / summary.precision)
         .collect();
-    z.sort_by(f64::total_cmp);
+    z.sort_unstable_by(f64::total_cmp);
     z
 }
 
@@ -177,11 +177,16 @@ pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
     }
     let k = (n / 5).min(20);
     let edges = equiprobable_edges(k);
-    let mut observed = vec![0usize; k];
-    for &z in sorted_z {
-        // A value equal to an edge falls in the upper bin.
-        observed[edges.partition_point(|&e| e <= z)] += 1;
+    // The values are sorted, so each bin is a run: its end is where the next edge starts.
+    // A value equal to an edge falls in the upper bin.
+    let mut observed = Vec::with_capacity(k);
+    let mut start = 0;
+    for &edge in &edges {
+        let end = start + sorted_z[start..].partition_point(|&z| z < edge);
+        observed.push(end - start);
+        start = end;
     }
+    observed.push(n - start);
     let expected = n as f64 / k as f64;
     let statistic = observed
         .iter()

@@ -58,6 +58,7 @@ pub struct Workbench {
     pending_dialog: Option<PendingDialog>,
     sweep: Option<sweep::Sweep>,
     track_points: Option<plots::TrackPoints>,
+    residual_points: Option<plots::ResidualPoints>,
     sweep_job: Option<(Receiver<sweep::Sweep>, crate::analysis::Settings)>,
     /// Where the current view was drawn, for plot screenshots (points).
     view_rect: Option<egui::Rect>,
@@ -87,6 +88,7 @@ impl Workbench {
             pending_dialog: None,
             sweep: None,
             track_points: None,
+            residual_points: None,
             sweep_job: None,
             view_rect: None,
             pending_shot: None,
@@ -399,7 +401,9 @@ impl Workbench {
                     self.notify("Results table copied as tab-separated text.", false);
                 }
             }
-            View::Residuals => plots::residuals_ui(ui, &report, &mut self.settings),
+            View::Residuals => {
+                plots::residuals_ui(ui, &report, &mut self.settings, &mut self.residual_points);
+            }
             View::Histograms => plots::histograms_ui(ui, &report, &mut self.settings),
             View::KsTest => plots::ks_ui(ui, &report, &mut self.settings),
             View::OrderSweep => {

@@ -393,20 +393,59 @@ fn residual_unit(p: Parameter, unit: AngleUnit) -> f64 {
 }
 
 /// Residuals against time for one sensor, each parameter, with the bias line.
-pub fn residuals_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) {
+/// The residual view's points sorted by time, built once per report, sensor, target
+/// filter and unit: pooling and sorting a million residuals takes longer than a frame.
+pub struct ResidualPoints {
+    report: std::sync::Weak<Report>,
+    key: (String, Option<String>, AngleUnit),
+    per_parameter: [Vec<[f64; 2]>; 3],
+}
+
+impl ResidualPoints {
+    fn build(report: &std::sync::Arc<Report>, key: (String, Option<String>, AngleUnit)) -> Self {
+        let residuals = focus_residuals(report, &key.0, key.1.as_deref());
+        let per_parameter = Parameter::ALL.map(|p| {
+            let scale = residual_unit(p, key.2);
+            let mut points: Vec<[f64; 2]> = residuals
+                .time_s
+                .iter()
+                .zip(residuals.values(p))
+                .map(|(&t, &v)| [t, v * scale])
+                .collect();
+            points.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]));
+            points
+        });
+        ResidualPoints {
+            report: std::sync::Arc::downgrade(report),
+            key,
+            per_parameter,
+        }
+    }
+
+    fn is_for(&self, report: &std::sync::Arc<Report>, key: &(String, Option<String>, AngleUnit)) -> bool {
+        std::ptr::eq(self.report.as_ptr(), std::sync::Arc::as_ptr(report)) && &self.key == key
+    }
+}
+
+pub fn residuals_ui(
+    ui: &mut egui::Ui,
+    report: &std::sync::Arc<Report>,
+    settings: &mut UiSettings,
+    cache: &mut Option<ResidualPoints>,
+) {
     let sensor = focus_sensor_ui(ui, report, settings);
-    let residuals = focus_residuals(report, &sensor, settings.target_filter.as_deref());
     let unit = settings.angle_unit;
+    let key = (sensor.clone(), settings.target_filter.clone(), unit);
+    if !cache.as_ref().is_some_and(|c| c.is_for(report, &key)) {
+        *cache = Some(ResidualPoints::build(report, key));
+    }
+    let Some(cached) = cache.as_ref() else {
+        return;
+    };
     let height = (ui.available_height() / 3.0 - 8.0).max(80.0);
     for p in Parameter::ALL {
         let scale = residual_unit(p, unit);
-        let mut points: Vec<[f64; 2]> = residuals
-            .time_s
-            .iter()
-            .zip(residuals.values(p))
-            .map(|(&t, &v)| [t, v * scale])
-            .collect();
-        points.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        let points = &cached.per_parameter[p as usize];
         let stats = report.stats(&sensor, p);
         let name = format!(
             "{} residual ({})",
@@ -420,7 +459,7 @@ pub fn residuals_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSetting
             .y_axis_label(name.clone())
             .link_axis(egui::Id::unique("residual-x"), [true, false])
             .show(ui, |plot_ui| {
-                let shown_points = visible(plot_ui, &points);
+                let shown_points = visible(plot_ui, points);
                 plot_ui.points(Points::new(format!("{sensor} · residuals"), shown_points).radius(1.8));
                 if let Some(summary) = stats.and_then(|s| s.summary) {
                     plot_ui.hline(
@@ -574,6 +613,9 @@ pub fn ks_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) {
 }
 
 /// The corrected tracks from above, east and north around the ship.
+/// Points drawn in the plan view, over all series.
+const PLAN_POINTS: usize = 60_000;
+
 pub fn plan_ui(ui: &mut egui::Ui, corrected: &CorrectedTrial, settings: &UiSettings) {
     let filter = settings.target_filter.clone();
     Plot::new("plan-plot")
@@ -593,21 +635,25 @@ pub fn plan_ui(ui: &mut egui::Ui, corrected: &CorrectedTrial, settings: &UiSetti
             }
         })
         .show(ui, |plot_ui| {
-            for series in corrected
+            let series: Vec<&crate::analysis::trial::Series> = corrected
                 .series
                 .iter()
                 .filter(|s| filter.as_deref().is_none_or(|f| f == s.target))
-            {
-                let points: Vec<[f64; 2]> = series
+                .collect();
+            // A plan view needs the tracks' shapes, not every point: one stride over
+            // all series keeps the frame fast however long the trial.
+            let total: usize = series.iter().map(|s| s.samples.len()).sum();
+            let step = total.div_ceil(PLAN_POINTS).max(1);
+            for series in series {
+                let thinned: Vec<[f64; 2]> = series
                     .samples
                     .iter()
+                    .step_by(step)
                     .map(|s| {
                         let q = cartesian_from_polar(s.range_m, s.azimuth_rad, s.elevation_rad);
                         [q[0] / 1000.0, q[2] / 1000.0]
                     })
                     .collect();
-                let step = (points.len() / 4000).max(1);
-                let thinned: Vec<[f64; 2]> = points.into_iter().step_by(step).collect();
                 plot_ui.points(
                     Points::new(series.sensor.clone(), PlotPoints::new(thinned))
                         .color(sensor_colour(corrected, &series.sensor))

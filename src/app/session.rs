@@ -8,11 +8,38 @@ use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
 use crate::analysis::io::TrialLoader;
 use crate::analysis::simulate::{Scenario, simulate};
-use crate::analysis::{CorrectedTrial, LoadError, Report, Settings, analyze, correct_trial};
+use crate::analysis::analyze::{WindowMode, reanalyze};
+use crate::analysis::{CorrectedTrial, LoadError, Report, Settings, correct_trial};
 
 /// Work below these sizes runs inline: it finishes within a frame.
 const INLINE_LOAD_BYTES: u64 = 4 << 20;
 const INLINE_ANALYSIS_MEASUREMENTS: usize = 200_000;
+
+/// Whether an analysis finishes within a frame: a small trial, or hand-picked windows
+/// holding few reference points (however large the trial, only they are fitted and pooled).
+fn is_quick(corrected: &CorrectedTrial, settings: &Settings) -> bool {
+    let trial_size: usize = corrected.series.iter().map(|s| s.samples.len()).sum();
+    if trial_size <= INLINE_ANALYSIS_MEASUREMENTS {
+        return true;
+    }
+    let WindowMode::Manual(spans) = &settings.windows else {
+        return false;
+    };
+    let Some(reference) = settings.reference.as_deref().or_else(|| corrected.trial.default_reference()) else {
+        return true;
+    };
+    let in_spans: usize = spans
+        .iter()
+        .filter_map(|span| {
+            let series = corrected.series_of(reference, &span.target)?;
+            let start = series.samples.partition_point(|s| s.time_s < span.t0);
+            let end = series.samples.partition_point(|s| s.time_s <= span.t1);
+            Some(end.saturating_sub(start))
+        })
+        .sum();
+    // Other sensors add a fraction of the reference's points: keep well inside a frame.
+    in_spans <= INLINE_ANALYSIS_MEASUREMENTS / 8
+}
 
 /// One input of the trial: a file on disk or bytes held in memory (the demo).
 #[derive(Debug, Clone)]
@@ -248,9 +275,11 @@ impl Session {
             return;
         }
         let corrected = Arc::clone(&loaded.corrected);
-        let size: usize = corrected.series.iter().map(|s| s.samples.len()).sum();
-        if size <= INLINE_ANALYSIS_MEASUREMENTS {
-            let outcome = analyze(&corrected, settings).map_err(|e| e.to_string());
+        // The report always belongs to the loaded trial (a load clears it), so its
+        // unchanged windows can be reused.
+        let previous = self.report.clone();
+        if is_quick(&corrected, settings) {
+            let outcome = reanalyze(&corrected, settings, previous.as_deref()).map_err(|e| e.to_string());
             self.pending_analysis = None;
             self.finish_analysis(outcome, settings.clone());
             return;
@@ -258,7 +287,8 @@ impl Session {
         let (sender, receiver) = channel();
         let job_settings = settings.clone();
         std::thread::spawn(move || {
-            let _ = sender.send(analyze(&corrected, &job_settings).map_err(|e| e.to_string()));
+            let outcome = reanalyze(&corrected, &job_settings, previous.as_deref());
+            let _ = sender.send(outcome.map_err(|e| e.to_string()));
         });
         // A newer request replaces an older one; the older result is dropped unseen.
         self.pending_analysis = Some((receiver, settings.clone()));

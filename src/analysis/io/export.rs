@@ -171,7 +171,7 @@ pub fn write_results<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
 pub fn write_window_stats<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
     let header: Vec<&str> = ["window", "target"].into_iter().chain(RESULTS_COLUMNS).collect();
     let rows = report.windows.iter().flat_map(|w| {
-        w.stats.iter().flat_map(move |s| {
+        w.stats().into_iter().flat_map(move |s| {
             Parameter::ALL.map(|p| {
                 let mut row = vec![w.window.number.to_string(), w.window.target.clone()];
                 row.extend(results_row(&s.sensor, p, s.param(p)));
