@@ -31,7 +31,13 @@ fn main() {
             view,
             ..UiSettings::default()
         };
-        let mut app = Workbench::with(settings, Box::new(FixedDialogs { open: None, save: None }));
+        let mut app = Workbench::with(
+            settings,
+            Box::new(FixedDialogs {
+                open: None,
+                save: None,
+            }),
+        );
         app.open_paths(paths.clone());
         let mut harness = Harness::builder()
             .with_size(egui::vec2(1600.0, 1000.0))
@@ -39,31 +45,47 @@ fn main() {
         let loaded = Instant::now();
         let ready = |app: &Workbench| {
             let session = &app.session;
-            session.loaded.as_ref().is_some_and(|l| !l.is_demo) && session.report.is_some() && !session.analysing()
+            session.loaded.as_ref().is_some_and(|l| !l.is_demo)
+                && session.report.is_some()
+                && !session.analysing()
         };
         while !ready(harness.state()) {
-            if let Some(e) = &harness.state().session.load_error { panic!("load failed: {e}"); }
-            assert!(loaded.elapsed() < Duration::from_secs(120), "trial never finished loading");
+            if let Some(e) = &harness.state().session.load_error {
+                panic!("load failed: {e}");
+            }
+            assert!(
+                loaded.elapsed() < Duration::from_mins(2),
+                "trial never finished loading"
+            );
             harness.step();
             std::thread::sleep(Duration::from_millis(5));
         }
         // Warm the caches (decimated points, fonts) as the first frames on screen would.
         harness.run_steps(5);
-        let points: usize = harness.state().session.loaded.as_ref().map_or(0, |l| {
-            l.corrected.series.iter().map(|s| s.samples.len()).sum()
-        });
+        let points: usize = harness
+            .state()
+            .session
+            .loaded
+            .as_ref()
+            .map_or(0, |l| l.corrected.series().iter().map(|s| s.samples.len()).sum());
         assert!(points as u64 >= rows / 2, "the large trial is on screen");
         let mut times = Vec::with_capacity(FRAMES);
         for _ in 0..FRAMES {
             let start = Instant::now();
             harness.step();
             let output = harness.output();
-            let primitives = harness.ctx.tessellate(output.shapes.clone(), output.pixels_per_point);
+            let primitives = harness
+                .ctx
+                .tessellate(output.shapes.clone(), output.pixels_per_point);
             std::hint::black_box(primitives);
             times.push(start.elapsed().as_secs_f64() * 1e3);
         }
         let mean = times.iter().sum::<f64>() / times.len() as f64;
         let slowest = times.iter().copied().fold(0.0, f64::max);
-        println!("{},{FRAMES},{mean:.2},{slowest:.2},{:.0}", view.label(), 1e3 / mean);
+        println!(
+            "{},{FRAMES},{mean:.2},{slowest:.2},{:.0}",
+            view.label(),
+            1e3 / mean
+        );
     }
 }

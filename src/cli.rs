@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::analysis::analyze::reanalyze;
 use crate::analysis::io::export::{
     write_atomically, write_fit, write_per_target, write_residuals, write_results, write_window_stats,
 };
@@ -13,7 +14,6 @@ use crate::analysis::io::load_paths;
 use crate::analysis::residuals::Parameter;
 use crate::analysis::simulate::{Scenario, simulate};
 use crate::analysis::window::ManualSpan;
-use crate::analysis::analyze::reanalyze;
 use crate::analysis::{CorrectedTrial, Report, Settings, WindowMode, analyze, correct_trial};
 
 /// Exit status for a file that cannot be loaded.

@@ -171,9 +171,10 @@ fn worst_bias_error(
 #[test]
 fn lever_arm_correction_recovers_the_ship_trial_biases() {
     let simulation = simulate(Scenario::ShipTrial, 1);
-    let with = correct_trial(simulation.load().unwrap());
-    let mut unmounted = with.trial.clone();
+    let recorded = simulation.load().unwrap();
+    let mut unmounted = recorded.clone();
     unmounted.mounts.clear();
+    let with = correct_trial(recorded);
     let settings = Settings::default();
     let corrected_error = worst_bias_error(&analyze(&with, &settings).unwrap(), &simulation.truth);
     let uncorrected_error = worst_bias_error(
@@ -240,7 +241,11 @@ fn reanalysis_after_editing_one_manual_window_matches_a_fresh_analysis() {
         let fresh = analyze(&trial, &settings).unwrap();
         let reused = reanalyze(&trial, &settings, Some(&before)).unwrap();
         assert_eq!(results_csv(&reused), results_csv(&fresh), "order {order}");
-        assert_eq!(window_stats_csv(&reused), window_stats_csv(&fresh), "order {order}");
+        assert_eq!(
+            window_stats_csv(&reused),
+            window_stats_csv(&fresh),
+            "order {order}"
+        );
         let numbers: Vec<usize> = reused.windows.iter().map(|w| w.window.number).collect();
         assert_eq!(numbers, (1..=fresh.windows.len()).collect::<Vec<_>>());
     }

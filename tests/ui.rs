@@ -124,7 +124,15 @@ fn a_malformed_file_shows_the_error_and_keeps_the_trial() {
     )
     .unwrap();
     let mut h = harness(workbench(Some(vec![bad.clone()]), None));
-    let before = h.state().session.loaded.as_ref().unwrap().corrected.series.len();
+    let before = h
+        .state()
+        .session
+        .loaded
+        .as_ref()
+        .unwrap()
+        .corrected
+        .series()
+        .len();
     h.get_by_label("Open…").click();
     h.run();
     let notice = h.state().notice.clone().unwrap();
@@ -139,7 +147,14 @@ fn a_malformed_file_shows_the_error_and_keeps_the_trial() {
         "the message is on screen"
     );
     assert_eq!(
-        h.state().session.loaded.as_ref().unwrap().corrected.series.len(),
+        h.state()
+            .session
+            .loaded
+            .as_ref()
+            .unwrap()
+            .corrected
+            .series()
+            .len(),
         before
     );
     assert!(h.state().session.report.is_some(), "results stay");

@@ -162,7 +162,7 @@ pub fn plan_windows(
     let mut plan = WindowPlan::default();
     match &settings.windows {
         WindowMode::Tiled => {
-            for series in corrected.series.iter().filter(|s| s.sensor == reference) {
+            for series in corrected.series().iter().filter(|s| s.sensor == reference) {
                 let tiled = tile_series(series, settings.window_len, settings.order);
                 plan.windows.extend(tiled.windows);
                 plan.skipped.extend(tiled.skipped);

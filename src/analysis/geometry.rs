@@ -150,21 +150,28 @@ pub fn wrap_degrees_180(delta_deg: f64) -> f64 {
     }
 }
 
-/// The trial with every measurement referred to the ship's reference point.
+/// The trial with every measurement referred to the ship's reference point. The
+/// recorded values are corrected in place: keeping both would double the memory of a
+/// day's recording, and nothing downstream needs the uncorrected ones.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CorrectedTrial {
     pub trial: Trial,
-    /// Same shape and order as `trial.series`, corrected.
-    pub series: Vec<Series>,
     /// Measurements (of mounted sensors) outside the attitude series' span.
     pub outside_attitude: usize,
 }
 
 impl CorrectedTrial {
+    /// Every corrected series, in the trial's order (sensor, then target).
+    #[must_use]
+    pub fn series(&self) -> &[Series] {
+        &self.trial.series
+    }
+
     /// The corrected series of one sensor and target.
     #[must_use]
     pub fn series_of(&self, sensor: &str, target: &str) -> Option<&Series> {
-        self.series
+        self.trial
+            .series
             .iter()
             .find(|s| s.sensor == sensor && s.target == target)
     }
@@ -173,34 +180,20 @@ impl CorrectedTrial {
 /// SPEC §2: converts each mounted sensor's measurements to the ship's reference
 /// point. Computed once per load; analyses reuse it.
 #[must_use]
-pub fn correct_trial(trial: Trial) -> CorrectedTrial {
+pub fn correct_trial(mut trial: Trial) -> CorrectedTrial {
     let mut outside_attitude = 0;
-    let series = trial
-        .series
-        .iter()
-        .map(|series| {
-            let Some(&mount) = trial.mounts.get(&series.sensor) else {
-                return series.clone();
-            };
-            let samples = series
-                .samples
-                .iter()
-                .map(|sample| {
-                    let (attitude, outside) = attitude_at(&trial.attitude, sample.time_s);
-                    outside_attitude += usize::from(outside);
-                    correct_sample(sample, mount, attitude)
-                })
-                .collect();
-            Series {
-                sensor: series.sensor.clone(),
-                target: series.target.clone(),
-                samples,
-            }
-        })
-        .collect();
+    for series in &mut trial.series {
+        let Some(&mount) = trial.mounts.get(&series.sensor) else {
+            continue;
+        };
+        for sample in &mut series.samples {
+            let (attitude, outside) = attitude_at(&trial.attitude, sample.time_s);
+            outside_attitude += usize::from(outside);
+            *sample = correct_sample(sample, mount, attitude);
+        }
+    }
     CorrectedTrial {
         trial,
-        series,
         outside_attitude,
     }
 }

@@ -84,7 +84,12 @@ impl SensorResiduals {
         };
         let parts: Vec<&SensorResiduals> = parts.into_iter().collect();
         let total = parts.iter().map(|p| p.len()).sum();
-        for column in [&mut out.time_s, &mut out.range_m, &mut out.azimuth_deg, &mut out.elevation_deg] {
+        for column in [
+            &mut out.time_s,
+            &mut out.range_m,
+            &mut out.azimuth_deg,
+            &mut out.elevation_deg,
+        ] {
             column.reserve_exact(total);
         }
         for part in parts {

@@ -89,7 +89,7 @@ fn target_at(
     unit: AngleUnit,
 ) -> Option<String> {
     corrected
-        .series
+        .series()
         .iter()
         .filter(|s| s.sensor == sensor)
         .filter_map(|s| {
@@ -118,7 +118,7 @@ impl TrackPoints {
             parameter,
             unit,
             series: corrected
-                .series
+                .series()
                 .iter()
                 .map(|s| {
                     let points = s
@@ -332,7 +332,7 @@ fn nearest_target(
         .map(|r| r.reference.clone())
         .or_else(|| corrected.trial.default_reference().map(str::to_owned))?;
     corrected
-        .series
+        .series()
         .iter()
         .filter(|s| s.sensor == reference)
         .filter_map(|s| {
@@ -636,7 +636,7 @@ pub fn plan_ui(ui: &mut egui::Ui, corrected: &CorrectedTrial, settings: &UiSetti
         })
         .show(ui, |plot_ui| {
             let series: Vec<&crate::analysis::trial::Series> = corrected
-                .series
+                .series()
                 .iter()
                 .filter(|s| filter.as_deref().is_none_or(|f| f == s.target))
                 .collect();

@@ -6,9 +6,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
+use crate::analysis::analyze::{WindowMode, reanalyze};
 use crate::analysis::io::TrialLoader;
 use crate::analysis::simulate::{Scenario, simulate};
-use crate::analysis::analyze::{WindowMode, reanalyze};
 use crate::analysis::{CorrectedTrial, LoadError, Report, Settings, correct_trial};
 
 /// Work below these sizes runs inline: it finishes within a frame.
@@ -18,14 +18,18 @@ const INLINE_ANALYSIS_MEASUREMENTS: usize = 200_000;
 /// Whether an analysis finishes within a frame: a small trial, or hand-picked windows
 /// holding few reference points (however large the trial, only they are fitted and pooled).
 fn is_quick(corrected: &CorrectedTrial, settings: &Settings) -> bool {
-    let trial_size: usize = corrected.series.iter().map(|s| s.samples.len()).sum();
+    let trial_size: usize = corrected.series().iter().map(|s| s.samples.len()).sum();
     if trial_size <= INLINE_ANALYSIS_MEASUREMENTS {
         return true;
     }
     let WindowMode::Manual(spans) = &settings.windows else {
         return false;
     };
-    let Some(reference) = settings.reference.as_deref().or_else(|| corrected.trial.default_reference()) else {
+    let Some(reference) = settings
+        .reference
+        .as_deref()
+        .or_else(|| corrected.trial.default_reference())
+    else {
         return true;
     };
     let in_spans: usize = spans
