@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 
 use crate::analysis::analyze::reanalyze;
+use crate::analysis::io::calibrated_table::write_calibrated;
 use crate::analysis::io::export::{
     write_atomically, write_fit, write_per_target, write_residuals, write_results, write_window_stats,
 };
@@ -86,6 +87,9 @@ pub struct AnalyzeArgs {
     /// Write statistics per target here (`target,` + results columns).
     #[arg(long = "per-target")]
     pub per_target: Option<PathBuf>,
+    /// Write the calibrated table (SPEC §9) here.
+    #[arg(long)]
+    pub calibrated: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -336,7 +340,8 @@ fn run_analyze(args: &AnalyzeArgs) -> ExitCode {
             return ExitCode::from(EXIT_ANALYSIS_ERROR);
         }
     };
-    let outputs: [(Option<&Path>, WriteFn); 5] = [
+    let outputs: [(Option<&Path>, WriteFn); 6] = [
+        (args.calibrated.as_deref(), |r, w| write_calibrated(r, w)),
         (args.per_target.as_deref(), |r, w| write_per_target(r, w)),
         (args.residuals.as_deref(), |r, w| write_residuals(r, w)),
         (args.fit.as_deref(), |r, w| write_fit(r, w)),
@@ -415,21 +420,56 @@ pub fn summary(report: &Report) -> String {
             report.validity.failures.join("; ")
         );
     }
+    if report.calibrated_validity.valid {
+        let _ = writeln!(
+            s,
+            "reference fit (calibrated): valid (Anderson-Darling passes for range, azimuth, elevation)"
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "reference fit (calibrated): NOT valid: {}",
+            report.calibrated_validity.failures.join("; ")
+        );
+    }
+    for warning in &report.calibrated_validity.lack_of_fit {
+        let _ = writeln!(s, "warning: {warning}");
+    }
+    let _ = writeln!(s, "verdicts (paper / calibrated):");
     for sensor in report.sensors.iter().skip(1) {
+        let calibrated = report.calibrated.iter().find(|c| c.sensor == sensor.sensor);
         let verdicts: Vec<String> = Parameter::ALL
             .iter()
             .map(|&p| {
-                let stats = sensor.param(p);
-                match stats.summary {
-                    Some(sum) => format!(
-                        "{} {} (bias {:.4} {}, precision {:.4})",
+                let paper = sensor.param(p);
+                let cal = calibrated.map(|c| c.param(p));
+                let cal_verdict = cal.map_or("-", |c| c.verdict.as_str());
+                match (paper.summary, cal.and_then(|c| c.test)) {
+                    (Some(sum), Some(test)) => format!(
+                        "{} {} / {} (bias {:.4} {unit} ± {:.4} paper, ± {:.4} calibrated)",
                         p.name(),
-                        stats.verdict.as_str(),
+                        paper.verdict.as_str(),
+                        cal_verdict,
                         sum.bias,
-                        p.unit(),
-                        sum.precision
+                        sum.ci95_high - sum.bias,
+                        test.ci95_high - sum.bias,
+                        unit = p.unit(),
                     ),
-                    None => format!("{} {} (n = {})", p.name(), stats.verdict.as_str(), stats.n),
+                    (Some(sum), None) => format!(
+                        "{} {} / {} (bias {:.4} {})",
+                        p.name(),
+                        paper.verdict.as_str(),
+                        cal_verdict,
+                        sum.bias,
+                        p.unit()
+                    ),
+                    (None, _) => format!(
+                        "{} {} / {} (n = {})",
+                        p.name(),
+                        paper.verdict.as_str(),
+                        cal_verdict,
+                        paper.n
+                    ),
                 }
             })
             .collect();

@@ -211,6 +211,39 @@ fn paper_set1_prints_the_table_with_biased_verdicts() {
 }
 
 #[test]
+fn calibrated_table_is_written_and_the_summary_shows_both_modes() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = simulate("paper-set1", dir.path());
+    let out_dir = tempfile::tempdir().unwrap();
+    let calibrated = out_dir.path().join("calibrated.csv").display().to_string();
+    let mut args = vec!["analyze", "--calibrated", &calibrated];
+    args.extend(files.iter().map(String::as_str));
+    let out = boresight(&args);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let (header, rows) = common::parse_table(&std::fs::read_to_string(&calibrated).unwrap());
+    assert_eq!(
+        header.join(","),
+        boresight::analysis::io::calibrated_table::CALIBRATED_COLUMNS.join(",")
+    );
+    let verdict = header.iter().position(|h| h == "verdict_cal").unwrap();
+    let verdicts: Vec<&str> = rows.iter().map(|r| r[verdict].as_str()).collect();
+    assert_eq!(
+        verdicts,
+        [
+            "reference",
+            "reference",
+            "reference",
+            "biased",
+            "biased",
+            "biased"
+        ]
+    );
+    let summary = stderr(&out);
+    assert!(summary.contains("reference fit (calibrated):"), "{summary}");
+    assert!(summary.contains("range biased / biased"), "{summary}");
+}
+
+#[test]
 fn exports_are_written_and_consistent() {
     let dir = tempfile::tempdir().unwrap();
     let files = simulate("ship-trial", dir.path());

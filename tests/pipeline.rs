@@ -250,3 +250,34 @@ fn reanalysis_after_editing_one_manual_window_matches_a_fresh_analysis() {
         assert_eq!(numbers, (1..=fresh.windows.len()).collect::<Vec<_>>());
     }
 }
+
+/// Golden SPEC §9 tables from `bench/peer/calibrated.py` (numpy/scipy triangular
+/// solves, scipy's log_ndtr and distributions); the file name gives the case.
+#[test]
+fn calibrated_tables_agree_with_the_independent_numpy_implementation() {
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/peer/calibrated");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&folder).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_stem().unwrap().to_str().unwrap().to_owned();
+        // <scenario>-seed<S>-L<order>-W<window>
+        let parts: Vec<&str> = name.rsplitn(4, '-').collect();
+        let [window, order, seed, scenario] = parts[..] else {
+            panic!("unexpected golden file name {name}");
+        };
+        let scenario = Scenario::from_name(scenario).unwrap();
+        let seed: u64 = seed.trim_start_matches("seed").parse().unwrap();
+        let order: usize = order.trim_start_matches('L').parse().unwrap();
+        let window: usize = window.trim_start_matches('W').parse().unwrap();
+        let mut ours = Vec::new();
+        boresight::analysis::io::calibrated_table::write_calibrated(
+            &report(scenario, seed, order, window),
+            &mut ours,
+        )
+        .unwrap();
+        let expected = std::fs::read_to_string(&path).unwrap();
+        assert_tables_agree(&String::from_utf8(ours).unwrap(), &expected, &name);
+        checked += 1;
+    }
+    assert!(checked >= 5, "only {checked} golden calibrated tables");
+}

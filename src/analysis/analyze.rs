@@ -4,6 +4,7 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 
+use crate::analysis::calibrated::{CalibratedSensor, CalibrationInput, WindowCalibration, calibrated_stats};
 use crate::analysis::error::AnalysisError;
 use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::report::Report;
@@ -90,6 +91,8 @@ pub struct WindowAnalysis {
     pub fit: WindowFit,
     /// Reference first, then the other covered sensors in name order.
     pub residuals: Vec<SensorResiduals>,
+    /// What the window contributes to the calibrated statistics (SPEC §9).
+    pub calibration: WindowCalibration,
 }
 
 impl WindowAnalysis {
@@ -99,6 +102,21 @@ impl WindowAnalysis {
     #[must_use]
     pub fn stats(&self) -> Vec<SensorStats> {
         stats_against_reference(&self.residuals)
+    }
+
+    /// SPEC §9 statistics within this window alone (a hand-picked window's own verdicts).
+    #[must_use]
+    pub fn calibrated_stats(&self) -> Vec<CalibratedSensor> {
+        let names: Vec<&str> = self.residuals.iter().map(|r| r.sensor.as_str()).collect();
+        calibrated_stats(&[self.calibration_input()], &names)
+    }
+
+    #[must_use]
+    pub fn calibration_input(&self) -> CalibrationInput<'_> {
+        CalibrationInput {
+            calibration: &self.calibration,
+            residuals: &self.residuals,
+        }
     }
 }
 
@@ -226,10 +244,17 @@ pub fn analyze_window(
         .map(|series| residuals_in_window(series, window, &fit))
         .filter(|r| !r.is_empty())
         .collect();
+    // SPEC §9 lack of fit: the same window refitted two orders higher.
+    let refit = (window.len() >= order + 4)
+        .then(|| WindowFit::new(reference_series, window, order + 2))
+        .flatten()
+        .map(|higher| residuals_in_window(reference_series, window, &higher));
+    let calibration = WindowCalibration::new(&fit, &residuals, refit.as_ref());
     Ok(WindowAnalysis {
         window: window.clone(),
         fit,
         residuals,
+        calibration,
     })
 }
 

@@ -166,6 +166,43 @@ mod tests {
     }
 
     #[test]
+    fn t_at_real_satterthwaite_dof_matches_scipy() {
+        // scipy 1.17: t.ppf(0.975, ν), t.ppf(0.9995, ν), 2 * t.sf(2.5, ν)
+        let cases = [
+            (
+                3.7,
+                2.867_520_707_191_189_5,
+                9.474_240_137_124_664,
+                0.071_822_022_911_826_78,
+            ),
+            (
+                37.4,
+                2.025_461_233_228_306_4,
+                3.570_421_066_889_964_3,
+                0.016_928_517_015_682_206,
+            ),
+            (
+                1234.5,
+                1.961_887_483_331_345_3,
+                3.298_425_422_868_435_3,
+                0.012_548_260_402_852_937,
+            ),
+        ];
+        for (nu, q975, q9995, p) in cases {
+            assert!(rel(t_quantile(0.975, nu), q975) < 1e-12, "ν = {nu}");
+            assert!(rel(t_quantile(0.9995, nu), q9995) < 1e-12, "ν = {nu}");
+            assert!(rel(t_two_sided_p(2.5, nu), p) < 1e-11, "ν = {nu}");
+        }
+    }
+
+    #[test]
+    fn chi2_survival_at_lack_of_fit_dof_matches_scipy() {
+        // scipy: chi2.sf(52.3, 48), chi2.sf(30300, 30000)
+        assert!(rel(chi2_sf(52.3, 48.0), 0.310_645_003_256_93) < 1e-11);
+        assert!(rel(chi2_sf(30_300.0, 30_000.0), 0.110_588_300_360_016_31) < 1e-9);
+    }
+
+    #[test]
     fn t_quantiles_match_scipy() {
         // scipy.stats.t.ppf(q, df), scipy 1.x
         let cases = [

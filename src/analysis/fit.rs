@@ -69,7 +69,7 @@ impl NormalSystem {
     /// Builds A (A_ij = u_i^j) and factors AᵀA. `None` when AᵀA is not positive definite.
     #[must_use]
     pub fn new(times_s: &[f64], order: usize) -> Option<Self> {
-        if times_s.len() <= order {
+        if times_s.len() <= order || order >= MAX_TERMS {
             return None;
         }
         let (&first, &last) = (times_s.first()?, times_s.last()?);
@@ -106,7 +106,49 @@ impl NormalSystem {
     pub fn factor(&self) -> DMatrix<f64> {
         self.cholesky.l()
     }
+
+    /// ‖G⁻¹φ(u)‖² with φ(u) = (1, u, …, u^L) and u the scaled time of `time_s`
+    /// (SPEC §9): by forward substitution, so G⁻¹ is never formed.
+    #[must_use]
+    pub fn whitened_norm2(&self, time_s: f64) -> f64 {
+        self.whitened_norm2_of(&self.basis(time_s))
+    }
+
+    /// φ(u) at the scaled time of `time_s`; entries past L are zero.
+    #[must_use]
+    pub fn basis(&self, time_s: f64) -> [f64; MAX_TERMS] {
+        let u = self.scale.u(time_s);
+        let mut phi = [0.0; MAX_TERMS];
+        let mut power = 1.0;
+        for entry in phi.iter_mut().take(self.order + 1) {
+            *entry = power;
+            power *= u;
+        }
+        phi
+    }
+
+    /// ‖G⁻¹v‖² for a vector of L + 1 entries (the rest ignored).
+    #[must_use]
+    pub fn whitened_norm2_of(&self, v: &[f64; MAX_TERMS]) -> f64 {
+        // Only the lower triangle of `l_dirty` holds G; the upper one is never read.
+        let g = self.cholesky.l_dirty();
+        let mut x = [0.0; MAX_TERMS];
+        let mut total = 0.0;
+        for i in 0..=self.order {
+            let mut rest = v[i];
+            for j in 0..i {
+                rest -= g[(i, j)] * x[j];
+            }
+            x[i] = rest / g[(i, i)];
+            total += x[i] * x[i];
+        }
+        total
+    }
 }
+
+/// Coefficients a fit can have: order 20 (the highest allowed) refitted at L + 2 for
+/// the lack-of-fit test, with room to spare.
+pub const MAX_TERMS: usize = 24;
 
 /// SPEC §4 (paper §2.2.1, simplified): each azimuth moved by a multiple of 2π to lie
 /// within π of the previous, already moved one.

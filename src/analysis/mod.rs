@@ -2,6 +2,7 @@
 //! statistics, reports, exports and simulation. Nothing here knows about the GUI.
 
 pub mod analyze;
+pub mod calibrated;
 pub mod distributions;
 pub mod error;
 pub mod fit;

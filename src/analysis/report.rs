@@ -3,6 +3,7 @@
 use crate::analysis::analyze::{
     SensorStats, Settings, WindowAnalysis, reference_first, stats_against_reference,
 };
+use crate::analysis::calibrated::{AD_CRIT_01, CalibratedSensor, CalibrationInput, calibrated_stats};
 use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::residuals::{Parameter, SensorResiduals};
 use crate::analysis::stats::ParamStats;
@@ -82,6 +83,57 @@ pub struct Report {
     /// Measurements corrected with the nearest attitude sample (outside its span).
     pub outside_attitude: usize,
     pub validity: FitValidity,
+    /// SPEC §9, reference first then name order, like `sensors`.
+    pub calibrated: Vec<CalibratedSensor>,
+    pub calibrated_validity: CalibratedValidity,
+}
+
+/// Whether the reference fit is sound by SPEC §9 (Anderson–Darling), with the
+/// lack-of-fit warnings beside it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CalibratedValidity {
+    pub valid: bool,
+    /// One line per parameter whose A*² exceeds the 1 % critical value.
+    pub failures: Vec<String>,
+    /// One line per parameter whose lack-of-fit test fails (a warning only).
+    pub lack_of_fit: Vec<String>,
+}
+
+impl CalibratedValidity {
+    #[must_use]
+    pub fn of_reference(reference: Option<&CalibratedSensor>) -> Self {
+        let Some(reference) = reference else {
+            return CalibratedValidity {
+                valid: false,
+                failures: vec!["no reference residuals".into()],
+                lack_of_fit: Vec::new(),
+            };
+        };
+        let mut failures = Vec::new();
+        let mut lack_of_fit = Vec::new();
+        for p in Parameter::ALL {
+            let row = reference.param(p);
+            if let Some(ad) = row.anderson_darling.filter(|a| !a.pass) {
+                failures.push(format!(
+                    "Anderson-Darling fails for {}: A*2 = {:.3} > {AD_CRIT_01}",
+                    p.name(),
+                    ad.a2_star
+                ));
+            }
+            if let Some(lof) = row.lack_of_fit.filter(|l| l.pass() == Some(false)) {
+                lack_of_fit.push(format!(
+                    "lack of fit for {}: p = {:.2e} < 0.01 (order L+2 fits the reference clearly better)",
+                    p.name(),
+                    lof.p_value().unwrap_or(f64::NAN)
+                ));
+            }
+        }
+        CalibratedValidity {
+            valid: failures.is_empty(),
+            failures,
+            lack_of_fit,
+        }
+    }
 }
 
 impl Report {
@@ -96,8 +148,15 @@ impl Report {
     ) -> Self {
         let all_sensors = corrected.trial.sensors();
         let all_windows: Vec<&WindowAnalysis> = windows.iter().collect();
-        let (pooled, uncovered) = pool_by_sensor(&all_windows, &reference_first(reference, &all_sensors));
-        let sensors = stats_against_reference(&pooled);
+        let names = reference_first(reference, &all_sensors);
+        let (pooled, uncovered) = pool_by_sensor(&all_windows, &names);
+        let inputs: Vec<CalibrationInput<'_>> =
+            windows.iter().map(WindowAnalysis::calibration_input).collect();
+        let (sensors, calibrated) = rayon::join(
+            || stats_against_reference(&pooled),
+            || calibrated_stats(&inputs, &names),
+        );
+        let calibrated_validity = CalibratedValidity::of_reference(calibrated.first());
         let validity = sensors.first().map_or(
             FitValidity {
                 valid: false,
@@ -114,6 +173,8 @@ impl Report {
             uncovered,
             outside_attitude: corrected.outside_attitude,
             validity,
+            calibrated,
+            calibrated_validity,
         }
     }
 

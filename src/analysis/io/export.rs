@@ -121,14 +121,22 @@ pub fn results_cells<'a>(sensor: &'a str, parameter: Parameter, stats: &ParamSta
 pub fn results_row(sensor: &str, parameter: Parameter, stats: &ParamStats) -> Vec<String> {
     results_cells(sensor, parameter, stats)
         .into_iter()
-        .map(|cell| match cell {
+        .map(Cell::to_csv)
+        .collect()
+}
+
+impl Cell<'_> {
+    /// The field as SPEC §7 writes it.
+    #[must_use]
+    pub fn to_csv(self) -> String {
+        match self {
             Cell::Text(text) => text.to_owned(),
             Cell::Count(n) => n.to_string(),
             Cell::Measure(v) | Cell::Number(v) => format_number(v),
             Cell::Flag(b) => b.to_string(),
             Cell::Empty => String::new(),
-        })
-        .collect()
+        }
+    }
 }
 
 /// All results-table rows (SPEC §7 order: reference first, then name order).
@@ -141,7 +149,7 @@ pub fn results_rows(report: &Report) -> Vec<Vec<String>> {
         .collect()
 }
 
-fn write_table<W: Write>(
+pub(crate) fn write_table<W: Write>(
     out: W,
     header: &[&str],
     rows: impl IntoIterator<Item = Vec<String>>,
