@@ -14,6 +14,7 @@ pub mod simulate;
 pub mod simulate_large;
 pub mod stats;
 pub mod trial;
+pub mod validate;
 pub mod window;
 
 pub use analyze::{Settings, WindowMode, analyze};

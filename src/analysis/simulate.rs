@@ -309,14 +309,38 @@ fn csv_line(fields: &[String]) -> String {
     line
 }
 
+/// What to change in a scenario, for validation studies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationOptions {
+    /// `false`: every sensor unbiased (the null hypothesis of the verdicts).
+    pub biases: bool,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        SimulationOptions { biases: true }
+    }
+}
+
 /// Simulates a scenario with a seed; the same inputs always give the same files.
 #[must_use]
 pub fn simulate(scenario: Scenario, seed: u64) -> Simulation {
-    let (sensors, targets) = match scenario {
+    simulate_with(scenario, seed, SimulationOptions::default())
+}
+
+/// [`simulate`] with the scenario changed as `options` say.
+#[must_use]
+pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) -> Simulation {
+    let (mut sensors, targets) = match scenario {
         Scenario::PaperSet1 => paper_plan([100.0, 1.5, 1.5]),
         Scenario::PaperSet2 => paper_plan([5.0, 0.05, 0.05]),
         Scenario::ShipTrial => ship_plan(),
     };
+    if !options.biases {
+        for sensor in &mut sensors {
+            sensor.truth.bias = [0.0; 3];
+        }
+    }
     let ship_motion = scenario == Scenario::ShipTrial;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut files = Vec::new();

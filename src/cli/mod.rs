@@ -6,6 +6,8 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+mod validate;
+
 use crate::analysis::analyze::reanalyze;
 use crate::analysis::io::calibrated_table::write_calibrated;
 use crate::analysis::io::export::{
@@ -43,6 +45,9 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Time loading, correction, analysis, one-window re-analysis and the order sweep.
     Bench(BenchArgs),
+    /// Simulate many seeded trials with and without bias; report how often each mode's
+    /// verdicts are wrong and its intervals cover the set bias.
+    Validate(validate::ValidateArgs),
 }
 
 #[derive(Debug, Args)]
@@ -141,6 +146,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Analyze(args) => run_analyze(&args),
         Command::Simulate(args) => run_simulate(&args),
         Command::Bench(args) => run_bench(&args),
+        Command::Validate(args) => validate::run_validate(&args),
     }
 }
 

@@ -1,0 +1,141 @@
+//! `boresight validate`: the validation study with a progress bar and its figures.
+
+use std::io::IsTerminal;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Duration;
+
+use clap::Args;
+
+use crate::analysis::Settings;
+use crate::analysis::simulate::Scenario;
+use crate::analysis::validate::{ModeRates, Rate, ScenarioFigures, validate};
+
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// paper-set1, paper-set2 or ship-trial; repeat for several (default: all).
+    #[arg(long = "scenario", value_parser = super::parse_scenario)]
+    pub scenarios: Vec<Scenario>,
+    /// Trials without bias, and as many with the scenario's biases.
+    #[arg(long, default_value_t = 200)]
+    pub seeds: usize,
+    /// Polynomial order L of the reference fit.
+    #[arg(long, default_value_t = 7)]
+    pub order: usize,
+    /// Tiled window length W (reference points).
+    #[arg(long, default_value_t = 40)]
+    pub window: usize,
+}
+
+pub fn run_validate(args: &ValidateArgs) -> ExitCode {
+    let scenarios = if args.scenarios.is_empty() {
+        Scenario::ALL.to_vec()
+    } else {
+        args.scenarios.clone()
+    };
+    let settings = Settings {
+        order: args.order,
+        window_len: args.window,
+        ..Settings::default()
+    };
+    println!(
+        "Validation study: {} trials without bias and {} with the scenario's biases per scenario, order {}, W = {}.",
+        args.seeds, args.seeds, args.order, args.window
+    );
+    println!("Figures are percentages ± one binomial standard error.");
+    for scenario in scenarios {
+        let progress = AtomicUsize::new(0);
+        let total = 2 * args.seeds;
+        let outcome = std::thread::scope(|scope| {
+            let worker = scope.spawn(|| validate(scenario, args.seeds, &settings, &progress));
+            while !worker.is_finished() {
+                show_progress(scenario.name(), progress.load(Ordering::Relaxed), total);
+                std::thread::sleep(Duration::from_millis(200));
+            }
+            worker.join()
+        });
+        show_progress(scenario.name(), total, total);
+        eprintln!();
+        match outcome {
+            Ok(Ok(figures)) => print!("{}", describe(&figures)),
+            Ok(Err(e)) => {
+                eprintln!("boresight: validation failed: {e}");
+                return ExitCode::from(super::EXIT_ANALYSIS_ERROR);
+            }
+            Err(_) => {
+                eprintln!("boresight: validation failed: a worker thread panicked");
+                return ExitCode::from(super::EXIT_ANALYSIS_ERROR);
+            }
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+fn show_progress(name: &str, done: usize, total: usize) {
+    const WIDTH: usize = 30;
+    let filled = (done * WIDTH).checked_div(total).unwrap_or(WIDTH);
+    let bar = format!("{}{}", "#".repeat(filled), ".".repeat(WIDTH - filled));
+    // On a terminal the bar redraws in place; in a log, one line per call would flood it.
+    if std::io::stderr().is_terminal() {
+        eprint!("\r{name:<11} [{bar}] {done}/{total} trials");
+    } else if done == total {
+        eprint!("{name:<11} [{bar}] {done}/{total} trials");
+    }
+}
+
+fn percent(rate: Rate) -> String {
+    if rate.cases == 0 {
+        return "-".into();
+    }
+    format!(
+        "{:6.2} ± {:.2} %",
+        100.0 * rate.fraction(),
+        100.0 * rate.std_error()
+    )
+}
+
+fn line(label: &str, rates: ModeRates) -> String {
+    format!(
+        "  {label:<44} {:>17} {:>17}\n",
+        percent(rates.paper),
+        percent(rates.calibrated)
+    )
+}
+
+/// The printed figures of one scenario.
+#[must_use]
+pub fn describe(figures: &ScenarioFigures) -> String {
+    let mut out = format!(
+        "\n{} ({} + {} trials)\n  {:<44} {:>17} {:>17}\n",
+        figures.scenario.name(),
+        figures.seeds,
+        figures.seeds,
+        "",
+        "paper (§6)",
+        "calibrated (§9)"
+    );
+    out += &line(
+        "false \"biased\", per no-bias trial",
+        figures.false_biased_per_trial,
+    );
+    out += &line("false \"biased\", per test", figures.false_biased_per_test);
+    out += &line("reference fit reported not valid (no bias)", figures.fit_invalid);
+    out += "  95 % interval covers the set bias:\n";
+    for p in &figures.parameters {
+        out += &line(&format!("  {} {}", p.sensor, p.parameter.name()), p.coverage);
+    }
+    out += "  power (\"biased\" when a bias is set):\n";
+    for p in &figures.parameters {
+        if let Some(power) = p.power {
+            let label = format!(
+                "  {} {} (bias {} {})",
+                p.sensor,
+                p.parameter.name(),
+                p.set_bias,
+                p.parameter.unit()
+            );
+            out += &line(&label, power);
+        }
+    }
+    out
+}
