@@ -281,3 +281,30 @@ fn calibrated_tables_agree_with_the_independent_numpy_implementation() {
     }
     assert!(checked >= 5, "only {checked} golden calibrated tables");
 }
+
+#[test]
+fn the_recommended_order_is_the_smallest_sound_one() {
+    use boresight::analysis::report::{RECOMMENDABLE_ORDERS, recommended_order};
+    let trial = corrected(Scenario::ShipTrial, 1);
+    let reports: Vec<(usize, boresight::analysis::Report)> = RECOMMENDABLE_ORDERS
+        .map(|order| {
+            let settings = Settings {
+                order,
+                ..Settings::default()
+            };
+            (order, analyze(&trial, &settings).unwrap())
+        })
+        .collect();
+    let recommended = recommended_order(reports.iter().map(|(o, r)| (*o, r))).unwrap();
+    let (_, chosen) = &reports[recommended - 1];
+    assert!(chosen.calibrated_validity.valid && chosen.calibrated_validity.lack_of_fit.is_empty());
+    for (order, report) in &reports[..recommended - 1] {
+        assert!(
+            !report.calibrated_fit_sound(),
+            "order {order} is sound and smaller"
+        );
+    }
+    // The ship trial's targets turn: a straight line (L = 1) leaves structure behind.
+    assert!(recommended > 1);
+    assert!(!reports[0].1.calibrated_validity.lack_of_fit.is_empty());
+}

@@ -11,7 +11,7 @@ use boresight::app::dialogs::FixedDialogs;
 use boresight::app::settings::UiSettings;
 use egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 
 fn workbench(open: Option<Vec<PathBuf>>, save: Option<PathBuf>) -> Workbench {
     Workbench::with(UiSettings::default(), Box::new(FixedDialogs { open, save }))
@@ -52,10 +52,54 @@ fn demo_trial_shows_the_results_table_with_its_verdicts() {
             assert_eq!(verdict(&h, sensor, p), Verdict::Biased, "{sensor} {}", p.name());
         }
     }
-    // The verdicts are on screen, not only in the state.
-    assert_eq!(h.get_all_by_label("biased").count(), 6);
+    let report = h.state().session.report.clone().unwrap();
+    for sensor in ["eo", "srch"] {
+        for p in Parameter::ALL {
+            let calibrated = report.calibrated.iter().find(|c| c.sensor == sensor).unwrap();
+            assert_eq!(
+                calibrated.param(p).verdict,
+                Verdict::Biased,
+                "{sensor} {}",
+                p.name()
+            );
+        }
+    }
+    // The verdicts are on screen, not only in the state: both methods side by side
+    // (2 x 6) and the leading method's full table (6).
+    assert_eq!(h.get_all_by_label("biased").count(), 18);
     assert_eq!(h.get_all_by_label("reference").count(), 3);
-    assert!(h.query_by_label_contains("Reference fit valid").is_some());
+    assert!(h.query_by_label_contains("Reference fit valid (paper)").is_some());
+    assert!(h.query_by_label("verdict, paper").is_some());
+    assert!(h.query_by_label("verdict, calibrated").is_some());
+}
+
+#[test]
+fn the_method_switch_puts_the_calibrated_verdicts_first_and_says_why_they_differ() {
+    let mut h = harness(workbench(None, None));
+    assert!(
+        h.query_by_label_contains("ignores that all residuals of a window share")
+            .is_some()
+    );
+    assert!(h.query_by_label("Full table, Paper (SPEC 6)").is_some());
+    h.get_by_label("Calibrated (SPEC 9)").click();
+    h.run();
+    assert_eq!(
+        h.state().settings.method,
+        boresight::app::settings::Method::Calibrated
+    );
+    assert!(h.query_by_label("Full table, Calibrated (SPEC 9)").is_some());
+    assert!(
+        h.query_by_label_contains("Reference fit valid (calibrated)")
+            .is_some()
+    );
+    // The leading verdict column is now the calibrated one; the full table is §9's.
+    let headers: Vec<String> = h
+        .get_all_by_label_contains("verdict, ")
+        .map(|n| n.accesskit_node().value().unwrap_or_default())
+        .collect();
+    assert_eq!(headers, ["verdict, calibrated", "verdict, paper"]);
+    assert!(h.query_by_label("verdict_cal").is_some());
+    assert!(h.query_by_label("se_fit").is_some());
 }
 
 #[test]
@@ -266,10 +310,25 @@ fn the_order_sweep_shows_each_order_with_its_validity() {
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    for order in ["L = 3", "L = 5", "L = 7 (current)", "L = 9"] {
-        assert!(h.query_by_label(order).is_some(), "{order}");
+    let recommended = loop {
+        if let Some(sweep) = &h.state().sweep {
+            break sweep.recommended.unwrap();
+        }
+        h.step();
+    };
+    for order in 1..=12 {
+        let title = match (order == 7, order == recommended) {
+            (true, true) => "L = 7 (current, recommended)".to_owned(),
+            (true, false) => "L = 7 (current)".to_owned(),
+            (false, true) => format!("L = {order} (recommended)"),
+            (false, false) => format!("L = {order}"),
+        };
+        assert!(h.query_by_label(&title).is_some(), "{title}");
     }
-    assert_eq!(h.get_all_by_label("valid").count(), 4, "fit validity per order");
+    // Paper and calibrated fit validity for each of the 12 orders.
+    let verdicts = h.get_all_by_label("valid").count() + h.get_all_by_label("NOT valid").count();
+    assert_eq!(verdicts, 24, "fit validity per order and method");
+    assert!(h.query_by_label_contains("Recommended order: L = ").is_some());
 }
 
 #[test]

@@ -208,3 +208,47 @@ impl Report {
             .map(|s| s.param(parameter))
     }
 }
+
+impl Report {
+    /// The smallest lack-of-fit p-value over range, azimuth and elevation; `None` when
+    /// no window allows the L + 2 refit.
+    #[must_use]
+    pub fn lack_of_fit_min_p(&self) -> Option<f64> {
+        let reference = self.calibrated.first()?;
+        Parameter::ALL
+            .iter()
+            .filter_map(|&p| reference.param(p).lack_of_fit.and_then(|l| l.p_value()))
+            .reduce(f64::min)
+    }
+
+    /// The calibrated fit is valid and no parameter fails lack of fit (a parameter
+    /// whose lack of fit cannot be tested does not fail it).
+    #[must_use]
+    pub fn calibrated_fit_sound(&self) -> bool {
+        self.calibrated_validity.valid && self.calibrated_validity.lack_of_fit.is_empty()
+    }
+}
+
+/// The orders the sweep considers when recommending one.
+pub const RECOMMENDABLE_ORDERS: std::ops::RangeInclusive<usize> = 1..=12;
+
+/// The recommended order among analysed `(order, report)` pairs: the smallest whose
+/// calibrated fit is valid and passes lack of fit for all three parameters; if none
+/// does, the one whose smallest lack-of-fit p-value is largest.
+#[must_use]
+pub fn recommended_order<'a>(reports: impl IntoIterator<Item = (usize, &'a Report)>) -> Option<usize> {
+    let mut reports: Vec<(usize, &Report)> = reports.into_iter().collect();
+    reports.sort_by_key(|(order, _)| *order);
+    if let Some((order, _)) = reports.iter().find(|(_, r)| r.calibrated_fit_sound()) {
+        return Some(*order);
+    }
+    // Ties go to the smaller order.
+    let mut best: Option<(usize, f64)> = None;
+    for (order, report) in &reports {
+        let p = report.lack_of_fit_min_p().unwrap_or(0.0);
+        if best.is_none_or(|(_, b)| p > b) {
+            best = Some((*order, p));
+        }
+    }
+    best.map(|(order, _)| order)
+}

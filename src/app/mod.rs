@@ -56,7 +56,7 @@ pub struct Workbench {
     span_form: SpanForm,
     dialogs: Box<dyn FileDialogs>,
     pending_dialog: Option<PendingDialog>,
-    sweep: Option<sweep::Sweep>,
+    pub sweep: Option<sweep::Sweep>,
     track_points: Option<plots::TrackPoints>,
     residual_points: Option<plots::ResidualPoints>,
     sweep_job: Option<(Receiver<sweep::Sweep>, crate::analysis::Settings)>,
@@ -395,9 +395,12 @@ impl Workbench {
         }
         match self.settings.view {
             View::Results => {
-                if results_view::results_ui(ui, &report, self.settings.angle_unit) {
-                    ui.ctx()
-                        .copy_text(results_view::table_as_tsv(&report, self.settings.angle_unit));
+                if results_view::results_ui(ui, &report, &mut self.settings) {
+                    ui.ctx().copy_text(results_view::table_as_tsv(
+                        &report,
+                        self.settings.method,
+                        self.settings.angle_unit,
+                    ));
                     self.notify("Results table copied as tab-separated text.", false);
                 }
             }

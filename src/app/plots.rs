@@ -469,8 +469,27 @@ pub fn residuals_ui(
                     );
                     plot_ui.hline(HLine::new("", 0.0).color(Color32::GRAY));
                 }
+                if let Some((low, high)) = calibrated_interval(report, &sensor, p) {
+                    for bound in [low, high] {
+                        plot_ui.hline(
+                            HLine::new(CALIBRATED_INTERVAL, bound * scale)
+                                .color(CALIBRATED_COLOUR)
+                                .style(egui_plot::LineStyle::dashed_loose())
+                                .width(1.5),
+                        );
+                    }
+                }
             });
     }
+}
+
+const CALIBRATED_INTERVAL: &str = "95 % interval of the bias (calibrated)";
+const CALIBRATED_COLOUR: Color32 = Color32::from_rgb(230, 120, 20);
+
+/// The SPEC §9 interval of a sensor's bias (deg for angles), when it has one.
+fn calibrated_interval(report: &Report, sensor: &str, p: Parameter) -> Option<(f64, f64)> {
+    let row = report.calibrated.iter().find(|c| c.sensor == sensor)?.param(p);
+    row.test.map(|t| (t.ci95_low, t.ci95_high))
 }
 
 /// Histogram of each parameter's residuals with the fitted normal density.
@@ -533,6 +552,16 @@ pub fn histograms_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettin
                         );
                         plot_ui.line(Line::new("normal fit", density).color(Color32::RED).width(2.0));
                         plot_ui.vline(VLine::new("bias", mean).color(Color32::DARK_RED));
+                        if let Some((low, high)) = calibrated_interval(report, &sensor, p) {
+                            for bound in [low, high] {
+                                plot_ui.vline(
+                                    VLine::new(CALIBRATED_INTERVAL, bound * scale)
+                                        .color(CALIBRATED_COLOUR)
+                                        .style(egui_plot::LineStyle::dashed_loose())
+                                        .width(1.5),
+                                );
+                            }
+                        }
                         let top = counts.iter().copied().max().unwrap_or(1) as f64;
                         plot_ui.text(Text::new(
                             "",

@@ -32,6 +32,33 @@ impl AngleUnit {
     }
 }
 
+/// Which statistics lead on screen: the paper's (SPEC §6) or the calibrated ones (§9).
+/// Both are always computed and shown; this picks the one shown first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Method {
+    #[default]
+    Paper,
+    Calibrated,
+}
+
+impl Method {
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        match self {
+            Method::Paper => "Paper (SPEC 6)",
+            Method::Calibrated => "Calibrated (SPEC 9)",
+        }
+    }
+
+    #[must_use]
+    pub fn other(self) -> Self {
+        match self {
+            Method::Paper => Method::Calibrated,
+            Method::Calibrated => Method::Paper,
+        }
+    }
+}
+
 /// The central views.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum View {
@@ -91,6 +118,7 @@ pub struct UiSettings {
     pub selected_window: Option<usize>,
     /// Dragging on the track plot adds a manual window instead of panning.
     pub drag_adds_window: bool,
+    pub method: Method,
 }
 
 impl Default for UiSettings {
@@ -109,6 +137,7 @@ impl Default for UiSettings {
             focus_sensor: None,
             selected_window: None,
             drag_adds_window: false,
+            method: Method::default(),
         }
     }
 }
