@@ -40,10 +40,10 @@ fn wiggle(i: usize, salt: usize) -> f64 {
 
 fn assert_finite_table(report: &Report) {
     for sensor in &report.sensors {
-        for p in Parameter::ALL {
-            for cell in results_cells(&sensor.sensor, p, sensor.param(p)) {
+        for (kind, stats) in sensor.rows() {
+            for cell in results_cells(&sensor.sensor, kind, stats) {
                 if let Cell::Measure(v) | Cell::Number(v) = cell {
-                    assert!(v.is_finite(), "{} {}: {v}", sensor.sensor, p.name());
+                    assert!(v.is_finite(), "{} {}: {v}", sensor.sensor, kind.name());
                 }
             }
         }

@@ -196,8 +196,14 @@ fn one_window_reanalysed_alone_matches_the_full_run() {
     let trial = corrected(Scenario::ShipTrial, 1);
     let full = report(Scenario::ShipTrial, 1, 7, 40);
     let third = &full.windows[2];
-    let alone =
-        boresight::analysis::analyze::analyze_window(&trial, &full.reference, &third.window, 7).unwrap();
+    let alone = boresight::analysis::analyze::analyze_window(
+        &trial,
+        &full.reference,
+        &third.window,
+        7,
+        full.rate_mode,
+    )
+    .unwrap();
     assert_eq!(alone.residuals, third.residuals);
     assert_eq!(alone.stats(), third.stats());
 }

@@ -7,9 +7,11 @@ use rayon::prelude::*;
 use crate::analysis::calibrated::{CalibratedSensor, CalibrationInput, WindowCalibration, calibrated_stats};
 use crate::analysis::error::AnalysisError;
 use crate::analysis::geometry::CorrectedTrial;
+use crate::analysis::io::export::RowKind;
+use crate::analysis::rangerate::{RateReference, range_rate_residuals};
 use crate::analysis::report::Report;
 use crate::analysis::residuals::{Parameter, SensorResiduals, WindowFit, residuals_in_window};
-use crate::analysis::stats::{ParamStats, param_stats};
+use crate::analysis::stats::{Comparison, ParamStats, param_stats, param_stats_against};
 use crate::analysis::window::{ManualSpan, Window, WindowPlan, manual_window, number_windows, tile_series};
 
 /// How reference windows are chosen (SPEC §3).
@@ -49,6 +51,8 @@ impl Default for Settings {
 pub struct SensorStats {
     pub sensor: String,
     pub params: [ParamStats; 3],
+    /// SPEC §10.4: present when the sensor has at least one covered range rate.
+    pub range_rate: Option<ParamStats>,
 }
 
 impl SensorStats {
@@ -56,11 +60,37 @@ impl SensorStats {
     pub fn param(&self, parameter: Parameter) -> &ParamStats {
         &self.params[parameter as usize]
     }
+
+    /// The sensor's results rows in SPEC order: range, azimuth, elevation, then the
+    /// range rate when it has one (§10.4).
+    #[must_use]
+    pub fn rows(&self) -> Vec<(RowKind, &ParamStats)> {
+        let mut rows: Vec<(RowKind, &ParamStats)> = Parameter::ALL
+            .iter()
+            .map(|&p| (RowKind::Position(p), self.param(p)))
+            .collect();
+        if let Some(rate) = &self.range_rate {
+            rows.push((RowKind::RangeRate, rate));
+        }
+        rows
+    }
+}
+
+/// How range rates enter an analysis (SPEC §10.3), decided over all active windows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RateMode {
+    /// No measurement of the trial carries a range rate.
+    Absent,
+    /// Some do, but not every reference point of every active window: ρ̂ = dr̂/dt.
+    FromRange,
+    /// The reference has range rate: ρ̂ is fitted to the reference's own rates.
+    Fitted,
 }
 
 /// Statistics for residual sets ordered reference first; the first is the reference.
+/// `rates` says how range-rate rows are tested (SPEC §10.4).
 #[must_use]
-pub fn stats_against_reference(residuals: &[SensorResiduals]) -> Vec<SensorStats> {
+pub fn stats_against_reference(residuals: &[SensorResiduals], rates: RateMode) -> Vec<SensorStats> {
     let Some(reference) = residuals.first() else {
         return Vec::new();
     };
@@ -74,14 +104,37 @@ pub fn stats_against_reference(residuals: &[SensorResiduals]) -> Vec<SensorStats
             param_stats(residuals[i].values(p), against)
         })
         .collect();
+    let reference_rates = reference.range_rates();
     residuals
         .iter()
         .zip(stats.chunks_exact(3))
-        .map(|(r, chunk)| SensorStats {
+        .enumerate()
+        .map(|(i, (r, chunk))| SensorStats {
             sensor: r.sensor.clone(),
             params: [chunk[0].clone(), chunk[1].clone(), chunk[2].clone()],
+            range_rate: range_rate_stats(r, i == 0, &reference_rates, rates),
         })
         .collect()
+}
+
+fn range_rate_stats(
+    set: &SensorResiduals,
+    is_reference: bool,
+    reference_rates: &[f64],
+    rates: RateMode,
+) -> Option<ParamStats> {
+    let values = set.range_rates();
+    if values.is_empty() {
+        return None;
+    }
+    let against = if is_reference {
+        Comparison::Reference
+    } else if rates == RateMode::Fitted {
+        Comparison::TwoSample(reference_rates)
+    } else {
+        Comparison::OneSample
+    };
+    Some(param_stats_against(&values, against))
 }
 
 /// One window's fit, residuals and statistics.
@@ -93,6 +146,8 @@ pub struct WindowAnalysis {
     pub residuals: Vec<SensorResiduals>,
     /// What the window contributes to the calibrated statistics (SPEC §9).
     pub calibration: WindowCalibration,
+    /// ρ̂ of SPEC §10.3; `None` when the trial has no range rates.
+    pub rate_reference: Option<RateReference>,
 }
 
 impl WindowAnalysis {
@@ -101,7 +156,16 @@ impl WindowAnalysis {
     /// full re-analysis a third of its time.
     #[must_use]
     pub fn stats(&self) -> Vec<SensorStats> {
-        stats_against_reference(&self.residuals)
+        stats_against_reference(&self.residuals, self.rate_mode())
+    }
+
+    #[must_use]
+    pub fn rate_mode(&self) -> RateMode {
+        match self.rate_reference {
+            None => RateMode::Absent,
+            Some(RateReference::FromRange) => RateMode::FromRange,
+            Some(RateReference::Fitted { .. }) => RateMode::Fitted,
+        }
     }
 
     /// SPEC §9 statistics within this window alone (a hand-picked window's own verdicts).
@@ -227,6 +291,7 @@ pub fn analyze_window(
     reference: &str,
     window: &Window,
     order: usize,
+    rates: RateMode,
 ) -> Result<WindowAnalysis, AnalysisError> {
     let fit_failed = || AnalysisError::FitFailed {
         window: window.number,
@@ -238,7 +303,7 @@ pub fn analyze_window(
         .ok_or_else(fit_failed)?;
     let fit = WindowFit::new(reference_series, window, order).ok_or_else(fit_failed)?;
     let sensors = corrected.trial.sensors();
-    let residuals: Vec<SensorResiduals> = reference_first(reference, &sensors)
+    let mut residuals: Vec<SensorResiduals> = reference_first(reference, &sensors)
         .into_iter()
         .filter_map(|sensor| corrected.series_of(sensor, &window.target))
         .map(|series| residuals_in_window(series, window, &fit))
@@ -250,11 +315,29 @@ pub fn analyze_window(
         .flatten()
         .map(|higher| residuals_in_window(reference_series, window, &higher));
     let calibration = WindowCalibration::new(&fit, &residuals, refit.as_ref());
+    let points = &reference_series.samples[window.first..=window.last];
+    let rate_reference = match rates {
+        RateMode::Absent => None,
+        RateMode::FromRange => Some(RateReference::FromRange),
+        RateMode::Fitted => {
+            Some(RateReference::fitted(corrected, reference, points, &fit).ok_or_else(fit_failed)?)
+        }
+    };
+    if let Some(rate_reference) = &rate_reference {
+        for set in &mut residuals {
+            if let Some(series) = corrected.series_of(&set.sensor, &window.target) {
+                let covered = &series.samples[series.index_range(window.t_start, window.t_end)];
+                set.range_rate_mps =
+                    range_rate_residuals(corrected, &set.sensor, covered, &fit, rate_reference);
+            }
+        }
+    }
     Ok(WindowAnalysis {
         window: window.clone(),
         fit,
         residuals,
         calibration,
+        rate_reference,
     })
 }
 
@@ -280,8 +363,9 @@ pub fn reanalyze(
 ) -> Result<Report, AnalysisError> {
     let reference = choose_reference(corrected, settings)?;
     let plan = plan_windows(corrected, &reference, settings)?;
+    let (rates, reference_missing_rates) = rate_mode(corrected, &reference, &plan.windows);
     let reusable: HashMap<(&str, usize, usize), &WindowAnalysis> = previous
-        .filter(|p| p.reference == reference && p.settings.order == settings.order)
+        .filter(|p| p.reference == reference && p.settings.order == settings.order && p.rate_mode == rates)
         .map(|p| {
             p.windows
                 .iter()
@@ -297,14 +381,36 @@ pub fn reanalyze(
                 window: w.clone(),
                 ..(*old).clone()
             }),
-            None => analyze_window(corrected, &reference, w, settings.order),
+            None => analyze_window(corrected, &reference, w, settings.order, rates),
         })
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(Report::from_windows(
-        corrected,
-        &reference,
-        settings,
-        windows,
-        plan.skipped,
-    ))
+    let mut report = Report::from_windows(corrected, &reference, settings, windows, plan.skipped);
+    report.reference_missing_rates = reference_missing_rates;
+    Ok(report)
+}
+
+/// SPEC §10.3: the reference has range rate when every reference point of every active
+/// window carries one. Also returns how many of those points lack one.
+fn rate_mode(corrected: &CorrectedTrial, reference: &str, windows: &[Window]) -> (RateMode, usize) {
+    if !corrected.has_range_rates {
+        return (RateMode::Absent, 0);
+    }
+    let missing = windows
+        .iter()
+        .filter_map(|w| {
+            let series = corrected.series_of(reference, &w.target)?;
+            Some(
+                series.samples[w.first..=w.last]
+                    .iter()
+                    .filter(|s| s.range_rate_mps.is_none())
+                    .count(),
+            )
+        })
+        .sum();
+    let mode = if missing == 0 {
+        RateMode::Fitted
+    } else {
+        RateMode::FromRange
+    };
+    (mode, missing)
 }

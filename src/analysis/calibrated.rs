@@ -565,6 +565,7 @@ mod tests {
             range_m: vec![1.0; time_s.len()],
             azimuth_deg: vec![1.0; time_s.len()],
             elevation_deg: vec![1.0; time_s.len()],
+            range_rate_mps: Vec::new(),
             time_s,
         };
         let calibration =
@@ -608,6 +609,7 @@ mod tests {
             range_m: values.to_vec(),
             azimuth_deg: values.to_vec(),
             elevation_deg: values.to_vec(),
+            range_rate_mps: Vec::new(),
         }
     }
 

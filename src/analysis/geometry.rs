@@ -53,7 +53,7 @@ pub fn wrap_to_pi(angle_rad: f64) -> f64 {
     }
 }
 
-fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
+pub(crate) fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
     let mut out = [[0.0; 3]; 3];
     for (i, row) in out.iter_mut().enumerate() {
         for (j, cell) in row.iter_mut().enumerate() {
@@ -158,6 +158,8 @@ pub struct CorrectedTrial {
     pub trial: Trial,
     /// Measurements (of mounted sensors) outside the attitude series' span.
     pub outside_attitude: usize,
+    /// Some measurement carries a range rate (SPEC §10.1).
+    pub has_range_rates: bool,
 }
 
 impl CorrectedTrial {
@@ -192,9 +194,14 @@ pub fn correct_trial(mut trial: Trial) -> CorrectedTrial {
             *sample = correct_sample(sample, mount, attitude);
         }
     }
+    let has_range_rates = trial
+        .series
+        .iter()
+        .any(|s| s.samples.iter().any(|m| m.range_rate_mps.is_some()));
     CorrectedTrial {
         trial,
         outside_attitude,
+        has_range_rates,
     }
 }
 

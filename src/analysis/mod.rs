@@ -8,6 +8,8 @@ pub mod error;
 pub mod fit;
 pub mod geometry;
 pub mod io;
+pub mod motion;
+pub mod rangerate;
 pub mod report;
 pub mod residuals;
 pub mod simulate;

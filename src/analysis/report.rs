@@ -1,7 +1,7 @@
 //! The report of one analysis: windows, pooled statistics, fit validity (SPEC §6–§7).
 
 use crate::analysis::analyze::{
-    SensorStats, Settings, WindowAnalysis, reference_first, stats_against_reference,
+    RateMode, SensorStats, Settings, WindowAnalysis, reference_first, stats_against_reference,
 };
 use crate::analysis::calibrated::{AD_CRIT_01, CalibratedSensor, CalibrationInput, calibrated_stats};
 use crate::analysis::geometry::CorrectedTrial;
@@ -86,6 +86,10 @@ pub struct Report {
     /// SPEC §9, reference first then name order, like `sensors`.
     pub calibrated: Vec<CalibratedSensor>,
     pub calibrated_validity: CalibratedValidity,
+    /// How range rates entered (SPEC §10.3).
+    pub rate_mode: RateMode,
+    /// Reference points of the active windows without a range rate (§10.3).
+    pub reference_missing_rates: usize,
 }
 
 /// Whether the reference fit is sound by SPEC §9 (Anderson–Darling), with the
@@ -147,13 +151,16 @@ impl Report {
         skipped: Vec<SkippedWindow>,
     ) -> Self {
         let all_sensors = corrected.trial.sensors();
+        let rate_mode = windows
+            .first()
+            .map_or(RateMode::Absent, WindowAnalysis::rate_mode);
         let all_windows: Vec<&WindowAnalysis> = windows.iter().collect();
         let names = reference_first(reference, &all_sensors);
         let (pooled, uncovered) = pool_by_sensor(&all_windows, &names);
         let inputs: Vec<CalibrationInput<'_>> =
             windows.iter().map(WindowAnalysis::calibration_input).collect();
         let (sensors, calibrated) = rayon::join(
-            || stats_against_reference(&pooled),
+            || stats_against_reference(&pooled, rate_mode),
             || calibrated_stats(&inputs, &names),
         );
         let calibrated_validity = CalibratedValidity::of_reference(calibrated.first());
@@ -175,6 +182,8 @@ impl Report {
             validity,
             calibrated,
             calibrated_validity,
+            rate_mode,
+            reference_missing_rates: 0,
         }
     }
 
@@ -194,7 +203,10 @@ impl Report {
                     .filter(|w| w.window.target == target)
                     .collect();
                 let (pooled, _) = pool_by_sensor(&windows, &names);
-                (target.to_owned(), stats_against_reference(&pooled))
+                (
+                    target.to_owned(),
+                    stats_against_reference(&pooled, self.rate_mode),
+                )
             })
             .collect()
     }

@@ -45,6 +45,9 @@ pub struct SensorResiduals {
     pub range_m: Vec<f64>,
     pub azimuth_deg: Vec<f64>,
     pub elevation_deg: Vec<f64>,
+    /// ξ_ṙ in m/s (SPEC §10.3), NaN for a measurement without a range rate; empty when
+    /// the trial has no range rates at all.
+    pub range_rate_mps: Vec<f64>,
 }
 
 impl SensorResiduals {
@@ -68,7 +71,18 @@ impl SensorResiduals {
         }
     }
 
+    /// The range-rate residuals of the measurements that carry a range rate.
+    #[must_use]
+    pub fn range_rates(&self) -> Vec<f64> {
+        self.range_rate_mps
+            .iter()
+            .copied()
+            .filter(|v| !v.is_nan())
+            .collect()
+    }
+
     fn extend_from(&mut self, other: &SensorResiduals) {
+        self.range_rate_mps.extend_from_slice(&other.range_rate_mps);
         self.time_s.extend_from_slice(&other.time_s);
         self.range_m.extend_from_slice(&other.range_m);
         self.azimuth_deg.extend_from_slice(&other.azimuth_deg);
@@ -138,6 +152,7 @@ pub fn residuals_in_window(series: &Series, window: &Window, fit: &WindowFit) ->
         range_m: Vec::with_capacity(covered.len()),
         azimuth_deg: Vec::with_capacity(covered.len()),
         elevation_deg: Vec::with_capacity(covered.len()),
+        range_rate_mps: Vec::new(),
     };
     for s in covered {
         let t = s.time_s;

@@ -226,10 +226,49 @@ pub fn t_test(sensor: &[f64], reference: &[f64]) -> Option<TTest> {
     })
 }
 
+/// What a row's t-test compares against.
+#[derive(Debug, Clone, Copy)]
+pub enum Comparison<'a> {
+    /// The row is the reference's own: no test.
+    Reference,
+    /// SPEC §6: two samples, against the reference's residuals.
+    TwoSample(&'a [f64]),
+    /// SPEC §10.4 without a range-rate reference: t = ξ̄/(σ/√n), ν = n − 1.
+    OneSample,
+}
+
+/// SPEC §10.4: t = ξ̄ / (σ/√n) with ν = n − 1; `None` when n < 2 or σ = 0.
+#[must_use]
+pub fn one_sample_t_test(values: &[f64]) -> Option<TTest> {
+    let (mean, sd) = mean_and_sd(values)?;
+    if !(sd > 0.0) {
+        return None;
+    }
+    let dof = values.len() - 1;
+    let nu = dof as f64;
+    let t = mean / (sd / (values.len() as f64).sqrt());
+    Some(TTest {
+        t,
+        dof,
+        crit_01: t_quantile(1.0 - 0.005, nu),
+        crit_001: t_quantile(1.0 - 0.0005, nu),
+        p_value: t_two_sided_p(t, nu),
+    })
+}
+
 /// Every SPEC §6 statistic of one (sensor, parameter). `reference` is `None` for the
 /// reference sensor itself.
 #[must_use]
 pub fn param_stats(values: &[f64], reference: Option<&[f64]>) -> ParamStats {
+    param_stats_against(
+        values,
+        reference.map_or(Comparison::Reference, Comparison::TwoSample),
+    )
+}
+
+/// [`param_stats`] with the t-test chosen by `against`.
+#[must_use]
+pub fn param_stats_against(values: &[f64], against: Comparison<'_>) -> ParamStats {
     let n = values.len();
     let summary = summarize(values);
     let (ks, chi2) = match &summary {
@@ -239,12 +278,15 @@ pub fn param_stats(values: &[f64], reference: Option<&[f64]>) -> ParamStats {
         }
         _ => (None, None),
     };
-    let (t_test, verdict) = match reference {
+    let test = match against {
+        Comparison::Reference => None,
+        Comparison::TwoSample(reference) => Some(t_test(values, reference)),
+        Comparison::OneSample => Some(one_sample_t_test(values)),
+    };
+    let (t_test, verdict) = match test {
         None => (None, Verdict::Reference),
-        Some(reference) => match t_test(values, reference) {
-            Some(t) => (Some(t), Verdict::from_t(t.t, t.crit_01, t.crit_001)),
-            None => (None, Verdict::Undetermined),
-        },
+        Some(Some(t)) => (Some(t), Verdict::from_t(t.t, t.crit_01, t.crit_001)),
+        Some(None) => (None, Verdict::Undetermined),
     };
     ParamStats {
         n,

@@ -7,7 +7,7 @@ use super::settings::{AngleUnit, Method, UiSettings};
 use crate::analysis::Report;
 use crate::analysis::calibrated::CalibratedParam;
 use crate::analysis::io::calibrated_table::{CALIBRATED_COLUMNS, calibrated_cells};
-use crate::analysis::io::export::{Cell, RESULTS_COLUMNS, results_cells};
+use crate::analysis::io::export::{Cell, RESULTS_COLUMNS, RowKind, results_cells};
 use crate::analysis::residuals::Parameter;
 use crate::analysis::stats::Verdict;
 
@@ -94,10 +94,10 @@ fn short(value: f64) -> String {
 pub fn display_rows(report: &Report, unit: AngleUnit) -> Vec<Vec<String>> {
     let mut rows = Vec::new();
     for sensor in &report.sensors {
-        for p in Parameter::ALL {
+        for (kind, stats) in sensor.rows() {
             rows.push(display_cells(
-                p,
-                results_cells(&sensor.sensor, p, sensor.param(p)),
+                kind,
+                results_cells(&sensor.sensor, kind, stats),
                 unit,
             ));
         }
@@ -112,7 +112,7 @@ pub fn calibrated_display_rows(report: &Report, unit: AngleUnit) -> Vec<Vec<Stri
     for sensor in &report.calibrated {
         for p in Parameter::ALL {
             rows.push(display_cells(
-                p,
+                RowKind::Position(p),
                 calibrated_cells(&sensor.sensor, p, sensor.param(p)),
                 unit,
             ));
@@ -121,8 +121,8 @@ pub fn calibrated_display_rows(report: &Report, unit: AngleUnit) -> Vec<Vec<Stri
     rows
 }
 
-fn display_cells(p: Parameter, cells: Vec<Cell<'_>>, unit: AngleUnit) -> Vec<String> {
-    let angle = p != Parameter::Range;
+fn display_cells(kind: RowKind, cells: Vec<Cell<'_>>, unit: AngleUnit) -> Vec<String> {
+    let angle = kind.is_angle();
     cells
         .into_iter()
         .enumerate()

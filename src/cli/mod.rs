@@ -195,6 +195,7 @@ fn run_bench(args: &BenchArgs) -> ExitCode {
             &report.reference,
             &middle.window,
             settings.order,
+            report.rate_mode,
         )
     });
     let (pool_s, _) = fastest(args.repeat, || {

@@ -3,6 +3,7 @@
 use std::io::Write;
 use std::path::Path;
 
+use crate::analysis::analyze::RateMode;
 use crate::analysis::report::Report;
 use crate::analysis::residuals::Parameter;
 use crate::analysis::stats::ParamStats;
@@ -79,9 +80,40 @@ pub enum Cell<'a> {
     Empty,
 }
 
+/// What a results row is about: one of the three positions, or the range rate (§10.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RowKind {
+    Position(Parameter),
+    RangeRate,
+}
+
+impl RowKind {
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            RowKind::Position(p) => p.name(),
+            RowKind::RangeRate => "range_rate",
+        }
+    }
+
+    #[must_use]
+    pub fn unit(self) -> &'static str {
+        match self {
+            RowKind::Position(p) => p.unit(),
+            RowKind::RangeRate => "m/s",
+        }
+    }
+
+    /// Angles are shown in the user's unit; metres and m/s as they are.
+    #[must_use]
+    pub fn is_angle(self) -> bool {
+        matches!(self, RowKind::Position(Parameter::Azimuth | Parameter::Elevation))
+    }
+}
+
 /// The SPEC §7 fields of one (sensor, parameter), in column order.
 #[must_use]
-pub fn results_cells<'a>(sensor: &'a str, parameter: Parameter, stats: &ParamStats) -> Vec<Cell<'a>> {
+pub fn results_cells<'a>(sensor: &'a str, parameter: RowKind, stats: &ParamStats) -> Vec<Cell<'a>> {
     let s = stats.summary;
     let measure = |f: fn(&crate::analysis::stats::Summary) -> f64| {
         s.as_ref().map_or(Cell::Empty, |s| Cell::Measure(f(s)))
@@ -118,7 +150,7 @@ pub fn results_cells<'a>(sensor: &'a str, parameter: Parameter, stats: &ParamSta
 
 /// One results-table row for a (sensor, parameter), formatted as SPEC §7 says.
 #[must_use]
-pub fn results_row(sensor: &str, parameter: Parameter, stats: &ParamStats) -> Vec<String> {
+pub fn results_row(sensor: &str, parameter: RowKind, stats: &ParamStats) -> Vec<String> {
     results_cells(sensor, parameter, stats)
         .into_iter()
         .map(Cell::to_csv)
@@ -145,7 +177,11 @@ pub fn results_rows(report: &Report) -> Vec<Vec<String>> {
     report
         .sensors
         .iter()
-        .flat_map(|s| Parameter::ALL.map(|p| results_row(&s.sensor, p, s.param(p))))
+        .flat_map(|s| {
+            s.rows()
+                .into_iter()
+                .map(|(kind, stats)| results_row(&s.sensor, kind, stats))
+        })
         .collect()
 }
 
@@ -180,11 +216,14 @@ pub fn write_window_stats<W: Write>(report: &Report, out: W) -> std::io::Result<
     let header: Vec<&str> = ["window", "target"].into_iter().chain(RESULTS_COLUMNS).collect();
     let rows = report.windows.iter().flat_map(|w| {
         w.stats().into_iter().flat_map(move |s| {
-            Parameter::ALL.map(|p| {
-                let mut row = vec![w.window.number.to_string(), w.window.target.clone()];
-                row.extend(results_row(&s.sensor, p, s.param(p)));
-                row
-            })
+            s.rows()
+                .into_iter()
+                .map(|(kind, stats)| {
+                    let mut row = vec![w.window.number.to_string(), w.window.target.clone()];
+                    row.extend(results_row(&s.sensor, kind, stats));
+                    row
+                })
+                .collect::<Vec<_>>()
         })
     });
     write_table(out, &header, rows)
@@ -199,7 +238,12 @@ pub fn write_per_target<W: Write>(report: &Report, out: W) -> std::io::Result<()
     let rows = report.by_target().into_iter().flat_map(|(target, sensors)| {
         sensors
             .into_iter()
-            .flat_map(|s| Parameter::ALL.map(|p| results_row(&s.sensor, p, s.param(p))))
+            .flat_map(|s| {
+                s.rows()
+                    .into_iter()
+                    .map(|(kind, stats)| results_row(&s.sensor, kind, stats))
+                    .collect::<Vec<_>>()
+            })
             .map(move |row| std::iter::once(target.clone()).chain(row).collect::<Vec<_>>())
             .collect::<Vec<_>>()
     });
@@ -211,10 +255,17 @@ pub fn write_per_target<W: Write>(report: &Report, out: W) -> std::io::Result<()
 /// # Errors
 /// The writer fails.
 pub fn write_residuals<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
+    // SPEC §10.4: the range-rate column only when the trial has range rates, so a
+    // trial without them exports exactly the SPEC §7 columns.
+    let with_rates = report.rate_mode != RateMode::Absent;
+    let mut header: Vec<&str> = RESIDUALS_COLUMNS.to_vec();
+    if with_rates {
+        header.push("range_rate_residual_mps");
+    }
     let rows = report.windows.iter().flat_map(|w| {
         w.residuals.iter().flat_map(move |r| {
             (0..r.len()).map(move |i| {
-                vec![
+                let mut row = vec![
                     w.window.number.to_string(),
                     w.window.target.clone(),
                     r.sensor.clone(),
@@ -222,11 +273,20 @@ pub fn write_residuals<W: Write>(report: &Report, out: W) -> std::io::Result<()>
                     format_number(r.range_m[i]),
                     format_number(r.azimuth_deg[i]),
                     format_number(r.elevation_deg[i]),
-                ]
+                ];
+                if with_rates {
+                    let rate = r.range_rate_mps.get(i).copied().unwrap_or(f64::NAN);
+                    row.push(if rate.is_nan() {
+                        String::new()
+                    } else {
+                        format_number(rate)
+                    });
+                }
+                row
             })
         })
     });
-    write_table(out, &RESIDUALS_COLUMNS, rows)
+    write_table(out, &header, rows)
 }
 
 /// Writes the SPEC §7 fit export, sampled at the reference measurement times.
