@@ -130,19 +130,24 @@ impl NormalSystem {
     /// ‖G⁻¹v‖² for a vector of L + 1 entries (the rest ignored).
     #[must_use]
     pub fn whitened_norm2_of(&self, v: &[f64; MAX_TERMS]) -> f64 {
+        self.whitened_of(v).iter().map(|x| x * x).sum()
+    }
+
+    /// G⁻¹v by forward substitution, for a vector of L + 1 entries (the rest ignored
+    /// and returned as 0).
+    #[must_use]
+    pub fn whitened_of(&self, v: &[f64; MAX_TERMS]) -> [f64; MAX_TERMS] {
         // Only the lower triangle of `l_dirty` holds G; the upper one is never read.
         let g = self.cholesky.l_dirty();
         let mut x = [0.0; MAX_TERMS];
-        let mut total = 0.0;
         for i in 0..=self.order {
             let mut rest = v[i];
             for j in 0..i {
                 rest -= g[(i, j)] * x[j];
             }
             x[i] = rest / g[(i, i)];
-            total += x[i] * x[i];
         }
-        total
+        x
     }
 }
 

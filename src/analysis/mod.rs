@@ -5,6 +5,7 @@ pub mod analyze;
 pub mod calibrated;
 pub mod distributions;
 pub mod error;
+pub mod error_model;
 pub mod fit;
 pub mod geometry;
 pub mod io;

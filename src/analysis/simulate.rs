@@ -13,6 +13,7 @@ use crate::analysis::error::LoadError;
 use crate::analysis::geometry::{Attitude, Vec3, offset_in_inertial, polar_from_cartesian};
 use crate::analysis::io::TrialLoader;
 use crate::analysis::io::export::{format_number, write_atomically};
+use crate::analysis::motion::{AttitudeRate, offset_rate};
 use crate::analysis::trial::Trial;
 
 /// The built-in scenarios.
@@ -24,10 +25,18 @@ pub enum Scenario {
     PaperSet2,
     /// A ship at sea: attitude, lever arms, three sensors, four targets.
     ShipTrial,
+    /// The ship trial with Doppler range rates (fcr, srch) and SPEC §10's error terms:
+    /// a time bias on eo, a range gain and a range-rate bias on srch.
+    ShipRates,
 }
 
 impl Scenario {
-    pub const ALL: [Scenario; 3] = [Scenario::PaperSet1, Scenario::PaperSet2, Scenario::ShipTrial];
+    pub const ALL: [Scenario; 4] = [
+        Scenario::PaperSet1,
+        Scenario::PaperSet2,
+        Scenario::ShipTrial,
+        Scenario::ShipRates,
+    ];
 
     #[must_use]
     pub fn name(self) -> &'static str {
@@ -35,6 +44,7 @@ impl Scenario {
             Scenario::PaperSet1 => "paper-set1",
             Scenario::PaperSet2 => "paper-set2",
             Scenario::ShipTrial => "ship-trial",
+            Scenario::ShipRates => "ship-rates",
         }
     }
 
@@ -56,6 +66,31 @@ pub struct SensorTruth {
     pub bias: [f64; 3],
     /// Body-frame mounting position (x starboard, y up, z bow), m.
     pub mount_m: Option<[f64; 3]>,
+    /// SPEC §10.5 τ: a measurement stamped t is taken at t − τ, s.
+    pub time_bias_s: f64,
+    /// SPEC §10.5 ζ: the range is stretched by ζ·10⁻⁶, ppm.
+    pub range_gain_ppm: f64,
+    /// Range-rate noise σ, m/s; `None`: the sensor reports no range rate.
+    pub range_rate_noise_mps: Option<f64>,
+    pub range_rate_bias_mps: f64,
+}
+
+impl SensorTruth {
+    /// No error beyond noise and offsets; the fields every scenario sets are filled in.
+    fn plain() -> Self {
+        SensorTruth {
+            name: String::new(),
+            kind: String::new(),
+            rate_hz: 1.0,
+            noise: [0.0; 3],
+            bias: [0.0; 3],
+            mount_m: None,
+            time_bias_s: 0.0,
+            range_gain_ppm: 0.0,
+            range_rate_noise_mps: None,
+            range_rate_bias_mps: 0.0,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -124,6 +159,21 @@ impl TargetPlan {
     }
 }
 
+impl TargetPlan {
+    fn velocity(&self, t: f64) -> Vec3 {
+        let dt = t - self.truth.start_s;
+        match self.motion {
+            Motion::Straight { v, a, .. } => [0, 1, 2].map(|i| v[i] + a[i] * dt),
+            Motion::Orbit {
+                radius, omega, phase, ..
+            } => {
+                let angle = phase + omega * dt;
+                [radius * omega * angle.cos(), 0.0, -radius * omega * angle.sin()]
+            }
+        }
+    }
+}
+
 struct SensorPlan {
     truth: SensorTruth,
     phase_s: f64,
@@ -138,6 +188,42 @@ fn ship_attitude(t: f64) -> (f64, f64, f64) {
     (heading, pitch, roll)
 }
 
+/// d/dt of [`ship_attitude`], deg/s.
+fn ship_attitude_rate(t: f64) -> (f64, f64, f64) {
+    let heading = 1.5 * TAU / 60.0 * (TAU * t / 60.0).cos();
+    let pitch = 2.0 * TAU / 7.0 * (TAU * t / 7.0).cos();
+    let roll = 6.0 * TAU / 11.0 * (TAU * t / 11.0 + 0.5).cos();
+    (heading, pitch, roll)
+}
+
+fn ship_attitude_rad(t: f64) -> Attitude {
+    let (h, p, r) = ship_attitude(t);
+    Attitude {
+        heading_rad: h.to_radians(),
+        pitch_rad: p.to_radians(),
+        roll_rad: r.to_radians(),
+    }
+}
+
+/// The ship-rates scenario: the ship trial's sensors with Doppler and SPEC §10's terms.
+fn ship_rates_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
+    let (mut sensors, targets) = ship_plan();
+    for sensor in &mut sensors {
+        let truth = &mut sensor.truth;
+        match truth.name.as_str() {
+            "fcr" => truth.range_rate_noise_mps = Some(0.1),
+            "eo" => truth.time_bias_s = 0.15,
+            "srch" => {
+                truth.range_rate_noise_mps = Some(0.3);
+                truth.range_rate_bias_mps = 0.5;
+                truth.range_gain_ppm = 1000.0;
+            }
+            _ => {}
+        }
+    }
+    (sensors, targets)
+}
+
 fn paper_plan(low_bias: [f64; 3]) -> (Vec<SensorPlan>, Vec<TargetPlan>) {
     let sensors = vec![
         SensorPlan {
@@ -148,6 +234,7 @@ fn paper_plan(low_bias: [f64; 3]) -> (Vec<SensorPlan>, Vec<TargetPlan>) {
                 noise: [30.0, 0.2, 0.2],
                 bias: [0.0; 3],
                 mount_m: None,
+                ..SensorTruth::plain()
             },
             phase_s: 0.0,
             is_reference: true,
@@ -160,6 +247,7 @@ fn paper_plan(low_bias: [f64; 3]) -> (Vec<SensorPlan>, Vec<TargetPlan>) {
                 noise: [50.0, 0.3, 0.3],
                 bias: low_bias,
                 mount_m: None,
+                ..SensorTruth::plain()
             },
             phase_s: 0.3,
             is_reference: false,
@@ -207,6 +295,7 @@ fn ship_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
             noise,
             bias,
             mount_m: Some(mount),
+            ..SensorTruth::plain()
         },
         phase_s,
         is_reference,
@@ -335,17 +424,27 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
         Scenario::PaperSet1 => paper_plan([100.0, 1.5, 1.5]),
         Scenario::PaperSet2 => paper_plan([5.0, 0.05, 0.05]),
         Scenario::ShipTrial => ship_plan(),
+        Scenario::ShipRates => ship_rates_plan(),
     };
     if !options.biases {
         for sensor in &mut sensors {
-            sensor.truth.bias = [0.0; 3];
+            let truth = &mut sensor.truth;
+            truth.bias = [0.0; 3];
+            truth.time_bias_s = 0.0;
+            truth.range_gain_ppm = 0.0;
+            truth.range_rate_bias_mps = 0.0;
         }
     }
-    let ship_motion = scenario == Scenario::ShipTrial;
+    let ship_motion = matches!(scenario, Scenario::ShipTrial | Scenario::ShipRates);
+    let with_rates = sensors.iter().any(|s| s.truth.range_rate_noise_mps.is_some());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut files = Vec::new();
     for sensor in &sensors {
-        let mut text = String::from("sensor,target,time_s,range_m,azimuth_deg,elevation_deg\n");
+        let mut text = String::from(if with_rates {
+            "sensor,target,time_s,range_m,azimuth_deg,elevation_deg,range_rate_mps\n"
+        } else {
+            "sensor,target,time_s,range_m,azimuth_deg,elevation_deg\n"
+        });
         let step = 1.0 / sensor.truth.rate_hz;
         for target in &targets {
             let count =
@@ -355,37 +454,51 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
                 if sensor.is_reference && target.reference_gap.is_some_and(|(a, b)| t > a && t < b) {
                     continue;
                 }
-                let p = target.position(t);
-                let offset = match (ship_motion, sensor.truth.mount_m) {
+                // SPEC §10.5: stamped t, taken at t − τ.
+                let taken = t - sensor.truth.time_bias_s;
+                let p = target.position(taken);
+                let (offset, offset_velocity) = match (ship_motion, sensor.truth.mount_m) {
                     (true, Some(mount)) => {
-                        let (h, pi, r) = ship_attitude(t);
-                        offset_in_inertial(
-                            mount,
-                            Attitude {
-                                heading_rad: h.to_radians(),
-                                pitch_rad: pi.to_radians(),
-                                roll_rad: r.to_radians(),
-                            },
+                        let (hd, pd, rd) = ship_attitude_rate(taken);
+                        let rate = AttitudeRate {
+                            heading: hd.to_radians(),
+                            pitch: pd.to_radians(),
+                            roll: rd.to_radians(),
+                        };
+                        let attitude = ship_attitude_rad(taken);
+                        (
+                            offset_in_inertial(mount, attitude),
+                            offset_rate(mount, attitude, rate),
                         )
                     }
-                    _ => [0.0; 3],
+                    _ => ([0.0; 3], [0.0; 3]),
                 };
-                let (range, az, el) =
-                    polar_from_cartesian([p[0] - offset[0], p[1] - offset[1], p[2] - offset[2]]);
+                let d = [p[0] - offset[0], p[1] - offset[1], p[2] - offset[2]];
+                let (range, az, el) = polar_from_cartesian(d);
                 let mut noise = || -> f64 { StandardNormal.sample(&mut rng) };
                 let [nr, na, ne] = sensor.truth.noise;
                 let [br, ba, be] = sensor.truth.bias;
-                let range_m = (range + br + nr * noise()).max(0.0);
+                let gain = 1.0 + sensor.truth.range_gain_ppm * 1e-6;
+                let range_m = (range * gain + br + nr * noise()).max(0.0);
                 let azimuth_deg = (az.to_degrees() + ba + na * noise()).rem_euclid(360.0);
                 let elevation_deg = (el.to_degrees() + be + ne * noise()).clamp(-90.0, 90.0);
-                text.push_str(&csv_line(&[
+                let mut fields = vec![
                     sensor.truth.name.clone(),
                     target.truth.id.clone(),
                     format_number(t),
                     format_number(range_m),
                     format_number(azimuth_deg),
                     format_number(elevation_deg),
-                ]));
+                ];
+                if with_rates {
+                    fields.push(sensor.truth.range_rate_noise_mps.map_or(String::new(), |sigma| {
+                        let v = target.velocity(taken);
+                        let relative = [0, 1, 2].map(|k| v[k] - offset_velocity[k]);
+                        let rate = (d[0] * relative[0] + d[1] * relative[1] + d[2] * relative[2]) / range;
+                        format_number(rate + sensor.truth.range_rate_bias_mps + sigma * noise())
+                    }));
+                }
+                text.push_str(&csv_line(&fields));
             }
         }
         files.push((format!("{}.csv", sensor.truth.name), text));
@@ -405,9 +518,11 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
         files.push(("sensors.csv".into(), mounts));
         let mut attitude = String::from("time_s,heading_deg,pitch_deg,roll_deg\n");
         let end = targets.iter().map(|t| t.truth.end_s).fold(0.0, f64::max);
-        // 10 Hz from 5 s before the first measurement to 5 s after the last.
-        for i in 0..=((end + 10.0) * 10.0) as usize {
-            let t = -5.0 + i as f64 / 10.0;
+        // From 5 s before the first measurement to 5 s after the last: 10 Hz, or 50 Hz
+        // with range rates, whose lever-arm term uses the slope between samples.
+        let rate_hz = if with_rates { 50.0 } else { 10.0 };
+        for i in 0..=((end + 10.0) * rate_hz) as usize {
+            let t = -5.0 + i as f64 / rate_hz;
             let (h, p, r) = ship_attitude(t);
             attitude.push_str(&csv_line(&[
                 format_number(t),

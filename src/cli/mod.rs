@@ -9,7 +9,9 @@ use clap::{Args, Parser, Subcommand};
 mod validate;
 
 use crate::analysis::analyze::reanalyze;
+use crate::analysis::error_model::error_models;
 use crate::analysis::io::calibrated_table::write_calibrated;
+use crate::analysis::io::error_model_table::write_error_model;
 use crate::analysis::io::export::{
     write_atomically, write_fit, write_per_target, write_residuals, write_results, write_window_stats,
 };
@@ -95,6 +97,9 @@ pub struct AnalyzeArgs {
     /// Write the calibrated table (SPEC §9) here.
     #[arg(long)]
     pub calibrated: Option<PathBuf>,
+    /// Write the error-model table (SPEC §10: offsets, range gain, time bias) here.
+    #[arg(long = "error-model")]
+    pub error_model: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -359,6 +364,13 @@ fn run_analyze(args: &AnalyzeArgs) -> ExitCode {
         if let Some(path) = path
             && let Err(e) = write_atomically(path, |out| write(&report, out))
         {
+            eprintln!("boresight: cannot write {}: {e}", path.display());
+            return ExitCode::from(EXIT_WRITE_ERROR);
+        }
+    }
+    if let Some(path) = &args.error_model {
+        let models = error_models(&corrected, &report);
+        if let Err(e) = write_atomically(path, |out| write_error_model(&models, out)) {
             eprintln!("boresight: cannot write {}: {e}", path.display());
             return ExitCode::from(EXIT_WRITE_ERROR);
         }

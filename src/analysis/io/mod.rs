@@ -2,6 +2,7 @@
 
 pub mod calibrated_table;
 mod csv_rows;
+pub mod error_model_table;
 pub mod export;
 mod header;
 

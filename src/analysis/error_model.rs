@@ -1,0 +1,636 @@
+//! SPEC §10.5–10.8: the extended error model of one sensor. Offsets in range,
+//! azimuth, elevation and range rate, a range gain and a time bias, estimated jointly
+//! by weighted least squares over all covered measurements, with the reference fit's
+//! error propagated into their uncertainty.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::analysis::analyze::RateMode;
+use crate::analysis::distributions::{t_quantile, t_two_sided_p};
+use crate::analysis::fit::{MAX_TERMS, NormalSystem};
+use crate::analysis::geometry::CorrectedTrial;
+use crate::analysis::rangerate::{FitState, LeverArm, RateReference, dot};
+use crate::analysis::report::Report;
+use crate::analysis::residuals::Parameter;
+use crate::analysis::stats::Verdict;
+
+/// The model's terms, in SPEC §10.10's order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Term {
+    RangeOffset,
+    RangeGain,
+    AzimuthOffset,
+    ElevationOffset,
+    RangeRateOffset,
+    TimeBias,
+}
+
+impl Term {
+    pub const ALL: [Term; 6] = [
+        Term::RangeOffset,
+        Term::RangeGain,
+        Term::AzimuthOffset,
+        Term::ElevationOffset,
+        Term::RangeRateOffset,
+        Term::TimeBias,
+    ];
+
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Term::RangeOffset => "range_offset",
+            Term::RangeGain => "range_gain",
+            Term::AzimuthOffset => "azimuth_offset",
+            Term::ElevationOffset => "elevation_offset",
+            Term::RangeRateOffset => "range_rate_offset",
+            Term::TimeBias => "time_bias",
+        }
+    }
+
+    #[must_use]
+    pub fn unit(self) -> &'static str {
+        match self {
+            Term::RangeOffset => "m",
+            Term::RangeGain => "ppm",
+            Term::AzimuthOffset | Term::ElevationOffset => "deg",
+            Term::RangeRateOffset => "m/s",
+            Term::TimeBias => "s",
+        }
+    }
+
+    /// Why the identifiability rule drops this term (SPEC §10.7).
+    fn drop_reason(self) -> &'static str {
+        match self {
+            Term::TimeBias => "rates nearly constant",
+            _ => "range spread too small",
+        }
+    }
+}
+
+const TERMS: usize = 6;
+const GAIN: usize = Term::RangeGain as usize;
+const TAU: usize = Term::TimeBias as usize;
+const RATE_OFFSET: usize = Term::RangeRateOffset as usize;
+
+/// Equation kinds: the three positions and the range rate (index into s_p, w_p).
+const RANGE_RATE_EQ: usize = 3;
+
+/// One fitted quantity of a window whose error an equation's residual carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FitQuantity {
+    Range,
+    Azimuth,
+    Elevation,
+    RangeRate,
+}
+
+/// One equation ξ_i = x_iᵀβ + e_i (SPEC §10.5).
+struct Equation {
+    kind: usize,
+    window: usize,
+    x: [f64; TERMS],
+    xi: f64,
+    /// v_i,j for ζ and τ (SPEC §10.5).
+    v_gain: f64,
+    v_tau: f64,
+    /// g_i,k: the fitted quantity and the derivative of the residual by its coefficients.
+    g: (FitQuantity, [f64; MAX_TERMS]),
+}
+
+/// The window facts the equations need.
+struct WindowFacts<'a> {
+    system: &'a NormalSystem,
+    dof: f64,
+    /// σ² of range, azimuth, elevation (m², deg²) and range rate ((m/s)², when fitted).
+    variance: [f64; 4],
+}
+
+/// One term's estimate (SPEC §10.8).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TermEstimate {
+    pub value: f64,
+    /// `None` when V_jj = 0: the SE, interval, t and p fields are empty.
+    pub test: Option<TermTest>,
+    pub verdict: Verdict,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TermTest {
+    pub std_error: f64,
+    /// Welch–Satterthwaite, real; infinite when its denominator is 0.
+    pub dof: f64,
+    pub ci95_low: f64,
+    pub ci95_high: f64,
+    pub t: f64,
+    pub p_value: f64,
+}
+
+/// A term dropped by the identifiability rule, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DroppedTerm {
+    pub term: Term,
+    /// "rates nearly constant (within reference-fit noise)" and the like.
+    pub why: String,
+}
+
+/// The error model of one sensor (one row of the SPEC §10.10 table).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorErrorModel {
+    pub sensor: String,
+    pub n: usize,
+    pub n_range_rate: usize,
+    pub windows: usize,
+    /// With robust statistics: the sensor's covered measurements excluded.
+    pub excluded: Option<usize>,
+    /// `None` when the sensor is not estimated (too few measurements, a zero precision).
+    pub fit: Option<ModelFit>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelFit {
+    /// Per term; `None` for a dropped or absent term.
+    pub terms: [Option<TermEstimate>; TERMS],
+    /// s_p of pass 2: range m, azimuth deg, elevation deg, range rate m/s (if used).
+    pub sigma: [Option<f64>; 4],
+    pub time_bias_ident: Option<f64>,
+    pub range_gain_ident: Option<f64>,
+    pub dropped: Vec<DroppedTerm>,
+}
+
+impl ModelFit {
+    #[must_use]
+    pub fn term(&self, term: Term) -> Option<&TermEstimate> {
+        self.terms[term as usize].as_ref()
+    }
+}
+
+/// φ'(u) = (0, 1, 2u, …, L·u^(L−1)).
+fn basis_slope(system: &NormalSystem, time_s: f64) -> [f64; MAX_TERMS] {
+    let u = system.scale.u(time_s);
+    let mut out = [0.0; MAX_TERMS];
+    let mut power = 1.0;
+    for (j, entry) in out.iter_mut().enumerate().take(system.order + 1).skip(1) {
+        *entry = j as f64 * power;
+        power *= u;
+    }
+    out
+}
+
+/// The error model of every sensor other than the reference with results rows, in
+/// name order.
+#[must_use]
+pub fn error_models(corrected: &CorrectedTrial, report: &Report) -> Vec<SensorErrorModel> {
+    report
+        .sensors
+        .iter()
+        .skip(1)
+        .map(|s| sensor_model(corrected, report, &s.sensor))
+        .collect()
+}
+
+fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> SensorErrorModel {
+    let fitted_rates = report.rate_mode == RateMode::Fitted;
+    let mut equations: Vec<Equation> = Vec::new();
+    let mut facts: Vec<WindowFacts<'_>> = Vec::new();
+    let (mut n, mut n_range_rate, mut windows) = (0, 0, 0);
+    for w in &report.windows {
+        let Some(set) = w.residuals.iter().find(|r| r.sensor == sensor) else {
+            continue;
+        };
+        let system = &w.fit.system;
+        let dof = w.calibration.dof as f64;
+        let rate_variance = w
+            .rate_reference
+            .as_ref()
+            .and_then(RateReference::rss)
+            .map_or(0.0, |rss| rss / dof);
+        let variance = [
+            w.calibration.rss[0] / dof,
+            w.calibration.rss[1] / dof,
+            w.calibration.rss[2] / dof,
+            rate_variance,
+        ];
+        let index = facts.len();
+        facts.push(WindowFacts {
+            system,
+            dof,
+            variance,
+        });
+        windows += 1;
+        n += set.len();
+        let h = system.scale.half_span_s;
+        for k in 0..set.len() {
+            let t = set.time_s[k];
+            let state = FitState::of(&w.fit, t);
+            let phi = system.basis(t);
+            let psi = system.whitened_norm2_of(&phi);
+            let phi_slope = basis_slope(system, t);
+            let psi_slope = system.whitened_norm2_of(&phi_slope) / (h * h);
+            let rho_hat = w
+                .rate_reference
+                .as_ref()
+                .map_or(state.range_rate, |r| r.value(&w.fit, t));
+            let mut range = [0.0; TERMS];
+            range[Term::RangeOffset as usize] = 1.0;
+            range[GAIN] = 1e-6 * state.range_m;
+            range[TAU] = -rho_hat;
+            equations.push(Equation {
+                kind: 0,
+                window: index,
+                x: range,
+                xi: set.range_m[k],
+                v_gain: 1e-12 * variance[0] * psi,
+                v_tau: if fitted_rates {
+                    variance[3] * psi
+                } else {
+                    variance[0] * psi_slope
+                },
+                g: (FitQuantity::Range, phi),
+            });
+            for (kind, (value, rate, quantity)) in [
+                (set.azimuth_deg[k], state.azimuth_rate, FitQuantity::Azimuth),
+                (set.elevation_deg[k], state.elevation_rate, FitQuantity::Elevation),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let kind = kind + 1;
+                let mut x = [0.0; TERMS];
+                x[kind + 1] = 1.0;
+                x[TAU] = -rate.to_degrees();
+                equations.push(Equation {
+                    kind,
+                    window: index,
+                    x,
+                    xi: value,
+                    v_gain: 0.0,
+                    v_tau: variance[kind] * psi_slope,
+                    g: (quantity, phi),
+                });
+            }
+            let Some(&rate_residual) = set.range_rate_mps.get(k).filter(|v| !v.is_nan()) else {
+                continue;
+            };
+            n_range_rate += 1;
+            let arm = LeverArm::of(corrected, sensor, t);
+            let along = dot(state.line_of_sight_from(arm.offset), state.e_r());
+            let mut x = [0.0; TERMS];
+            x[RATE_OFFSET] = 1.0;
+            let (g, v_tau) = match w.rate_reference.as_ref().and_then(|r| r.slope(t)) {
+                Some(slope) => {
+                    x[TAU] = -slope;
+                    (
+                        (FitQuantity::RangeRate, phi.map(|f| along * f)),
+                        variance[3] * psi_slope,
+                    )
+                }
+                None => ((FitQuantity::Range, phi_slope.map(|f| along * f / h)), 0.0),
+            };
+            equations.push(Equation {
+                kind: RANGE_RATE_EQ,
+                window: index,
+                x,
+                xi: rate_residual,
+                v_gain: 0.0,
+                v_tau,
+                g,
+            });
+        }
+    }
+    let mut model = SensorErrorModel {
+        sensor: sensor.to_owned(),
+        n,
+        n_range_rate,
+        windows,
+        excluded: None,
+        fit: None,
+    };
+    let Some(stats) = report.sensors.iter().find(|s| s.sensor == sensor) else {
+        return model;
+    };
+    let precision = |p: Parameter| stats.param(p).summary.map_or(0.0, |s| s.precision);
+    if n < 4 || Parameter::ALL.iter().any(|&p| !(precision(p) > 0.0)) {
+        return model;
+    }
+    let rate_precision = stats
+        .range_rate
+        .as_ref()
+        .and_then(|r| r.summary)
+        .map_or(0.0, |s| s.precision);
+    let with_rates = n_range_rate >= 3 && rate_precision > 0.0;
+    if !with_rates {
+        equations.retain(|e| e.kind != RANGE_RATE_EQ);
+    }
+    let mut kept = [true; TERMS];
+    kept[RATE_OFFSET] = with_rates;
+    let pass1 = [
+        precision(Parameter::Range),
+        precision(Parameter::Azimuth),
+        precision(Parameter::Elevation),
+        rate_precision,
+    ]
+    .map(|sd| if sd > 0.0 { 1.0 / (sd * sd) } else { 0.0 });
+    let (dropped, idents) = identify(&equations, &pass1, &mut kept);
+    let Some(first) = solve(&equations, &pass1, kept) else {
+        return model;
+    };
+    let Some(s2) = residual_variances(&equations, &first, kept, with_rates) else {
+        return model;
+    };
+    let pass2 = s2.map(|v| if v > 0.0 { 1.0 / v } else { 0.0 });
+    let Some(beta) = solve(&equations, &pass2, kept) else {
+        return model;
+    };
+    let Some(s2) = residual_variances(&equations, &beta, kept, with_rates) else {
+        return model;
+    };
+    let terms = uncertainty(&equations, &facts, &pass2, &s2, kept, &beta, with_rates);
+    model.fit = Some(ModelFit {
+        terms,
+        sigma: [0, 1, 2, 3].map(|p| (p < 3 || with_rates).then(|| s2[p].sqrt())),
+        time_bias_ident: idents[TAU],
+        range_gain_ident: idents[GAIN],
+        dropped,
+    });
+    model
+}
+
+/// The kept terms' indices, in term order.
+fn kept_indices(kept: [bool; TERMS]) -> Vec<usize> {
+    (0..TERMS).filter(|&j| kept[j]).collect()
+}
+
+/// N = Σ w x xᵀ and Σ w x ξ over the kept terms.
+fn normal_equations(
+    equations: &[Equation],
+    weights: &[f64; 4],
+    kept: &[usize],
+) -> (DMatrix<f64>, DVector<f64>) {
+    let k = kept.len();
+    let mut normal = DMatrix::zeros(k, k);
+    let mut rhs = DVector::zeros(k);
+    for e in equations {
+        let w = weights[e.kind];
+        for (a, &ja) in kept.iter().enumerate() {
+            if e.x[ja] == 0.0 {
+                continue;
+            }
+            rhs[a] += w * e.x[ja] * e.xi;
+            for (b, &jb) in kept.iter().enumerate() {
+                normal[(a, b)] += w * e.x[ja] * e.x[jb];
+            }
+        }
+    }
+    (normal, rhs)
+}
+
+/// SPEC §10.7: drops τ or ζ while the smaller ι is below 1. Returns the dropped terms
+/// in order and the last ι computed for τ and ζ.
+fn identify(
+    equations: &[Equation],
+    weights: &[f64; 4],
+    kept: &mut [bool; TERMS],
+) -> (Vec<DroppedTerm>, [Option<f64>; TERMS]) {
+    let mut dropped = Vec::new();
+    let mut idents = [None; TERMS];
+    loop {
+        let indices = kept_indices(*kept);
+        let (normal, _) = normal_equations(equations, weights, &indices);
+        let mut worst: Option<(usize, f64, bool)> = None;
+        // ζ first, so that it wins a tie.
+        for j in [GAIN, TAU] {
+            if !kept[j] {
+                continue;
+            }
+            let a = indices.iter().position(|&i| i == j).unwrap_or(0);
+            let others: Vec<usize> = (0..indices.len()).filter(|&b| b != a).collect();
+            let n_jj = normal[(a, a)];
+            let explained = if others.is_empty() {
+                0.0
+            } else {
+                let sub = normal.select_rows(&others).select_columns(&others);
+                let column = DVector::from_iterator(others.len(), others.iter().map(|&b| normal[(b, a)]));
+                sub.cholesky().map_or(f64::NAN, |c| column.dot(&c.solve(&column)))
+            };
+            let schur = n_jj - explained;
+            let e_j: f64 = equations
+                .iter()
+                .map(|e| weights[e.kind] * if j == TAU { e.v_tau } else { e.v_gain })
+                .sum();
+            let noise_bound = 10.0 * e_j >= 0.01 * n_jj;
+            let iota = schur / (10.0 * e_j).max(0.01 * n_jj);
+            idents[j] = Some(iota);
+            if worst.is_none_or(|(_, w, _)| iota < w) {
+                worst = Some((j, iota, noise_bound));
+            }
+        }
+        match worst {
+            Some((j, iota, noise_bound)) if !(iota >= 1.0) => {
+                kept[j] = false;
+                let term = Term::ALL[j];
+                let kind = if noise_bound {
+                    "within reference-fit noise"
+                } else {
+                    "collinear with the other terms"
+                };
+                dropped.push(DroppedTerm {
+                    term,
+                    why: format!("{} ({kind})", term.drop_reason()),
+                });
+            }
+            _ => return (dropped, idents),
+        }
+    }
+}
+
+/// β̂ over all six terms (0 for dropped ones); `None` when N does not factor.
+fn solve(equations: &[Equation], weights: &[f64; 4], kept: [bool; TERMS]) -> Option<[f64; TERMS]> {
+    let indices = kept_indices(kept);
+    let (normal, rhs) = normal_equations(equations, weights, &indices);
+    let solution = normal.cholesky()?.solve(&rhs);
+    let mut beta = [0.0; TERMS];
+    for (a, &j) in indices.iter().enumerate() {
+        beta[j] = solution[a];
+    }
+    Some(beta)
+}
+
+/// The kept terms appearing in each kind's equations: k_p.
+fn terms_per_kind(kept: [bool; TERMS], with_rates: bool, fitted_tau_in_rates: bool) -> [usize; 4] {
+    let count = |terms: &[usize]| terms.iter().filter(|&&j| kept[j]).count();
+    [
+        count(&[Term::RangeOffset as usize, GAIN, TAU]),
+        count(&[Term::AzimuthOffset as usize, TAU]),
+        count(&[Term::ElevationOffset as usize, TAU]),
+        if with_rates {
+            count(&[RATE_OFFSET]) + usize::from(fitted_tau_in_rates && kept[TAU])
+        } else {
+            0
+        },
+    ]
+}
+
+/// s_p² = Σ e²/(n_p − k_p); `None` when any is 0 or has no degrees of freedom.
+fn residual_variances(
+    equations: &[Equation],
+    beta: &[f64; TERMS],
+    kept: [bool; TERMS],
+    with_rates: bool,
+) -> Option<[f64; 4]> {
+    let (sums, counts) = sums_per_kind(equations, beta);
+    let tau_in_rates = equations
+        .iter()
+        .any(|e| e.kind == RANGE_RATE_EQ && e.x[TAU] != 0.0);
+    let k = terms_per_kind(kept, with_rates, tau_in_rates);
+    let mut out = [0.0; 4];
+    for p in 0..4 {
+        if p == RANGE_RATE_EQ && !with_rates {
+            continue;
+        }
+        let dof = counts[p].checked_sub(k[p]).filter(|&d| d > 0)?;
+        out[p] = sums[p] / dof as f64;
+        if !(out[p] > 0.0) {
+            return None;
+        }
+    }
+    Some(out)
+}
+
+fn sums_per_kind(equations: &[Equation], beta: &[f64; TERMS]) -> ([f64; 4], [usize; 4]) {
+    let mut sums = [0.0; 4];
+    let mut counts = [0; 4];
+    for e in equations {
+        let fitted: f64 = e.x.iter().zip(beta).map(|(x, b)| x * b).sum();
+        sums[e.kind] += (e.xi - fitted).powi(2);
+        counts[e.kind] += 1;
+    }
+    (sums, counts)
+}
+
+/// SPEC §10.8: V = N⁻¹(Σ O_p + Σ F_k,w)N⁻¹, SE, Satterthwaite ν, t, interval, verdict.
+fn uncertainty(
+    equations: &[Equation],
+    facts: &[WindowFacts<'_>],
+    weights: &[f64; 4],
+    s2: &[f64; 4],
+    kept: [bool; TERMS],
+    beta: &[f64; TERMS],
+    with_rates: bool,
+) -> [Option<TermEstimate>; TERMS] {
+    let indices = kept_indices(kept);
+    let k = indices.len();
+    let (normal, _) = normal_equations(equations, weights, &indices);
+    let Some(inverse) = normal.clone().cholesky().map(|c| c.inverse()) else {
+        return [None; TERMS];
+    };
+    let sandwich = |m: &DMatrix<f64>| &inverse * m * &inverse;
+    let (_, counts) = sums_per_kind(equations, beta);
+    let tau_in_rates = equations
+        .iter()
+        .any(|e| e.kind == RANGE_RATE_EQ && e.x[TAU] != 0.0);
+    let k_p = terms_per_kind(kept, with_rates, tau_in_rates);
+    // Own noise, per kind.
+    let mut own: Vec<(DMatrix<f64>, f64)> = Vec::new();
+    for p in 0..4 {
+        if counts[p] == 0 {
+            continue;
+        }
+        let mut xtx = DMatrix::zeros(k, k);
+        for e in equations.iter().filter(|e| e.kind == p) {
+            for (a, &ja) in indices.iter().enumerate() {
+                for (b, &jb) in indices.iter().enumerate() {
+                    xtx[(a, b)] += e.x[ja] * e.x[jb];
+                }
+            }
+        }
+        let o = xtx * (weights[p] * weights[p] * s2[p]);
+        own.push((sandwich(&o), (counts[p] - k_p[p]) as f64));
+    }
+    // Reference-fit error, per window and fitted quantity.
+    let mut fit_terms: Vec<(DMatrix<f64>, f64)> = Vec::new();
+    for (w, window) in facts.iter().enumerate() {
+        let terms = window.system.order + 1;
+        for (quantity, variance) in [
+            (FitQuantity::Range, window.variance[0]),
+            (FitQuantity::Azimuth, window.variance[1]),
+            (FitQuantity::Elevation, window.variance[2]),
+            (FitQuantity::RangeRate, window.variance[3]),
+        ] {
+            let mut m = DMatrix::zeros(k, terms);
+            let mut any = false;
+            for e in equations.iter().filter(|e| e.window == w && e.g.0 == quantity) {
+                any = true;
+                let wi = weights[e.kind];
+                for (a, &ja) in indices.iter().enumerate() {
+                    if e.x[ja] == 0.0 {
+                        continue;
+                    }
+                    for c in 0..terms {
+                        m[(a, c)] += wi * e.x[ja] * e.g.1[c];
+                    }
+                }
+            }
+            if !any || variance == 0.0 {
+                continue;
+            }
+            // M (AᵀA)⁻¹ Mᵀ = (G⁻¹Mᵀ)ᵀ(G⁻¹Mᵀ), column by column.
+            let mut whitened = DMatrix::zeros(terms, k);
+            for a in 0..k {
+                let mut column = [0.0; MAX_TERMS];
+                for c in 0..terms {
+                    column[c] = m[(a, c)];
+                }
+                let solved = window.system.whitened_of(&column);
+                for c in 0..terms {
+                    whitened[(c, a)] = solved[c];
+                }
+            }
+            let f = whitened.transpose() * whitened * variance;
+            fit_terms.push((sandwich(&f), window.dof));
+        }
+    }
+    let mut total = DMatrix::zeros(k, k);
+    for (m, _) in own.iter().chain(&fit_terms) {
+        total += m;
+    }
+    let mut out = [None; TERMS];
+    for (a, &j) in indices.iter().enumerate() {
+        let v = total[(a, a)];
+        let value = beta[j];
+        if !(v > 0.0) {
+            out[j] = Some(TermEstimate {
+                value,
+                test: None,
+                verdict: Verdict::Undetermined,
+            });
+            continue;
+        }
+        let denominator: f64 = own
+            .iter()
+            .chain(&fit_terms)
+            .map(|(m, dof)| m[(a, a)].powi(2) / dof)
+            .sum();
+        let dof = if denominator > 0.0 {
+            v * v / denominator
+        } else {
+            f64::INFINITY
+        };
+        let std_error = v.sqrt();
+        let t = value / std_error;
+        let half_width = t_quantile(0.975, dof) * std_error;
+        let verdict = Verdict::from_t(t, t_quantile(1.0 - 0.005, dof), t_quantile(1.0 - 0.0005, dof));
+        out[j] = Some(TermEstimate {
+            value,
+            test: Some(TermTest {
+                std_error,
+                dof,
+                ci95_low: value - half_width,
+                ci95_high: value + half_width,
+                t,
+                p_value: t_two_sided_p(t, dof),
+            }),
+            verdict,
+        });
+    }
+    out
+}
