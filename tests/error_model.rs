@@ -1,5 +1,8 @@
 //! SPEC §10: the error model on hand-made geometries and on the seeded ship-rates
 //! scenario, and the §10.8 check that it reduces to SPEC §9 when τ and ζ are dropped.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
+
+use std::fmt::Write as _;
 
 use boresight::analysis::calibrated::CalibratedSensor;
 use boresight::analysis::error_model::{SensorErrorModel, Term, error_models};
@@ -30,12 +33,14 @@ fn trial(
             let t = i as f64 / rate;
             let (range, az, el) = boresight::analysis::geometry::polar_from_cartesian(position(t - delay));
             let mut n = || -> f64 { StandardNormal.sample(&mut rng) };
-            text.push_str(&format!(
-                "{sensor},T,{t:?},{:?},{:?},{:?}\n",
+            writeln!(
+                text,
+                "{sensor},T,{t:?},{:?},{:?},{:?}",
                 range + bias[0] + noise[0] * n(),
                 (az.to_degrees() + bias[1] + noise[1] * n()).rem_euclid(360.0),
                 el.to_degrees() + bias[2] + noise[2] * n()
-            ));
+            )
+            .unwrap();
         }
     }
     let mut loader = TrialLoader::default();
