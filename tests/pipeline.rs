@@ -314,3 +314,67 @@ fn the_recommended_order_is_the_smallest_sound_one() {
     assert!(recommended > 1);
     assert!(!reports[0].1.calibrated_validity.lack_of_fit.is_empty());
 }
+
+/// The simulated files of a golden case; `-partial` empties every 17th range rate of
+/// the reference `fcr` (0-based data rows), so the reference has no range rate (§10.3).
+fn golden_trial(name: &str) -> (boresight::analysis::CorrectedTrial, Settings) {
+    let (base, partial) = match name.strip_suffix("-partial") {
+        Some(base) => (base, true),
+        None => (name, false),
+    };
+    let parts: Vec<&str> = base.rsplitn(4, '-').collect();
+    let [window, order, seed, scenario] = parts[..] else {
+        panic!("unexpected golden file name {name}");
+    };
+    let scenario = Scenario::from_name(scenario).unwrap();
+    let seed: u64 = seed.trim_start_matches("seed").parse().unwrap();
+    let settings = Settings {
+        order: order.trim_start_matches('L').parse().unwrap(),
+        window_len: window.trim_start_matches('W').parse().unwrap(),
+        ..Settings::default()
+    };
+    let mut simulation = simulate(scenario, seed);
+    if partial {
+        let (_, text) = simulation.files.iter_mut().find(|(n, _)| n == "fcr.csv").unwrap();
+        let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+        for line in lines.iter_mut().skip(1).step_by(17) {
+            let cut = line.rfind(',').unwrap();
+            line.truncate(cut + 1);
+        }
+        *text = lines.join("\n") + "\n";
+    }
+    (correct_trial(simulation.load().unwrap()), settings)
+}
+
+/// Golden SPEC §10 tables and range_rate rows from `bench/peer/error_model.py` (SVD
+/// least squares, explicit inverses); the file name gives the case.
+#[test]
+fn error_model_tables_and_range_rate_rows_agree_with_the_independent_numpy_implementation() {
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/peer/error_model");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&folder).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_stem().unwrap().to_str().unwrap().to_owned();
+        let expected = std::fs::read_to_string(&path).unwrap();
+        let (trial, settings) = golden_trial(&name);
+        let report = analyze(&trial, &settings).unwrap();
+        let ours = if path.extension().is_some_and(|e| e == "range_rate_rows") {
+            let table = results_csv(&report);
+            let mut lines = table.lines();
+            let header = lines.next().unwrap().to_owned();
+            let rows: Vec<&str> = lines
+                .filter(|l| l.split(',').nth(1) == Some("range_rate"))
+                .collect();
+            assert!(!rows.is_empty(), "{name}: no range_rate rows");
+            format!("{header}\n{}\n", rows.join("\n"))
+        } else {
+            let models = boresight::analysis::error_model::error_models(&trial, &report);
+            let mut out = Vec::new();
+            boresight::analysis::io::error_model_table::write_error_model(&models, &mut out).unwrap();
+            String::from_utf8(out).unwrap()
+        };
+        assert_tables_agree(&ours, &expected, &name);
+        checked += 1;
+    }
+    assert!(checked >= 8, "only {checked} golden error-model files");
+}
