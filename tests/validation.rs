@@ -56,3 +56,39 @@ fn calibrated_mode_is_calibrated_on_the_ship_trial() {
         "paper false biased per trial: {paper:?}"
     );
 }
+
+#[test]
+fn error_model_terms_are_calibrated_on_the_ship_rates_scenario() {
+    use boresight::analysis::error_model::Term;
+    let progress = AtomicUsize::new(0);
+    let figures = validate(Scenario::ShipRates, SEEDS, &Settings::default(), &progress).unwrap();
+    let extended = [Term::TimeBias, Term::RangeGain, Term::RangeRateOffset];
+    let terms: Vec<_> = figures
+        .terms
+        .iter()
+        .filter(|t| extended.contains(&t.term))
+        .collect();
+    // eo: τ and ζ; srch: τ, ζ and the range-rate offset (eo has no Doppler).
+    assert_eq!(terms.iter().filter(|t| t.estimated.hits > 0).count(), 5);
+    let coverage = pooled(terms.iter().map(|t| t.coverage));
+    assert!(
+        (coverage.fraction() - 0.95).abs() <= Z * binomial_se(0.95, coverage.cases),
+        "time bias, gain and range-rate coverage {coverage:?}"
+    );
+    let false_trials = figures.extended_false_per_trial;
+    assert!(
+        false_trials.fraction() <= 0.01 + Z * binomial_se(0.01, SEEDS),
+        "false biased per trial {false_trials:?}"
+    );
+    // The set values are recovered: the biased trials' mean within 4 of its SEs.
+    for t in terms.iter().filter(|t| t.set != 0.0) {
+        let (mean, se) = t.recovered.unwrap();
+        assert!(
+            (mean - t.set).abs() <= Z * se,
+            "{} {}: {mean} ± {se} vs {}",
+            t.sensor,
+            t.term.name(),
+            t.set
+        );
+    }
+}

@@ -211,7 +211,12 @@ fn ship_rates_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
     for sensor in &mut sensors {
         let truth = &mut sensor.truth;
         match truth.name.as_str() {
-            "fcr" => truth.range_rate_noise_mps = Some(0.1),
+            // A tracking radar in fine track: the §10 regressors (the reference fit's
+            // rates) are then precise enough that their noise biases τ by under 1 %.
+            "fcr" => {
+                truth.noise = [3.0, 0.02, 0.02];
+                truth.range_rate_noise_mps = Some(0.1);
+            }
             "eo" => truth.time_bias_s = 0.15,
             "srch" => {
                 truth.range_rate_noise_mps = Some(0.3);

@@ -6,9 +6,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
+use crate::analysis::error_model::{SensorErrorModel, Term, error_models};
 use crate::analysis::residuals::Parameter;
-use crate::analysis::simulate::{Scenario, SimulationOptions, Truth, simulate_with};
-use crate::analysis::stats::Verdict;
+use crate::analysis::simulate::{Scenario, SensorTruth, SimulationOptions, Truth, simulate_with};
+use crate::analysis::stats::{Verdict, mean_and_sd};
 use crate::analysis::{AnalysisError, LoadError, Report, Settings, analyze, correct_trial};
 
 /// What one interval or verdict said about one (sensor, parameter) of one trial.
@@ -25,11 +26,21 @@ struct PairedOutcome {
     calibrated: Option<Outcome>,
 }
 
+/// What the error model (SPEC §10) said about one term of one sensor in one trial.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TermOutcome {
+    biased: bool,
+    covers: bool,
+    estimate: f64,
+}
+
 /// One simulated trial's results, sensors other than the reference in truth order.
 #[derive(Debug, Clone)]
 struct TrialOutcome {
     reference: String,
     outcomes: Vec<[PairedOutcome; 3]>,
+    /// Per sensor (as `outcomes`) and term; `None` for a dropped or absent term.
+    terms: Vec<[Option<TermOutcome>; 6]>,
     paper_valid: bool,
     calibrated_valid: bool,
 }
@@ -88,6 +99,25 @@ pub struct ParameterFigures {
     pub power: Option<ModeRates>,
 }
 
+/// Coverage, power and recovery of one error-model term of one sensor (SPEC §10).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TermFigures {
+    pub sensor: String,
+    pub term: Term,
+    /// The value the biased trials set (0 in the no-bias trials).
+    pub set: f64,
+    /// Trials (of all) in which the term was estimated rather than dropped or absent.
+    pub estimated: Rate,
+    /// The 95 % interval covers the set value, over the trials that estimated it.
+    pub coverage: Rate,
+    /// `biased` in the no-bias trials.
+    pub false_biased: Rate,
+    /// `biased` in the biased trials, when the scenario sets this term.
+    pub power: Option<Rate>,
+    /// Mean estimate over the biased trials, and its standard error.
+    pub recovered: Option<(f64, f64)>,
+}
+
 /// The figures of one scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScenarioFigures {
@@ -100,6 +130,11 @@ pub struct ScenarioFigures {
     /// No-bias trials whose reference fit was reported not valid.
     pub fit_invalid: ModeRates,
     pub parameters: Vec<ParameterFigures>,
+    /// No-bias trials in which some error-model term of some sensor is `biased`.
+    pub error_model_false_per_trial: Rate,
+    /// The same for the terms beyond the paper: time bias, range gain, range-rate offset.
+    pub extended_false_per_trial: Rate,
+    pub terms: Vec<TermFigures>,
 }
 
 /// Why the study could not run.
@@ -141,8 +176,9 @@ pub fn validate(
                     seed,
                     error,
                 })?;
+                let models = error_models(&corrected, &report);
                 progress.fetch_add(1, Ordering::Relaxed);
-                Ok(trial_outcome(&report, &simulation.truth))
+                Ok(trial_outcome(&report, &models, &simulation.truth))
             })
             .collect()
     };
@@ -197,7 +233,50 @@ pub fn validate(
             });
         }
     }
+    let mut terms = Vec::new();
+    for (i, sensor) in others.iter().enumerate() {
+        for term in Term::ALL {
+            let j = term as usize;
+            let set = set_value(sensor, term);
+            let of = |trials: &[TrialOutcome]| -> Vec<TermOutcome> {
+                trials.iter().filter_map(|t| t.terms[i][j]).collect()
+            };
+            let (none, some) = (of(&unbiased), of(&biased));
+            let estimates: Vec<f64> = some.iter().map(|o| o.estimate).collect();
+            terms.push(TermFigures {
+                sensor: sensor.name.clone(),
+                term,
+                set,
+                estimated: Rate {
+                    hits: none.len() + some.len(),
+                    cases: 2 * seeds,
+                },
+                coverage: Rate::count(none.iter().chain(&some).map(|o| o.covers)),
+                false_biased: Rate::count(none.iter().map(|o| o.biased)),
+                power: (set != 0.0).then(|| Rate::count(some.iter().map(|o| o.biased))),
+                recovered: (set != 0.0)
+                    .then(|| mean_and_sd(&estimates).map(|(m, sd)| (m, sd / (estimates.len() as f64).sqrt())))
+                    .flatten(),
+            });
+        }
+    }
+    let extended = [
+        Term::TimeBias as usize,
+        Term::RangeGain as usize,
+        Term::RangeRateOffset as usize,
+    ];
     Ok(ScenarioFigures {
+        extended_false_per_trial: Rate::count(unbiased.iter().map(|t| {
+            t.terms
+                .iter()
+                .any(|terms| extended.iter().any(|&j| terms[j].is_some_and(|o| o.biased)))
+        })),
+        error_model_false_per_trial: Rate::count(
+            unbiased
+                .iter()
+                .map(|t| t.terms.iter().flatten().any(|o| o.is_some_and(|o| o.biased))),
+        ),
+        terms,
         scenario,
         seeds,
         false_biased_per_trial: ModeRates {
@@ -216,7 +295,38 @@ pub fn validate(
     })
 }
 
-fn trial_outcome(report: &Report, truth: &Truth) -> TrialOutcome {
+/// The value a scenario sets for one term of one sensor.
+fn set_value(sensor: &SensorTruth, term: Term) -> f64 {
+    match term {
+        Term::RangeOffset => sensor.bias[0],
+        Term::RangeGain => sensor.range_gain_ppm,
+        Term::AzimuthOffset => sensor.bias[1],
+        Term::ElevationOffset => sensor.bias[2],
+        Term::RangeRateOffset => sensor.range_rate_bias_mps,
+        Term::TimeBias => sensor.time_bias_s,
+    }
+}
+
+fn term_outcomes(model: Option<&SensorErrorModel>, sensor: &SensorTruth) -> [Option<TermOutcome>; 6] {
+    Term::ALL.map(|term| {
+        let estimate = model?.fit.as_ref()?.term(term)?;
+        let test = estimate.test?;
+        let set = set_value(sensor, term);
+        Some(TermOutcome {
+            biased: estimate.verdict == Verdict::Biased,
+            covers: test.ci95_low <= set && set <= test.ci95_high,
+            estimate: estimate.value,
+        })
+    })
+}
+
+fn trial_outcome(report: &Report, models: &[SensorErrorModel], truth: &Truth) -> TrialOutcome {
+    let terms = truth
+        .sensors
+        .iter()
+        .filter(|s| s.name != report.reference)
+        .map(|sensor| term_outcomes(models.iter().find(|m| m.sensor == sensor.name), sensor))
+        .collect();
     let outcomes = truth
         .sensors
         .iter()
@@ -250,6 +360,7 @@ fn trial_outcome(report: &Report, truth: &Truth) -> TrialOutcome {
     TrialOutcome {
         reference: report.reference.clone(),
         outcomes,
+        terms,
         paper_valid: report.validity.valid,
         calibrated_valid: report.calibrated_validity.valid,
     }

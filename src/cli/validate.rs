@@ -137,5 +137,29 @@ pub fn describe(figures: &ScenarioFigures) -> String {
             out += &line(&label, power);
         }
     }
+    out += &format!(
+        "  error model (SPEC §10, calibrated uncertainty):\n  {:<44} {:>17}\n  {:<44} {:>17}\n",
+        "false \"biased\" per no-bias trial, any term",
+        percent(figures.error_model_false_per_trial),
+        "  ... time bias, range gain or range-rate term",
+        percent(figures.extended_false_per_trial)
+    );
+    out += &format!(
+        "  {:<36} {:>9} {:>17} {:>17} {:>17}  {}\n",
+        "term", "estimated", "covers set value", "false \"biased\"", "power", "recovered (biased trials)"
+    );
+    for t in figures.terms.iter().filter(|t| t.estimated.hits > 0) {
+        let recovered = t.recovered.map_or(String::new(), |(mean, se)| {
+            format!("{mean:.5} ± {se:.5} (set {} {})", t.set, t.term.unit())
+        });
+        out += &format!(
+            "    {:<34} {:>8.0}% {:>17} {:>17} {:>17}  {recovered}\n",
+            format!("{} {}", t.sensor, t.term.name()),
+            100.0 * t.estimated.fraction(),
+            percent(t.coverage),
+            percent(t.false_biased),
+            t.power.map_or("-".to_owned(), percent),
+        );
+    }
     out
 }
