@@ -1,5 +1,6 @@
 //! `boresight validate`: the validation study with a progress bar and its figures.
 
+use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -137,23 +138,26 @@ pub fn describe(figures: &ScenarioFigures) -> String {
             out += &line(&label, power);
         }
     }
-    out += &format!(
+    let _ = write!(
+        out,
         "  error model (SPEC §10, calibrated uncertainty):\n  {:<44} {:>17}\n  {:<44} {:>17}\n",
         "false \"biased\" per no-bias trial, any term",
         percent(figures.error_model_false_per_trial),
         "  ... time bias, range gain or range-rate term",
         percent(figures.extended_false_per_trial)
     );
-    out += &format!(
-        "  {:<36} {:>9} {:>17} {:>17} {:>17}  {}\n",
-        "term", "estimated", "covers set value", "false \"biased\"", "power", "recovered (biased trials)"
+    let _ = writeln!(
+        out,
+        "  {:<36} {:>9} {:>17} {:>17} {:>17}  recovered (biased trials)",
+        "term", "estimated", "covers set value", "false \"biased\"", "power"
     );
     for t in figures.terms.iter().filter(|t| t.estimated.hits > 0) {
         let recovered = t.recovered.map_or(String::new(), |(mean, se)| {
             format!("{mean:.5} ± {se:.5} (set {} {})", t.set, t.term.unit())
         });
-        out += &format!(
-            "    {:<34} {:>8.0}% {:>17} {:>17} {:>17}  {recovered}\n",
+        let _ = writeln!(
+            out,
+            "    {:<34} {:>8.0}% {:>17} {:>17} {:>17}  {recovered}",
             format!("{} {}", t.sensor, t.term.name()),
             100.0 * t.estimated.fraction(),
             percent(t.coverage),
