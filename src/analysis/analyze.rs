@@ -6,12 +6,15 @@ use rayon::prelude::*;
 
 use crate::analysis::calibrated::{CalibratedSensor, CalibrationInput, WindowCalibration, calibrated_stats};
 use crate::analysis::error::AnalysisError;
+use crate::analysis::fit::TimeScale;
 use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::io::export::RowKind;
 use crate::analysis::rangerate::{RateReference, range_rate_residuals};
 use crate::analysis::report::Report;
-use crate::analysis::residuals::{Parameter, SensorResiduals, WindowFit, residuals_in_window};
+use crate::analysis::residuals::{Parameter, SensorResiduals, WindowFit, residuals_in_window, residuals_of};
+use crate::analysis::robust::{OutlierRule, RobustSummary};
 use crate::analysis::stats::{Comparison, ParamStats, param_stats, param_stats_against};
+use crate::analysis::trial::Sample;
 use crate::analysis::window::{ManualSpan, Window, WindowPlan, manual_window, number_windows, tile_series};
 
 /// How reference windows are chosen (SPEC §3).
@@ -33,6 +36,8 @@ pub struct Settings {
     pub order: usize,
     pub window_len: usize,
     pub windows: WindowMode,
+    /// SPEC §10.9 robust statistics (outlier exclusion), off by default.
+    pub robust: bool,
 }
 
 impl Default for Settings {
@@ -42,6 +47,7 @@ impl Default for Settings {
             order: 7,
             window_len: 40,
             windows: WindowMode::Tiled,
+            robust: false,
         }
     }
 }
@@ -148,6 +154,11 @@ pub struct WindowAnalysis {
     pub calibration: WindowCalibration,
     /// ρ̂ of SPEC §10.3; `None` when the trial has no range rates.
     pub rate_reference: Option<RateReference>,
+    /// With robust statistics: the covered measurements excluded (SPEC §10.9), one set
+    /// per sensor that has any, in `residuals`' order.
+    pub excluded: Vec<SensorResiduals>,
+    /// The reference's residuals against the order L + 2 refit (§9 lack of fit).
+    refit: Option<SensorResiduals>,
 }
 
 impl WindowAnalysis {
@@ -293,6 +304,19 @@ pub fn analyze_window(
     order: usize,
     rates: RateMode,
 ) -> Result<WindowAnalysis, AnalysisError> {
+    analyze_window_keeping(corrected, reference, window, order, rates, None)
+}
+
+/// [`analyze_window`] with the reference's points `keep` rejects left out of the
+/// fits (SPEC §10.9), on the window's own time axis.
+fn analyze_window_keeping(
+    corrected: &CorrectedTrial,
+    reference: &str,
+    window: &Window,
+    order: usize,
+    rates: RateMode,
+    keep: Option<&[bool]>,
+) -> Result<WindowAnalysis, AnalysisError> {
     let fit_failed = || AnalysisError::FitFailed {
         window: window.number,
         target: window.target.clone(),
@@ -301,7 +325,18 @@ pub fn analyze_window(
     let reference_series = corrected
         .series_of(reference, &window.target)
         .ok_or_else(fit_failed)?;
-    let fit = WindowFit::new(reference_series, window, order).ok_or_else(fit_failed)?;
+    let all_points = &reference_series.samples[window.first..=window.last];
+    let points: Vec<Sample> = match keep {
+        None => all_points.to_vec(),
+        Some(keep) => all_points
+            .iter()
+            .zip(keep)
+            .filter(|(_, k)| **k)
+            .map(|(s, _)| *s)
+            .collect(),
+    };
+    let scale = TimeScale::of_window(window.t_start, window.t_end);
+    let fit = WindowFit::from_points(&points, scale, order).ok_or_else(fit_failed)?;
     let sensors = corrected.trial.sensors();
     let mut residuals: Vec<SensorResiduals> = reference_first(reference, &sensors)
         .into_iter()
@@ -309,18 +344,16 @@ pub fn analyze_window(
         .map(|series| residuals_in_window(series, window, &fit))
         .filter(|r| !r.is_empty())
         .collect();
-    // SPEC §9 lack of fit: the same window refitted two orders higher.
-    let refit = (window.len() >= order + 4)
-        .then(|| WindowFit::new(reference_series, window, order + 2))
+    // SPEC §9 lack of fit: the same points refitted two orders higher.
+    let refit = (points.len() >= order + 4)
+        .then(|| WindowFit::from_points(&points, scale, order + 2))
         .flatten()
-        .map(|higher| residuals_in_window(reference_series, window, &higher));
-    let calibration = WindowCalibration::new(&fit, &residuals, refit.as_ref());
-    let points = &reference_series.samples[window.first..=window.last];
+        .map(|higher| residuals_of(reference, &points, &higher));
     let rate_reference = match rates {
         RateMode::Absent => None,
         RateMode::FromRange => Some(RateReference::FromRange),
         RateMode::Fitted => {
-            Some(RateReference::fitted(corrected, reference, points, &fit).ok_or_else(fit_failed)?)
+            Some(RateReference::fitted(corrected, reference, &points, &fit).ok_or_else(fit_failed)?)
         }
     };
     if let Some(rate_reference) = &rate_reference {
@@ -332,13 +365,132 @@ pub fn analyze_window(
             }
         }
     }
+    let mut excluded = Vec::new();
+    if let (Some(keep), Some(first)) = (keep, residuals.first_mut()) {
+        // The reference's covered measurements are exactly the window's points.
+        let (kept, dropped) = first.split(|i| keep[i]);
+        *first = kept;
+        if !dropped.is_empty() {
+            excluded.push(dropped);
+        }
+    }
+    let calibration = WindowCalibration::new(&fit, &residuals, refit.as_ref());
     Ok(WindowAnalysis {
         window: window.clone(),
         fit,
         residuals,
         calibration,
         rate_reference,
+        excluded,
+        refit,
     })
+}
+
+impl WindowAnalysis {
+    /// Moves the measurements of `sensor` that `is_outlier` flags (by residual set
+    /// index) out of the statistics (SPEC §10.9 step 5).
+    fn exclude(&mut self, sensor: &str, is_outlier: impl Fn(&SensorResiduals, usize) -> bool) -> usize {
+        let Some(index) = self.residuals.iter().position(|r| r.sensor == sensor) else {
+            return 0;
+        };
+        let set = &self.residuals[index];
+        let (kept, dropped) = set.split(|i| !is_outlier(set, i));
+        let count = dropped.len();
+        if count == 0 {
+            return 0;
+        }
+        if kept.is_empty() {
+            self.residuals.remove(index);
+        } else {
+            self.residuals[index] = kept;
+        }
+        self.excluded.push(dropped);
+        self.calibration = WindowCalibration::new(&self.fit, &self.residuals, self.refit.as_ref());
+        count
+    }
+}
+
+/// The outlier rules of a pooled set of residual sets: range, azimuth, elevation and
+/// range rate (SPEC §10.9 step 1).
+fn outlier_rules<'a>(sets: impl Iterator<Item = &'a SensorResiduals> + Clone) -> [Option<OutlierRule>; 4] {
+    [
+        OutlierRule::of(sets.clone().flat_map(|s| s.range_m.iter().copied())),
+        OutlierRule::of(sets.clone().flat_map(|s| s.azimuth_deg.iter().copied())),
+        OutlierRule::of(sets.clone().flat_map(|s| s.elevation_deg.iter().copied())),
+        OutlierRule::of(sets.flat_map(|s| s.range_rate_mps.iter().copied())),
+    ]
+}
+
+fn is_outlier_in_any(rules: &[Option<OutlierRule>; 4], set: &SensorResiduals, i: usize) -> bool {
+    let values = [
+        Some(set.range_m[i]),
+        Some(set.azimuth_deg[i]),
+        Some(set.elevation_deg[i]),
+        set.range_rate_mps.get(i).copied(),
+    ];
+    rules
+        .iter()
+        .zip(values)
+        .any(|(rule, value)| matches!((rule, value), (Some(rule), Some(v)) if rule.is_outlier(v)))
+}
+
+/// SPEC §10.9 steps 2–5 on a first analysis of the windows.
+fn robust_windows(
+    corrected: &CorrectedTrial,
+    reference: &str,
+    order: usize,
+    rates: RateMode,
+    first: Vec<WindowAnalysis>,
+) -> Result<(Vec<WindowAnalysis>, RobustSummary), AnalysisError> {
+    let mut summary = RobustSummary::default();
+    // The reference: its range rate counts only when it has range rate.
+    let mut rules = outlier_rules(first.iter().filter_map(|w| w.residuals.first()));
+    if rates != RateMode::Fitted {
+        rules[3] = None;
+    }
+    let mut windows = Vec::with_capacity(first.len());
+    let mut reference_excluded = 0;
+    for w in first {
+        let Some(set) = w.residuals.first() else {
+            continue;
+        };
+        let keep: Vec<bool> = (0..set.len())
+            .map(|i| !is_outlier_in_any(&rules, set, i))
+            .collect();
+        let dropped = keep.iter().filter(|k| !**k).count();
+        if dropped == 0 {
+            windows.push(w);
+            continue;
+        }
+        summary.reference_per_window.push((w.window.number, dropped));
+        reference_excluded += dropped;
+        if keep.len() - dropped < order + 2 {
+            summary.dropped_windows.push(w.window.number);
+            continue;
+        }
+        windows.push(analyze_window_keeping(
+            corrected,
+            reference,
+            &w.window,
+            order,
+            rates,
+            Some(&keep),
+        )?);
+    }
+    summary.excluded.push((reference.to_owned(), reference_excluded));
+    let sensors = corrected.trial.sensors();
+    for sensor in sensors.into_iter().filter(|s| *s != reference) {
+        let sets = windows
+            .iter()
+            .flat_map(|w| w.residuals.iter().filter(|r| r.sensor == sensor));
+        let rules = outlier_rules(sets);
+        let count: usize = windows
+            .iter_mut()
+            .map(|w| w.exclude(sensor, |set, i| is_outlier_in_any(&rules, set, i)))
+            .sum();
+        summary.excluded.push((sensor.to_owned(), count));
+    }
+    Ok((windows, summary))
 }
 
 /// The whole analysis: windows, fits, residuals, pooled statistics, validity.
@@ -364,8 +516,15 @@ pub fn reanalyze(
     let reference = choose_reference(corrected, settings)?;
     let plan = plan_windows(corrected, &reference, settings)?;
     let (rates, reference_missing_rates) = rate_mode(corrected, &reference, &plan.windows);
+    // Robust statistics decide each window's points from all windows: nothing is reused.
     let reusable: HashMap<(&str, usize, usize), &WindowAnalysis> = previous
-        .filter(|p| p.reference == reference && p.settings.order == settings.order && p.rate_mode == rates)
+        .filter(|p| {
+            p.reference == reference
+                && p.settings.order == settings.order
+                && p.rate_mode == rates
+                && !settings.robust
+                && !p.settings.robust
+        })
         .map(|p| {
             p.windows
                 .iter()
@@ -384,8 +543,15 @@ pub fn reanalyze(
             None => analyze_window(corrected, &reference, w, settings.order, rates),
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let (windows, robust) = if settings.robust {
+        let (windows, summary) = robust_windows(corrected, &reference, settings.order, rates, windows)?;
+        (windows, Some(summary))
+    } else {
+        (windows, None)
+    };
     let mut report = Report::from_windows(corrected, &reference, settings, windows, plan.skipped);
     report.reference_missing_rates = reference_missing_rates;
+    report.robust = robust;
     Ok(report)
 }
 

@@ -302,7 +302,7 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
         n,
         n_range_rate,
         windows,
-        excluded: None,
+        excluded: report.robust.as_ref().map(|r| r.excluded_of(sensor)),
         fit: None,
     };
     let Some(stats) = report.sensors.iter().find(|s| s.sensor == sensor) else {

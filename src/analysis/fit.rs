@@ -69,11 +69,17 @@ impl NormalSystem {
     /// Builds A (A_ij = u_i^j) and factors AᵀA. `None` when AᵀA is not positive definite.
     #[must_use]
     pub fn new(times_s: &[f64], order: usize) -> Option<Self> {
+        let (&first, &last) = (times_s.first()?, times_s.last()?);
+        Self::with_scale(times_s, order, TimeScale::of_window(first, last))
+    }
+
+    /// [`NormalSystem::new`] on a given time axis: a robust refit (SPEC §10.9) keeps the
+    /// window's t_c and h when points leave it.
+    #[must_use]
+    pub fn with_scale(times_s: &[f64], order: usize, scale: TimeScale) -> Option<Self> {
         if times_s.len() <= order || order >= MAX_TERMS {
             return None;
         }
-        let (&first, &last) = (times_s.first()?, times_s.last()?);
-        let scale = TimeScale::of_window(first, last);
         if !(scale.half_span_s > 0.0) {
             return None;
         }

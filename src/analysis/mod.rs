@@ -13,6 +13,7 @@ pub mod motion;
 pub mod rangerate;
 pub mod report;
 pub mod residuals;
+pub mod robust;
 pub mod simulate;
 pub mod simulate_large;
 pub mod stats;

@@ -6,6 +6,7 @@ use crate::analysis::analyze::{
 use crate::analysis::calibrated::{AD_CRIT_01, CalibratedSensor, CalibrationInput, calibrated_stats};
 use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::residuals::{Parameter, SensorResiduals};
+use crate::analysis::robust::RobustSummary;
 use crate::analysis::stats::ParamStats;
 use crate::analysis::window::SkippedWindow;
 
@@ -90,6 +91,8 @@ pub struct Report {
     pub rate_mode: RateMode,
     /// Reference points of the active windows without a range rate (§10.3).
     pub reference_missing_rates: usize,
+    /// With robust statistics: what they excluded (SPEC §10.9).
+    pub robust: Option<RobustSummary>,
 }
 
 /// Whether the reference fit is sound by SPEC §9 (Anderson–Darling), with the
@@ -184,6 +187,7 @@ impl Report {
             calibrated_validity,
             rate_mode,
             reference_missing_rates: 0,
+            robust: None,
         }
     }
 

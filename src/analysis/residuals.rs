@@ -1,8 +1,8 @@
 //! Residuals of every covered measurement against a window's reference fit (SPEC §5).
 
-use crate::analysis::fit::{NormalSystem, Polynomial, unwrap_azimuths};
+use crate::analysis::fit::{NormalSystem, Polynomial, TimeScale, unwrap_azimuths};
 use crate::analysis::geometry::wrap_to_pi;
-use crate::analysis::trial::Series;
+use crate::analysis::trial::{Sample, Series};
 use crate::analysis::window::Window;
 
 /// The three reference fits of one window (SPEC §4). Azimuth and elevation in radians.
@@ -20,8 +20,14 @@ impl WindowFit {
     #[must_use]
     pub fn new(reference: &Series, window: &Window, order: usize) -> Option<Self> {
         let points = &reference.samples[window.first..=window.last];
+        Self::from_points(points, TimeScale::of_window(window.t_start, window.t_end), order)
+    }
+
+    /// Fits the given reference points on the window's time axis.
+    #[must_use]
+    pub fn from_points(points: &[Sample], scale: TimeScale, order: usize) -> Option<Self> {
         let times: Vec<f64> = points.iter().map(|s| s.time_s).collect();
-        let system = NormalSystem::new(&times, order)?;
+        let system = NormalSystem::with_scale(&times, order, scale)?;
         let ranges: Vec<f64> = points.iter().map(|s| s.range_m).collect();
         let azimuths: Vec<f64> = points.iter().map(|s| s.azimuth_rad).collect();
         let elevations: Vec<f64> = points.iter().map(|s| s.elevation_rad).collect();
@@ -89,6 +95,27 @@ impl SensorResiduals {
         self.elevation_deg.extend_from_slice(&other.elevation_deg);
     }
 
+    /// Splits into the measurements `keep` accepts (by index) and the others.
+    #[must_use]
+    pub fn split(&self, keep: impl Fn(usize) -> bool) -> (SensorResiduals, SensorResiduals) {
+        let mut kept = SensorResiduals {
+            sensor: self.sensor.clone(),
+            ..SensorResiduals::default()
+        };
+        let mut dropped = kept.clone();
+        for i in 0..self.len() {
+            let into = if keep(i) { &mut kept } else { &mut dropped };
+            into.time_s.push(self.time_s[i]);
+            into.range_m.push(self.range_m[i]);
+            into.azimuth_deg.push(self.azimuth_deg[i]);
+            into.elevation_deg.push(self.elevation_deg[i]);
+            if let Some(&rate) = self.range_rate_mps.get(i) {
+                into.range_rate_mps.push(rate);
+            }
+        }
+        (kept, dropped)
+    }
+
     /// All residuals of one sensor pooled over several windows.
     #[must_use]
     pub fn pooled<'a>(sensor: &str, parts: impl IntoIterator<Item = &'a SensorResiduals>) -> Self {
@@ -146,8 +173,14 @@ impl Parameter {
 #[must_use]
 pub fn residuals_in_window(series: &Series, window: &Window, fit: &WindowFit) -> SensorResiduals {
     let covered = &series.samples[series.index_range(window.t_start, window.t_end)];
+    residuals_of(&series.sensor, covered, fit)
+}
+
+/// SPEC §5 residuals of the given measurements of one sensor.
+#[must_use]
+pub fn residuals_of(sensor: &str, covered: &[Sample], fit: &WindowFit) -> SensorResiduals {
     let mut out = SensorResiduals {
-        sensor: series.sensor.clone(),
+        sensor: sensor.to_owned(),
         time_s: Vec::with_capacity(covered.len()),
         range_m: Vec::with_capacity(covered.len()),
         azimuth_deg: Vec::with_capacity(covered.len()),

@@ -119,6 +119,8 @@ pub struct UiSettings {
     /// Dragging on the track plot adds a manual window instead of panning.
     pub drag_adds_window: bool,
     pub method: Method,
+    /// SPEC §10.9 outlier exclusion.
+    pub robust: bool,
 }
 
 impl Default for UiSettings {
@@ -138,6 +140,7 @@ impl Default for UiSettings {
             selected_window: None,
             drag_adds_window: false,
             method: Method::default(),
+            robust: false,
         }
     }
 }
@@ -155,6 +158,7 @@ impl UiSettings {
             } else {
                 WindowMode::Tiled
             },
+            robust: self.robust,
         }
     }
 }

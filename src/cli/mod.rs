@@ -100,6 +100,9 @@ pub struct AnalyzeArgs {
     /// Write the error-model table (SPEC §10: offsets, range gain, time bias) here.
     #[arg(long = "error-model")]
     pub error_model: Option<PathBuf>,
+    /// Exclude outliers (SPEC §10.9: beyond 5 x 1.4826 x MAD) before every statistic.
+    #[arg(long)]
+    pub robust: bool,
 }
 
 #[derive(Debug, Args)]
@@ -344,6 +347,7 @@ fn run_analyze(args: &AnalyzeArgs) -> ExitCode {
         } else {
             WindowMode::Manual(args.spans.clone())
         },
+        robust: args.robust,
     };
     let report = match analyze(&corrected, &settings) {
         Ok(report) => report,
@@ -479,6 +483,32 @@ pub fn summary(report: &Report) -> String {
                 report.reference_missing_rates
             );
         }
+    }
+    if let Some(robust) = &report.robust {
+        let counts: Vec<String> = robust
+            .excluded
+            .iter()
+            .map(|(sensor, n)| format!("{sensor} {n}"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "robust: outliers excluded per sensor: {}; reference points out of {} window fits{}",
+            counts.join(", "),
+            robust.reference_per_window.len(),
+            if robust.dropped_windows.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; windows dropped (fewer than L + 2 points left): {}",
+                    robust
+                        .dropped_windows
+                        .iter()
+                        .map(ToString::to_string)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            }
+        );
     }
     let _ = writeln!(s, "verdicts (paper / calibrated):");
     for sensor in report.sensors.iter().skip(1) {

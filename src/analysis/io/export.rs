@@ -3,9 +3,10 @@
 use std::io::Write;
 use std::path::Path;
 
-use crate::analysis::analyze::RateMode;
+use crate::analysis::analyze::{RateMode, WindowAnalysis};
 use crate::analysis::report::Report;
 use crate::analysis::residuals::Parameter;
+use crate::analysis::residuals::SensorResiduals;
 use crate::analysis::stats::ParamStats;
 
 /// SPEC §7 results-table columns, in order.
@@ -256,15 +257,21 @@ pub fn write_per_target<W: Write>(report: &Report, out: W) -> std::io::Result<()
 /// The writer fails.
 pub fn write_residuals<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
     // SPEC §10.4: the range-rate column only when the trial has range rates, so a
-    // trial without them exports exactly the SPEC §7 columns.
+    // trial without them exports exactly the SPEC §7 columns; §10.9: `excluded` last
+    // with robust statistics, every covered measurement still listed.
     let with_rates = report.rate_mode != RateMode::Absent;
+    let robust = report.robust.is_some();
     let mut header: Vec<&str> = RESIDUALS_COLUMNS.to_vec();
     if with_rates {
         header.push("range_rate_residual_mps");
     }
+    if robust {
+        header.push("excluded");
+    }
     let rows = report.windows.iter().flat_map(|w| {
-        w.residuals.iter().flat_map(move |r| {
-            (0..r.len()).map(move |i| {
+        window_rows(w)
+            .into_iter()
+            .map(move |(r, i, excluded)| {
                 let mut row = vec![
                     w.window.number.to_string(),
                     w.window.target.clone(),
@@ -282,11 +289,43 @@ pub fn write_residuals<W: Write>(report: &Report, out: W) -> std::io::Result<()>
                         format_number(rate)
                     });
                 }
+                if robust {
+                    row.push(excluded.to_string());
+                }
                 row
             })
-        })
+            .collect::<Vec<_>>()
     });
     write_table(out, &header, rows)
+}
+
+/// A window's residual rows in export order: sensor (reference first, then name
+/// order), then time, the excluded measurements among the kept ones.
+fn window_rows(w: &WindowAnalysis) -> Vec<(&SensorResiduals, usize, bool)> {
+    let mut order: Vec<&str> = w.residuals.iter().map(|r| r.sensor.as_str()).collect();
+    for e in &w.excluded {
+        if !order.contains(&e.sensor.as_str()) {
+            order.push(&e.sensor);
+        }
+    }
+    let reference = w.residuals.first().map(|r| r.sensor.as_str());
+    order.sort_by_key(|s| (Some(*s) != reference, *s));
+    let mut rows = Vec::new();
+    for sensor in order {
+        let mut part: Vec<(&SensorResiduals, usize, bool)> = Vec::new();
+        for (set, excluded) in w
+            .residuals
+            .iter()
+            .map(|r| (r, false))
+            .chain(w.excluded.iter().map(|r| (r, true)))
+            .filter(|(r, _)| r.sensor == sensor)
+        {
+            part.extend((0..set.len()).map(|i| (set, i, excluded)));
+        }
+        part.sort_by(|a, b| a.0.time_s[a.1].total_cmp(&b.0.time_s[b.1]));
+        rows.extend(part);
+    }
+    rows
 }
 
 /// Writes the SPEC §7 fit export, sampled at the reference measurement times.

@@ -1,0 +1,153 @@
+//! SPEC §10.9 robust statistics on the seeded ship-rates trial with outliers put in.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
+
+use boresight::analysis::residuals::Parameter;
+use boresight::analysis::simulate::{Scenario, Simulation, simulate};
+use boresight::analysis::{CorrectedTrial, Report, Settings, analyze, correct_trial};
+
+/// Adds `delta` to field `column` of every `every`-th data row (from row `first`) of a
+/// sensor's file; returns the data rows changed.
+fn spoil(
+    simulation: &mut Simulation,
+    file: &str,
+    column: usize,
+    delta: f64,
+    every: usize,
+    first: usize,
+) -> std::collections::BTreeSet<usize> {
+    let (_, text) = simulation.files.iter_mut().find(|(n, _)| n == file).unwrap();
+    let mut changed = std::collections::BTreeSet::new();
+    let lines: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(i, line)| {
+            if i == 0 || (i - 1) % every != first {
+                return line.to_owned();
+            }
+            let mut fields: Vec<String> = line.split(',').map(str::to_owned).collect();
+            let Ok(value) = fields[column].parse::<f64>() else {
+                return line.to_owned();
+            };
+            fields[column] = format!("{:?}", value + delta);
+            changed.insert(i - 1);
+            fields.join(",")
+        })
+        .collect();
+    *text = lines.join("\n") + "\n";
+    changed
+}
+
+fn run(simulation: &Simulation, robust: bool) -> (CorrectedTrial, Report) {
+    let corrected = correct_trial(simulation.load().unwrap());
+    let settings = Settings {
+        robust,
+        ..Settings::default()
+    };
+    let report = analyze(&corrected, &settings).unwrap();
+    (corrected, report)
+}
+
+fn results(report: &Report) -> String {
+    let mut out = Vec::new();
+    boresight::analysis::io::export::write_results(report, &mut out).unwrap();
+    String::from_utf8(out).unwrap()
+}
+
+#[test]
+fn without_outliers_robust_statistics_change_nothing() {
+    let simulation = simulate(Scenario::ShipRates, 3);
+    let (_, plain) = run(&simulation, false);
+    let (_, robust) = run(&simulation, true);
+    assert_eq!(results(&plain), results(&robust));
+    let summary = robust.robust.unwrap();
+    assert!(
+        summary.excluded.iter().all(|(_, n)| *n == 0),
+        "{:?}",
+        summary.excluded
+    );
+    assert!(summary.reference_per_window.is_empty() && summary.dropped_windows.is_empty());
+}
+
+#[test]
+fn a_sensors_outliers_are_excluded_from_every_parameter_and_counted() {
+    let clean = simulate(Scenario::ShipRates, 3);
+    let mut spoiled = clean.clone();
+    // srch: 20° azimuth errors and 40 m/s range-rate errors on different rows.
+    let mut rows = spoil(&mut spoiled, "srch.csv", 4, 20.0, 23, 5);
+    rows.extend(spoil(&mut spoiled, "srch.csv", 6, 40.0, 41, 7));
+    let spoiled_rows = rows.len();
+    let (corrected, report) = run(&spoiled, true);
+    let summary = report.robust.clone().unwrap();
+    assert_eq!(summary.excluded_of("fcr"), 0, "the reference is untouched");
+    // Every srch measurement lies in some window here, so each spoiled row is excluded once.
+    assert_eq!(
+        report.stats("srch", Parameter::Range).unwrap().n + spoiled_rows,
+        225
+    );
+    assert_eq!(summary.excluded_of("srch"), spoiled_rows);
+    // Every parameter of srch lost the same measurements: n drops in range too.
+    let (_, clean_report) = run(&clean, false);
+    let n = |r: &Report, p| r.stats("srch", p).unwrap().n;
+    assert_eq!(
+        n(&report, Parameter::Range),
+        n(&clean_report, Parameter::Range) - spoiled_rows
+    );
+    // The spoiled trial, cleaned, estimates what the clean one does, within its SE.
+    let spoiled_bias = report.stats("srch", Parameter::Azimuth).unwrap().summary.unwrap();
+    let clean_bias = clean_report
+        .stats("srch", Parameter::Azimuth)
+        .unwrap()
+        .summary
+        .unwrap();
+    assert!((spoiled_bias.bias - clean_bias.bias).abs() < 2.0 * clean_bias.std_error);
+    // The error model says how many it excluded; the residual export lists them all.
+    let models = boresight::analysis::error_model::error_models(&corrected, &report);
+    let srch = models.iter().find(|m| m.sensor == "srch").unwrap();
+    assert_eq!(srch.excluded, Some(spoiled_rows));
+    let mut out = Vec::new();
+    boresight::analysis::io::export::write_residuals(&report, &mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .ends_with(",range_rate_residual_mps,excluded")
+    );
+    let flagged = text
+        .lines()
+        .filter(|l| l.contains(",srch,") && l.ends_with(",true"))
+        .count();
+    assert_eq!(flagged, spoiled_rows);
+}
+
+#[test]
+fn a_reference_outlier_leaves_its_window_fit_and_is_reported_per_window() {
+    let mut spoiled = simulate(Scenario::ShipRates, 3);
+    let count = spoil(&mut spoiled, "fcr.csv", 3, 300.0, 500, 100).len();
+    let (_, plain) = run(&spoiled, false);
+    let (_, report) = run(&spoiled, true);
+    let summary = report.robust.clone().unwrap();
+    assert_eq!(
+        summary.reference_per_window.len(),
+        count,
+        "{:?}",
+        summary.reference_per_window
+    );
+    assert!(summary.excluded_of("fcr") >= count);
+    // Window numbers are kept.
+    let numbers: Vec<usize> = report.windows.iter().map(|w| w.window.number).collect();
+    assert_eq!(
+        numbers,
+        plain.windows.iter().map(|w| w.window.number).collect::<Vec<_>>()
+    );
+    // Without the outlier the reference's range precision is its noise again (3 m),
+    // not the spoiled fit's.
+    let precision = |r: &Report| {
+        r.stats("fcr", Parameter::Range)
+            .unwrap()
+            .summary
+            .unwrap()
+            .precision
+    };
+    assert!(precision(&report) < 3.5 && precision(&plain) > precision(&report) * 1.5);
+}
