@@ -353,3 +353,97 @@ fn loading_reports_progress_in_bytes() {
     boresight::app::session::load_sources(&sources, &read).unwrap();
     assert_eq!(read.load(Ordering::Relaxed), total);
 }
+
+/// Opens files through the typed-path-free dialog stub and waits for the results.
+fn open_trial(paths: Vec<PathBuf>) -> Harness<'static, Workbench> {
+    let mut h = harness(workbench(Some(paths), None));
+    h.get_by_label("Open…").click();
+    h.run();
+    h
+}
+
+#[test]
+fn the_error_model_view_shows_each_term_and_the_robust_toggle_marks_outliers() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut simulation =
+        boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::ShipRates, 1);
+    // Three gross azimuth errors in srch's track of T1 (its first rows, all covered).
+    let (_, text) = simulation
+        .files
+        .iter_mut()
+        .find(|(n, _)| n == "srch.csv")
+        .unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    for line in lines.iter_mut().skip(5).step_by(15).take(3) {
+        let mut fields: Vec<String> = line.split(',').map(str::to_owned).collect();
+        fields[4] = format!("{:?}", fields[4].parse::<f64>().unwrap() + 30.0);
+        *line = fields.join(",");
+    }
+    *text = lines.join("\n") + "\n";
+    let paths: Vec<PathBuf> = simulation
+        .write_to(dir.path())
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect();
+    let mut h = open_trial(paths);
+    h.get_by_label("Error model").click();
+    h.run();
+    for term in [
+        "range offset",
+        "range gain",
+        "azimuth offset",
+        "elevation offset",
+        "time bias",
+    ] {
+        assert!(h.query_by_label(term).is_some(), "{term}");
+    }
+    assert!(
+        h.query_by_label_contains("Residual scatter after the model")
+            .is_some()
+    );
+    h.get_by_label("Exclude outliers (SPEC 10.9)").click();
+    h.run();
+    assert!(h.state().settings.robust);
+    let report = h.state().session.report.clone().unwrap();
+    let robust = report.robust.as_ref().expect("robust statistics ran");
+    assert_eq!(robust.excluded_of("srch"), 3);
+    assert!(h.query_by_label_contains("excluded: ").is_some());
+}
+
+#[test]
+fn one_window_that_cannot_separate_time_bias_says_so() {
+    use std::fmt::Write as _;
+    // 4 s of a target 30 km away at 100 m/s: one window, rates nearly constant.
+    let mut text = String::from("sensor,target,time_s,range_m,azimuth_deg,elevation_deg\n");
+    for (sensor, rate, wobble) in [("ref", 10.0, 0.3), ("s", 5.0, -0.5)] {
+        for i in 0..=(4.0 * rate) as usize {
+            let t = i as f64 / rate;
+            let p = [-200.0 + 100.0 * t, 2000.0, 30_000.0];
+            let (r, az, el) = boresight::analysis::geometry::polar_from_cartesian(p);
+            let jitter = wobble * ((i * 7919 % 13) as f64 / 13.0 - 0.5);
+            writeln!(
+                text,
+                "{sensor},T,{t:?},{:?},{:?},{:?}",
+                r + 10.0 * jitter,
+                az.to_degrees() + 0.01 * jitter,
+                el.to_degrees() + 0.01 * jitter
+            )
+            .unwrap();
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("tracks.csv");
+    std::fs::write(&path, text).unwrap();
+    let mut h = open_trial(vec![path]);
+    h.get_by_label("Error model").click();
+    h.run();
+    assert!(
+        h.query_by_label_contains("time bias dropped: rates nearly constant")
+            .is_some()
+    );
+    assert!(
+        h.query_by_label_contains("One window cannot separate a time bias from the offsets")
+            .is_some()
+    );
+}

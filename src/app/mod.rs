@@ -4,6 +4,7 @@
 pub mod controls;
 pub mod decimate;
 pub mod dialogs;
+pub mod error_view;
 pub mod plots;
 pub mod results_view;
 pub mod session;
@@ -59,6 +60,7 @@ pub struct Workbench {
     pub sweep: Option<sweep::Sweep>,
     track_points: Option<plots::TrackPoints>,
     residual_points: Option<plots::ResidualPoints>,
+    error_models: Option<error_view::ErrorModels>,
     sweep_job: Option<(Receiver<sweep::Sweep>, crate::analysis::Settings)>,
     /// Where the current view was drawn, for plot screenshots (points).
     view_rect: Option<egui::Rect>,
@@ -89,6 +91,7 @@ impl Workbench {
             sweep: None,
             track_points: None,
             residual_points: None,
+            error_models: None,
             sweep_job: None,
             view_rect: None,
             pending_shot: None,
@@ -421,6 +424,15 @@ impl Workbench {
                 if let Some(sweep) = &self.sweep {
                     sweep::sweep_ui(ui, sweep, self.settings.angle_unit);
                 }
+            }
+            View::ErrorModel => {
+                error_view::error_model_ui(
+                    ui,
+                    &corrected,
+                    &report,
+                    &mut self.settings,
+                    &mut self.error_models,
+                );
             }
             View::Tracks | View::Plan => {}
         }

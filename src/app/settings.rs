@@ -69,17 +69,19 @@ pub enum View {
     #[default]
     Results,
     OrderSweep,
+    ErrorModel,
     Plan,
 }
 
 impl View {
-    pub const ALL: [View; 7] = [
+    pub const ALL: [View; 8] = [
         View::Results,
         View::Tracks,
         View::Residuals,
         View::Histograms,
         View::KsTest,
         View::OrderSweep,
+        View::ErrorModel,
         View::Plan,
     ];
 
@@ -92,6 +94,7 @@ impl View {
             View::KsTest => "K-S",
             View::Results => "Results",
             View::OrderSweep => "Order sweep",
+            View::ErrorModel => "Error model",
             View::Plan => "Plan view",
         }
     }
