@@ -268,3 +268,57 @@ pub fn recommended_order<'a>(reports: impl IntoIterator<Item = (usize, &'a Repor
     }
     best.map(|(order, _)| order)
 }
+
+impl Report {
+    /// How range rates entered (SPEC §10.3–10.4), for summaries; `None` without them.
+    #[must_use]
+    pub fn range_rate_note(&self) -> Option<String> {
+        match self.rate_mode {
+            RateMode::Absent => None,
+            RateMode::Fitted => {
+                let validity = self.sensors.first().and_then(|r| r.range_rate.as_ref()).map_or(
+                    "no reference range-rate residuals",
+                    |r| {
+                        if r.normality_passes() {
+                            "valid (K-S and chi-square pass)"
+                        } else {
+                            "NOT valid (K-S or chi-square fails)"
+                        }
+                    },
+                );
+                Some(format!(
+                    "range rates: the reference has them, rho fitted per window; range-rate fit {validity}"
+                ))
+            }
+            RateMode::FromRange => Some(format!(
+                "range rates: {} reference window points have none, so the range-rate reference is dr/dt of the range fit",
+                self.reference_missing_rates
+            )),
+        }
+    }
+
+    /// What robust statistics excluded (SPEC §10.9), for summaries; `None` when off.
+    #[must_use]
+    pub fn robust_note(&self) -> Option<String> {
+        let robust = self.robust.as_ref()?;
+        let counts: Vec<String> = robust
+            .excluded
+            .iter()
+            .map(|(sensor, n)| format!("{sensor} {n}"))
+            .collect();
+        let dropped = if robust.dropped_windows.is_empty() {
+            String::new()
+        } else {
+            let numbers: Vec<String> = robust.dropped_windows.iter().map(ToString::to_string).collect();
+            format!(
+                "; windows dropped (fewer than L + 2 points left): {}",
+                numbers.join(", ")
+            )
+        };
+        Some(format!(
+            "robust: outliers excluded per sensor: {}; reference points out of {} window fits{dropped}",
+            counts.join(", "),
+            robust.reference_per_window.len()
+        ))
+    }
+}

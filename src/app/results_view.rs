@@ -270,7 +270,7 @@ pub fn row_note(paper: Verdict, calibrated: Option<&CalibratedParam>) -> String 
         && windows_se > CORRELATED_RATIO * test.std_error
     {
         notes.push(format!(
-            "errors look correlated (filtered track?): se_windows is {:.1}x SE_cal, trust se_windows",
+            "errors look correlated (a filtered track, or a time bias: see Error model): se_windows is {:.1}x SE_cal, trust se_windows",
             windows_se / test.std_error
         ));
     }
@@ -441,6 +441,12 @@ pub fn results_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings)
     method_switch_ui(ui, &mut settings.method);
     let method = settings.method;
     validity_banner_ui(ui, report, method);
+    for note in [report.range_rate_note(), report.robust_note()]
+        .into_iter()
+        .flatten()
+    {
+        ui.label(note);
+    }
     let mut copy = false;
     egui::ScrollArea::vertical()
         .id_salt("results-scroll")

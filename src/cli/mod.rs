@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand};
 
 mod validate;
 
-use crate::analysis::analyze::{RateMode, reanalyze};
+use crate::analysis::analyze::reanalyze;
 use crate::analysis::error_model::error_models;
 use crate::analysis::io::calibrated_table::write_calibrated;
 use crate::analysis::io::error_model_table::write_error_model;
@@ -458,57 +458,11 @@ pub fn summary(report: &Report) -> String {
     for warning in &report.calibrated_validity.lack_of_fit {
         let _ = writeln!(s, "warning: {warning}");
     }
-    match report.rate_mode {
-        RateMode::Absent => {}
-        RateMode::Fitted => {
-            let validity = report.sensors.first().and_then(|r| r.range_rate.as_ref()).map_or(
-                "no reference range-rate residuals",
-                |r| {
-                    if r.normality_passes() {
-                        "valid (K-S and chi-square pass)"
-                    } else {
-                        "NOT valid (K-S or chi-square fails)"
-                    }
-                },
-            );
-            let _ = writeln!(
-                s,
-                "range rates: the reference has them, rho fitted per window; range-rate fit {validity}"
-            );
-        }
-        RateMode::FromRange => {
-            let _ = writeln!(
-                s,
-                "range rates: {} reference window points have none, so the range-rate reference is dr/dt of the range fit",
-                report.reference_missing_rates
-            );
-        }
-    }
-    if let Some(robust) = &report.robust {
-        let counts: Vec<String> = robust
-            .excluded
-            .iter()
-            .map(|(sensor, n)| format!("{sensor} {n}"))
-            .collect();
-        let _ = writeln!(
-            s,
-            "robust: outliers excluded per sensor: {}; reference points out of {} window fits{}",
-            counts.join(", "),
-            robust.reference_per_window.len(),
-            if robust.dropped_windows.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    "; windows dropped (fewer than L + 2 points left): {}",
-                    robust
-                        .dropped_windows
-                        .iter()
-                        .map(ToString::to_string)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )
-            }
-        );
+    for note in [report.range_rate_note(), report.robust_note()]
+        .into_iter()
+        .flatten()
+    {
+        let _ = writeln!(s, "{note}");
     }
     let _ = writeln!(s, "verdicts (paper / calibrated):");
     for sensor in report.sensors.iter().skip(1) {
