@@ -183,17 +183,25 @@ impl CorrectedTrial {
 /// point. Computed once per load; analyses reuse it.
 #[must_use]
 pub fn correct_trial(mut trial: Trial) -> CorrectedTrial {
-    let mut outside_attitude = 0;
-    for series in &mut trial.series {
-        let Some(&mount) = trial.mounts.get(&series.sensor) else {
-            continue;
-        };
-        for sample in &mut series.samples {
-            let (attitude, outside) = attitude_at(&trial.attitude, sample.time_s);
-            outside_attitude += usize::from(outside);
-            *sample = correct_sample(sample, mount, attitude);
-        }
-    }
+    use rayon::prelude::*;
+    let (mounts, attitude) = (&trial.mounts, &trial.attitude);
+    // Series are independent: one task each (a day's recording has hundreds).
+    let outside_attitude = trial
+        .series
+        .par_iter_mut()
+        .map(|series| {
+            let Some(&mount) = mounts.get(&series.sensor) else {
+                return 0;
+            };
+            let mut outside_count = 0;
+            for sample in &mut series.samples {
+                let (at, outside) = attitude_at(attitude, sample.time_s);
+                outside_count += usize::from(outside);
+                *sample = correct_sample(sample, mount, at);
+            }
+            outside_count
+        })
+        .sum();
     let has_range_rates = trial
         .series
         .iter()

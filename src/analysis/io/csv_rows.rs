@@ -59,10 +59,15 @@ const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 
 impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
     pub fn new(file: &'a str, input: R) -> Self {
+        Self::starting_at_line(file, input, 1)
+    }
+
+    /// Rows of a part of a file whose first line is line `first_line` of the file.
+    pub fn starting_at_line(file: &'a str, input: R, first_line: u64) -> Self {
         CsvRows {
             file,
             input,
-            line_number: 0,
+            line_number: first_line - 1,
             line: Vec::new(),
             parser: csv_core::Reader::new(),
             output: Vec::new(),

@@ -47,6 +47,62 @@ pub fn load_paths<P: AsRef<Path>>(paths: &[P]) -> Result<Trial, LoadError> {
     loader.finish()
 }
 
+/// Files at least this large are parsed in parallel parts (they are in memory anyway).
+const PARALLEL_MIN_BYTES: usize = 4 << 20;
+
+/// The header row of a file: lower-cased names, its line and the file kind.
+fn read_header<R: std::io::BufRead>(
+    name: &str,
+    rows: &mut CsvRows<'_, R>,
+) -> Result<(Vec<String>, u64, FileKind), LoadError> {
+    let Some(header_row) = rows.next_row()? else {
+        return Err(LoadError::at(name, 1, 1, "file is empty (no header row)"));
+    };
+    let header: Vec<String> = header_row
+        .fields()
+        .iter()
+        .map(|f| f.to_ascii_lowercase())
+        .collect();
+    let header_line = header_row.line;
+    let kind = header::detect_kind(name, header_line, &header)?;
+    Ok((header, header_line, kind))
+}
+
+/// The byte offset where 1-based line `line` starts (the file's length past the end).
+fn line_start(bytes: &[u8], line: u64) -> usize {
+    if line <= 1 {
+        return 0;
+    }
+    let mut seen = 0;
+    for (i, &b) in bytes.iter().enumerate() {
+        if b == b'\n' {
+            seen += 1;
+            if seen == line - 1 {
+                return i + 1;
+            }
+        }
+    }
+    bytes.len()
+}
+
+/// About `parts` pieces of `bytes`, each ending just after a line end (the last one
+/// wherever the bytes end).
+fn split_at_line_ends(bytes: &[u8], parts: usize) -> Vec<&[u8]> {
+    let target = bytes.len().div_ceil(parts.max(1)).max(1);
+    let mut out = Vec::with_capacity(parts);
+    let mut start = 0;
+    while start < bytes.len() {
+        let guess = (start + target).min(bytes.len());
+        let end = bytes[guess..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(bytes.len(), |i| guess + i + 1);
+        out.push(&bytes[start..end]);
+        start = end;
+    }
+    out
+}
+
 /// Counts the bytes a loader consumes, so a GUI can show how far a big file is.
 struct CountingReader<R> {
     inner: R,
@@ -105,7 +161,10 @@ impl TrialLoader {
     /// # Errors
     /// The contents break a SPEC §1 rule.
     pub fn add_bytes(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
-        self.add_reader(name, stem, bytes)
+        if bytes.len() < PARALLEL_MIN_BYTES || rayon::current_num_threads() < 2 {
+            return self.add_reader(name, stem, bytes);
+        }
+        self.add_bytes_in_parts(name, stem, bytes)
     }
 
     /// Reads one file from a buffered reader, streaming: memory grows with the rows
@@ -125,23 +184,81 @@ impl TrialLoader {
             counter: self.progress.clone(),
         };
         let mut rows = CsvRows::new(name, input);
-        let Some(header_row) = rows.next_row()? else {
-            return Err(LoadError::at(name, 1, 1, "file is empty (no header row)"));
+        let (header, header_line, kind) = read_header(name, &mut rows)?;
+        let data_rows = self.read_rows(&mut rows, name, kind, &header, stem, file_index)?;
+        self.finish_file(name, header_line, data_rows)
+    }
+
+    /// A large file held in memory: the data lines are cut into parts at line ends and
+    /// parsed in parallel, then merged in file order, so rows, origins and the first
+    /// error are exactly those of [`TrialLoader::add_reader`].
+    fn add_bytes_in_parts(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
+        use rayon::prelude::*;
+        let file_index = self.files.len();
+        let mut rows = CsvRows::new(name, bytes);
+        let (header, header_line, kind) = read_header(name, &mut rows)?;
+        // Sensors files are small and check duplicates against earlier rows as they go.
+        if matches!(kind, FileKind::Sensors(_)) {
+            return self.add_reader(name, stem, bytes);
+        }
+        let data_start = line_start(bytes, header_line + 1);
+        let parts = split_at_line_ends(&bytes[data_start..], rayon::current_num_threads() * 4);
+        let mut first_lines = Vec::with_capacity(parts.len());
+        let mut line = header_line + 1;
+        for part in &parts {
+            first_lines.push(line);
+            // One pass over the bytes, a fraction of parsing them: no crate needed for it.
+            #[allow(clippy::naive_bytecount)]
+            let newlines = part.iter().filter(|&&b| b == b'\n').count();
+            line += newlines as u64;
+        }
+        let progress = self.progress.clone();
+        let count = |n: usize| {
+            if let Some(counter) = &progress {
+                counter.fetch_add(n as u64, std::sync::atomic::Ordering::Relaxed);
+            }
         };
-        let header: Vec<String> = header_row
-            .fields()
-            .iter()
-            .map(|f| f.to_ascii_lowercase())
+        count(data_start);
+        let loaded: Vec<Result<(TrialLoader, usize), LoadError>> = parts
+            .par_iter()
+            .zip(&first_lines)
+            .map(|(part, &first_line)| {
+                let mut loader = TrialLoader::default();
+                let mut rows = CsvRows::starting_at_line(name, *part, first_line);
+                let data_rows = loader.read_rows(&mut rows, name, kind, &header, stem, file_index)?;
+                count(part.len());
+                Ok((loader, data_rows))
+            })
             .collect();
-        let header_line = header_row.line;
-        let kind = header::detect_kind(name, header_line, &header)?;
+        let mut data_rows = 0;
+        for part in loaded {
+            let (loader, rows) = part?;
+            data_rows += rows;
+            for (key, mut samples) in loader.series {
+                self.series.entry(key).or_default().append(&mut samples);
+            }
+            self.attitude.extend(loader.attitude);
+        }
+        self.finish_file(name, header_line, data_rows)
+    }
+
+    /// Every data row of one file; returns how many there were.
+    fn read_rows<R: std::io::BufRead>(
+        &mut self,
+        rows: &mut CsvRows<'_, R>,
+        name: &str,
+        kind: FileKind,
+        header: &[String],
+        stem: &str,
+        file_index: usize,
+    ) -> Result<usize, LoadError> {
         let mut data_rows = 0usize;
         while let Some(row) = rows.next_row()? {
             data_rows += 1;
             let reader = RowReader {
                 file: name,
                 row,
-                header: &header,
+                header,
             };
             reader.check_width()?;
             match kind {
@@ -150,6 +267,10 @@ impl TrialLoader {
                 FileKind::Attitude(cols) => self.add_attitude_row(&reader, cols, file_index)?,
             }
         }
+        Ok(data_rows)
+    }
+
+    fn finish_file(&mut self, name: &str, header_line: u64, data_rows: usize) -> Result<(), LoadError> {
         if data_rows == 0 {
             return Err(LoadError::at(
                 name,
