@@ -157,8 +157,6 @@ pub struct WindowAnalysis {
     /// With robust statistics: the covered measurements excluded (SPEC §10.9), one set
     /// per sensor that has any, in `residuals`' order.
     pub excluded: Vec<SensorResiduals>,
-    /// The reference's residuals against the order L + 2 refit (§9 lack of fit).
-    refit: Option<SensorResiduals>,
 }
 
 impl WindowAnalysis {
@@ -382,7 +380,6 @@ fn analyze_window_keeping(
         calibration,
         rate_reference,
         excluded,
-        refit,
     })
 }
 
@@ -405,7 +402,10 @@ impl WindowAnalysis {
             self.residuals[index] = kept;
         }
         self.excluded.push(dropped);
-        self.calibration = WindowCalibration::new(&self.fit, &self.residuals, self.refit.as_ref());
+        // The reference's points are unchanged, so is its lack-of-fit refit.
+        let rss_plus = self.calibration.rss_plus;
+        self.calibration = WindowCalibration::new(&self.fit, &self.residuals, None);
+        self.calibration.rss_plus = rss_plus;
         count
     }
 }
