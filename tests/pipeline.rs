@@ -266,18 +266,10 @@ fn calibrated_tables_agree_with_the_independent_numpy_implementation() {
     for entry in std::fs::read_dir(&folder).unwrap() {
         let path = entry.unwrap().path();
         let name = path.file_stem().unwrap().to_str().unwrap().to_owned();
-        // <scenario>-seed<S>-L<order>-W<window>
-        let parts: Vec<&str> = name.rsplitn(4, '-').collect();
-        let [window, order, seed, scenario] = parts[..] else {
-            panic!("unexpected golden file name {name}");
-        };
-        let scenario = Scenario::from_name(scenario).unwrap();
-        let seed: u64 = seed.trim_start_matches("seed").parse().unwrap();
-        let order: usize = order.trim_start_matches('L').parse().unwrap();
-        let window: usize = window.trim_start_matches('W').parse().unwrap();
+        let (trial, settings) = golden_trial(&name);
         let mut ours = Vec::new();
         boresight::analysis::io::calibrated_table::write_calibrated(
-            &report(scenario, seed, order, window),
+            &analyze(&trial, &settings).unwrap(),
             &mut ours,
         )
         .unwrap();
@@ -315,8 +307,10 @@ fn the_recommended_order_is_the_smallest_sound_one() {
     assert!(!reports[0].1.calibrated_validity.lack_of_fit.is_empty());
 }
 
-/// The simulated files of a golden case; `-partial` empties every 17th range rate of
-/// the reference `fcr` (0-based data rows), so the reference has no range rate (§10.3).
+/// The simulated trial and settings of a golden case named
+/// `<scenario>-seed<S>-L<order>-W<window>[-partial]`; `-partial` empties every 17th
+/// range rate of the reference `fcr` (0-based data rows), so the reference has no
+/// range rate (§10.3).
 fn golden_trial(name: &str) -> (boresight::analysis::CorrectedTrial, Settings) {
     let (base, partial) = match name.strip_suffix("-partial") {
         Some(base) => (base, true),

@@ -166,14 +166,29 @@ def param_stats(x, ref=None):
 COLUMNS = "sensor,parameter,unit,n,bias,precision,std_error,ci95_low,ci95_high,ks_d,ks_threshold,ks_pass,chi2,chi2_dof,chi2_threshold,chi2_pass,t,t_dof,t_crit_01,t_crit_001,p_value,verdict".split(",")
 
 
-def analyze(paths, reference=None, L=7, W=40):
-    tracks, mounts, att = load(paths)
-    data = correct(tracks, mounts, att)
+def sensors_in_order(data, reference=None):
+    """SPEC §3/§7: the reference (default: most measurements, ties by name), then the
+    other sensors in byte order."""
     sensors = sorted({s for s, _ in data}, key=lambda s: s.encode())
     counts = {s: sum(len(v) for (s2, _), v in data.items() if s2 == s) for s in sensors}
     if reference is None:
         reference = sorted([s for s in sensors if counts[s] == max(counts.values())], key=lambda s: s.encode())[0]
-    order = [reference] + [s for s in sensors if s != reference]
+    return reference, [reference] + [s for s in sensors if s != reference]
+
+
+def covered(data, sensor, target, w):
+    """SPEC §5: the sensor's measurements of the target within the window's span, or None."""
+    if (sensor, target) not in data:
+        return None
+    m = data[(sensor, target)]
+    m = m[(m[:, 0] >= w[0, 0]) & (m[:, 0] <= w[-1, 0])]
+    return m if len(m) else None
+
+
+def analyze(paths, reference=None, L=7, W=40):
+    tracks, mounts, att = load(paths)
+    data = correct(tracks, mounts, att)
+    reference, order = sensors_in_order(data, reference)
     pooled = {s: [[], [], []] for s in order}
     targets = sorted({t for s, t in data if s == reference}, key=lambda t: t.encode())
     for target in targets:
@@ -182,11 +197,8 @@ def analyze(paths, reference=None, L=7, W=40):
             w = ref[a : b + 1]
             fr, fa, fe = fit(w[:, 0], w[:, 1], L), fit(w[:, 0], unwrap(w[:, 2]), L), fit(w[:, 0], w[:, 3], L)
             for s in order:
-                if (s, target) not in data:
-                    continue
-                m = data[(s, target)]
-                m = m[(m[:, 0] >= w[0, 0]) & (m[:, 0] <= w[-1, 0])]
-                if len(m) == 0:
+                m = covered(data, s, target, w)
+                if m is None:
                     continue
                 t = m[:, 0]
                 pooled[s][0].extend(m[:, 1] - fr(t))
@@ -219,16 +231,27 @@ def fmt(v):
     return repr(float(v))
 
 
-if __name__ == "__main__":
+def parse_args(doc, flags=()):
+    """The peers' common command line: FILES... [--reference R] [--order L] [--window W]."""
     import argparse
 
-    parser = argparse.ArgumentParser(description=__doc__)
+    parser = argparse.ArgumentParser(description=doc)
     parser.add_argument("files", nargs="+")
     parser.add_argument("--reference")
     parser.add_argument("--order", type=int, default=7)
     parser.add_argument("--window", type=int, default=40)
-    args = parser.parse_args()
+    for flag, help_text in flags:
+        parser.add_argument(flag, action="store_true", help=help_text)
+    return parser.parse_args()
+
+
+def write_table(columns, rows):
     out = csv.writer(sys.stdout, lineterminator="\n")
-    out.writerow(COLUMNS)
-    for row in analyze(args.files, args.reference, args.order, args.window):
-        out.writerow([fmt(row.get(c)) for c in COLUMNS])
+    out.writerow(columns)
+    for row in rows:
+        out.writerow([fmt(row.get(c)) for c in columns])
+
+
+if __name__ == "__main__":
+    args = parse_args(__doc__)
+    write_table(COLUMNS, analyze(args.files, args.reference, args.order, args.window))

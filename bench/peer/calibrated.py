@@ -6,14 +6,12 @@ arithmetic is done here with explicit triangular solves (scipy.linalg), scipy's
 log_ndtr for ln Φ, math.fsum for the compensated A² sum, and scipy's t and chi2.
 Prints the calibrated table as CSV on stdout.
 """
-import csv
 import math
-import sys
 
 import numpy as np
 from scipy import linalg, special, stats
 
-from analyze import correct, fmt, load, unwrap, windows_for
+from analyze import correct, covered, load, parse_args, sensors_in_order, unwrap, windows_for, write_table
 
 COLUMNS = (
     "sensor,parameter,unit,n,windows,bias,precision_cal,se_own,se_fit,std_error_cal,"
@@ -61,11 +59,7 @@ def ad_p(a):
 def analyze(paths, reference=None, L=7, W=40):
     tracks, mounts, att = load(paths)
     data = correct(tracks, mounts, att)
-    sensors = sorted({s for s, _ in data}, key=lambda s: s.encode())
-    counts = {s: sum(len(v) for (s2, _), v in data.items() if s2 == s) for s in sensors}
-    if reference is None:
-        reference = sorted([s for s in sensors if counts[s] == max(counts.values())], key=lambda s: s.encode())[0]
-    order = [reference] + [s for s in sensors if s != reference]
+    reference, order = sensors_in_order(data, reference)
     # Per window: m, nu, RSS[p], RSS+[p] or None, per sensor (n, q, T, residuals[p]).
     windows = []
     targets = sorted({t for s, t in data if s == reference}, key=lambda t: t.encode())
@@ -76,11 +70,8 @@ def analyze(paths, reference=None, L=7, W=40):
             tc, h, G, coeffs = window_fit(w, L)
             per_sensor = {}
             for s in order:
-                if (s, target) not in data:
-                    continue
-                m = data[(s, target)]
-                m = m[(m[:, 0] >= w[0, 0]) & (m[:, 0] <= w[-1, 0])]
-                if len(m) == 0:
+                m = covered(data, s, target, w)
+                if m is None:
                     continue
                 X = linalg.solve_triangular(G, design(m[:, 0], tc, h, L).T, lower=True)  # columns G⁻¹φ(v_k)
                 a_w = linalg.solve_triangular(G, design(m[:, 0], tc, h, L).mean(axis=0), lower=True)
@@ -97,15 +88,15 @@ def analyze(paths, reference=None, L=7, W=40):
             windows.append(dict(m=mw, L=L, nu=mw - L - 1, rss=rss, rss_plus=rss_plus, sensors=per_sensor))
     rows = []
     for s in order:
-        covered = [w for w in windows if s in w["sensors"]]
-        if not covered:
+        covering = [w for w in windows if s in w["sensors"]]
+        if not covering:
             continue
         for p, (name, unit) in enumerate(PARAMS):
             row = dict(sensor=s, parameter=name, unit=unit)
             if s == reference:
-                row.update(reference_row(covered, reference, p))
+                row.update(reference_row(covering, reference, p))
             else:
-                row.update(sensor_row(covered, s, p))
+                row.update(sensor_row(covering, s, p))
             rows.append(row)
     return rows
 
@@ -171,15 +162,5 @@ def sensor_row(windows, s, p):
 
 
 if __name__ == "__main__":
-    import argparse
-
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("files", nargs="+")
-    parser.add_argument("--reference")
-    parser.add_argument("--order", type=int, default=7)
-    parser.add_argument("--window", type=int, default=40)
-    args = parser.parse_args()
-    out = csv.writer(sys.stdout, lineterminator="\n")
-    out.writerow(COLUMNS)
-    for row in analyze(args.files, args.reference, args.order, args.window):
-        out.writerow([fmt(row.get(c)) for c in COLUMNS])
+    args = parse_args(__doc__)
+    write_table(COLUMNS, analyze(args.files, args.reference, args.order, args.window))

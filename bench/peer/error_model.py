@@ -7,16 +7,14 @@ least squares by SVD (lstsq of the sqrt(w)-weighted design, as SPEC §10.11 sugg
 Schur complements and covariances with explicit inverses, (AᵀA)⁻¹ by inversion rather
 than triangular solves. Prints the §10.10 table as CSV on stdout.
 """
-import csv
 import math
 import os
-import sys
 
 import numpy as np
 from scipy import stats
 
 from analyze import COLUMNS as RESULTS_COLUMNS
-from analyze import correct, fmt, load, param_stats, read_rows, rotation, unwrap, windows_for
+from analyze import correct, covered, load, param_stats, sensors_in_order, parse_args, read_rows, rotation, unwrap, windows_for, write_table
 
 TERMS = ["range_offset", "range_gain", "azimuth_offset", "elevation_offset", "range_rate_offset", "time_bias"]
 GAIN, TAU, RRO = 1, 5, 4
@@ -109,10 +107,7 @@ def analyze(paths, reference=None, L=7, W=40):
     tracks, mounts, att = load(paths)
     data = correct(tracks, mounts, att)
     rates = load_rates(paths)
-    sensors = sorted({s for s, _ in data}, key=lambda s: s.encode())
-    counts = {s: sum(len(v) for (s2, _), v in data.items() if s2 == s) for s in sensors}
-    if reference is None:
-        reference = sorted([s for s in sensors if counts[s] == max(counts.values())], key=lambda s: s.encode())[0]
+    reference, sensors = sensors_in_order(data, reference)
     has_rates = any(any(not math.isnan(v) for v in d.values()) for d in rates.values())
     targets = sorted({t for s, t in data if s == reference}, key=lambda t: t.encode())
     plan = []
@@ -158,11 +153,8 @@ def analyze(paths, reference=None, L=7, W=40):
             sig2_rho = float(np.sum((rho - A @ crho) ** 2)) / nu
         windows.append(dict(nu=nu, inv_ata=inv_ata, sig2=sig2 + [sig2_rho], L=L))
         for s in per_sensor:
-            if (s, target) not in data:
-                continue
-            m = data[(s, target)]
-            m = m[(m[:, 0] >= w[0, 0]) & (m[:, 0] <= w[-1, 0])]
-            if len(m) == 0:
+            m = covered(data, s, target, w)
+            if m is None:
                 continue
             t = m[:, 0]
             r, az, el, rd, azd, eld = fit_at(t)
@@ -346,18 +338,9 @@ COLUMNS = ["sensor", "n", "n_range_rate", "windows", "excluded"] + [
 
 
 if __name__ == "__main__":
-    import argparse
-
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("files", nargs="+")
-    parser.add_argument("--reference")
-    parser.add_argument("--order", type=int, default=7)
-    parser.add_argument("--window", type=int, default=40)
-    parser.add_argument("--range-rate-rows", action="store_true", help="print the §10.4 range_rate results rows instead")
-    args = parser.parse_args()
-    out = csv.writer(sys.stdout, lineterminator="\n")
+    args = parse_args(__doc__, [("--range-rate-rows", "print the §10.4 range_rate results rows instead")])
     table, rate_table = analyze(args.files, args.reference, args.order, args.window)
-    columns, rows = (RESULTS_COLUMNS, rate_table) if args.range_rate_rows else (COLUMNS, table)
-    out.writerow(columns)
-    for row in rows:
-        out.writerow([fmt(row.get(c)) for c in columns])
+    if args.range_rate_rows:
+        write_table(RESULTS_COLUMNS, rate_table)
+    else:
+        write_table(COLUMNS, table)

@@ -602,6 +602,16 @@ mod tests {
         )
     }
 
+    fn inputs_of<'a>(windows: &[&'a (WindowCalibration, Vec<SensorResiduals>)]) -> Vec<CalibrationInput<'a>> {
+        windows
+            .iter()
+            .map(|w| CalibrationInput {
+                calibration: &w.0,
+                residuals: &w.1,
+            })
+            .collect()
+    }
+
     fn residual_set(sensor: &str, values: &[f64]) -> SensorResiduals {
         SensorResiduals {
             sensor: sensor.into(),
@@ -633,16 +643,7 @@ mod tests {
                 (residual_set("b", &[3.0, 2.5]), loading(2, 0.3, 0.8)),
             ],
         );
-        let inputs = [
-            CalibrationInput {
-                calibration: &w1.0,
-                residuals: &w1.1,
-            },
-            CalibrationInput {
-                calibration: &w2.0,
-                residuals: &w2.1,
-            },
-        ];
+        let inputs = inputs_of(&[&w1, &w2]);
         let table = calibrated_stats(&inputs, &["ref", "b"]);
         let b = table[1].param(Parameter::Range);
         // By hand from SPEC §9: values 1, 2, 1.5, 3, 2.5: mean 2, s² = 0.625, N = 5.
@@ -700,10 +701,7 @@ mod tests {
                 (residual_set("b", &[4.0]), loading(1)),
             ],
         );
-        let inputs = [CalibrationInput {
-            calibration: &lone.0,
-            residuals: &lone.1,
-        }];
+        let inputs = inputs_of(&[&lone]);
         let b = calibrated_stats(&inputs, &["ref", "b"])[1]
             .param(Parameter::Range)
             .clone();
@@ -721,10 +719,7 @@ mod tests {
                 (residual_set("b", &[4.0, 4.0]), loading(2)),
             ],
         );
-        let inputs = [CalibrationInput {
-            calibration: &flat.0,
-            residuals: &flat.1,
-        }];
+        let inputs = inputs_of(&[&flat]);
         let table = calibrated_stats(&inputs, &["ref", "b"]);
         let b = table[1].param(Parameter::Range);
         assert_eq!(
@@ -765,16 +760,7 @@ mod tests {
             )],
         );
         w2.0.rss_plus = Some([2.5; 3]);
-        let inputs = [
-            CalibrationInput {
-                calibration: &w1.0,
-                residuals: &w1.1,
-            },
-            CalibrationInput {
-                calibration: &w2.0,
-                residuals: &w2.1,
-            },
-        ];
+        let inputs = inputs_of(&[&w1, &w2]);
         let lof = lack_of_fit(&inputs, Parameter::Azimuth);
         // (m_w − L − 3) = ν_w − 2 = 6 in both windows.
         let x = 6.0 * (2.0f64 / 1.5).ln() + 6.0 * (3.0f64 / 2.5).ln();
