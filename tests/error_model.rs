@@ -208,3 +208,22 @@ fn the_ship_rates_scenario_recovers_the_set_terms_within_their_intervals() {
         }
     }
 }
+
+#[test]
+fn an_order_zero_fit_has_no_rates_so_the_time_bias_is_dropped_without_nan() {
+    // Found by fuzzing: with L = 0 every rate regressor is 0 and N_KK is singular.
+    let corrected = correct_trial(simulate(Scenario::ShipTrial, 2).load().unwrap());
+    let settings = Settings {
+        order: 0,
+        window_len: 5,
+        ..Settings::default()
+    };
+    let (_, model) = model_of(&corrected, &settings);
+    let fit = model.fit.as_ref().unwrap();
+    assert_eq!(fit.time_bias_ident, Some(0.0));
+    assert_eq!(fit.dropped[0].term, Term::TimeBias);
+    assert!(fit.range_gain_ident.is_some_and(f64::is_finite));
+    let mut out = Vec::new();
+    boresight::analysis::io::error_model_table::write_error_model(&[model], &mut out).unwrap();
+    assert!(!String::from_utf8(out).unwrap().contains("NaN"));
+}

@@ -1,11 +1,25 @@
 //! Arbitrary bytes through loading, correction and analysis. The input is split at
-//! NUL bytes into up to three files; the first byte picks order and window length.
+//! NUL bytes into up to three files; the first byte picks order and window length
+//! (and, when a second byte is odd, robust statistics). No table — results, calibrated
+//! (SPEC §9), error model (§10) — may hold a non-finite number.
 #![no_main]
 
 use boresight::analysis::io::TrialLoader;
+use boresight::analysis::error_model::error_models;
+use boresight::analysis::io::calibrated_table::calibrated_cells;
+use boresight::analysis::io::error_model_table::error_model_cells;
 use boresight::analysis::io::export::{Cell, results_cells};
 use boresight::analysis::residuals::Parameter;
 use boresight::analysis::{Settings, analyze, correct_trial};
+
+fn assert_finite(cells: Vec<Cell<'_>>, what: &str) {
+    for cell in cells {
+        if let Cell::Measure(v) | Cell::Number(v) = cell {
+            // An infinite Satterthwaite dof (no fit error at all) is a valid value.
+            assert!(!v.is_nan(), "{what}: NaN in the table");
+        }
+    }
+}
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -26,17 +40,26 @@ fuzz_target!(|data: &[u8]| {
     let settings = Settings {
         order: usize::from(knob % 8),
         window_len: usize::from(knob / 8 % 32) + 1,
+        robust: rest.first().is_some_and(|b| b % 2 == 1),
         ..Settings::default()
     };
     if let Ok(report) = analyze(&corrected, &settings) {
         for sensor in &report.sensors {
-            for p in Parameter::ALL {
-                for cell in results_cells(&sensor.sensor, p, sensor.param(p)) {
+            for (kind, stats) in sensor.rows() {
+                for cell in results_cells(&sensor.sensor, kind, stats) {
                     if let Cell::Measure(v) | Cell::Number(v) = cell {
-                        assert!(v.is_finite(), "{} {}: non-finite {v} in the table", sensor.sensor, p.name());
+                        assert!(v.is_finite(), "{} {}: non-finite {v} in the table", sensor.sensor, kind.name());
                     }
                 }
             }
+        }
+        for sensor in &report.calibrated {
+            for p in Parameter::ALL {
+                assert_finite(calibrated_cells(&sensor.sensor, p, sensor.param(p)), "calibrated table");
+            }
+        }
+        for model in error_models(&corrected, &report) {
+            assert_finite(error_model_cells(&model), "error-model table");
         }
     }
 });

@@ -410,7 +410,7 @@ fn identify(
             } else {
                 let sub = normal.select_rows(&others).select_columns(&others);
                 let column = DVector::from_iterator(others.len(), others.iter().map(|&b| normal[(b, a)]));
-                sub.cholesky().map_or(f64::NAN, |c| column.dot(&c.solve(&column)))
+                explained_by(sub, &column)
             };
             let schur = n_jj - explained;
             let e_j: f64 = equations
@@ -418,7 +418,10 @@ fn identify(
                 .map(|e| weights[e.kind] * if j == TAU { e.v_tau } else { e.v_gain })
                 .sum();
             let noise_bound = 10.0 * e_j >= 0.01 * n_jj;
-            let iota = schur / (10.0 * e_j).max(0.01 * n_jj);
+            let limit = (10.0 * e_j).max(0.01 * n_jj);
+            // A regressor that is 0 everywhere (an order-0 fit has no rates) and
+            // carries no noise either: nothing to identify.
+            let iota = if limit > 0.0 { schur / limit } else { 0.0 };
             idents[j] = Some(iota);
             if worst.is_none_or(|(_, w, _)| iota < w) {
                 worst = Some((j, iota, noise_bound));
@@ -441,6 +444,19 @@ fn identify(
             _ => return (dropped, idents),
         }
     }
+}
+
+/// N_jK·N_KK⁻¹·N_Kj: the part of a term's weighted sum of squares the other terms
+/// explain. When the other terms are themselves degenerate (a regressor that is 0
+/// everywhere), N_KK is singular and the pseudo-inverse gives the same projection.
+fn explained_by(others: DMatrix<f64>, column: &DVector<f64>) -> f64 {
+    if let Some(c) = others.clone().cholesky() {
+        return column.dot(&c.solve(column));
+    }
+    let scale = others.diagonal().iter().copied().fold(0.0, f64::max);
+    others
+        .pseudo_inverse(1e-12 * scale)
+        .map_or(f64::NAN, |inverse| column.dot(&(inverse * column)))
 }
 
 /// β̂ over all six terms (0 for dropped ones); `None` when N does not factor.
