@@ -160,15 +160,18 @@ pub fn run(command: Command) -> ExitCode {
 
 /// The fastest of `repeat` runs of `f`, in seconds, and its last result.
 fn fastest<T>(repeat: usize, mut f: impl FnMut() -> T) -> (f64, T) {
-    let mut best = f64::INFINITY;
-    let mut last = None;
-    for _ in 0..repeat.max(1) {
+    let mut timed = || {
         let start = std::time::Instant::now();
         let value = f();
-        best = best.min(start.elapsed().as_secs_f64());
-        last = Some(value);
+        (start.elapsed().as_secs_f64(), value)
+    };
+    let (mut best, mut last) = timed();
+    for _ in 1..repeat {
+        let (seconds, value) = timed();
+        best = best.min(seconds);
+        last = value;
     }
-    (best, last.expect("repeat is at least 1"))
+    (best, last)
 }
 
 fn run_bench(args: &BenchArgs) -> ExitCode {
