@@ -564,7 +564,9 @@ fn uncertainty(
     }
     // Reference-fit error, per window and fitted quantity.
     let mut fit_terms: Vec<(DMatrix<f64>, f64)> = Vec::new();
-    for (w, window) in facts.iter().enumerate() {
+    // Equations are pushed window by window, so each window's are one run.
+    for run in equations.chunk_by(|a, b| a.window == b.window) {
+        let window = &facts[run[0].window];
         let terms = window.system.order + 1;
         for (quantity, variance) in [
             (FitQuantity::Range, window.variance[0]),
@@ -574,7 +576,7 @@ fn uncertainty(
         ] {
             let mut m = DMatrix::zeros(k, terms);
             let mut any = false;
-            for e in equations.iter().filter(|e| e.window == w && e.g.0 == quantity) {
+            for e in run.iter().filter(|e| e.g.0 == quantity) {
                 any = true;
                 let wi = weights[e.kind];
                 for (a, &ja) in indices.iter().enumerate() {

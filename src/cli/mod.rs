@@ -228,6 +228,7 @@ fn run_bench(args: &BenchArgs) -> ExitCode {
         )
     });
     let (edit_s, manual_windows) = bench_manual_edit(&corrected, &report, args.repeat.max(20));
+    let (model_s, _) = fastest(args.repeat, || error_models(&corrected, &report));
     let (sweep_s, _) = fastest(1, || {
         [3, 5, 7, 9].map(|order| {
             analyze(
@@ -260,6 +261,7 @@ fn run_bench(args: &BenchArgs) -> ExitCode {
     println!("re-pool all windows,{pool_s:.4},");
     println!("edit one of {manual_windows} manual windows (re-fit it and re-pool),{edit_s:.6},");
     println!("order sweep 3/5/7/9,{sweep_s:.4},");
+    println!("error model of every sensor (SPEC §10),{model_s:.4},");
     ExitCode::SUCCESS
 }
 
