@@ -20,15 +20,55 @@ use crate::analysis::{CorrectedTrial, Report};
 const PLOT_POINTS: usize = 20_000;
 const EXCLUDED_COLOUR: Color32 = Color32::from_rgb(230, 120, 20);
 
-/// The error models of one report, computed once when the view first needs them.
+/// Below this many measurements the models are computed within the frame.
+const INLINE_MEASUREMENTS: usize = 200_000;
+
+/// The error models of one report, computed once when the view first needs them (off
+/// the UI thread for a large trial: about a second per million measurements).
 pub struct ErrorModels {
     report: Weak<Report>,
-    models: Vec<SensorErrorModel>,
+    state: ModelsState,
+}
+
+enum ModelsState {
+    Ready(Vec<SensorErrorModel>),
+    Pending(std::sync::mpsc::Receiver<Vec<SensorErrorModel>>),
 }
 
 impl ErrorModels {
     fn is_for(&self, report: &Arc<Report>) -> bool {
         std::ptr::eq(self.report.as_ptr(), Arc::as_ptr(report))
+    }
+
+    fn start(corrected: &Arc<CorrectedTrial>, report: &Arc<Report>) -> Self {
+        let size: usize = corrected.series().iter().map(|s| s.samples.len()).sum();
+        let state = if size <= INLINE_MEASUREMENTS {
+            ModelsState::Ready(error_models(corrected, report))
+        } else {
+            let (sender, receiver) = std::sync::mpsc::channel();
+            let (corrected, job) = (Arc::clone(corrected), Arc::clone(report));
+            std::thread::spawn(move || {
+                let _ = sender.send(error_models(&corrected, &job));
+            });
+            ModelsState::Pending(receiver)
+        };
+        ErrorModels {
+            report: Arc::downgrade(report),
+            state,
+        }
+    }
+
+    /// The models once computed.
+    fn ready(&mut self) -> Option<&[SensorErrorModel]> {
+        if let ModelsState::Pending(receiver) = &self.state
+            && let Ok(models) = receiver.try_recv()
+        {
+            self.state = ModelsState::Ready(models);
+        }
+        match &self.state {
+            ModelsState::Ready(models) => Some(models),
+            ModelsState::Pending(_) => None,
+        }
     }
 }
 
@@ -162,18 +202,21 @@ fn estimate_of(fit: Option<&ModelFit>, term: Term) -> f64 {
 /// The error-model view.
 pub fn error_model_ui(
     ui: &mut egui::Ui,
-    corrected: &CorrectedTrial,
+    corrected: &Arc<CorrectedTrial>,
     report: &Arc<Report>,
     settings: &mut UiSettings,
     cache: &mut Option<ErrorModels>,
 ) {
     if !cache.as_ref().is_some_and(|c| c.is_for(report)) {
-        *cache = Some(ErrorModels {
-            report: Arc::downgrade(report),
-            models: error_models(corrected, report),
-        });
+        *cache = Some(ErrorModels::start(corrected, report));
     }
-    let Some(cache) = cache.as_ref() else {
+    let Some(models) = cache.as_mut().and_then(ErrorModels::ready) else {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label("fitting the error model of every sensor…");
+        });
+        ui.ctx()
+            .request_repaint_after(std::time::Duration::from_millis(50));
         return;
     };
     ui.horizontal(|ui| {
@@ -185,7 +228,7 @@ pub fn error_model_ui(
         }
     });
     let sensor = focus_sensor_ui(ui, report, settings);
-    let Some(model) = cache.models.iter().find(|m| m.sensor == sensor) else {
+    let Some(model) = models.iter().find(|m| m.sensor == sensor) else {
         ui.label("The reference sensor is the standard: its error model is the others'.");
         return;
     };
