@@ -385,13 +385,6 @@ pub fn focus_sensor_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSett
     chosen
 }
 
-fn residual_unit(p: Parameter, unit: AngleUnit) -> f64 {
-    match p {
-        Parameter::Range => 1.0,
-        _ => unit.from_degrees(1.0),
-    }
-}
-
 /// Residuals against time for one sensor, each parameter, with the bias line.
 /// The residual view's points sorted by time, built once per report, sensor, target
 /// filter and unit: pooling and sorting a million residuals takes longer than a frame.
@@ -405,7 +398,7 @@ impl ResidualPoints {
     fn build(report: &std::sync::Arc<Report>, key: (String, Option<String>, AngleUnit)) -> Self {
         let residuals = focus_residuals(report, &key.0, key.1.as_deref());
         let per_parameter = Parameter::ALL.map(|p| {
-            let scale = residual_unit(p, key.2);
+            let scale = key.2.show(p, 1.0);
             let mut points: Vec<[f64; 2]> = residuals
                 .time_s
                 .iter()
@@ -444,14 +437,10 @@ pub fn residuals_ui(
     };
     let height = (ui.available_height() / 3.0 - 8.0).max(80.0);
     for p in Parameter::ALL {
-        let scale = residual_unit(p, unit);
+        let scale = unit.show(p, 1.0);
         let points = &cached.per_parameter[p as usize];
         let stats = report.stats(&sensor, p);
-        let name = format!(
-            "{} residual ({})",
-            p.name(),
-            if p == Parameter::Range { "m" } else { unit.label() }
-        );
+        let name = format!("{} residual ({})", p.name(), unit.unit_of(p));
         Plot::new(("residual-plot", p.name()))
             .height(height)
             .legend(Legend::default())
@@ -501,7 +490,7 @@ pub fn histograms_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettin
     let height = (ui.available_height() - 30.0).max(150.0);
     ui.horizontal(|ui| {
         for p in Parameter::ALL {
-            let scale = residual_unit(p, unit);
+            let scale = unit.show(p, 1.0);
             let values: Vec<f64> = residuals.values(p).iter().map(|v| v * scale).collect();
             let Some((mean, sd)) = crate::analysis::stats::mean_and_sd(&values) else {
                 ui.label(format!("{}: fewer than 2 residuals", p.name()));
@@ -523,7 +512,7 @@ pub fn histograms_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettin
                 .enumerate()
                 .map(|(i, &c)| Bar::new(lo + (i as f64 + 0.5) * bin_width, c as f64).width(bin_width))
                 .collect();
-            let unit_label = if p == Parameter::Range { "m" } else { unit.label() };
+            let unit_label = unit.unit_of(p);
             let n = values.len() as f64;
             let density: Vec<[f64; 2]> = (0..=120)
                 .map(|k| {

@@ -277,20 +277,8 @@ pub fn row_note(paper: Verdict, calibrated: Option<&CalibratedParam>) -> String 
     notes.join("; ")
 }
 
-fn in_unit(p: Parameter, unit: AngleUnit, value: f64) -> f64 {
-    if p == Parameter::Range {
-        value
-    } else {
-        unit.from_degrees(value)
-    }
-}
-
 fn interval(low: f64, high: f64, p: Parameter, unit: AngleUnit) -> String {
-    format!(
-        "[{}, {}]",
-        short(in_unit(p, unit, low)),
-        short(in_unit(p, unit, high))
-    )
+    format!("[{}, {}]", short(unit.show(p, low)), short(unit.show(p, high)))
 }
 
 fn method_name(method: Method) -> &'static str {
@@ -332,7 +320,7 @@ fn verdicts_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: AngleUn
                         Method::Calibrated => cal.map(|c| c.verdict),
                     };
                     ui.label(&sensor.sensor);
-                    let unit_label = if p == Parameter::Range { "m" } else { unit.label() };
+                    let unit_label = unit.unit_of(p);
                     ui.label(format!("{} ({unit_label})", p.name()));
                     for (m, leading) in [(first, true), (second, false)] {
                         let text = verdict_of(m).map_or("-", Verdict::as_str);
@@ -342,7 +330,7 @@ fn verdicts_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: AngleUn
                         }
                         ui.label(if leading { rich.strong() } else { rich });
                     }
-                    let shown = |v: f64| short(in_unit(p, unit, v));
+                    let shown = |v: f64| short(unit.show(p, v));
                     ui.label(paper.summary.map_or(String::new(), |s| shown(s.bias)));
                     ui.label(
                         paper

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::residuals::Parameter;
 use crate::analysis::window::ManualSpan;
 use crate::analysis::{Settings, WindowMode};
 
@@ -28,6 +29,24 @@ impl AngleUnit {
         match self {
             AngleUnit::Degrees => "deg",
             AngleUnit::Milliradians => "mrad",
+        }
+    }
+
+    /// A statistic of `p` as shown: metres stay, angles (deg) go to this unit.
+    #[must_use]
+    pub fn show(self, p: Parameter, value: f64) -> f64 {
+        match p {
+            Parameter::Range => value,
+            Parameter::Azimuth | Parameter::Elevation => self.from_degrees(value),
+        }
+    }
+
+    /// The shown unit of `p`'s statistics.
+    #[must_use]
+    pub fn unit_of(self, p: Parameter) -> &'static str {
+        match p {
+            Parameter::Range => "m",
+            Parameter::Azimuth | Parameter::Elevation => self.label(),
         }
     }
 }

@@ -141,7 +141,7 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) {
             for sensor in &first.sensors {
                 for p in Parameter::ALL {
                     ui.label(&sensor.sensor);
-                    let unit_label = if p == Parameter::Range { "m" } else { unit.label() };
+                    let unit_label = unit.unit_of(p);
                     ui.label(format!("{} ({unit_label})", p.name()));
                     for column in &sweep.columns {
                         let cell = column
@@ -151,14 +151,7 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) {
                             .and_then(|r| r.stats(&sensor.sensor, p))
                             .and_then(|s| s.summary)
                             .map_or_else(String::new, |s| {
-                                let scale = |v: f64| {
-                                    if p == Parameter::Range {
-                                        v
-                                    } else {
-                                        unit.from_degrees(v)
-                                    }
-                                };
-                                format!("{:.4} / {:.4}", scale(s.bias), scale(s.precision))
+                                format!("{:.4} / {:.4}", unit.show(p, s.bias), unit.show(p, s.precision))
                             });
                         ui.label(cell);
                     }
