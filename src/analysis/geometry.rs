@@ -76,13 +76,21 @@ pub fn row_times(v: Vec3, m: &Mat3) -> Vec3 {
 /// SPEC §2: `M = B·P·H`, taking body row vectors to the inertial frame.
 #[must_use]
 pub fn inertial_from_body(heading_rad: f64, pitch_rad: f64, roll_rad: f64) -> Mat3 {
+    let [b, p, h] = rotation_factors(heading_rad, pitch_rad, roll_rad);
+    mat_mul(&mat_mul(&b, &p), &h)
+}
+
+/// SPEC §2's B (roll), P (pitch) and H (heading), whose product is M.
+#[must_use]
+pub(crate) fn rotation_factors(heading_rad: f64, pitch_rad: f64, roll_rad: f64) -> [Mat3; 3] {
     let (sb, cb) = roll_rad.sin_cos();
     let (sp, cp) = pitch_rad.sin_cos();
     let (sh, ch) = heading_rad.sin_cos();
-    let b = [[cb, -sb, 0.0], [sb, cb, 0.0], [0.0, 0.0, 1.0]];
-    let p = [[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]];
-    let h = [[ch, 0.0, -sh], [0.0, 1.0, 0.0], [sh, 0.0, ch]];
-    mat_mul(&mat_mul(&b, &p), &h)
+    [
+        [[cb, -sb, 0.0], [sb, cb, 0.0], [0.0, 0.0, 1.0]],
+        [[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]],
+        [[ch, 0.0, -sh], [0.0, 1.0, 0.0], [sh, 0.0, ch]],
+    ]
 }
 
 /// Ship attitude at one instant, radians.

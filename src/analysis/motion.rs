@@ -1,7 +1,9 @@
 //! SPEC §10.2: the motion of a sensor's lever arm from the attitude rates, which the
 //! range rate (a Doppler measurement from the sensor's own centre) includes.
 
-use crate::analysis::geometry::{Attitude, Mat3, Vec3, mat_mul, row_times, wrap_degrees_180};
+use crate::analysis::geometry::{
+    Attitude, Mat3, Vec3, mat_mul, rotation_factors, row_times, wrap_degrees_180,
+};
 use crate::analysis::trial::AttitudeSample;
 
 /// Attitude rates, rad/s.
@@ -46,12 +48,10 @@ fn scaled_sum(terms: [(&Mat3, f64); 3]) -> Mat3 {
 /// Ṁ = B'·P·H·ḃ + B·P'·H·ṗ + B·P·H'·ḣ (SPEC §10.2).
 #[must_use]
 pub fn inertial_from_body_rate(attitude: Attitude, rate: AttitudeRate) -> Mat3 {
+    let [b, p, h] = rotation_factors(attitude.heading_rad, attitude.pitch_rad, attitude.roll_rad);
     let (sb, cb) = attitude.roll_rad.sin_cos();
     let (sp, cp) = attitude.pitch_rad.sin_cos();
     let (sh, ch) = attitude.heading_rad.sin_cos();
-    let b = [[cb, -sb, 0.0], [sb, cb, 0.0], [0.0, 0.0, 1.0]];
-    let p = [[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]];
-    let h = [[ch, 0.0, -sh], [0.0, 1.0, 0.0], [sh, 0.0, ch]];
     let db = [[-sb, -cb, 0.0], [cb, -sb, 0.0], [0.0, 0.0, 0.0]];
     let dp = [[0.0, 0.0, 0.0], [0.0, -sp, -cp], [0.0, cp, -sp]];
     let dh = [[-sh, 0.0, -ch], [0.0, 0.0, 0.0], [ch, 0.0, -sh]];
