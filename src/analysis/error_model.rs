@@ -334,17 +334,20 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
     let Some(first) = solve(&equations, &pass1, kept) else {
         return model;
     };
-    let Some(s2) = residual_variances(&equations, &first, kept, with_rates) else {
+    // n_p − k_p per kind, k_p counting the kept terms that SPEC §10.5 puts in p's
+    // equations (τ in the range-rate ones only when the reference has range rate).
+    let dof = kind_dof(&equations, kept, fitted_rates);
+    let Some(s2) = residual_variances(&equations, &first, &dof) else {
         return model;
     };
     let pass2 = s2.map(|v| if v > 0.0 { 1.0 / v } else { 0.0 });
     let Some(beta) = solve(&equations, &pass2, kept) else {
         return model;
     };
-    let Some(s2) = residual_variances(&equations, &beta, kept, with_rates) else {
+    let Some(s2) = residual_variances(&equations, &beta, &dof) else {
         return model;
     };
-    let terms = uncertainty(&equations, &facts, &pass2, &s2, kept, &beta, with_rates);
+    let terms = uncertainty(&equations, &facts, &pass2, &s2, kept, &beta, &dof);
     model.fit = Some(ModelFit {
         terms,
         sigma: [0, 1, 2, 3].map(|p| (p < 3 || with_rates).then(|| s2[p].sqrt())),
@@ -471,56 +474,49 @@ fn solve(equations: &[Equation], weights: &[f64; 4], kept: [bool; TERMS]) -> Opt
     Some(beta)
 }
 
-/// The kept terms appearing in each kind's equations: k_p.
-fn terms_per_kind(kept: [bool; TERMS], with_rates: bool, fitted_tau_in_rates: bool) -> [usize; 4] {
+/// n_p − k_p for each kind of equation; `None` for a kind without equations.
+fn kind_dof(equations: &[Equation], kept: [bool; TERMS], fitted_rates: bool) -> [Option<usize>; 4] {
     let count = |terms: &[usize]| terms.iter().filter(|&&j| kept[j]).count();
-    [
+    let k = [
         count(&[Term::RangeOffset as usize, GAIN, TAU]),
         count(&[Term::AzimuthOffset as usize, TAU]),
         count(&[Term::ElevationOffset as usize, TAU]),
-        if with_rates {
-            count(&[RATE_OFFSET]) + usize::from(fitted_tau_in_rates && kept[TAU])
-        } else {
-            0
-        },
-    ]
+        count(&[RATE_OFFSET]) + usize::from(fitted_rates && kept[TAU]),
+    ];
+    let mut n = [0usize; 4];
+    for e in equations {
+        n[e.kind] += 1;
+    }
+    [0, 1, 2, 3].map(|p| (n[p] > 0).then(|| n[p].saturating_sub(k[p])))
 }
 
 /// s_p² = Σ e²/(n_p − k_p); `None` when any is 0 or has no degrees of freedom.
 fn residual_variances(
     equations: &[Equation],
     beta: &[f64; TERMS],
-    kept: [bool; TERMS],
-    with_rates: bool,
+    dof: &[Option<usize>; 4],
 ) -> Option<[f64; 4]> {
-    let (sums, counts) = sums_per_kind(equations, beta);
-    let tau_in_rates = equations
-        .iter()
-        .any(|e| e.kind == RANGE_RATE_EQ && e.x[TAU] != 0.0);
-    let k = terms_per_kind(kept, with_rates, tau_in_rates);
+    let sums = squared_residuals_per_kind(equations, beta);
     let mut out = [0.0; 4];
     for p in 0..4 {
-        if p == RANGE_RATE_EQ && !with_rates {
+        let Some(dof) = dof[p] else {
             continue;
-        }
-        let dof = counts[p].checked_sub(k[p]).filter(|&d| d > 0)?;
+        };
         out[p] = sums[p] / dof as f64;
-        if !(out[p] > 0.0) {
+        if dof == 0 || !(out[p] > 0.0) {
             return None;
         }
     }
     Some(out)
 }
 
-fn sums_per_kind(equations: &[Equation], beta: &[f64; TERMS]) -> ([f64; 4], [usize; 4]) {
+fn squared_residuals_per_kind(equations: &[Equation], beta: &[f64; TERMS]) -> [f64; 4] {
     let mut sums = [0.0; 4];
-    let mut counts = [0; 4];
     for e in equations {
         let fitted: f64 = e.x.iter().zip(beta).map(|(x, b)| x * b).sum();
         sums[e.kind] += (e.xi - fitted).powi(2);
-        counts[e.kind] += 1;
     }
-    (sums, counts)
+    sums
 }
 
 /// SPEC §10.8: V = N⁻¹(Σ O_p + Σ F_k,w)N⁻¹, SE, Satterthwaite ν, t, interval, verdict.
@@ -531,7 +527,7 @@ fn uncertainty(
     s2: &[f64; 4],
     kept: [bool; TERMS],
     beta: &[f64; TERMS],
-    with_rates: bool,
+    dof: &[Option<usize>; 4],
 ) -> [Option<TermEstimate>; TERMS] {
     let indices = kept_indices(kept);
     let k = indices.len();
@@ -540,17 +536,12 @@ fn uncertainty(
         return [None; TERMS];
     };
     let sandwich = |m: &DMatrix<f64>| &inverse * m * &inverse;
-    let (_, counts) = sums_per_kind(equations, beta);
-    let tau_in_rates = equations
-        .iter()
-        .any(|e| e.kind == RANGE_RATE_EQ && e.x[TAU] != 0.0);
-    let k_p = terms_per_kind(kept, with_rates, tau_in_rates);
     // Own noise, per kind.
     let mut own: Vec<(DMatrix<f64>, f64)> = Vec::new();
     for p in 0..4 {
-        if counts[p] == 0 {
+        let Some(kind_dof) = dof[p] else {
             continue;
-        }
+        };
         let mut xtx = DMatrix::zeros(k, k);
         for e in equations.iter().filter(|e| e.kind == p) {
             for (a, &ja) in indices.iter().enumerate() {
@@ -560,7 +551,7 @@ fn uncertainty(
             }
         }
         let o = xtx * (weights[p] * weights[p] * s2[p]);
-        own.push((sandwich(&o), (counts[p] - k_p[p]) as f64));
+        own.push((sandwich(&o), kind_dof as f64));
     }
     // Reference-fit error, per window and fitted quantity.
     let mut fit_terms: Vec<(DMatrix<f64>, f64)> = Vec::new();
