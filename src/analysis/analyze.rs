@@ -448,35 +448,41 @@ fn robust_windows(
     if rates != RateMode::Fitted {
         rules[3] = None;
     }
-    let mut windows = Vec::with_capacity(first.len());
+    // Per window: which reference points stay; windows with outliers are refitted, in
+    // parallel like the first analysis.
+    let keeps: Vec<Vec<bool>> = first
+        .iter()
+        .map(|w| {
+            w.residuals.first().map_or_else(Vec::new, |set| {
+                (0..set.len())
+                    .map(|i| !is_outlier_in_any(&rules, set, i))
+                    .collect()
+            })
+        })
+        .collect();
     let mut reference_excluded = 0;
-    for w in first {
-        let Some(set) = w.residuals.first() else {
-            continue;
-        };
-        let keep: Vec<bool> = (0..set.len())
-            .map(|i| !is_outlier_in_any(&rules, set, i))
-            .collect();
+    for (w, keep) in first.iter().zip(&keeps) {
         let dropped = keep.iter().filter(|k| !**k).count();
-        if dropped == 0 {
-            windows.push(w);
-            continue;
+        if dropped > 0 {
+            summary.reference_per_window.push((w.window.number, dropped));
+            reference_excluded += dropped;
+            if keep.len() - dropped < order + 2 {
+                summary.dropped_windows.push(w.window.number);
+            }
         }
-        summary.reference_per_window.push((w.window.number, dropped));
-        reference_excluded += dropped;
-        if keep.len() - dropped < order + 2 {
-            summary.dropped_windows.push(w.window.number);
-            continue;
-        }
-        windows.push(analyze_window_keeping(
-            corrected,
-            reference,
-            &w.window,
-            order,
-            rates,
-            Some(&keep),
-        )?);
     }
+    let mut windows: Vec<WindowAnalysis> = first
+        .into_par_iter()
+        .zip(keeps)
+        .filter(|(w, _)| !summary.dropped_windows.contains(&w.window.number))
+        .map(|(w, keep)| {
+            if keep.iter().all(|k| *k) {
+                Ok(w)
+            } else {
+                analyze_window_keeping(corrected, reference, &w.window, order, rates, Some(&keep))
+            }
+        })
+        .collect::<Result<_, _>>()?;
     summary.excluded.push((reference.to_owned(), reference_excluded));
     let sensors = corrected.trial.sensors();
     for sensor in sensors.into_iter().filter(|s| *s != reference) {
