@@ -67,7 +67,7 @@ fn main() {
             .session
             .loaded
             .as_ref()
-            .map_or(0, |l| l.corrected.series().iter().map(|s| s.samples.len()).sum());
+            .map_or(0, |l| l.corrected.measurement_count());
         assert!(points as u64 >= rows / 2, "the large trial is on screen");
         let mut times = Vec::with_capacity(FRAMES);
         for _ in 0..FRAMES {

@@ -177,6 +177,12 @@ impl CorrectedTrial {
         &self.trial.series
     }
 
+    /// Measurements over all sensors and targets.
+    #[must_use]
+    pub fn measurement_count(&self) -> usize {
+        self.trial.series.iter().map(|s| s.samples.len()).sum()
+    }
+
     /// The corrected series of one sensor and target.
     #[must_use]
     pub fn series_of(&self, sensor: &str, target: &str) -> Option<&Series> {

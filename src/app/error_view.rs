@@ -41,7 +41,7 @@ impl ErrorModels {
     }
 
     fn start(corrected: &Arc<CorrectedTrial>, report: &Arc<Report>) -> Self {
-        let size: usize = corrected.series().iter().map(|s| s.samples.len()).sum();
+        let size = corrected.measurement_count();
         let state = if size <= INLINE_MEASUREMENTS {
             ModelsState::Ready(error_models(corrected, report))
         } else {

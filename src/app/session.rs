@@ -18,7 +18,7 @@ const INLINE_ANALYSIS_MEASUREMENTS: usize = 200_000;
 /// Whether an analysis finishes within a frame: a small trial, or hand-picked windows
 /// holding few reference points (however large the trial, only they are fitted and pooled).
 fn is_quick(corrected: &CorrectedTrial, settings: &Settings) -> bool {
-    let trial_size: usize = corrected.series().iter().map(|s| s.samples.len()).sum();
+    let trial_size = corrected.measurement_count();
     if trial_size <= INLINE_ANALYSIS_MEASUREMENTS {
         return true;
     }
@@ -36,9 +36,7 @@ fn is_quick(corrected: &CorrectedTrial, settings: &Settings) -> bool {
         .iter()
         .filter_map(|span| {
             let series = corrected.series_of(reference, &span.target)?;
-            let start = series.samples.partition_point(|s| s.time_s < span.t0);
-            let end = series.samples.partition_point(|s| s.time_s <= span.t1);
-            Some(end.saturating_sub(start))
+            Some(series.index_range(span.t0, span.t1).len())
         })
         .sum();
     // Other sensors add a fraction of the reference's points: keep well inside a frame.
