@@ -478,33 +478,22 @@ pub fn summary(report: &Report) -> String {
                 let paper = sensor.param(p);
                 let cal = calibrated.map(|c| c.param(p));
                 let cal_verdict = cal.map_or("-", |c| c.verdict.as_str());
-                match (paper.summary, cal.and_then(|c| c.test)) {
+                let detail = match (paper.summary, cal.and_then(|c| c.test)) {
                     (Some(sum), Some(test)) => format!(
-                        "{} {} / {} (bias {:.4} {unit} ± {:.4} paper, ± {:.4} calibrated)",
-                        p.name(),
-                        paper.verdict.as_str(),
-                        cal_verdict,
+                        "bias {:.4} {} ± {:.4} paper, ± {:.4} calibrated",
                         sum.bias,
+                        p.unit(),
                         sum.ci95_high - sum.bias,
                         test.ci95_high - sum.bias,
-                        unit = p.unit(),
                     ),
-                    (Some(sum), None) => format!(
-                        "{} {} / {} (bias {:.4} {})",
-                        p.name(),
-                        paper.verdict.as_str(),
-                        cal_verdict,
-                        sum.bias,
-                        p.unit()
-                    ),
-                    (None, _) => format!(
-                        "{} {} / {} (n = {})",
-                        p.name(),
-                        paper.verdict.as_str(),
-                        cal_verdict,
-                        paper.n
-                    ),
-                }
+                    (Some(sum), None) => format!("bias {:.4} {}", sum.bias, p.unit()),
+                    (None, _) => format!("n = {}", paper.n),
+                };
+                format!(
+                    "{} {} / {cal_verdict} ({detail})",
+                    p.name(),
+                    paper.verdict.as_str()
+                )
             })
             .collect();
         let _ = writeln!(s, "  {}: {}", sensor.sensor, verdicts.join(", "));
