@@ -33,12 +33,23 @@ fn check(bytes: &[u8]) -> Result<(), TestCaseError> {
         Ok(trial) => {
             for series in &trial.series {
                 prop_assert!(series.samples.windows(2).all(|p| p[0].time_s < p[1].time_s));
-                prop_assert!(
-                    series
-                        .samples
+                // SPEC §12: a coordinate may be missing (NaN), but a row measures
+                // something and what it measures is finite (a range also >= 0).
+                for s in &series.samples {
+                    let measured = [s.range_m, s.azimuth_rad, s.elevation_rad].map(|v| !v.is_nan());
+                    prop_assert!(measured.iter().any(|&m| m), "a row measuring nothing loaded");
+                    prop_assert!(s.range_m.is_nan() || (s.range_m >= 0.0 && s.range_m.is_finite()));
+                    prop_assert!(s.azimuth_rad.is_nan() || s.azimuth_rad.is_finite());
+                    prop_assert!(s.elevation_rad.is_nan() || s.elevation_rad.is_finite());
+                }
+            }
+            for sensor in trial.sensors() {
+                let complete = trial.series.iter().filter(|s| s.sensor == sensor).all(|s| {
+                    s.samples
                         .iter()
-                        .all(|s| s.range_m >= 0.0 && s.range_m.is_finite())
-                );
+                        .all(boresight::analysis::trial::Sample::is_complete)
+                });
+                prop_assert_eq!(complete, trial.coverage(sensor).is_none(), "{}", sensor);
             }
         }
         Err(e) => {

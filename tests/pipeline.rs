@@ -36,6 +36,22 @@ fn results_agree_with_the_independent_numpy_implementation() {
             12,
             include_str!("data/peer/ship-trial-seed2-L3-W12.csv"),
         ),
+        // SPEC §12: a 2-D radar (azimuth in radians) and an intermittent laser, both
+        // on lever arms.
+        (
+            Scenario::ShipPartial,
+            1,
+            7,
+            40,
+            include_str!("data/peer/ship-partial-seed1-L7-W40.csv"),
+        ),
+        (
+            Scenario::ShipPartial,
+            2,
+            5,
+            25,
+            include_str!("data/peer/ship-partial-seed2-L5-W25.csv"),
+        ),
         (
             Scenario::PaperSet1,
             1,

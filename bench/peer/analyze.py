@@ -38,9 +38,23 @@ def load(paths):
             for r in rows:
                 sensor = r[col["sensor"]] if "sensor" in col else stem
                 target = r[col["target"]] if "target" in col else "1"
-                rng = float(r[col["range_m"]]) if "range_m" in col else float(r[col["range_km"]]) * 1000.0
-                az = math.radians(float(r[col["azimuth_deg"]])) if "azimuth_deg" in col else float(r[col["azimuth_rad"]])
-                el = math.radians(float(r[col["elevation_deg"]])) if "elevation_deg" in col else float(r[col["elevation_rad"]])
+
+                # SPEC §12: an absent column or an empty field is not measured (NaN).
+                def value(name, scale=1.0):
+                    if name not in col or r[col[name]] == "":
+                        return None
+                    return float(r[col[name]]) * scale
+
+                def first(*options):
+                    for name, scale in options:
+                        v = value(name, scale)
+                        if v is not None:
+                            return v
+                    return math.nan
+
+                rng = first(("range_m", 1.0), ("range_km", 1000.0))
+                az = first(("azimuth_deg", math.pi / 180), ("azimuth_rad", 1.0))
+                el = first(("elevation_deg", math.pi / 180), ("elevation_rad", 1.0))
                 tracks.setdefault((sensor, target), []).append((float(r[col["time_s"]]), rng, az, el))
     for key in tracks:
         tracks[key] = np.array(sorted(tracks[key]))
@@ -80,10 +94,35 @@ def correct(tracks, mounts, att):
             continue
         rows = []
         for t, r, az, el in data:
+            if math.isnan(r) or math.isnan(az) or math.isnan(el):
+                # SPEC §12: corrected later, inside each window that covers it.
+                rows.append((t, r, az, el))
+                continue
             o = mounts[sensor] @ rotation(*attitude_at(att, t))
             q = np.array([r * math.cos(el) * math.sin(az), r * math.sin(el), r * math.cos(el) * math.cos(az)]) + o
             rows.append((t, np.linalg.norm(q), math.atan2(q[0], q[2]) % (2 * math.pi), math.atan2(q[1], math.hypot(q[0], q[2]))))
         out[(sensor, target)] = np.array(rows)
+    return out
+
+
+def complete_in_window(m, mount, att, fr, fa, fe):
+    """SPEC §12: each incomplete row of a mounted sensor, its missing coordinates taken
+    from the window's predicted target as the sensor sees it, then corrected; the
+    coordinates it lacked stay NaN."""
+    out = m.copy()
+    for k, (t, r, az, el) in enumerate(m):
+        missing = [math.isnan(v) for v in (r, az, el)]
+        if not any(missing):
+            continue
+        o = mount @ rotation(*attitude_at(att, t))
+        rh, ah, eh = float(fr([t])[0]), float(fa([t])[0]), float(fe([t])[0])
+        p = np.array([rh * math.cos(eh) * math.sin(ah), rh * math.sin(eh), rh * math.cos(eh) * math.cos(ah)])
+        v = p - o
+        seen = (np.linalg.norm(v), math.atan2(v[0], v[2]) % (2 * math.pi), math.atan2(v[1], math.hypot(v[0], v[2])))
+        r2, a2, e2 = [s if miss else x for x, s, miss in zip((r, az, el), seen, missing)]
+        q = np.array([r2 * math.cos(e2) * math.sin(a2), r2 * math.sin(e2), r2 * math.cos(e2) * math.cos(a2)]) + o
+        fixed = (np.linalg.norm(q), math.atan2(q[0], q[2]) % (2 * math.pi), math.atan2(q[1], math.hypot(q[0], q[2])))
+        out[k, 1:] = [math.nan if miss else x for x, miss in zip(fixed, missing)]
     return out
 
 
@@ -172,7 +211,10 @@ def sensors_in_order(data, reference=None):
     sensors = sorted({s for s, _ in data}, key=lambda s: s.encode())
     counts = {s: sum(len(v) for (s2, _), v in data.items() if s2 == s) for s in sensors}
     if reference is None:
-        reference = sorted([s for s in sensors if counts[s] == max(counts.values())], key=lambda s: s.encode())[0]
+        # SPEC §12: only a sensor with every row complete can be the reference.
+        complete = [s for s in sensors if all(not np.isnan(v[:, 1:]).any() for (s2, _), v in data.items() if s2 == s)]
+        best = max(counts[s] for s in complete)
+        reference = sorted([s for s in complete if counts[s] == best], key=lambda s: s.encode())[0]
     return reference, [reference] + [s for s in sensors if s != reference]
 
 
@@ -200,6 +242,8 @@ def analyze(paths, reference=None, L=7, W=40):
                 m = covered(data, s, target, w)
                 if m is None:
                     continue
+                if s in mounts:
+                    m = complete_in_window(m, mounts[s], att, fr, fa, fe)
                 t = m[:, 0]
                 pooled[s][0].extend(m[:, 1] - fr(t))
                 dz = m[:, 2] - fa(t)
@@ -213,6 +257,9 @@ def analyze(paths, reference=None, L=7, W=40):
             continue
         for p, (name, unit) in enumerate([("range", "m"), ("azimuth", "deg"), ("elevation", "deg")]):
             x = np.array(pooled[s][p])
+            x = x[~np.isnan(x)]
+            if len(x) == 0:
+                continue  # SPEC §12: never measured, no row
             row = param_stats(x, None if s == reference else refres[p])
             row.update(sensor=s, parameter=name, unit=unit)
             rows.append(row)

@@ -43,8 +43,9 @@ pub struct WindowCalibration {
     pub rss_plus: Option<[f64; 3]>,
     /// h_i of the reference's residuals, in their order.
     pub leverages: Vec<f64>,
-    /// One per residual set of the window, in the same order (the reference first).
-    pub loadings: Vec<FitLoading>,
+    /// One per residual set of the window, in the same order (the reference first),
+    /// per parameter: a partial sensor's sets differ by parameter (SPEC §12).
+    pub loadings: Vec<[FitLoading; 3]>,
 }
 
 impl WindowCalibration {
@@ -63,26 +64,35 @@ impl WindowCalibration {
             .first()
             .map(|r| r.time_s.iter().map(|&t| system.whitened_norm2(t)).collect())
             .unwrap_or_default();
+        let loading_of = |times: &[f64]| {
+            let n = times.len();
+            let mut mean_basis = [0.0; MAX_TERMS];
+            let mut t_sum = 0.0;
+            for &t in times {
+                let phi = system.basis(t);
+                t_sum += system.whitened_norm2_of(&phi);
+                for (m, f) in mean_basis.iter_mut().zip(phi) {
+                    *m += f;
+                }
+            }
+            for m in &mut mean_basis {
+                *m /= n as f64;
+            }
+            FitLoading {
+                n,
+                q: system.whitened_norm2_of(&mean_basis),
+                t_sum,
+            }
+        };
         let loadings = residuals
             .iter()
             .map(|set| {
-                let n = set.len();
-                let mut mean_basis = [0.0; MAX_TERMS];
-                let mut t_sum = 0.0;
-                for &t in &set.time_s {
-                    let phi = system.basis(t);
-                    t_sum += system.whitened_norm2_of(&phi);
-                    for (m, f) in mean_basis.iter_mut().zip(phi) {
-                        *m += f;
-                    }
-                }
-                for m in &mut mean_basis {
-                    *m /= n as f64;
-                }
-                FitLoading {
-                    n,
-                    q: system.whitened_norm2_of(&mean_basis),
-                    t_sum,
+                let all = set.len();
+                let counts = Parameter::ALL.map(|p| set.count(p));
+                if counts.iter().all(|&n| n == all) {
+                    [loading_of(&set.time_s); 3]
+                } else {
+                    Parameter::ALL.map(|p| loading_of(&set.times(p)))
                 }
             })
             .collect();
@@ -188,6 +198,15 @@ impl CalibratedSensor {
     pub fn param(&self, parameter: Parameter) -> &CalibratedParam {
         &self.params[parameter as usize]
     }
+
+    /// The parameters with residuals (SPEC §12: the others have no row).
+    #[must_use]
+    pub fn parameters(&self) -> Vec<Parameter> {
+        Parameter::ALL
+            .into_iter()
+            .filter(|&p| self.param(p).n > 0)
+            .collect()
+    }
 }
 
 /// The calibrated statistics of every named sensor over `windows` (reference first in
@@ -242,10 +261,16 @@ pub fn calibrated_stats(windows: &[CalibrationInput<'_>], sensors: &[&str]) -> V
         .collect()
 }
 
-/// A window covering a sensor: its calibration, the sensor's residuals and loading.
-type Covered<'a> = (&'a WindowCalibration, &'a SensorResiduals, &'a FitLoading);
+/// A window covering a sensor: its calibration, the sensor's residuals and loadings.
+type Covered<'a> = (&'a WindowCalibration, &'a SensorResiduals, &'a [FitLoading; 3]);
 
-fn sensor_param(covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
+fn sensor_param(all_covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
+    // SPEC §12: only the windows where the sensor measured p, with that n_w.
+    let covered: Vec<(&WindowCalibration, &SensorResiduals, &FitLoading)> = all_covered
+        .iter()
+        .map(|(c, r, l)| (*c, *r, &l[p as usize]))
+        .filter(|(_, _, l)| l.n > 0)
+        .collect();
     let n: usize = covered.iter().map(|(_, _, l)| l.n).sum();
     let windows = covered.len();
     let mut row = CalibratedParam {
@@ -265,7 +290,7 @@ fn sensor_param(covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
     }
     let values: Vec<f64> = covered
         .iter()
-        .flat_map(|(_, r, _)| r.values(p).iter().copied())
+        .flat_map(|(_, r, _)| r.values(p).into_owned())
         .collect();
     let Some((bias, sd)) = mean_and_sd(&values) else {
         return row;
@@ -277,7 +302,7 @@ fn sensor_param(covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
     let mut dof_denominator = v_own * v_own / (big_n - 1.0);
     let mut fit_noise = 0.0;
     let mut clustered = 0.0;
-    for (calibration, residuals, loading) in covered {
+    for &(calibration, residuals, loading) in &covered {
         let nw = loading.n as f64;
         let sigma2 = calibration.variance(p);
         let c = nw * nw * loading.q * sigma2 / (big_n * big_n);
@@ -320,10 +345,11 @@ fn sensor_param(covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
 
 fn reference_param(windows: &[CalibrationInput<'_>], p: Parameter) -> CalibratedParam {
     let n: usize = windows.iter().map(|w| w.calibration.reference_points).sum();
+    // The reference is complete (SPEC §12), so its columns are its values.
     let values: Vec<f64> = windows
         .iter()
         .filter_map(|w| w.residuals.first())
-        .flat_map(|r| r.values(p).iter().copied())
+        .flat_map(|r| r.column(p).iter().copied())
         .collect();
     let rss: f64 = windows.iter().map(|w| w.calibration.rss[p as usize]).sum();
     let dof: usize = windows.iter().map(|w| w.calibration.dof).sum();
@@ -331,7 +357,7 @@ fn reference_param(windows: &[CalibrationInput<'_>], p: Parameter) -> Calibrated
         .iter()
         .filter_map(|w| w.residuals.first().map(|r| (r, &w.calibration.leverages)))
         .flat_map(|(r, leverages)| {
-            r.values(p)
+            r.column(p)
                 .iter()
                 .zip(leverages)
                 .map(|(xi, h)| xi / (1.0 - h).sqrt())
@@ -572,7 +598,11 @@ mod tests {
         };
         let calibration =
             WindowCalibration::new(&fit, &[set("ref", times()), set("b", vec![1.5, 9.0])], None);
-        let loading = calibration.loadings[1];
+        let loading = calibration.loadings[1][0];
+        assert_eq!(
+            calibration.loadings[1], [loading; 3],
+            "a complete set loads alike"
+        );
         assert_eq!(loading.n, 2);
         assert!(close(loading.q, 0.132_837_177_339_509_56, 1e-12));
         assert!(close(loading.t_sum, 0.587_167_897_877_202_9, 1e-12));
@@ -590,7 +620,7 @@ mod tests {
         dof: usize,
         sets: Vec<(SensorResiduals, FitLoading)>,
     ) -> (WindowCalibration, Vec<SensorResiduals>) {
-        let (residuals, loadings): (Vec<_>, Vec<_>) = sets.into_iter().unzip();
+        let (residuals, loadings): (Vec<_>, Vec<_>) = sets.into_iter().map(|(r, l)| (r, [l; 3])).unzip();
         (
             WindowCalibration {
                 reference_points: residuals[0].len(),

@@ -74,6 +74,15 @@ pub enum AnalysisError {
     EmptyTrial,
     #[error("unknown reference sensor `{name}` (sensors: {known})")]
     UnknownReference { name: String, known: String },
+    /// SPEC §12: the reference must measure range, azimuth and elevation in every row.
+    #[error(
+        "reference sensor `{name}` does not measure range, azimuth and elevation in every row (first incomplete row: {first_incomplete}); choose a complete sensor"
+    )]
+    PartialReference { name: String, first_incomplete: String },
+    #[error(
+        "no sensor measures range, azimuth and elevation in every row, so none can be the reference (partial sensors: {partial})"
+    )]
+    NoCompleteSensor { partial: String },
     #[error("reference sensor `{reference}` has no measurements of target `{target}`")]
     UnknownTarget { reference: String, target: String },
     #[error(

@@ -164,6 +164,9 @@ pub struct SensorErrorModel {
     pub windows: usize,
     /// With robust statistics: the sensor's covered measurements excluded.
     pub excluded: Option<usize>,
+    /// SPEC §12: the parameters the sensor has no residual of, whose terms are absent
+    /// (range: the offset and the gain).
+    pub not_measured: Vec<Parameter>,
     /// `None` when the sensor is not estimated (too few measurements, a zero precision).
     pub fit: Option<ModelFit>,
 }
@@ -293,19 +296,22 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
             range[EquationKind::Range.offset() as usize] = 1.0;
             range[GAIN] = 1e-6 * state.range_m;
             range[TAU] = -rho_hat;
-            equations.push(Equation {
-                kind: EquationKind::Range,
-                window: index,
-                x: range,
-                xi: set.range_m[k],
-                v_gain: 1e-12 * variance[0] * psi,
-                v_tau: if fitted_rates {
-                    variance[3] * psi
-                } else {
-                    variance[0] * psi_slope
-                },
-                g: (EquationKind::Range, phi),
-            });
+            // SPEC §12: a coordinate the row did not measure has no equation.
+            if !set.range_m[k].is_nan() {
+                equations.push(Equation {
+                    kind: EquationKind::Range,
+                    window: index,
+                    x: range,
+                    xi: set.range_m[k],
+                    v_gain: 1e-12 * variance[0] * psi,
+                    v_tau: if fitted_rates {
+                        variance[3] * psi
+                    } else {
+                        variance[0] * psi_slope
+                    },
+                    g: (EquationKind::Range, phi),
+                });
+            }
             for (value, rate, kind) in [
                 (set.azimuth_deg[k], state.azimuth_rate, EquationKind::Azimuth),
                 (
@@ -314,6 +320,9 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
                     EquationKind::Elevation,
                 ),
             ] {
+                if value.is_nan() {
+                    continue;
+                }
                 let mut x = [0.0; TERMS];
                 x[kind.offset() as usize] = 1.0;
                 x[TAU] = -rate.to_degrees();
@@ -362,13 +371,24 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
         n_range_rate,
         windows,
         excluded: report.robust.as_ref().map(|r| r.excluded_of(sensor)),
+        not_measured: Vec::new(),
         fit: None,
     };
     let Some(stats) = report.sensors.iter().find(|s| s.sensor == sensor) else {
         return model;
     };
+    model.not_measured = Parameter::ALL
+        .into_iter()
+        .filter(|&p| stats.param(p).n == 0)
+        .collect();
+    let measured = |p: Parameter| stats.param(p).n > 0;
     let precision = |p: Parameter| stats.param(p).summary.map_or(0.0, |s| s.precision);
-    if n < 4 || Parameter::ALL.iter().any(|&p| !(precision(p) > 0.0)) {
+    if n < 4
+        || model.not_measured.len() == Parameter::ALL.len()
+        || Parameter::ALL
+            .iter()
+            .any(|&p| measured(p) && !(precision(p) > 0.0))
+    {
         return model;
     }
     let rate_precision = stats
@@ -382,6 +402,17 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
     }
     let mut kept = [true; TERMS];
     kept[RATE_OFFSET] = with_rates;
+    // A parameter the sensor never measured has no equations, so no offset (nor gain).
+    for &p in &model.not_measured {
+        match p {
+            Parameter::Range => {
+                kept[Term::RangeOffset as usize] = false;
+                kept[GAIN] = false;
+            }
+            Parameter::Azimuth => kept[Term::AzimuthOffset as usize] = false,
+            Parameter::Elevation => kept[Term::ElevationOffset as usize] = false,
+        }
+    }
     let pass1 = [
         precision(Parameter::Range),
         precision(Parameter::Azimuth),
@@ -409,7 +440,14 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
     let terms = uncertainty(&equations, &facts, &pass2, &s2, kept, &beta, &dof);
     model.fit = Some(ModelFit {
         terms,
-        sigma: [0, 1, 2, 3].map(|p| (p < 3 || with_rates).then(|| s2[p].sqrt())),
+        sigma: [0, 1, 2, 3].map(|p| {
+            let used = if p < 3 {
+                measured(Parameter::ALL[p])
+            } else {
+                with_rates
+            };
+            used.then(|| s2[p].sqrt())
+        }),
         time_bias_ident: idents[TAU],
         range_gain_ident: idents[GAIN],
         dropped,

@@ -5,7 +5,7 @@
 
 use std::f64::consts::TAU;
 
-use crate::analysis::trial::{AttitudeSample, Sample, Series, Trial};
+use crate::analysis::trial::{AttitudeSample, MountBody, Sample, Series, Trial};
 
 pub type Vec3 = [f64; 3];
 pub type Mat3 = [[f64; 3]; 3];
@@ -211,7 +211,11 @@ pub fn correct_trial(mut trial: Trial) -> CorrectedTrial {
             for sample in &mut series.samples {
                 let (at, outside) = attitude_at(attitude, sample.time_s);
                 outside_count += usize::from(outside);
-                *sample = correct_sample(sample, mount, at);
+                // SPEC §12: an incomplete row needs a window's prediction to be
+                // corrected, so it stays as measured until a window covers it.
+                if sample.is_complete() {
+                    *sample = correct_sample(sample, mount, at);
+                }
             }
             outside_count
         })
@@ -234,6 +238,53 @@ pub fn offset_in_inertial(mount_body: Vec3, attitude: Attitude) -> Vec3 {
         mount_body,
         &inertial_from_body(attitude.heading_rad, attitude.pitch_rad, attitude.roll_rad),
     )
+}
+
+/// SPEC §12: how a mounted sensor's incomplete rows are completed and corrected in a
+/// window, from the target the window's fit predicts.
+#[derive(Debug, Clone, Copy)]
+pub struct Completion<'a> {
+    pub mount: MountBody,
+    pub attitude: &'a [AttitudeSample],
+}
+
+impl<'a> Completion<'a> {
+    /// The completion a sensor's incomplete rows need: `None` without a mounting
+    /// position (the rows are used as loaded).
+    #[must_use]
+    pub fn for_sensor(corrected: &'a CorrectedTrial, sensor: &str) -> Option<Self> {
+        let mount = *corrected.trial.mounts.get(sensor)?;
+        Some(Completion {
+            mount,
+            attitude: &corrected.trial.attitude,
+        })
+    }
+
+    /// The row corrected to the ship's reference point, its missing coordinates taken
+    /// from `predicted` (r̂, θ̂, φ̂ of the fit at the row's time) as seen from the
+    /// sensor; the coordinates the row lacked stay NaN, so they get no residual.
+    #[must_use]
+    pub fn correct(&self, sample: &Sample, predicted: (f64, f64, f64)) -> Sample {
+        let (attitude, _) = attitude_at(self.attitude, sample.time_s);
+        let offset = offset_in_inertial(self.mount, attitude);
+        let p_hat = cartesian_from_polar(predicted.0, predicted.1, predicted.2);
+        let (range, azimuth, elevation) = polar_from_cartesian([0, 1, 2].map(|k| p_hat[k] - offset[k]));
+        let or = |measured: f64, seen: f64| if measured.is_nan() { seen } else { measured };
+        let filled = Sample {
+            range_m: or(sample.range_m, range),
+            azimuth_rad: or(sample.azimuth_rad, azimuth),
+            elevation_rad: or(sample.elevation_rad, elevation),
+            ..*sample
+        };
+        let done = correct_sample(&filled, self.mount, attitude);
+        let keep = |measured: f64, value: f64| if measured.is_nan() { f64::NAN } else { value };
+        Sample {
+            range_m: keep(sample.range_m, done.range_m),
+            azimuth_rad: keep(sample.azimuth_rad, done.azimuth_rad),
+            elevation_rad: keep(sample.elevation_rad, done.elevation_rad),
+            ..done
+        }
+    }
 }
 
 fn correct_sample(sample: &Sample, mount_body: Vec3, attitude: Attitude) -> Sample {
@@ -322,6 +373,50 @@ mod tests {
         assert!((before.heading_rad - 350f64.to_radians()).abs() < 1e-15);
         let (_, at_end) = attitude_at(&series, 2.0);
         assert!(!at_end, "the last sample's own time is inside the span");
+    }
+
+    #[test]
+    fn an_incomplete_row_is_completed_from_the_prediction_and_corrected() {
+        // A noise-free 2-D radar on a lever arm: it sees the target from its own
+        // place, without elevation. Completed from the exact prediction, its range and
+        // azimuth become the reference point's, and elevation stays unmeasured.
+        let attitude = [AttitudeSample {
+            time_s: 0.0,
+            heading_deg: 40.0,
+            pitch_deg: 2.0,
+            roll_deg: -5.0,
+        }];
+        let mount = [3.0, 30.0, -12.0];
+        let target = [4_000.0, 900.0, 7_000.0];
+        let (at, _) = attitude_at(&attitude, 0.0);
+        let offset = offset_in_inertial(mount, at);
+        let (range, azimuth, _) = polar_from_cartesian([0, 1, 2].map(|k| target[k] - offset[k]));
+        let seen = Sample {
+            time_s: 0.0,
+            range_m: range,
+            azimuth_rad: azimuth,
+            elevation_rad: f64::NAN,
+            range_rate_mps: None,
+        };
+        let completion = Completion {
+            mount,
+            attitude: &attitude,
+        };
+        let predicted = polar_from_cartesian(target);
+        let done = completion.correct(&seen, predicted);
+        assert!(
+            (done.range_m - predicted.0).abs() < 1e-8,
+            "{} vs {}",
+            done.range_m,
+            predicted.0
+        );
+        assert!(wrap_to_pi(done.azimuth_rad - predicted.1).abs() < 1e-12);
+        assert!(
+            done.elevation_rad.is_nan(),
+            "only measured parameters get a residual"
+        );
+        // The lever arm matters here: uncorrected, the azimuth is off by far more.
+        assert!(wrap_to_pi(azimuth - predicted.1).abs() > 1e-4);
     }
 
     #[test]

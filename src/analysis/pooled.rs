@@ -25,13 +25,24 @@ impl SensorStats {
         &self.params[parameter as usize]
     }
 
-    /// The sensor's results rows in SPEC order: range, azimuth, elevation, then the
-    /// range rate when it has one (§10.4).
+    /// The parameters with residuals (SPEC §12: the others have no row).
+    #[must_use]
+    pub fn parameters(&self) -> Vec<Parameter> {
+        Parameter::ALL
+            .into_iter()
+            .filter(|&p| self.param(p).n > 0)
+            .collect()
+    }
+
+    /// The sensor's results rows in SPEC order: range, azimuth, elevation (those it
+    /// has residuals of), then the range rate when it has one (§10.4).
     #[must_use]
     pub fn rows(&self) -> Vec<(RowKind, &ParamStats)> {
+        // SPEC §12: a parameter without residuals has no row.
         let mut rows: Vec<(RowKind, &ParamStats)> = Parameter::ALL
             .iter()
             .map(|&p| (RowKind::Position(p), self.param(p)))
+            .filter(|(_, stats)| stats.n > 0)
             .collect();
         if let Some(rate) = &self.range_rate {
             rows.push((RowKind::RangeRate, rate));
@@ -70,8 +81,9 @@ pub fn stats_against_reference(residuals: &[SensorResiduals], rates: RateMode) -
         .into_par_iter()
         .map(|task| {
             let (i, p) = (task / 3, Parameter::ALL[task % 3]);
-            let against = (i > 0).then(|| reference.values(p));
-            param_stats(residuals[i].values(p), against)
+            let reference_values = reference.values(p);
+            let against = (i > 0).then_some(&*reference_values);
+            param_stats(&residuals[i].values(p), against)
         })
         .collect();
     let reference_rates = reference.range_rates();

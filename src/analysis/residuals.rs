@@ -1,7 +1,9 @@
 //! Residuals of every covered measurement against a window's reference fit (SPEC §5).
 
+use std::borrow::Cow;
+
 use crate::analysis::fit::WindowFit;
-use crate::analysis::geometry::wrap_to_pi;
+use crate::analysis::geometry::{Completion, wrap_to_pi};
 use crate::analysis::quantity::Parameter;
 use crate::analysis::trial::{Sample, Series};
 use crate::analysis::window::Window;
@@ -30,14 +32,34 @@ impl SensorResiduals {
         self.time_s.is_empty()
     }
 
-    /// The residuals of one parameter.
+    /// One parameter's residuals aligned with `time_s`: NaN where the row did not
+    /// measure it (SPEC §12).
     #[must_use]
-    pub fn values(&self, parameter: Parameter) -> &[f64] {
+    pub fn column(&self, parameter: Parameter) -> &[f64] {
         match parameter {
             Parameter::Range => &self.range_m,
             Parameter::Azimuth => &self.azimuth_deg,
             Parameter::Elevation => &self.elevation_deg,
         }
+    }
+
+    /// The residuals of one parameter that exist (SPEC §12), borrowed when every row
+    /// has one.
+    #[must_use]
+    pub fn values(&self, parameter: Parameter) -> Cow<'_, [f64]> {
+        measured_only(self.column(parameter), self.column(parameter))
+    }
+
+    /// The times of [`Self::values`].
+    #[must_use]
+    pub fn times(&self, parameter: Parameter) -> Cow<'_, [f64]> {
+        measured_only(self.column(parameter), &self.time_s)
+    }
+
+    /// n of one parameter: its residuals that exist.
+    #[must_use]
+    pub fn count(&self, parameter: Parameter) -> usize {
+        self.column(parameter).iter().filter(|v| !v.is_nan()).count()
     }
 
     /// The range-rate residuals of the measurements that carry a range rate.
@@ -103,14 +125,57 @@ impl SensorResiduals {
     }
 }
 
-/// SPEC §5: residuals of every measurement of `series` with t_a ≤ t ≤ t_b.
-#[must_use]
-pub fn residuals_in_window(series: &Series, window: &Window, fit: &WindowFit) -> SensorResiduals {
-    let covered = &series.samples[series.index_range(window.t_start, window.t_end)];
-    residuals_of(&series.sensor, covered, fit)
+/// `of` where `by` is not NaN; borrowed when nothing is left out.
+fn measured_only<'a>(by: &[f64], of: &'a [f64]) -> Cow<'a, [f64]> {
+    if by.iter().any(|v| v.is_nan()) {
+        Cow::Owned(
+            by.iter()
+                .zip(of)
+                .filter(|(b, _)| !b.is_nan())
+                .map(|(_, v)| *v)
+                .collect(),
+        )
+    } else {
+        Cow::Borrowed(of)
+    }
 }
 
-/// SPEC §5 residuals of the given measurements of one sensor.
+/// SPEC §5: residuals of every measurement of `series` with t_a ≤ t ≤ t_b; SPEC §12:
+/// incomplete rows are first corrected with `completion`, when the sensor is mounted.
+#[must_use]
+pub fn residuals_in_window(
+    series: &Series,
+    window: &Window,
+    fit: &WindowFit,
+    completion: Option<Completion<'_>>,
+) -> SensorResiduals {
+    let covered = &series.samples[series.index_range(window.t_start, window.t_end)];
+    match completion {
+        Some(completion) if covered.iter().any(|s| !s.is_complete()) => {
+            let corrected: Vec<Sample> = covered
+                .iter()
+                .map(|s| {
+                    if s.is_complete() {
+                        *s
+                    } else {
+                        let t = s.time_s;
+                        let predicted = (
+                            fit.range_m.value(t),
+                            fit.azimuth_rad.value(t),
+                            fit.elevation_rad.value(t),
+                        );
+                        completion.correct(s, predicted)
+                    }
+                })
+                .collect();
+            residuals_of(&series.sensor, &corrected, fit)
+        }
+        _ => residuals_of(&series.sensor, covered, fit),
+    }
+}
+
+/// SPEC §5 residuals of the given measurements of one sensor; a coordinate a row did
+/// not measure (NaN) has a NaN residual (SPEC §12).
 #[must_use]
 pub fn residuals_of(sensor: &str, covered: &[Sample], fit: &WindowFit) -> SensorResiduals {
     let mut out = SensorResiduals {
@@ -184,12 +249,12 @@ mod tests {
                 sample(4.5, 1.0, 1.0, 1.0),
             ],
         };
-        let r = residuals_in_window(&other, &window, &fit);
+        let r = residuals_in_window(&other, &window, &fit, None);
         assert_eq!(r.time_s, vec![0.0, 2.0], "t_a <= t <= t_b");
         assert!((r.range_m[1] - 3.0).abs() < 1e-9);
         assert!((r.azimuth_deg[1] + 0.1).abs() < 1e-9, "{}", r.azimuth_deg[1]);
         assert!((r.elevation_deg[0] - 0.1).abs() < 1e-9);
-        let own = residuals_in_window(&reference, &window, &fit);
+        let own = residuals_in_window(&reference, &window, &fit, None);
         assert!(
             own.azimuth_deg.iter().all(|a| a.abs() < 1e-9),
             "a line fits a line exactly"

@@ -30,17 +30,22 @@ pub enum Scenario {
     /// The ship trial with Doppler range rates (fcr, srch) and SPEC §10's error terms:
     /// a time bias on eo, a range gain and a range-rate bias on srch.
     ShipRates,
+    /// SPEC §12: the ship trial with a 2-D surveillance radar (`surv`: range and
+    /// azimuth, the azimuth in radians) and the EO tracker's laser firing in one row of
+    /// four.
+    ShipPartial,
     /// SPEC §11: a moving ship on the clock with GNSS truth as the reference, NMEA
     /// navigation and a radar in a foreign dialect read through an import profile.
     GeoTrial,
 }
 
 impl Scenario {
-    pub const ALL: [Scenario; 5] = [
+    pub const ALL: [Scenario; 6] = [
         Scenario::PaperSet1,
         Scenario::PaperSet2,
         Scenario::ShipTrial,
         Scenario::ShipRates,
+        Scenario::ShipPartial,
         Scenario::GeoTrial,
     ];
 
@@ -51,6 +56,7 @@ impl Scenario {
             Scenario::PaperSet2 => "paper-set2",
             Scenario::ShipTrial => "ship-trial",
             Scenario::ShipRates => "ship-rates",
+            Scenario::ShipPartial => "ship-partial",
             Scenario::GeoTrial => "geo-trial",
         }
     }
@@ -185,7 +191,83 @@ struct SensorPlan {
     truth: SensorTruth,
     phase_s: f64,
     is_reference: bool,
+    /// The file's columns (SPEC §12): range, azimuth, elevation.
+    columns: [bool; 3],
+    /// Range in one row of this many (a laser that fires now and then); 1: every row.
+    range_every: usize,
+    /// The azimuth column in radians rather than degrees.
+    azimuth_rad: bool,
 }
+
+impl SensorPlan {
+    fn new(truth: SensorTruth, phase_s: f64, is_reference: bool) -> Self {
+        SensorPlan {
+            truth,
+            phase_s,
+            is_reference,
+            columns: [true; 3],
+            range_every: 1,
+            azimuth_rad: false,
+        }
+    }
+
+    /// The tracks file's header.
+    fn header(&self, with_rates: bool) -> String {
+        let mut columns = vec!["sensor", "target", "time_s"];
+        let [range, azimuth, elevation] = self.columns;
+        if range {
+            columns.push("range_m");
+        }
+        if azimuth {
+            columns.push(if self.azimuth_rad {
+                "azimuth_rad"
+            } else {
+                "azimuth_deg"
+            });
+        }
+        if elevation {
+            columns.push("elevation_deg");
+        }
+        if with_rates {
+            columns.push("range_rate_mps");
+        }
+        let mut header = columns.join(",");
+        header.push('\n');
+        header
+    }
+}
+
+/// The ship-partial scenario (SPEC §12): the ship trial's sensors, the EO tracker's
+/// laser in one row of four, and a 2-D surveillance radar.
+fn ship_partial_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
+    let (mut sensors, targets) = ship_plan();
+    for sensor in &mut sensors {
+        if sensor.truth.name == "eo" {
+            sensor.truth.kind = "electro-optical tracker, laser range in one row of four".into();
+            sensor.range_every = 4;
+        }
+    }
+    let mut surv = SensorPlan::new(
+        SensorTruth {
+            name: SURVEILLANCE_RADAR.into(),
+            kind: "2-D surveillance radar (range and azimuth)".into(),
+            rate_hz: 0.25,
+            noise: [30.0, 0.15, 0.0],
+            bias: [-25.0, 0.3, 0.0],
+            mount_m: Some([-2.0, 30.0, -15.0]),
+            ..SensorTruth::plain()
+        },
+        1.3,
+        false,
+    );
+    surv.columns = [true, true, false];
+    surv.azimuth_rad = true;
+    sensors.push(surv);
+    (sensors, targets)
+}
+
+/// The 2-D radar of the ship-partial scenario.
+pub const SURVEILLANCE_RADAR: &str = "surv";
 
 /// Ship motion of the ship trial: a slow yaw about a base course, pitch and roll.
 fn ship_attitude(t: f64) -> (f64, f64, f64) {
@@ -238,8 +320,8 @@ fn ship_rates_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
 
 fn paper_plan(low_bias: [f64; 3]) -> (Vec<SensorPlan>, Vec<TargetPlan>) {
     let sensors = vec![
-        SensorPlan {
-            truth: SensorTruth {
+        SensorPlan::new(
+            SensorTruth {
                 name: "high".into(),
                 kind: "fire-control radar (reference)".into(),
                 rate_hz: 2.0,
@@ -248,11 +330,11 @@ fn paper_plan(low_bias: [f64; 3]) -> (Vec<SensorPlan>, Vec<TargetPlan>) {
                 mount_m: None,
                 ..SensorTruth::plain()
             },
-            phase_s: 0.0,
-            is_reference: true,
-        },
-        SensorPlan {
-            truth: SensorTruth {
+            0.0,
+            true,
+        ),
+        SensorPlan::new(
+            SensorTruth {
                 name: "low".into(),
                 kind: "search radar".into(),
                 rate_hz: 1.0,
@@ -261,9 +343,9 @@ fn paper_plan(low_bias: [f64; 3]) -> (Vec<SensorPlan>, Vec<TargetPlan>) {
                 mount_m: None,
                 ..SensorTruth::plain()
             },
-            phase_s: 0.3,
-            is_reference: false,
-        },
+            0.3,
+            false,
+        ),
     ];
     let targets = vec![
         TargetPlan {
@@ -299,18 +381,20 @@ fn paper_plan(low_bias: [f64; 3]) -> (Vec<SensorPlan>, Vec<TargetPlan>) {
 }
 
 fn ship_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
-    let sensor = |name: &str, kind: &str, rate_hz, noise, bias, mount, phase_s, is_reference| SensorPlan {
-        truth: SensorTruth {
-            name: name.into(),
-            kind: kind.into(),
-            rate_hz,
-            noise,
-            bias,
-            mount_m: Some(mount),
-            ..SensorTruth::plain()
-        },
-        phase_s,
-        is_reference,
+    let sensor = |name: &str, kind: &str, rate_hz, noise, bias, mount, phase_s, is_reference| {
+        SensorPlan::new(
+            SensorTruth {
+                name: name.into(),
+                kind: kind.into(),
+                rate_hz,
+                noise,
+                bias,
+                mount_m: Some(mount),
+                ..SensorTruth::plain()
+            },
+            phase_s,
+            is_reference,
+        )
     };
     let sensors = vec![
         sensor(
@@ -439,6 +523,7 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
         Scenario::PaperSet2 => paper_plan([5.0, 0.05, 0.05]),
         Scenario::ShipTrial => ship_plan(),
         Scenario::ShipRates => ship_rates_plan(),
+        Scenario::ShipPartial => ship_partial_plan(),
     };
     if !options.biases {
         for sensor in &mut sensors {
@@ -449,16 +534,15 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
             truth.range_rate_bias_mps = 0.0;
         }
     }
-    let ship_motion = matches!(scenario, Scenario::ShipTrial | Scenario::ShipRates);
+    let ship_motion = matches!(
+        scenario,
+        Scenario::ShipTrial | Scenario::ShipRates | Scenario::ShipPartial
+    );
     let with_rates = sensors.iter().any(|s| s.truth.range_rate_noise_mps.is_some());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut files = Vec::new();
     for sensor in &sensors {
-        let mut text = String::from(if with_rates {
-            "sensor,target,time_s,range_m,azimuth_deg,elevation_deg,range_rate_mps\n"
-        } else {
-            "sensor,target,time_s,range_m,azimuth_deg,elevation_deg\n"
-        });
+        let mut text = sensor.header(with_rates);
         let step = 1.0 / sensor.truth.rate_hz;
         for target in &targets {
             let count =
@@ -500,10 +584,26 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
                     sensor.truth.name.clone(),
                     target.truth.id.clone(),
                     format_number(t),
-                    format_number(range_m),
-                    format_number(azimuth_deg),
-                    format_number(elevation_deg),
                 ];
+                let [with_range, with_azimuth, with_elevation] = sensor.columns;
+                if with_range {
+                    let fired = i % sensor.range_every == 0;
+                    fields.push(if fired {
+                        format_number(range_m)
+                    } else {
+                        String::new()
+                    });
+                }
+                if with_azimuth {
+                    fields.push(format_number(if sensor.azimuth_rad {
+                        azimuth_deg.to_radians()
+                    } else {
+                        azimuth_deg
+                    }));
+                }
+                if with_elevation {
+                    fields.push(format_number(elevation_deg));
+                }
                 if with_rates {
                     fields.push(sensor.truth.range_rate_noise_mps.map_or(String::new(), |sigma| {
                         let v = target.velocity(taken);

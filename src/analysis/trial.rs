@@ -3,7 +3,11 @@
 
 use std::collections::BTreeMap;
 
-/// One measurement in SI units: metres, radians, seconds.
+use crate::analysis::quantity::Parameter;
+
+/// One measurement in SI units: metres, radians, seconds. A coordinate the sensor did
+/// not measure in this row is NaN (SPEC §12); the loader rejects NaN in the files, so
+/// NaN means nothing else.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
     pub time_s: f64,
@@ -12,6 +16,76 @@ pub struct Sample {
     pub elevation_rad: f64,
     /// Doppler range rate from the sensor's centre (SPEC §10.1), when the file has one.
     pub range_rate_mps: Option<f64>,
+}
+
+impl Sample {
+    /// The measured coordinate of one parameter, `None` when the row lacks it.
+    #[must_use]
+    pub fn coordinate(&self, parameter: Parameter) -> Option<f64> {
+        let value = match parameter {
+            Parameter::Range => self.range_m,
+            Parameter::Azimuth => self.azimuth_rad,
+            Parameter::Elevation => self.elevation_rad,
+        };
+        (!value.is_nan()).then_some(value)
+    }
+
+    /// All three coordinates measured.
+    #[must_use]
+    pub fn is_complete(&self) -> bool {
+        !(self.range_m.is_nan() || self.azimuth_rad.is_nan() || self.elevation_rad.is_nan())
+    }
+}
+
+/// SPEC §12: what a sensor with incomplete rows left unmeasured.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Coverage {
+    /// All of the sensor's rows.
+    pub rows: usize,
+    /// Rows without range, azimuth and elevation, in [`Parameter::ALL`]'s order.
+    pub missing: [usize; 3],
+    /// The first incomplete row in load order (files as given, then lines), `FILE:LINE`.
+    pub first_incomplete: String,
+}
+
+impl Coverage {
+    /// The rows without `parameter`.
+    #[must_use]
+    pub fn missing(&self, parameter: Parameter) -> usize {
+        self.missing[parameter as usize]
+    }
+
+    /// Never measured: no row has it.
+    #[must_use]
+    pub fn never_measures(&self, parameter: Parameter) -> bool {
+        self.missing(parameter) == self.rows
+    }
+
+    /// One phrase per parameter the sensor lacks somewhere, e.g. "elevation not
+    /// measured" or "3 412 of 4 000 rows without range".
+    #[must_use]
+    pub fn lacking(&self) -> Vec<String> {
+        Parameter::ALL
+            .into_iter()
+            .filter(|&p| self.missing(p) > 0)
+            .map(|p| {
+                if self.never_measures(p) {
+                    format!("{} not measured", p.name())
+                } else {
+                    format!("{} of {} rows without {}", self.missing(p), self.rows, p.name())
+                }
+            })
+            .collect()
+    }
+
+    /// What the sensor measures in at least one row, e.g. "range, azimuth".
+    #[must_use]
+    pub fn measured(&self) -> Vec<Parameter> {
+        Parameter::ALL
+            .into_iter()
+            .filter(|&p| !self.never_measures(p))
+            .collect()
+    }
 }
 
 /// All measurements of one sensor on one target, sorted by time (times distinct).
@@ -65,6 +139,9 @@ pub struct Trial {
     pub ownship: Vec<OwnshipSample>,
     /// The antenna's body position (the sensors file's `gnss` row).
     pub antenna_mount: Option<MountBody>,
+    /// SPEC §12: the sensors with at least one incomplete row; the others measure all
+    /// three coordinates in every row.
+    pub partial: BTreeMap<String, Coverage>,
 }
 
 /// One ownship row: where the ship's GNSS antenna was.
@@ -226,15 +303,47 @@ impl Trial {
             .sum()
     }
 
-    /// SPEC §3 and §11.3: the first truth sensor, else the sensor with the most
-    /// measurements, ties broken by name order.
+    /// What a sensor left unmeasured; `None` for a sensor whose rows are all complete.
+    #[must_use]
+    pub fn coverage(&self, sensor: &str) -> Option<&Coverage> {
+        self.partial.get(sensor)
+    }
+
+    /// SPEC §12: one line per partial sensor saying what it lacks and in how many rows,
+    /// e.g. "srch: elevation not measured (2-D)", in name order.
+    #[must_use]
+    pub fn coverage_lines(&self) -> Vec<String> {
+        self.partial
+            .iter()
+            .map(|(sensor, coverage)| {
+                let two_d = coverage.never_measures(Parameter::Elevation)
+                    && coverage.missing(Parameter::Range) == 0
+                    && coverage.missing(Parameter::Azimuth) == 0;
+                let kind = if two_d { " (2-D)" } else { "" };
+                format!("{sensor}: {}{kind}", coverage.lacking().join("; "))
+            })
+            .collect()
+    }
+
+    /// Whether the sensor measured `parameter` in at least one row.
+    #[must_use]
+    pub fn measures(&self, sensor: &str, parameter: Parameter) -> bool {
+        self.coverage(sensor).is_none_or(|c| !c.never_measures(parameter))
+    }
+
+    /// SPEC §3, §11.3 and §12: the first truth sensor, else the complete sensor with the
+    /// most measurements, ties broken by name order.
     #[must_use]
     pub fn default_reference(&self) -> Option<&str> {
         if let Some(truth) = self.truth_sensors.first() {
             return Some(truth);
         }
         let mut best: Option<(&str, usize)> = None;
-        for name in self.sensors() {
+        for name in self
+            .sensors()
+            .into_iter()
+            .filter(|s| !self.partial.contains_key(*s))
+        {
             let count = self.measurement_count(name);
             if best.is_none_or(|(_, c)| count > c) {
                 best = Some((name, count));

@@ -185,7 +185,7 @@ pub fn reference_first<'a>(reference: &'a str, sensors: &[&'a str]) -> Vec<&'a s
 /// The reference sensor the settings name, or the SPEC §3 default.
 ///
 /// # Errors
-/// An unknown name, or an empty trial.
+/// An unknown or partial (SPEC §12) sensor named, an empty trial, or no complete sensor.
 pub fn choose_reference(corrected: &CorrectedTrial, settings: &Settings) -> Result<String, AnalysisError> {
     let trial = &corrected.trial;
     match &settings.reference {
@@ -195,14 +195,22 @@ pub fn choose_reference(corrected: &CorrectedTrial, settings: &Settings) -> Resu
                     name: name.clone(),
                     known: trial.sensors().join(", "),
                 })
+            } else if let Some(coverage) = trial.coverage(name) {
+                Err(AnalysisError::PartialReference {
+                    name: name.clone(),
+                    first_incomplete: coverage.first_incomplete.clone(),
+                })
             } else {
                 Ok(name.clone())
             }
         }
+        None if trial.series.is_empty() => Err(AnalysisError::EmptyTrial),
         None => trial
             .default_reference()
             .map(str::to_owned)
-            .ok_or(AnalysisError::EmptyTrial),
+            .ok_or_else(|| AnalysisError::NoCompleteSensor {
+                partial: trial.partial.keys().cloned().collect::<Vec<_>>().join(", "),
+            }),
     }
 }
 

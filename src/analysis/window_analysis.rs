@@ -5,7 +5,7 @@
 use crate::analysis::calibrated::{CalibratedSensor, CalibrationInput, WindowCalibration, calibrated_stats};
 use crate::analysis::error::AnalysisError;
 use crate::analysis::fit::{TimeScale, WindowFit};
-use crate::analysis::geometry::CorrectedTrial;
+use crate::analysis::geometry::{Completion, CorrectedTrial};
 use crate::analysis::rangerate::{FittedRate, RateMode, range_rate_residuals};
 use crate::analysis::residuals::{SensorResiduals, residuals_in_window, residuals_of};
 use crate::analysis::trial::Sample;
@@ -104,7 +104,14 @@ pub fn analyze_window_keeping(
     let mut residuals: Vec<SensorResiduals> = reference_first(reference, &sensors)
         .into_iter()
         .filter_map(|sensor| corrected.series_of(sensor, &window.target))
-        .map(|series| residuals_in_window(series, window, &fit))
+        .map(|series| {
+            residuals_in_window(
+                series,
+                window,
+                &fit,
+                Completion::for_sensor(corrected, &series.sensor),
+            )
+        })
         .filter(|r| !r.is_empty())
         .collect();
     // SPEC §9 lack of fit: the same points refitted two orders higher.

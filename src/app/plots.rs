@@ -15,6 +15,7 @@ use crate::analysis::distributions::normal_cdf;
 use crate::analysis::geodesy::GeographicPlan;
 use crate::analysis::geometry::{cartesian_from_polar, wrap_to_tau};
 use crate::analysis::report::WindowBias;
+use crate::analysis::residuals::SensorResiduals;
 use crate::analysis::stats::{Histogram, ks_gap, ks_test, normalised_sorted, summarize};
 use crate::analysis::window_analysis::WindowAnalysis;
 use crate::analysis::{CorrectedTrial, ManualSpan, Parameter, Report};
@@ -450,7 +451,8 @@ impl ResidualPoints {
             let mut points: Vec<[f64; 2]> = residuals
                 .time_s
                 .iter()
-                .zip(residuals.values(p))
+                .zip(residuals.column(p))
+                .filter(|(_, v)| !v.is_nan())
                 .map(|(&t, &v)| [t, v * scale])
                 .collect();
             points.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]));
@@ -585,6 +587,9 @@ pub fn histograms_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettin
     let height = (ui.available_height() - 30.0).max(150.0);
     ui.horizontal(|ui| {
         for p in Parameter::ALL {
+            if not_measured_label(ui, &residuals, p) {
+                continue;
+            }
             let scale = unit.show(p, 1.0);
             let values: Vec<f64> = residuals.values(p).iter().map(|v| v * scale).collect();
             let (Some(summary), Some(histogram)) = (
@@ -663,6 +668,16 @@ pub fn histograms_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettin
     });
 }
 
+/// SPEC §12: a sensor's residuals without any of `p` (it does not measure it) get a
+/// label instead of an empty plot. Returns whether it drew one.
+fn not_measured_label(ui: &mut egui::Ui, residuals: &SensorResiduals, p: Parameter) -> bool {
+    let missing = !residuals.is_empty() && residuals.count(p) == 0;
+    if missing {
+        ui.label(format!("{}: not measured by {}", p.name(), residuals.sensor));
+    }
+    missing
+}
+
 /// Empirical CDF of the normalised residuals against Φ, with D marked where it lies.
 pub fn ks_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) {
     let sensor = focus_sensor_ui(ui, report, settings);
@@ -671,12 +686,15 @@ pub fn ks_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) {
     let height = (ui.available_height() - 30.0).max(150.0);
     ui.horizontal(|ui| {
         for p in Parameter::ALL {
+            if not_measured_label(ui, &residuals, p) {
+                continue;
+            }
             let values = residuals.values(p);
-            let Some(summary) = summarize(values).filter(|s| s.precision > 0.0) else {
+            let Some(summary) = summarize(&values).filter(|s| s.precision > 0.0) else {
                 ui.label(format!("{}: not applicable (n < 2 or σ = 0)", p.name()));
                 continue;
             };
-            let z = normalised_sorted(values, &summary);
+            let z = normalised_sorted(&values, &summary);
             let (test, Some(gap)) = (ks_test(&z), ks_gap(&z)) else {
                 continue;
             };

@@ -106,7 +106,7 @@ impl ShownTable {
                     .calibrated
                     .iter()
                     .flat_map(|sensor| {
-                        Parameter::ALL.map(|p| {
+                        sensor.parameters().into_iter().map(|p| {
                             shown(
                                 RowKind::Position(p),
                                 calibrated_cells(&sensor.sensor, p, sensor.param(p)),
@@ -320,7 +320,7 @@ fn verdicts_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: AngleUn
             ui.end_row();
             for sensor in report.sensors.iter().skip(1) {
                 let calibrated = report.calibrated_of(&sensor.sensor);
-                for p in Parameter::ALL {
+                for p in sensor.parameters() {
                     let paper = sensor.param(p);
                     let cal = calibrated.map(|c| c.param(p));
                     let verdict_of = |m: Method| match m {
@@ -371,7 +371,7 @@ fn selected_window_ui(ui: &mut egui::Ui, report: &Report, number: usize) {
         .iter()
         .skip(1)
         .flat_map(|s| {
-            Parameter::ALL.map(|p| {
+            s.parameters().into_iter().map(|p| {
                 let row = s.param(p);
                 format!(
                     "{} {} {} (n = {})",

@@ -4,7 +4,6 @@
 use crate::analysis::checks::{coverage_warning, trial_warnings};
 use crate::analysis::clock::epoch_text;
 use crate::analysis::error_model::{SensorErrorModel, Term};
-use crate::analysis::quantity::Parameter;
 use crate::analysis::{CorrectedTrial, Report, WindowMode};
 
 /// `value` with `digits` significant digits in plain notation (no exponent above 1e-4).
@@ -67,6 +66,9 @@ pub fn summary(corrected: &CorrectedTrial, report: &Report, models: Option<&[Sen
             "  skipped: target `{}` {}..{} s: {}",
             skip.target, skip.t_start, skip.t_end, skip.reason
         );
+    }
+    for line in trial.coverage_lines() {
+        let _ = writeln!(s, "partial sensor {line}");
     }
     for warning in trial_warnings(corrected) {
         let _ = writeln!(s, "warning: {warning}");
@@ -131,9 +133,10 @@ pub fn summary(corrected: &CorrectedTrial, report: &Report, models: Option<&[Sen
     let _ = writeln!(s, "verdicts (paper / calibrated):");
     for sensor in report.sensors.iter().skip(1) {
         let calibrated = report.calibrated_of(&sensor.sensor);
-        let verdicts: Vec<String> = Parameter::ALL
-            .iter()
-            .map(|&p| {
+        let verdicts: Vec<String> = sensor
+            .parameters()
+            .into_iter()
+            .map(|p| {
                 let paper = sensor.param(p);
                 let cal = calibrated.map(|c| c.param(p));
                 let cal_verdict = cal.map_or("-", |c| c.verdict.as_str());

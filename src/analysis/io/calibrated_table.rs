@@ -142,7 +142,8 @@ pub fn calibrated_rows(report: &Report) -> Vec<Vec<String>> {
         .calibrated
         .iter()
         .flat_map(|s| {
-            Parameter::ALL.map(|p| {
+            // SPEC §12: a parameter without residuals has no row.
+            s.parameters().into_iter().map(|p| {
                 calibrated_cells(&s.sensor, p, s.param(p))
                     .into_iter()
                     .map(Cell::to_csv)

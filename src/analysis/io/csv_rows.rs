@@ -373,7 +373,8 @@ impl RowReader<'_> {
         Ok(())
     }
 
-    fn error(&self, index: usize, message: String) -> LoadError {
+    /// An error at this row's field `index` (0-based).
+    pub fn error(&self, index: usize, message: String) -> LoadError {
         LoadError::at(self.file, self.row.line, index + 1, message)
     }
 

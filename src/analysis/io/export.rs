@@ -206,6 +206,15 @@ pub fn write_per_target<W: Write>(report: &Report, out: W) -> std::io::Result<()
     write_table(out, &header, rows)
 }
 
+/// A residual, or an empty field where the row did not measure it (NaN, SPEC §12).
+fn format_measured(value: f64) -> String {
+    if value.is_nan() {
+        String::new()
+    } else {
+        format_number(value)
+    }
+}
+
 /// Writes the SPEC §7 residuals export.
 ///
 /// # Errors
@@ -232,17 +241,14 @@ pub fn write_residuals<W: Write>(report: &Report, out: W) -> std::io::Result<()>
                     w.window.target.clone(),
                     r.sensor.clone(),
                     format_number(r.time_s[i]),
-                    format_number(r.range_m[i]),
-                    format_number(r.azimuth_deg[i]),
-                    format_number(r.elevation_deg[i]),
+                    format_measured(r.range_m[i]),
+                    format_measured(r.azimuth_deg[i]),
+                    format_measured(r.elevation_deg[i]),
                 ];
                 if with_rates {
-                    let rate = r.range_rate_mps.get(i).copied().unwrap_or(f64::NAN);
-                    row.push(if rate.is_nan() {
-                        String::new()
-                    } else {
-                        format_number(rate)
-                    });
+                    row.push(format_measured(
+                        r.range_rate_mps.get(i).copied().unwrap_or(f64::NAN),
+                    ));
                 }
                 if robust {
                     row.push(excluded.to_string());

@@ -205,12 +205,10 @@ impl Quantity {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TracksColumns {
     pub time: TimeColumn,
-    pub range: usize,
-    pub range_unit: RangeUnit,
-    pub azimuth: usize,
-    pub azimuth_unit: AngleUnit,
-    pub elevation: usize,
-    pub elevation_unit: AngleUnit,
+    /// SPEC §12: any of the three may be absent, but not all.
+    pub range: Option<(usize, RangeUnit)>,
+    pub azimuth: Option<(usize, AngleUnit)>,
+    pub elevation: Option<(usize, AngleUnit)>,
     pub sensor: Option<usize>,
     pub target: Option<usize>,
     pub range_rate: Option<usize>,
@@ -363,17 +361,13 @@ pub fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind,
     ]
     .map(|q| found.column(q));
 
-    let kind = if let (Some(time), Some(range), Some(azimuth), Some(elevation)) =
-        (time, range, azimuth, elevation)
-    {
+    let measures = range.is_some() || azimuth.is_some() || elevation.is_some();
+    let kind = if let (Some(time), true) = (time, measures) {
         FileKind::Tracks(TracksColumns {
             time,
-            range: range.0,
-            range_unit: range.1,
-            azimuth: azimuth.0,
-            azimuth_unit: azimuth.1,
-            elevation: elevation.0,
-            elevation_unit: elevation.1,
+            range,
+            azimuth,
+            elevation,
             sensor,
             target,
             range_rate: found.column(Quantity::RangeRate),
@@ -411,19 +405,26 @@ pub fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind,
         FileKind::Sensors(SensorsColumns { sensor, x, y, z })
     } else {
         let time_name = "time_s|time_utc|time_unix_s";
-        let candidates: [(&str, [(&str, bool); 4]); 5] = [
+        // A tracks file needs its time and at least one measurement; each measurement
+        // column present counts, as other kinds' columns do.
+        let measurement_columns = [range.is_some(), azimuth.is_some(), elevation.is_some()]
+            .into_iter()
+            .filter(|&m| m)
+            .count();
+        let candidates: [(&str, Vec<(&str, bool)>); 5] = [
             (
                 "tracks",
-                [
+                vec![
                     (time_name, time.is_some()),
-                    ("range_m|range_km|range_nmi|range_ft", range.is_some()),
-                    ("azimuth_deg|azimuth_rad|azimuth_mil", azimuth.is_some()),
-                    ("elevation_deg|elevation_rad|elevation_mil", elevation.is_some()),
+                    (
+                        "one of range_m|range_km|range_nmi|range_ft, azimuth_deg|azimuth_rad|azimuth_mil, elevation_deg|elevation_rad|elevation_mil",
+                        measures,
+                    ),
                 ],
             ),
             (
                 "truth",
-                [
+                vec![
                     (time_name, time.is_some()),
                     ("lat_deg", latitude.is_some()),
                     ("lon_deg", longitude.is_some()),
@@ -432,7 +433,7 @@ pub fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind,
             ),
             (
                 "ownship",
-                [
+                vec![
                     (time_name, time.is_some()),
                     ("ship_lat_deg", ship_latitude.is_some()),
                     ("ship_lon_deg", ship_longitude.is_some()),
@@ -441,7 +442,7 @@ pub fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind,
             ),
             (
                 "attitude",
-                [
+                vec![
                     (time_name, time.is_some()),
                     ("heading_deg|heading_rad|heading_mil", heading.is_some()),
                     ("pitch_deg|pitch_rad|pitch_mil", pitch.is_some()),
@@ -450,7 +451,7 @@ pub fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind,
             ),
             (
                 "sensors",
-                [
+                vec![
                     ("sensor", sensor.is_some()),
                     ("x_m", x.is_some()),
                     ("y_m", y.is_some()),
@@ -472,10 +473,17 @@ pub fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind,
                 ),
             ));
         }
-        let present = |set: &[(&str, bool)]| set.iter().filter(|(_, ok)| *ok).count();
+        let present = |name: &str, set: &[(&str, bool)]| {
+            let found = set.iter().filter(|(_, ok)| *ok).count();
+            if name == "tracks" && measures {
+                found - 1 + measurement_columns
+            } else {
+                found
+            }
+        };
         let mut best = &candidates[0];
         for candidate in &candidates {
-            if present(&candidate.1) > present(&best.1) {
+            if present(candidate.0, &candidate.1) > present(best.0, &best.1) {
                 best = candidate;
             }
         }

@@ -15,7 +15,8 @@ use std::path::Path;
 use crate::analysis::error::LoadError;
 use crate::analysis::geodesy::{GeodeticPosition, truth_measurement};
 use crate::analysis::geometry::attitude_at;
-use crate::analysis::trial::{AttitudeSample, LoadNote, OwnshipSample, Sample, Series, Trial};
+use crate::analysis::quantity::Parameter;
+use crate::analysis::trial::{AttitudeSample, Coverage, LoadNote, OwnshipSample, Sample, Series, Trial};
 use csv_rows::{CsvRows, RowReader, spreadsheet_bytes};
 use header::{
     AngleUnit, AttitudeColumns, FileKind, GeodeticColumns, SensorsColumns, TimeColumn, TimeFormat,
@@ -356,9 +357,9 @@ impl TrialLoader {
         {
             let used = [
                 Some(cols.time.index),
-                Some(cols.range),
-                Some(cols.azimuth),
-                Some(cols.elevation),
+                cols.range.map(|(i, _)| i),
+                cols.azimuth.map(|(i, _)| i),
+                cols.elevation.map(|(i, _)| i),
                 cols.sensor,
                 cols.range_rate,
             ];
@@ -519,26 +520,55 @@ impl TrialLoader {
             None => "1".to_owned(),
         };
         let (time_s, utc_ns) = Self::time_of(reader, cols.time)?;
-        let range = reader.number(cols.range)?;
-        if range < 0.0 {
-            return Err(reader.invalid(cols.range, "is negative; a range must be >= 0"));
+        // SPEC §12: an absent column or an empty field is "not measured" (NaN).
+        let mut range_m = f64::NAN;
+        if let Some((index, unit)) = cols.range
+            && let Some(range) = reader.optional_number(index)?
+        {
+            if range < 0.0 {
+                return Err(reader.invalid(index, "is negative; a range must be >= 0"));
+            }
+            range_m = range * unit.metres();
+            if range_m > csv_rows::MAX_MAGNITUDE {
+                return Err(reader.invalid(index, "is beyond 1e15 m, too large to be a measurement"));
+            }
         }
-        let range_m = range * cols.range_unit.metres();
-        if range_m > csv_rows::MAX_MAGNITUDE {
-            return Err(reader.invalid(cols.range, "is beyond 1e15 m, too large to be a measurement"));
+        let mut azimuth_rad = f64::NAN;
+        if let Some((index, unit)) = cols.azimuth
+            && let Some(azimuth) = reader.optional_number(index)?
+        {
+            azimuth_rad = unit.to_radians(azimuth);
         }
-        let azimuth_rad = cols.azimuth_unit.to_radians(reader.number(cols.azimuth)?);
-        let elevation = reader.number(cols.elevation)?;
-        // Checked in the file's own unit (after conversion for mils, which have no exact 90°).
-        let beyond = match cols.elevation_unit {
-            AngleUnit::Degrees => elevation.abs() > 90.0,
-            AngleUnit::Radians => elevation.abs() > std::f64::consts::FRAC_PI_2,
-            AngleUnit::Mils => AngleUnit::Mils.to_radians(elevation).abs() > std::f64::consts::FRAC_PI_2,
-        };
-        if beyond {
-            return Err(reader.invalid(cols.elevation, "is beyond ±90°"));
+        let mut elevation_rad = f64::NAN;
+        if let Some((index, unit)) = cols.elevation
+            && let Some(elevation) = reader.optional_number(index)?
+        {
+            // Checked in the file's own unit (after conversion for mils, which have no exact 90°).
+            let beyond = match unit {
+                AngleUnit::Degrees => elevation.abs() > 90.0,
+                AngleUnit::Radians => elevation.abs() > std::f64::consts::FRAC_PI_2,
+                AngleUnit::Mils => AngleUnit::Mils.to_radians(elevation).abs() > std::f64::consts::FRAC_PI_2,
+            };
+            if beyond {
+                return Err(reader.invalid(index, "is beyond ±90°"));
+            }
+            elevation_rad = unit.to_radians(elevation);
         }
-        let elevation_rad = cols.elevation_unit.to_radians(elevation);
+        if range_m.is_nan() && azimuth_rad.is_nan() && elevation_rad.is_nan() {
+            let first = [
+                cols.range.map(|c| c.0),
+                cols.azimuth.map(|c| c.0),
+                cols.elevation.map(|c| c.0),
+            ]
+            .into_iter()
+            .flatten()
+            .min()
+            .unwrap_or(cols.time.index);
+            return Err(reader.error(
+                first,
+                "the row measures nothing: range, azimuth and elevation are all empty".to_owned(),
+            ));
+        }
         let range_rate_mps = match cols.range_rate {
             Some(i) => reader.optional_number(i)?,
             None => None,
@@ -823,6 +853,7 @@ impl TrialLoader {
             }
             truth_sensors.sort();
         }
+        let partial = coverage_of(&files, &raw_series);
         let mut series = Vec::with_capacity(raw_series.len());
         for ((sensor, target), mut samples) in raw_series {
             // Stable sort: equal times stay in load order, so the error names the later one.
@@ -853,8 +884,46 @@ impl TrialLoader {
             truth_sensors,
             ownship,
             antenna_mount,
+            partial,
         })
     }
+}
+
+/// SPEC §12: for each sensor with an incomplete row, how many rows lack each
+/// coordinate and where its first incomplete row is in load order.
+fn coverage_of(
+    files: &[String],
+    series: &BTreeMap<(String, String), Vec<(Sample, Origin)>>,
+) -> BTreeMap<String, Coverage> {
+    let mut out: BTreeMap<String, (Coverage, (usize, u64))> = BTreeMap::new();
+    let mut rows: BTreeMap<&str, usize> = BTreeMap::new();
+    for ((sensor, _), samples) in series {
+        *rows.entry(sensor.as_str()).or_default() += samples.len();
+        for (sample, origin) in samples.iter().filter(|(s, _)| !s.is_complete()) {
+            let place = (origin.file, origin.line);
+            let (coverage, first) = out.entry(sensor.clone()).or_insert_with(|| {
+                (
+                    Coverage {
+                        rows: 0,
+                        missing: [0; 3],
+                        first_incomplete: String::new(),
+                    },
+                    place,
+                )
+            });
+            for (missing, p) in coverage.missing.iter_mut().zip(Parameter::ALL) {
+                *missing += usize::from(sample.coordinate(p).is_none());
+            }
+            *first = (*first).min(place);
+        }
+    }
+    out.into_iter()
+        .map(|(sensor, (mut coverage, (file, line)))| {
+            coverage.rows = rows[sensor.as_str()];
+            coverage.first_incomplete = format!("{}:{line}", files.get(file).map_or("?", String::as_str));
+            (sensor, coverage)
+        })
+        .collect()
 }
 
 /// The sensors-file row that gives the GNSS antenna's body position (SPEC §11.2).
