@@ -97,6 +97,14 @@ pub fn parse_date_days(text: &str) -> Result<i64, String> {
         .ok_or_else(|| format!("`{text}` is not a date"))
 }
 
+/// A time as RFC 3339 UTC with as many fraction digits as it needs:
+/// `2026-05-01T10:00:00.0078125Z`.
+#[must_use]
+pub fn utc_text(utc_ns: i64) -> String {
+    jiff::Timestamp::from_nanosecond(i128::from(utc_ns))
+        .map_or_else(|_| format!("{utc_ns} ns after 1970"), |t| t.to_string())
+}
+
 /// The epoch as the summary and the workbench show it: `2026-05-01T10:00:00Z`.
 #[must_use]
 pub fn epoch_text(epoch_unix_s: i64) -> String {
@@ -142,6 +150,12 @@ mod tests {
             assert!(parse_rfc3339_ns(bad).is_err(), "{bad}");
         }
         assert_eq!(epoch_text(1_777_629_600), "2026-05-01T10:00:00Z");
+        assert_eq!(
+            utc_text(1_777_629_600_007_812_500),
+            "2026-05-01T10:00:00.0078125Z"
+        );
+        assert_eq!(utc_text(1_777_629_600_500_000_000), "2026-05-01T10:00:00.5Z");
+        assert_eq!(utc_text(1_777_629_601_000_000_000), "2026-05-01T10:00:01Z");
     }
 
     #[test]

@@ -27,6 +27,13 @@ pub enum LoadError {
     UnknownHeader { at: Location, message: String },
     #[error("{file}: {message}")]
     File { file: String, message: String },
+    /// A binary file (SPEC §13): `FILE:@OFFSET: message`, the offset in bytes.
+    #[error("{file}:@{offset}: {message}")]
+    AtByte {
+        file: String,
+        offset: u64,
+        message: String,
+    },
 }
 
 impl LoadError {
@@ -53,7 +60,7 @@ impl LoadError {
     pub fn line(&self) -> Option<u64> {
         match self {
             LoadError::At { at, .. } | LoadError::UnknownHeader { at, .. } => Some(at.line),
-            LoadError::File { .. } => None,
+            LoadError::File { .. } | LoadError::AtByte { .. } => None,
         }
     }
 

@@ -14,6 +14,7 @@ use crate::analysis::geometry::{Attitude, Vec3, offset_in_inertial, polar_from_c
 use crate::analysis::io::TrialLoader;
 use crate::analysis::io::export::write_atomically;
 use crate::analysis::io::profile::ImportProfile;
+use crate::analysis::io::rename::Renames;
 use crate::analysis::io::table::format_number;
 use crate::analysis::motion::{AttitudeRate, offset_rate};
 use crate::analysis::trial::Trial;
@@ -128,6 +129,10 @@ pub struct Truth {
 #[derive(Debug, Clone)]
 pub struct Simulation {
     pub files: Vec<(String, String)>,
+    /// Binary files (SPEC §13 ASTERIX), with `--asterix`.
+    pub binary_files: Vec<(String, Vec<u8>)>,
+    /// The UTC date (days since 1970) the binary files' times of day need.
+    pub date_days: Option<i64>,
     pub truth: Truth,
 }
 
@@ -212,8 +217,8 @@ impl SensorPlan {
     }
 
     /// The tracks file's header.
-    fn header(&self, with_rates: bool) -> String {
-        let mut columns = vec!["sensor", "target", "time_s"];
+    fn header(&self, with_rates: bool, time_column: &'static str) -> String {
+        let mut columns = vec!["sensor", "target", time_column];
         let [range, azimuth, elevation] = self.columns;
         if range {
             columns.push("range_m");
@@ -257,7 +262,8 @@ fn ship_partial_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
             mount_m: Some([-2.0, 30.0, -15.0]),
             ..SensorTruth::plain()
         },
-        1.3,
+        // A whole number of 1/128 s, as an ASTERIX time of day is.
+        1.25,
         false,
     );
     surv.columns = [true, true, false];
@@ -499,13 +505,27 @@ fn csv_line(fields: &[String]) -> String {
 pub struct SimulationOptions {
     /// `false`: every sensor unbiased (the null hypothesis of the verdicts).
     pub biases: bool,
+    /// ship-partial: the 2-D radar as an ASTERIX CAT048 recording (with a rename file
+    /// for its names), every other file on the clock from [`ASTERIX_EPOCH_S`].
+    pub asterix: bool,
 }
 
 impl Default for SimulationOptions {
     fn default() -> Self {
-        SimulationOptions { biases: true }
+        SimulationOptions {
+            biases: true,
+            asterix: false,
+        }
     }
 }
+
+/// With `asterix`: trial time 0 is 2026-05-01T10:00:00Z.
+pub const ASTERIX_EPOCH_S: i64 = 1_777_629_600;
+/// The 2-D radar's ASTERIX data source (SAC, SIC) and its first track number.
+pub const ASTERIX_SOURCE: (u8, u8) = (25, 201);
+const ASTERIX_FIRST_TRACK: u16 = 3561;
+/// The rename file `--asterix` writes beside the recording.
+pub const ASTERIX_RENAME_FILE: &str = "surv-rename.txt";
 
 /// Simulates a scenario with a seed; the same inputs always give the same files.
 #[must_use]
@@ -539,12 +559,24 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
         Scenario::ShipTrial | Scenario::ShipRates | Scenario::ShipPartial
     );
     let with_rates = sensors.iter().any(|s| s.truth.range_rate_noise_mps.is_some());
+    let asterix = options.asterix && scenario == Scenario::ShipPartial;
+    let time_column = if asterix { "time_utc" } else { "time_s" };
+    let time_text = |t: f64| {
+        if asterix {
+            crate::analysis::clock::utc_text(ASTERIX_EPOCH_S * 1_000_000_000 + (t * 1e9).round() as i64)
+        } else {
+            format_number(t)
+        }
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut files = Vec::new();
+    let mut binary_files = Vec::new();
     for sensor in &sensors {
-        let mut text = sensor.header(with_rates);
+        let as_asterix = asterix && sensor.truth.name == SURVEILLANCE_RADAR;
+        let mut plots: Vec<crate::analysis::io::asterix::Plot> = Vec::new();
+        let mut text = sensor.header(with_rates, time_column);
         let step = 1.0 / sensor.truth.rate_hz;
-        for target in &targets {
+        for (target_index, target) in targets.iter().enumerate() {
             let count =
                 ((target.truth.end_s - target.truth.start_s - sensor.phase_s) / step).floor() as usize + 1;
             for i in 0..count {
@@ -580,11 +612,12 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
                 let range_m = (range * gain + br + nr * noise()).max(0.0);
                 let azimuth_deg = (az.to_degrees() + ba + na * noise()).rem_euclid(360.0);
                 let elevation_deg = (el.to_degrees() + be + ne * noise()).clamp(-90.0, 90.0);
-                let mut fields = vec![
-                    sensor.truth.name.clone(),
-                    target.truth.id.clone(),
-                    format_number(t),
-                ];
+                if as_asterix {
+                    let track = ASTERIX_FIRST_TRACK + target_index as u16;
+                    plots.push(asterix_plot(track, t, range_m, azimuth_deg));
+                    continue;
+                }
+                let mut fields = vec![sensor.truth.name.clone(), target.truth.id.clone(), time_text(t)];
                 let [with_range, with_azimuth, with_elevation] = sensor.columns;
                 if with_range {
                     let fired = i % sensor.range_every == 0;
@@ -615,7 +648,28 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
                 text.push_str(&csv_line(&fields));
             }
         }
-        files.push((format!("{}.csv", sensor.truth.name), text));
+        if as_asterix {
+            binary_files.push((
+                format!("{}.ast", sensor.truth.name),
+                asterix_recording(&mut plots),
+            ));
+        } else {
+            files.push((format!("{}.csv", sensor.truth.name), text));
+        }
+    }
+    if asterix {
+        let mut rules = String::from("sensor,target,as_sensor,as_target\n");
+        let (sac, sic) = ASTERIX_SOURCE;
+        for (i, target) in targets.iter().enumerate() {
+            let track = ASTERIX_FIRST_TRACK + i as u16;
+            rules.push_str(&csv_line(&[
+                format!("{sac}-{sic}"),
+                track.to_string(),
+                SURVEILLANCE_RADAR.to_owned(),
+                target.truth.id.clone(),
+            ]));
+        }
+        files.push((ASTERIX_RENAME_FILE.into(), rules));
     }
     if ship_motion {
         let mut mounts = String::from("sensor,x_m,y_m,z_m\n");
@@ -630,7 +684,7 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
             }
         }
         files.push(("sensors.csv".into(), mounts));
-        let mut attitude = String::from("time_s,heading_deg,pitch_deg,roll_deg\n");
+        let mut attitude = format!("{time_column},heading_deg,pitch_deg,roll_deg\n");
         let end = targets.iter().map(|t| t.truth.end_s).fold(0.0, f64::max);
         // From 5 s before the first measurement to 5 s after the last: 10 Hz, or 50 Hz
         // with range rates, whose lever-arm term uses the slope between samples.
@@ -639,7 +693,7 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
             let t = -5.0 + i as f64 / rate_hz;
             let (h, p, r) = ship_attitude(t);
             attitude.push_str(&csv_line(&[
-                format_number(t),
+                time_text(t),
                 format_number(h),
                 format_number(p),
                 format_number(r),
@@ -656,7 +710,52 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
             "heading 40° ± 1.5° (60 s), pitch ± 2° (7 s), roll ± 6° (11 s), sampled at 10 Hz".to_owned()
         }),
     };
-    Simulation { files, truth }
+    Simulation {
+        files,
+        binary_files,
+        date_days: asterix.then(|| ASTERIX_EPOCH_S.div_euclid(86_400)),
+        truth,
+    }
+}
+
+/// One CAT048 plot of the 2-D radar, quantised as the format is (RHO 1/256 NM,
+/// THETA 360°/2¹⁶, time of day 1/128 s).
+fn asterix_plot(track: u16, t: f64, range_m: f64, azimuth_deg: f64) -> crate::analysis::io::asterix::Plot {
+    let (sac, sic) = ASTERIX_SOURCE;
+    let time_of_day = ((ASTERIX_EPOCH_S.rem_euclid(86_400) as f64 + t) * 128.0).round() as u32;
+    crate::analysis::io::asterix::Plot {
+        sac,
+        sic,
+        track,
+        time_of_day,
+        rho: (range_m * 256.0 / 1852.0).round().min(f64::from(u16::MAX)) as u16,
+        theta: ((azimuth_deg * 65_536.0 / 360.0).round() as u32 % 65_536) as u16,
+        offset: 0,
+    }
+}
+
+/// The plots in time order as raw CAT048 blocks of up to 8 records, a CAT034 north
+/// marker before every fifth block, and each block written twice, as two redundant
+/// feeds would record it.
+fn asterix_recording(plots: &mut [crate::analysis::io::asterix::Plot]) -> Vec<u8> {
+    use crate::analysis::io::asterix::encode;
+    plots.sort_by_key(|p| (p.time_of_day, p.track));
+    let mut out = Vec::new();
+    for (n, chunk) in plots.chunks(8).enumerate() {
+        let records: Vec<Vec<u8>> = chunk
+            .iter()
+            .enumerate()
+            .map(|(i, p)| encode::record(p, encode::Extras::cycling(n * 8 + i)))
+            .collect();
+        if n % 5 == 0 {
+            let (sac, sic) = ASTERIX_SOURCE;
+            out.extend(encode::cat034_north_marker(sac, sic, chunk[0].time_of_day));
+        }
+        let block = encode::block(crate::analysis::io::asterix::CAT048, &records);
+        out.extend(&block);
+        out.extend(&block);
+    }
+    out
 }
 
 impl Simulation {
@@ -675,9 +774,17 @@ impl Simulation {
         for (name, text) in self.files.iter().filter(|(n, _)| is_profile(n)) {
             loader.use_profiles(vec![ImportProfile::from_text(name, text)?]);
         }
+        loader.set_date(self.date_days);
         for (name, text) in self.files.iter().filter(|(n, _)| !is_profile(n)) {
+            if name == ASTERIX_RENAME_FILE {
+                loader.use_renames(Renames::from_bytes(name, text.as_bytes())?);
+                continue;
+            }
             let stem = name.trim_end_matches(".csv");
             loader.add_bytes(name, stem, text.as_bytes())?;
+        }
+        for (name, bytes) in &self.binary_files {
+            loader.add_bytes(name, name, bytes)?;
         }
         loader.finish()
     }
@@ -689,9 +796,10 @@ impl Simulation {
     pub fn write_to(&self, dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
         std::fs::create_dir_all(dir)?;
         let mut written = Vec::new();
-        for (name, text) in &self.files {
+        let texts = self.files.iter().map(|(n, t)| (n, t.as_bytes()));
+        for (name, bytes) in texts.chain(self.binary_files.iter().map(|(n, b)| (n, b.as_slice()))) {
             let path = dir.join(name);
-            write_atomically(&path, |out| out.write_all(text.as_bytes()))?;
+            write_atomically(&path, |out| out.write_all(bytes))?;
             written.push(path);
         }
         let truth = serde_json::to_string_pretty(&self.truth).map_err(std::io::Error::other)?;

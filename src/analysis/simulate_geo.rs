@@ -265,6 +265,8 @@ pub fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation {
     }];
     sensor_truths.extend(radars.into_iter().map(|r| r.truth));
     Simulation {
+        binary_files: Vec::new(),
+        date_days: None,
         files: vec![
             ("srch-profile.json".into(), profile.into()),
             ("truth.csv".into(), truth),

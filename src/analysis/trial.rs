@@ -142,6 +142,8 @@ pub struct Trial {
     /// SPEC §12: the sensors with at least one incomplete row; the others measure all
     /// three coordinates in every row.
     pub partial: BTreeMap<String, Coverage>,
+    /// SPEC §13: per ASTERIX file, in load order, what it held and what was left out.
+    pub asterix: Vec<crate::analysis::io::asterix::FileCounts>,
 }
 
 /// One ownship row: where the ship's GNSS antenna was.
@@ -182,6 +184,8 @@ pub enum LoadNote {
     },
     /// An NMEA log with headings but no roll or pitch: the ship is taken as level.
     NmeaLevel { file: String },
+    /// Rename rules (by line) that matched no sensor or target: misspelt names?
+    RenameUnused { file: String, lines: Vec<u64> },
 }
 
 impl std::fmt::Display for LoadNote {
@@ -214,6 +218,14 @@ impl std::fmt::Display for LoadNote {
                 f,
                 "{file}: headings but no roll or pitch sentence (PASHR, PHTRO): the ship is taken as level"
             ),
+            LoadNote::RenameUnused { file, lines } => {
+                let lines: Vec<String> = lines.iter().map(u64::to_string).collect();
+                write!(
+                    f,
+                    "{file}: the rules on lines {} renamed nothing (no such sensor or target)",
+                    lines.join(", ")
+                )
+            }
             LoadNote::NoGnssMount => write!(
                 f,
                 "no `gnss` row in the sensors file: the GNSS antenna is taken at the ship's reference point"

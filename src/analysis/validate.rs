@@ -169,7 +169,14 @@ pub fn validate(
         (first..first + seeds as u64)
             .into_par_iter()
             .map(|seed| {
-                let simulation = simulate_with(scenario, seed, SimulationOptions { biases });
+                let simulation = simulate_with(
+                    scenario,
+                    seed,
+                    SimulationOptions {
+                        biases,
+                        ..SimulationOptions::default()
+                    },
+                );
                 let corrected = correct_trial(simulation.load()?);
                 let report = analyze(&corrected, settings).map_err(|error| ValidationError::Analysis {
                     scenario: scenario.name(),

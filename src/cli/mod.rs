@@ -1,4 +1,4 @@
-//! The headless commands: `analyze`, `simulate`, `bench` and `validate`. Thin callers
+//! The headless commands: `analyze`, `simulate`, `convert`, `bench` and `validate`. Thin callers
 //! of the logic layer; every failure becomes one [`CliError`], printed once in [`run`].
 
 use std::io::Write;
@@ -20,14 +20,19 @@ pub use exit::{CliError, EXIT_ANALYSIS_ERROR, EXIT_LOAD_ERROR, EXIT_USAGE, EXIT_
 pub use summary::summary;
 
 use crate::analysis::error_model::error_models;
+use crate::analysis::io::asterix::AsterixClock;
 use crate::analysis::io::calibrated_table::write_calibrated;
 use crate::analysis::io::error_model_table::write_error_model;
+use crate::analysis::io::export::write_converted;
 use crate::analysis::io::export::{
     write_atomically, write_fit, write_per_target, write_residuals, write_results, write_window_stats,
 };
-use crate::analysis::io::load_paths_with;
 use crate::analysis::io::profile::ImportProfile;
-use crate::analysis::simulate::{Scenario, simulate};
+use crate::analysis::io::rename::Renames;
+use crate::analysis::io::{LoadOptions, load_paths_with};
+use crate::analysis::simulate::{
+    ASTERIX_EPOCH_S, ASTERIX_RENAME_FILE, Scenario, SimulationOptions, simulate_with,
+};
 use crate::analysis::{CorrectedTrial, Report, analyze, correct_trial};
 
 #[derive(Debug, Parser)]
@@ -44,9 +49,11 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Analyse tracks, sensors and attitude files; the results table goes to stdout.
-    Analyze(AnalyzeArgs),
+    Analyze(Box<AnalyzeArgs>),
     /// Write a simulated trial (tracks, sensors, attitude, truth.json) into a folder.
     Simulate(SimulateArgs),
+    /// Convert ASTERIX CAT048 recordings into a tracks CSV of range and azimuth.
+    Convert(ConvertArgs),
     /// Time loading, correction, analysis, one-window re-analysis and the order sweep.
     Bench(bench::BenchArgs),
     /// Simulate many seeded trials with and without bias; report how often each mode's
@@ -86,10 +93,30 @@ pub struct AnalyzeArgs {
     /// repeat for several. It applies to each file whose header has one of its columns.
     #[arg(long = "profile")]
     pub profiles: Vec<PathBuf>,
-    /// The UTC date (YYYY-MM-DD) of NMEA sentences that carry only a time of day, when
-    /// the log has no ZDA or RMC sentence.
+    /// The UTC date (YYYY-MM-DD) of times of day: ASTERIX recordings, and NMEA
+    /// sentences when the log has no ZDA or RMC sentence.
     #[arg(long, value_parser = crate::analysis::clock::parse_date_days)]
     pub date: Option<i64>,
+    /// A CSV of renames `sensor,target,as_sensor,as_target` (target `*`: any), applied
+    /// on load: a radar's `SAC-SIC` and track numbers become the trial's names.
+    #[arg(long)]
+    pub rename: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    /// ASTERIX recordings (raw blocks or pcap captures), in time order.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// The UTC date (YYYY-MM-DD) of the first record's time of day.
+    #[arg(long, value_parser = crate::analysis::clock::parse_date_days)]
+    pub date: i64,
+    /// The tracks CSV to write (`time_utc,sensor,target,range_m,azimuth_deg`).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Renames as for `analyze --rename`.
+    #[arg(long)]
+    pub rename: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -105,6 +132,10 @@ pub struct SimulateArgs {
     pub out: PathBuf,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// ship-partial: write the 2-D radar as an ASTERIX CAT048 recording (`surv.ast`)
+    /// with a rename file for its names; the other files get clock times.
+    #[arg(long)]
+    pub asterix: bool,
 }
 
 /// Runs a parsed command and returns the process exit status.
@@ -113,6 +144,7 @@ pub fn run(command: Command) -> ExitCode {
     let outcome = match command {
         Command::Analyze(args) => run_analyze(&args),
         Command::Simulate(args) => run_simulate(&args),
+        Command::Convert(args) => run_convert(&args),
         Command::Bench(args) => bench::run_bench(&args),
         Command::Validate(args) => validate::run_validate(&args),
     };
@@ -125,20 +157,70 @@ pub fn run(command: Command) -> ExitCode {
     }
 }
 
-/// Loads the profiles, then loads and corrects the input files (SPEC §1–§2, §11).
-fn load_and_correct(
-    files: &[PathBuf],
-    profiles: &[PathBuf],
-    nmea_date: Option<i64>,
-) -> Result<CorrectedTrial, CliError> {
-    let profiles = profiles
+/// Loads the profiles and renames, then loads and corrects the input files (SPEC
+/// §1–§2, §11–§13).
+fn load_and_correct(args: &AnalyzeArgs) -> Result<CorrectedTrial, CliError> {
+    let profiles = args
+        .profiles
         .iter()
         .map(|p| ImportProfile::from_path(p))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| CliError::load(&e))?;
-    load_paths_with(files, profiles, nmea_date)
+    let options = LoadOptions {
+        profiles,
+        date: args.date,
+        renames: read_renames(args.rename.as_deref())?,
+    };
+    load_paths_with(&args.files, options)
         .map(correct_trial)
         .map_err(|e| CliError::load(&e))
+}
+
+fn read_renames(path: Option<&Path>) -> Result<Option<Renames>, CliError> {
+    path.map(Renames::from_path)
+        .transpose()
+        .map_err(|e| CliError::load(&e))
+}
+
+/// SPEC §13: ASTERIX files to one tracks CSV, rows in file order, duplicates removed.
+fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
+    let renames = read_renames(args.rename.as_deref())?;
+    let mut clock = AsterixClock::new(args.date);
+    let mut rows = Vec::new();
+    let mut reports = Vec::new();
+    for path in &args.files {
+        let name = path.display().to_string();
+        let bytes = std::fs::read(path).map_err(|e| {
+            CliError::load(&crate::analysis::error::LoadError::file(
+                &name,
+                format!("cannot read file: {e}"),
+            ))
+        })?;
+        if crate::analysis::io::asterix::recognise(&bytes).is_none() {
+            return Err(CliError::load(&crate::analysis::error::LoadError::AtByte {
+                file: name,
+                offset: 0,
+                message: crate::analysis::io::asterix::why_not_asterix(&bytes),
+            }));
+        }
+        let (file_rows, counts) = clock.read(&name, &bytes).map_err(|e| CliError::load(&e))?;
+        rows.extend(file_rows);
+        reports.push(counts);
+    }
+    if let Some(renames) = &renames {
+        for row in &mut rows {
+            if let Some((sensor, target)) = renames.apply(&row.sensor, &row.target) {
+                row.sensor = sensor;
+                row.target = target;
+            }
+        }
+    }
+    export(&args.out, |out| write_converted(&rows, out))?;
+    for counts in &reports {
+        eprintln!("{counts}");
+    }
+    eprintln!("boresight: wrote {} rows to {}", rows.len(), args.out.display());
+    Ok(())
 }
 
 fn run_simulate(args: &SimulateArgs) -> Result<(), CliError> {
@@ -150,8 +232,18 @@ fn run_simulate(args: &SimulateArgs) -> Result<(), CliError> {
             status: EXIT_LOAD_ERROR,
             message: format!("boresight: {e}, or large"),
         })?;
+        if args.asterix && scenario != Scenario::ShipPartial {
+            return Err(CliError {
+                status: EXIT_USAGE,
+                message: "boresight: --asterix goes with the ship-partial scenario only".into(),
+            });
+        }
+        let options = SimulationOptions {
+            asterix: args.asterix,
+            ..SimulationOptions::default()
+        };
         (
-            simulate(scenario, args.seed).write_to(&args.out),
+            simulate_with(scenario, args.seed, options).write_to(&args.out),
             scenario.name().to_owned(),
         )
     };
@@ -162,6 +254,15 @@ fn run_simulate(args: &SimulateArgs) -> Result<(), CliError> {
         args.seed,
         args.out.display()
     );
+    if args.asterix {
+        let dir = args.out.display();
+        eprintln!(
+            "boresight: analyse it with: boresight analyze {dir}/*.csv {dir}/surv.ast --date {} --rename {dir}/{ASTERIX_RENAME_FILE}",
+            crate::analysis::clock::epoch_text(ASTERIX_EPOCH_S)
+                .get(..10)
+                .unwrap_or("")
+        );
+    }
     if args.scenario == Scenario::GeoTrial.name() {
         let dir = args.out.display();
         eprintln!(
@@ -187,7 +288,7 @@ fn export(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>
 }
 
 fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
-    let corrected = load_and_correct(&args.files, &args.profiles, args.date)?;
+    let corrected = load_and_correct(args)?;
     let report = analyze(&corrected, &args.analysis.settings()).map_err(|e| CliError::analysis(&e))?;
     let outputs: [(Option<&Path>, WriteFn); 6] = [
         (args.calibrated.as_deref(), |r, w| write_calibrated(r, w)),

@@ -67,6 +67,9 @@ pub fn summary(corrected: &CorrectedTrial, report: &Report, models: Option<&[Sen
             skip.target, skip.t_start, skip.t_end, skip.reason
         );
     }
+    for counts in &trial.asterix {
+        let _ = writeln!(s, "{counts}");
+    }
     for line in trial.coverage_lines() {
         let _ = writeln!(s, "partial sensor {line}");
     }

@@ -206,6 +206,30 @@ pub fn write_per_target<W: Write>(report: &Report, out: W) -> std::io::Result<()
     write_table(out, &header, rows)
 }
 
+/// SPEC §13: ASTERIX measurements as a tracks CSV,
+/// `time_utc,sensor,target,range_m,azimuth_deg`, times with the digits they need.
+///
+/// # Errors
+/// The writer fails.
+pub fn write_converted<W: Write>(
+    rows: &[crate::analysis::io::asterix::TrackRow],
+    out: W,
+) -> std::io::Result<()> {
+    write_table(
+        out,
+        &["time_utc", "sensor", "target", "range_m", "azimuth_deg"],
+        rows.iter().map(|r| {
+            vec![
+                crate::analysis::clock::utc_text(r.utc_ns),
+                r.sensor.clone(),
+                r.target.clone(),
+                format_number(r.range_m),
+                format_number(r.azimuth_deg),
+            ]
+        }),
+    )
+}
+
 /// A residual, or an empty field where the row did not measure it (NaN, SPEC §12).
 fn format_measured(value: f64) -> String {
     if value.is_nan() {

@@ -1,5 +1,6 @@
 //! Reading input files (SPEC §1) and writing exports (SPEC §7).
 
+pub mod asterix;
 pub mod calibrated_table;
 mod csv_rows;
 pub mod error_model_table;
@@ -7,6 +8,7 @@ pub mod export;
 mod header;
 pub mod nmea;
 pub mod profile;
+pub mod rename;
 pub mod table;
 
 use std::collections::BTreeMap;
@@ -17,12 +19,14 @@ use crate::analysis::geodesy::{GeodeticPosition, truth_measurement};
 use crate::analysis::geometry::attitude_at;
 use crate::analysis::quantity::Parameter;
 use crate::analysis::trial::{AttitudeSample, Coverage, LoadNote, OwnshipSample, Sample, Series, Trial};
+use asterix::AsterixClock;
 use csv_rows::{CsvRows, RowReader, spreadsheet_bytes};
 use header::{
     AngleUnit, AttitudeColumns, FileKind, GeodeticColumns, SensorsColumns, TimeColumn, TimeFormat,
     TracksColumns,
 };
 use profile::ImportProfile;
+use rename::Renames;
 
 pub use csv_rows::parse_plain_decimal;
 pub use header::ACCEPTED_COLUMNS;
@@ -36,6 +40,8 @@ struct Origin {
     line: u64,
     column: usize,
     utc_ns: i64,
+    /// The byte offset of a record in a binary file (SPEC §13), which has no lines.
+    byte: Option<u64>,
 }
 
 /// How one loaded file gives its times, for the all-or-none rule and the epoch.
@@ -76,8 +82,15 @@ pub struct TrialLoader {
     notes: Vec<LoadNote>,
     /// SPEC §11.4 import profiles tried on every file's header.
     profiles: Vec<ImportProfile>,
-    /// Dates NMEA sentences that only have a time of day (days since 1970).
-    nmea_date: Option<i64>,
+    /// Dates NMEA sentences and ASTERIX records, which only have a time of day (days
+    /// since 1970).
+    date: Option<i64>,
+    /// SPEC §13: the ASTERIX files' per-sensor dates and the records seen, over the
+    /// whole load.
+    asterix_clock: Option<AsterixClock>,
+    asterix_counts: Vec<asterix::FileCounts>,
+    /// Sensor and target names changed on load.
+    renames: Option<Renames>,
 }
 
 /// Loads and merges the files at `paths`.
@@ -85,22 +98,31 @@ pub struct TrialLoader {
 /// # Errors
 /// The first file that cannot be read or breaks a SPEC §1 rule.
 pub fn load_paths<P: AsRef<Path>>(paths: &[P]) -> Result<Trial, LoadError> {
-    load_paths_with(paths, Vec::new(), None)
+    load_paths_with(paths, LoadOptions::default())
 }
 
-/// [`load_paths`] with import profiles (SPEC §11.4) tried on every file's header, and
-/// the date (days since 1970) for NMEA sentences that carry only a time of day.
+/// What a load needs beside the files.
+#[derive(Debug, Clone, Default)]
+pub struct LoadOptions {
+    /// SPEC §11.4 import profiles, tried on every file's header.
+    pub profiles: Vec<ImportProfile>,
+    /// The date (days since 1970) of times of day: NMEA without a date, ASTERIX.
+    pub date: Option<i64>,
+    /// Sensor and target names changed on load.
+    pub renames: Option<Renames>,
+}
+
+/// [`load_paths`] with profiles, a date and renames.
 ///
 /// # Errors
 /// As [`load_paths`], and a profile that names a column a file it applies to lacks.
-pub fn load_paths_with<P: AsRef<Path>>(
-    paths: &[P],
-    profiles: Vec<ImportProfile>,
-    nmea_date: Option<i64>,
-) -> Result<Trial, LoadError> {
+pub fn load_paths_with<P: AsRef<Path>>(paths: &[P], options: LoadOptions) -> Result<Trial, LoadError> {
     let mut loader = TrialLoader::default();
-    loader.use_profiles(profiles);
-    loader.set_nmea_date(nmea_date);
+    loader.use_profiles(options.profiles);
+    loader.set_date(options.date);
+    if let Some(renames) = options.renames {
+        loader.use_renames(renames);
+    }
     let mut seen: Vec<(std::path::PathBuf, &Path)> = Vec::new();
     for path in paths {
         let path = path.as_ref();
@@ -214,9 +236,55 @@ impl TrialLoader {
         }
     }
 
-    /// The date for NMEA sentences that carry only a time of day (days since 1970).
-    pub fn set_nmea_date(&mut self, days: Option<i64>) {
-        self.nmea_date = days;
+    /// The date (days since 1970) of sources that carry only a time of day: NMEA
+    /// sentences and ASTERIX records (SPEC §13).
+    pub fn set_date(&mut self, days: Option<i64>) {
+        self.date = days;
+    }
+
+    /// SPEC §13: an ASTERIX recording, raw or in a pcap capture; its CAT048 plots
+    /// become tracks rows of range and azimuth, on the clock.
+    fn add_asterix(&mut self, name: &str, bytes: &[u8]) -> Result<(), LoadError> {
+        let Some(date) = self.date else {
+            return Err(LoadError::file(
+                name,
+                "is an ASTERIX recording, whose times are times of day: give their UTC date (--date YYYY-MM-DD, or the workbench's date field)",
+            ));
+        };
+        let clock = self.asterix_clock.get_or_insert_with(|| AsterixClock::new(date));
+        let (rows, counts) = clock.read(name, bytes)?;
+        if let Some(progress) = &self.progress {
+            progress.fetch_add(bytes.len() as u64, std::sync::atomic::Ordering::Relaxed);
+        }
+        let file = self.files.len();
+        for row in rows {
+            let origin = Origin {
+                file,
+                line: 0,
+                column: 0,
+                utc_ns: row.utc_ns,
+                byte: Some(row.offset),
+            };
+            let sample = Sample {
+                time_s: 0.0,
+                range_m: row.range_m,
+                azimuth_rad: AngleUnit::Degrees.to_radians(row.azimuth_deg),
+                elevation_rad: f64::NAN,
+                range_rate_mps: None,
+            };
+            self.series
+                .entry((row.sensor, row.target))
+                .or_default()
+                .push((sample, origin));
+        }
+        self.asterix_counts.push(counts);
+        self.file_times.push(FileTimes {
+            format: Some(TimeFormat::Utc),
+            header_line: 1,
+            column: 1,
+        });
+        self.files.push(name.to_owned());
+        Ok(())
     }
 
     /// An NMEA 0183 log: its attitude and ownship rows, on the clock.
@@ -226,7 +294,7 @@ impl TrialLoader {
             let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() as u64 + 1;
             LoadError::at(name, line, 1, "an NMEA log must be ASCII text")
         })?;
-        let log = nmea::read_nmea(name, text, self.nmea_date)?;
+        let log = nmea::read_nmea(name, text, self.date)?;
         if log.attitude.is_empty() && log.positions.is_empty() {
             return Err(LoadError::at(
                 name,
@@ -241,6 +309,7 @@ impl TrialLoader {
             line,
             column: 1,
             utc_ns,
+            byte: None,
         };
         for (utc_ns, [heading_deg, pitch_deg, roll_deg], line) in log.attitude {
             let sample = AttitudeSample {
@@ -281,6 +350,12 @@ impl TrialLoader {
         Ok(())
     }
 
+    /// Renames sensors and targets as the rules say, in every file (applied at
+    /// [`TrialLoader::finish`], so the order of the files does not matter).
+    pub fn use_renames(&mut self, renames: Renames) {
+        self.renames = Some(renames);
+    }
+
     /// Adds import profiles (SPEC §11.4), tried on every file read after this.
     pub fn use_profiles(&mut self, profiles: Vec<ImportProfile>) {
         self.profiles.extend(profiles);
@@ -314,6 +389,16 @@ impl TrialLoader {
     /// # Errors
     /// The contents break a SPEC §1 rule.
     pub fn add_bytes(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
+        if asterix::recognise(bytes).is_some() {
+            return self.add_asterix(name, bytes);
+        }
+        if asterix::named_like_asterix(name) {
+            return Err(LoadError::AtByte {
+                file: name.to_owned(),
+                offset: 0,
+                message: asterix::why_not_asterix(bytes),
+            });
+        }
         let bytes = spreadsheet_bytes(name, bytes)?;
         if nmea::looks_like_nmea(&bytes) {
             return self.add_nmea(name, &bytes);
@@ -578,6 +663,7 @@ impl TrialLoader {
             line: reader.row.line,
             column: cols.time.index + 1,
             utc_ns,
+            byte: None,
         };
         self.series.entry((sensor, target)).or_default().push((
             Sample {
@@ -609,6 +695,7 @@ impl TrialLoader {
             line: reader.row.line,
             column: cols.sensor + 1,
             utc_ns: 0,
+            byte: None,
         };
         if let Some((_, first)) = self.mounts.get(&sensor) {
             return Err(LoadError::at(
@@ -651,6 +738,7 @@ impl TrialLoader {
             line: reader.row.line,
             column: cols.time.index + 1,
             utc_ns,
+            byte: None,
         };
         self.attitude.push((sample, origin));
         Ok(())
@@ -698,6 +786,7 @@ impl TrialLoader {
             line: reader.row.line,
             column: cols.time.index + 1,
             utc_ns,
+            byte: None,
         };
         self.truth.push((
             TruthRow {
@@ -724,6 +813,7 @@ impl TrialLoader {
             line: reader.row.line,
             column: cols.time.index + 1,
             utc_ns,
+            byte: None,
         };
         self.ownship.push((OwnshipSample { time_s, position }, origin));
         Ok(())
@@ -750,8 +840,14 @@ impl TrialLoader {
             first_truth_file,
             mut notes,
             profiles: _,
-            nmea_date: _,
+            date: _,
+            asterix_clock: _,
+            asterix_counts,
+            renames,
         } = self;
+        if let Some(renames) = &renames {
+            rename_all(renames, &mut raw_series, &mut truth, &mut notes);
+        }
         let epoch = clock_epoch(&files, &file_times, &raw_series, &truth)?;
         if let Some(epoch) = epoch {
             let on_clock = |time_s: &mut f64, origin: &Origin| match file_times
@@ -777,12 +873,15 @@ impl TrialLoader {
             }
         }
         let error_at = |origin: Origin, message: String| {
-            LoadError::at(
-                files.get(origin.file).map_or("?", String::as_str),
-                origin.line,
-                origin.column,
-                message,
-            )
+            let file = files.get(origin.file).map_or("?", String::as_str);
+            match origin.byte {
+                Some(offset) => LoadError::AtByte {
+                    file: file.to_owned(),
+                    offset,
+                    message,
+                },
+                None => LoadError::at(file, origin.line, origin.column, message),
+            }
         };
         let duplicate = |first: Origin, second: Origin, what: String| {
             error_at(
@@ -822,6 +921,7 @@ impl TrialLoader {
                         line,
                         column,
                         utc_ns: 0,
+                        byte: None,
                     },
                     "truth positions need the ship's own position: load an ownship file".into(),
                 ));
@@ -885,7 +985,41 @@ impl TrialLoader {
             ownship,
             antenna_mount,
             partial,
+            asterix: asterix_counts,
         })
+    }
+}
+
+/// Moves every series and truth row to its new names; series that meet under one name
+/// are merged (a clash of times is then found like any other).
+fn rename_all(
+    renames: &Renames,
+    series: &mut BTreeMap<(String, String), Vec<(Sample, Origin)>>,
+    truth: &mut [(TruthRow, Origin)],
+    notes: &mut Vec<LoadNote>,
+) {
+    let names: Vec<(String, String)> = series
+        .keys()
+        .cloned()
+        .chain(truth.iter().map(|(t, _)| (t.sensor.clone(), t.target.clone())))
+        .collect();
+    let names: Vec<(&str, &str)> = names.iter().map(|(s, t)| (s.as_str(), t.as_str())).collect();
+    let unused = renames.unused(&names);
+    if !unused.is_empty() {
+        notes.push(LoadNote::RenameUnused {
+            file: renames.file().to_owned(),
+            lines: unused,
+        });
+    }
+    for ((sensor, target), samples) in std::mem::take(series) {
+        let key = renames.apply(&sensor, &target).unwrap_or((sensor, target));
+        series.entry(key).or_default().extend(samples);
+    }
+    for (row, _) in truth {
+        if let Some((sensor, target)) = renames.apply(&row.sensor, &row.target) {
+            row.sensor = sensor;
+            row.target = target;
+        }
     }
 }
 
@@ -895,12 +1029,11 @@ fn coverage_of(
     files: &[String],
     series: &BTreeMap<(String, String), Vec<(Sample, Origin)>>,
 ) -> BTreeMap<String, Coverage> {
-    let mut out: BTreeMap<String, (Coverage, (usize, u64))> = BTreeMap::new();
+    let mut out: BTreeMap<String, (Coverage, Origin)> = BTreeMap::new();
     let mut rows: BTreeMap<&str, usize> = BTreeMap::new();
     for ((sensor, _), samples) in series {
         *rows.entry(sensor.as_str()).or_default() += samples.len();
         for (sample, origin) in samples.iter().filter(|(s, _)| !s.is_complete()) {
-            let place = (origin.file, origin.line);
             let (coverage, first) = out.entry(sensor.clone()).or_insert_with(|| {
                 (
                     Coverage {
@@ -908,19 +1041,26 @@ fn coverage_of(
                         missing: [0; 3],
                         first_incomplete: String::new(),
                     },
-                    place,
+                    *origin,
                 )
             });
             for (missing, p) in coverage.missing.iter_mut().zip(Parameter::ALL) {
                 *missing += usize::from(sample.coordinate(p).is_none());
             }
-            *first = (*first).min(place);
+            let place = |o: &Origin| (o.file, o.line, o.byte);
+            if place(origin) < place(first) {
+                *first = *origin;
+            }
         }
     }
     out.into_iter()
-        .map(|(sensor, (mut coverage, (file, line)))| {
+        .map(|(sensor, (mut coverage, first))| {
             coverage.rows = rows[sensor.as_str()];
-            coverage.first_incomplete = format!("{}:{line}", files.get(file).map_or("?", String::as_str));
+            let file = files.get(first.file).map_or("?", String::as_str);
+            coverage.first_incomplete = match first.byte {
+                Some(offset) => format!("{file}:@{offset}"),
+                None => format!("{file}:{}", first.line),
+            };
             (sensor, coverage)
         })
         .collect()
@@ -1008,5 +1148,8 @@ fn clock_epoch(
 /// `file:line:column` of an origin; `current` names the file being read (not yet in `files`).
 fn describe(files: &[String], origin: Origin, current: &str) -> String {
     let file = files.get(origin.file).map_or(current, String::as_str);
-    format!("{file}:{}:{}", origin.line, origin.column)
+    match origin.byte {
+        Some(offset) => format!("{file}:@{offset}"),
+        None => format!("{file}:{}:{}", origin.line, origin.column),
+    }
 }
