@@ -162,6 +162,14 @@ fn text_files_are_not_taken_for_asterix() {
         csv.extend(b"1,2,3,4\n");
     }
     assert_eq!(recognise(&csv), None);
+    // Even when the blocks happen to chain exactly to the end of the file: a CSV
+    // starting with `sen` of exactly 0x656E bytes is one "block" of category 115.
+    let mut unlucky = b"sensor,target,time_s,azimuth_deg\n".to_vec();
+    while unlucky.len() < 0x656E {
+        unlucky.extend(b"a,1,2,3\n");
+    }
+    unlucky.truncate(0x656E);
+    assert_eq!(recognise(&unlucky), None, "a CSV whose text chains like blocks");
     assert_eq!(recognise(b"$GPGGA,1,2,3*00\r\n"), None);
     assert_eq!(
         recognise(&[0xFF, 0xFE, 0x74, 0x00, 0x69, 0x00]),

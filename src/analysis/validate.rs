@@ -95,8 +95,18 @@ pub struct ParameterFigures {
     pub set_bias: f64,
     /// The 95 % interval covers the set bias, over all trials (with and without bias).
     pub coverage: ModeRates,
+    /// Verdict `biased` in the trials without bias.
+    pub false_biased: ModeRates,
     /// Verdict `biased` in the biased trials; `None` when the scenario sets no bias here.
     pub power: Option<ModeRates>,
+}
+
+impl ParameterFigures {
+    /// No trial gave this parameter a result: the sensor does not measure it (SPEC §12).
+    #[must_use]
+    pub fn never_measured(&self) -> bool {
+        self.coverage.paper.cases == 0 && self.coverage.calibrated.cases == 0
+    }
 }
 
 /// Coverage, power and recovery of one error-model term of one sensor (SPEC §10).
@@ -232,6 +242,10 @@ pub fn validate(
                 coverage: ModeRates {
                     paper: outcomes(&both, paper, |o| o.covers),
                     calibrated: outcomes(&both, calibrated, |o| o.covers),
+                },
+                false_biased: ModeRates {
+                    paper: outcomes(&unbiased, paper, |o| o.biased),
+                    calibrated: outcomes(&unbiased, calibrated, |o| o.biased),
                 },
                 power: (set_bias != 0.0).then(|| ModeRates {
                     paper: outcomes(&biased, paper, |o| o.biased),

@@ -196,7 +196,7 @@ fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
                 format!("cannot read file: {e}"),
             ))
         })?;
-        if crate::analysis::io::asterix::recognise(&bytes).is_none() {
+        if crate::analysis::io::asterix::recognise_named(&name, &bytes).is_none() {
             return Err(CliError::load(&crate::analysis::error::LoadError::AtByte {
                 file: name,
                 offset: 0,

@@ -122,7 +122,15 @@ pub fn describe(figures: &ScenarioFigures) -> String {
     out += &line("reference fit reported not valid (no bias)", figures.fit_invalid);
     out += "  95 % interval covers the set bias:\n";
     for p in &figures.parameters {
-        out += &line(&format!("  {} {}", p.sensor, p.parameter.name()), p.coverage);
+        if p.never_measured() {
+            let _ = writeln!(out, "    {} {}: not measured", p.sensor, p.parameter.name());
+        } else {
+            out += &line(&format!("  {} {}", p.sensor, p.parameter.name()), p.coverage);
+        }
+    }
+    out += "  false \"biased\" (no bias), per parameter:\n";
+    for p in figures.parameters.iter().filter(|p| !p.never_measured()) {
+        out += &line(&format!("  {} {}", p.sensor, p.parameter.name()), p.false_biased);
     }
     out += "  power (\"biased\" when a bias is set):\n";
     for p in &figures.parameters {

@@ -389,7 +389,7 @@ impl TrialLoader {
     /// # Errors
     /// The contents break a SPEC §1 rule.
     pub fn add_bytes(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
-        if asterix::recognise(bytes).is_some() {
+        if asterix::recognise_named(name, bytes).is_some() {
             return self.add_asterix(name, bytes);
         }
         if asterix::named_like_asterix(name) {

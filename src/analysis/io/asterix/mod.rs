@@ -30,37 +30,35 @@ pub enum Container {
     Pcap,
 }
 
-/// SPEC §13: a file is ASTERIX by its content: the pcap magic, else a first block whose
-/// LEN fits the file (and whose category is not 0, which none has). A first block that
-/// looks like text (a CSV header can) must also
-/// chain block by block exactly to the end of the file.
+/// SPEC §13: a file is ASTERIX by its content: the pcap magic, else a first data block
+/// (its category not 0, which none has) whose LEN fits the file. A text file can look
+/// like that (`sen` reads as category 115 with LEN 25 966), so the first four bytes
+/// (category, LEN and the first FSPEC octet, whose first item bit is set in practice)
+/// must not all be text either.
 #[must_use]
 pub fn recognise(bytes: &[u8]) -> Option<Container> {
     if pcap::is_pcap(bytes) {
         return Some(Container::Pcap);
     }
+    let is_text = |b: &u8| matches!(b, b'\t' | b'\n' | b'\r' | 0x20..=0x7E);
+    (first_block_fits(bytes) && !bytes.iter().take(4).all(is_text)).then_some(Container::Raw)
+}
+
+/// [`recognise`], and a file named like a recording (`.ast`, `.pcap`, …) whose first
+/// block fits is one even when its first bytes look like text.
+#[must_use]
+pub fn recognise_named(name: &str, bytes: &[u8]) -> Option<Container> {
+    recognise(bytes)
+        .or_else(|| (named_like_asterix(name) && first_block_fits(bytes)).then_some(Container::Raw))
+}
+
+fn first_block_fits(bytes: &[u8]) -> bool {
     let byte_order_marks: [&[u8]; 3] = [&[0xEF, 0xBB, 0xBF], &[0xFF, 0xFE], &[0xFE, 0xFF]];
-    if bytes.len() < 3 || byte_order_marks.iter().any(|m| bytes.starts_with(m)) {
-        return None;
+    if bytes.len() < 3 || bytes[0] == 0 || byte_order_marks.iter().any(|m| bytes.starts_with(m)) {
+        return false;
     }
     let len = usize::from(u16::from_be_bytes([bytes[1], bytes[2]]));
-    // No category is numbered 0.
-    if bytes[0] == 0 || len < 3 || len > bytes.len() {
-        return None;
-    }
-    let is_text = |b: &u8| matches!(b, b'\t' | b'\n' | b'\r' | 0x20..=0x7E);
-    if !bytes[..3].iter().all(is_text) {
-        return Some(Container::Raw);
-    }
-    let mut at = 0;
-    while at + 3 <= bytes.len() {
-        let len = usize::from(u16::from_be_bytes([bytes[at + 1], bytes[at + 2]]));
-        if len < 3 {
-            return None;
-        }
-        at += len;
-    }
-    (at == bytes.len()).then_some(Container::Raw)
+    len >= 3 && len <= bytes.len()
 }
 
 /// Why bytes that were expected to be ASTERIX (by the file's name) are not, for the
@@ -209,7 +207,7 @@ pub fn read_plots(file: &str, bytes: &[u8]) -> Result<(Vec<Plot>, FileCounts), L
         file: file.to_owned(),
         ..FileCounts::default()
     };
-    let payloads: Vec<(u64, &[u8])> = match recognise(bytes) {
+    let payloads: Vec<(u64, &[u8])> = match recognise_named(file, bytes) {
         Some(Container::Pcap) => {
             let capture = pcap::udp_payloads(bytes).map_err(|e| at_byte(file, e.offset, e.message))?;
             counts.other_packets = capture.other_packets;
