@@ -53,9 +53,9 @@ fn demo_trial_shows_the_results_table_with_its_verdicts() {
         }
     }
     let report = h.state().session.report.clone().unwrap();
-    for sensor in ["eo", "srch"] {
-        for p in Parameter::ALL {
-            let calibrated = report.calibrated.iter().find(|c| c.sensor == sensor).unwrap();
+    for sensor in ["eo", "srch", "surv"] {
+        let calibrated = report.calibrated.iter().find(|c| c.sensor == sensor).unwrap();
+        for p in calibrated.parameters() {
             assert_eq!(
                 calibrated.param(p).verdict,
                 Verdict::Biased,
@@ -64,9 +64,21 @@ fn demo_trial_shows_the_results_table_with_its_verdicts() {
             );
         }
     }
+    // The 2-D radar `surv` has no elevation row.
+    let surv = report.calibrated.iter().find(|c| c.sensor == "surv").unwrap();
+    assert_eq!(surv.parameters(), vec![Parameter::Range, Parameter::Azimuth]);
     // The verdicts are on screen, not only in the state: both methods side by side
-    // (2 x 6) and the leading method's full table (6).
-    assert_eq!(h.get_all_by_label("biased").count(), 18);
+    // (2 x 8: eo and srch 3 each, surv 2) and the leading method's full table (8).
+    assert_eq!(h.get_all_by_label("biased").count(), 24);
+    // The sensors table says what each measures.
+    assert!(
+        h.query_by_label("r θ").is_some(),
+        "surv measures range and azimuth"
+    );
+    assert!(
+        h.query_by_label_contains("θ φ, r in 25 %").is_some(),
+        "eo's laser"
+    );
     assert_eq!(h.get_all_by_label("reference").count(), 3);
     assert!(h.query_by_label_contains("Reference fit valid (paper)").is_some());
     assert!(h.query_by_label("verdict, paper").is_some());
@@ -119,12 +131,20 @@ fn choosing_another_reference_changes_the_reference_row() {
     let mut h = harness(workbench(None, None));
     h.get_by_role_and_label(Role::ComboBox, "Reference").click();
     h.run();
+    // eo's laser fires now and then: it cannot be the reference, and is not offered.
     h.get_by_role_and_label(Role::Button, "eo").click();
     h.run();
+    assert_eq!(h.state().session.report.clone().unwrap().reference, "fcr");
+    if h.query_by_role_and_label(Role::Button, "srch").is_none() {
+        h.get_by_role_and_label(Role::ComboBox, "Reference").click();
+        h.run();
+    }
+    h.get_by_role_and_label(Role::Button, "srch").click();
+    h.run();
     let report = h.state().session.report.clone().unwrap();
-    assert_eq!(report.reference, "eo");
-    assert_eq!(report.sensors[0].sensor, "eo");
-    assert_eq!(verdict(&h, "eo", Parameter::Range), Verdict::Reference);
+    assert_eq!(report.reference, "srch");
+    assert_eq!(report.sensors[0].sensor, "srch");
+    assert_eq!(verdict(&h, "srch", Parameter::Range), Verdict::Reference);
 }
 
 #[test]
@@ -214,7 +234,7 @@ fn exporting_the_results_writes_the_same_bytes_as_the_cli() {
     let gui_bytes = std::fs::read(&exported).unwrap();
 
     let simulation = boresight::analysis::simulate::simulate(
-        boresight::analysis::simulate::Scenario::ShipTrial,
+        boresight::analysis::simulate::Scenario::ShipPartial,
         boresight::app::DEMO_SEED,
     );
     let inputs = simulation.write_to(&dir.path().join("inputs")).unwrap();
@@ -350,7 +370,8 @@ fn loading_reports_progress_in_bytes() {
         .map(boresight::app::session::Source::File)
         .collect();
     let read = Arc::new(AtomicU64::new(0));
-    boresight::app::session::load_sources(&sources, &read, &[]).unwrap();
+    boresight::app::session::load_sources(&sources, &read, &boresight::analysis::io::LoadOptions::default())
+        .unwrap();
     assert_eq!(read.load(Ordering::Relaxed), total);
 }
 
@@ -551,4 +572,77 @@ fn a_file_with_foreign_column_names_opens_through_the_import_dialog() {
         "decimal commas read"
     );
     assert_eq!(h.state().settings.import_profiles.len(), 1, "kept for next time");
+}
+
+/// SPEC §13 in the workbench: a CAT048 recording fails to load without a date (the
+/// message says so and asks for it), then loads with the date and the rename file typed
+/// in the side panel; the Error model view explains what a 2-D radar cannot have.
+#[test]
+fn a_cat048_recording_loads_with_the_date_and_renames_from_the_side_panel() {
+    let dir = tempfile::tempdir().unwrap();
+    let options = boresight::analysis::simulate::SimulationOptions {
+        asterix: true,
+        ..boresight::analysis::simulate::SimulationOptions::default()
+    };
+    let written = boresight::analysis::simulate::simulate_with(
+        boresight::analysis::simulate::Scenario::ShipPartial,
+        2,
+        options,
+    )
+    .write_to(dir.path())
+    .unwrap();
+    let paths: Vec<PathBuf> = written
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv" || e == "ast"))
+        .collect();
+    let mut h = open_trial(paths);
+    let notice = h.state().notice.clone().unwrap();
+    assert!(
+        notice.is_error && notice.text.contains("surv.ast"),
+        "{}",
+        notice.text
+    );
+    assert!(notice.text.contains("date"), "{}", notice.text);
+    assert!(
+        h.state().session.loaded.as_ref().unwrap().is_demo,
+        "the demo stays"
+    );
+    let rename = dir.path().join("surv-rename.txt").display().to_string();
+    for (field, value) in [("Date", "2026-05-01"), ("Renames", rename.as_str())] {
+        h.get_by_role_and_label(Role::TextInput, field).focus();
+        h.run();
+        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
+        h.run();
+    }
+    h.get_by_label("Reload").click();
+    h.run();
+    let state = h.state();
+    let loaded = state.session.loaded.as_ref().unwrap();
+    assert!(!loaded.is_demo, "{:?}", state.notice);
+    let trial = &loaded.corrected.trial;
+    assert!(
+        trial.sensors().contains(&"surv"),
+        "renamed from 25-201: {:?}",
+        trial.sensors()
+    );
+    assert_eq!(trial.asterix.len(), 1);
+    assert!(trial.asterix[0].duplicates > 0);
+    assert!(h.query_by_label_contains("surv.ast: ASTERIX:").is_some());
+    assert!(
+        h.query_by_label_contains("surv: elevation not measured (2-D)")
+            .is_some()
+    );
+    h.get_by_label("Error model").click();
+    h.run();
+    h.get_by_role_and_label(Role::ComboBox, "Sensor").click();
+    h.run();
+    h.get_by_role_and_label(Role::Button, "surv").click();
+    h.run();
+    assert!(
+        h.query_by_label_contains("No elevation offset: surv does not measure elevation")
+            .is_some()
+    );
+    h.get_by_label("Histograms").click();
+    h.run();
+    assert!(h.query_by_label("elevation: not measured by surv").is_some());
 }

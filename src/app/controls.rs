@@ -12,6 +12,10 @@ use crate::analysis::settings::SWEEP_ORDERS;
 pub enum Action {
     OpenDialog,
     OpenTypedPaths,
+    /// Pick the rename file with the file dialog.
+    PickRenames,
+    /// Load the last files again with the date and renames now given.
+    Reload,
     LoadDemo,
     ClearTrial,
     Export(ExportKind),
@@ -74,7 +78,12 @@ impl SpanForm {
 }
 
 /// Files, the typed-path fallback, exports.
-pub fn files_ui(ui: &mut egui::Ui, typed_paths: &mut String, actions: &mut Vec<Action>) {
+pub fn files_ui(
+    ui: &mut egui::Ui,
+    typed_paths: &mut String,
+    load: &mut super::settings::LoadFields,
+    actions: &mut Vec<Action>,
+) {
     ui.horizontal_wrapped(|ui| {
         if ui
             .button("Open…")
@@ -109,6 +118,42 @@ pub fn files_ui(ui: &mut egui::Ui, typed_paths: &mut String, actions: &mut Vec<A
             actions.push(Action::OpenTypedPaths);
         }
     });
+    ui.horizontal(|ui| {
+        let label = ui.label("Date");
+        ui.add(
+            egui::TextEdit::singleline(&mut load.date)
+                .hint_text("YYYY-MM-DD")
+                .desired_width(80.0),
+        )
+        .labelled_by(label.id)
+        .on_hover_text(
+            "The UTC date of times of day: ASTERIX recordings need it, and NMEA logs without ZDA or RMC",
+        );
+        let label = ui.label("Renames");
+        ui.add(
+            egui::TextEdit::singleline(&mut load.rename)
+                .hint_text("rename CSV")
+                .desired_width(90.0),
+        )
+        .labelled_by(label.id)
+        .on_hover_text(
+            "A CSV sensor,target,as_sensor,as_target (target * for any): gives a recording's SAC-SIC and track numbers the trial's names",
+        );
+        if ui
+            .button("Rename…")
+            .on_hover_text("Pick the rename CSV")
+            .clicked()
+        {
+            actions.push(Action::PickRenames);
+        }
+        if ui
+            .button("Reload")
+            .on_hover_text("Load the files again with this date and these renames")
+            .clicked()
+        {
+            actions.push(Action::Reload);
+        }
+    });
     ui.horizontal_wrapped(|ui| {
         ui.label("Export:");
         for (label, kind) in [
@@ -141,6 +186,35 @@ pub fn files_ui(ui: &mut egui::Ui, typed_paths: &mut String, actions: &mut Vec<A
     });
 }
 
+/// What a sensor measures, shortly ("r θ φ", "r θ", "θ φ, r in 25 %"), and what it
+/// lacks in words for a tooltip (SPEC §12).
+fn measures_text(trial: &crate::analysis::trial::Trial, sensor: &str) -> (String, Option<String>) {
+    use crate::analysis::Parameter;
+    use std::fmt::Write as _;
+    let Some(coverage) = trial.coverage(sensor) else {
+        return ("r θ φ".into(), None);
+    };
+    let symbol = |p: Parameter| match p {
+        Parameter::Range => "r",
+        Parameter::Azimuth => "θ",
+        Parameter::Elevation => "φ",
+    };
+    let always: Vec<&str> = Parameter::ALL
+        .into_iter()
+        .filter(|&p| coverage.missing(p) == 0)
+        .map(symbol)
+        .collect();
+    let mut text = always.join(" ");
+    for p in Parameter::ALL {
+        let missing = coverage.missing(p);
+        if missing > 0 && !coverage.never_measures(p) {
+            let share = 100.0 * (coverage.rows - missing) as f64 / coverage.rows as f64;
+            let _ = write!(text, ", {} in {share:.0} %", symbol(p));
+        }
+    }
+    (text, Some(coverage.lacking().join("; ")))
+}
+
 /// What is loaded: files, sensors, targets, attitude, warnings.
 pub fn trial_ui(ui: &mut egui::Ui, session: &Session) {
     let Some(loaded) = &session.loaded else {
@@ -161,12 +235,18 @@ pub fn trial_ui(ui: &mut egui::Ui, session: &Session) {
             egui::Grid::new("sensors-grid").striped(true).show(ui, |ui| {
                 ui.strong("sensor");
                 ui.strong("n");
+                ui.strong("measures");
                 ui.strong("rate");
                 ui.strong("mount (x, y, z) m");
                 ui.end_row();
                 for sensor in trial.sensors() {
                     ui.label(sensor);
                     ui.label(trial.measurement_count(sensor).to_string());
+                    let (measures, lacking) = measures_text(trial, sensor);
+                    let cell = ui.label(measures);
+                    if let Some(lacking) = lacking {
+                        cell.on_hover_text(lacking);
+                    }
                     ui.label(
                         trial
                             .data_rate_hz(sensor)
@@ -223,6 +303,12 @@ pub fn trial_ui(ui: &mut egui::Ui, session: &Session) {
     } else {
         format!("Attitude: {} samples", trial.attitude.len())
     });
+    for line in trial.coverage_lines() {
+        ui.label(format!("Partial: {line}"));
+    }
+    for counts in &trial.asterix {
+        ui.label(counts.to_string());
+    }
     for warning in &session.load_warnings {
         ui.colored_label(palette::WARNING, format!("Warning: {warning}"));
     }
@@ -249,7 +335,20 @@ pub fn analysis_ui(ui: &mut egui::Ui, session: &Session, settings: &mut UiSettin
                 format!("{default_reference} (default)"),
             );
             for sensor in &sensors {
-                ui.selectable_value(&mut settings.reference, Some((*sensor).to_owned()), *sensor);
+                // SPEC §12: the reference must measure all three coordinates in every row.
+                match trial.coverage(sensor) {
+                    None => {
+                        ui.selectable_value(&mut settings.reference, Some((*sensor).to_owned()), *sensor);
+                    }
+                    Some(coverage) => {
+                        ui.add_enabled(false, egui::Button::selectable(false, *sensor))
+                            .on_disabled_hover_text(format!(
+                                "Not a reference: {} (first incomplete row {})",
+                                coverage.lacking().join("; "),
+                                coverage.first_incomplete
+                            ));
+                    }
+                }
             }
         });
     let targets = trial.targets();

@@ -20,7 +20,13 @@ impl FileDialogs for RfdDialogs {
         let (sender, receiver) = channel();
         std::thread::spawn(move || {
             let picked = rfd::FileDialog::new()
-                .add_filter("CSV", &["csv", "txt"])
+                .add_filter(
+                    "Trial files",
+                    &[
+                        "csv", "txt", "tsv", "nmea", "log", "ast", "asterix", "pcap", "cap",
+                    ],
+                )
+                .add_filter("All files", &["*"])
                 .pick_files();
             let _ = sender.send(picked);
         });

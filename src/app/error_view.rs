@@ -185,6 +185,21 @@ pub fn error_model_ui(
         return;
     };
     terms_ui(ui, fit, settings.angle_unit);
+    for &p in &model.not_measured {
+        let absent = match p {
+            crate::analysis::Parameter::Range => "range offset and range gain",
+            crate::analysis::Parameter::Azimuth => "azimuth offset",
+            crate::analysis::Parameter::Elevation => "elevation offset",
+        };
+        ui.colored_label(
+            UNDETERMINED,
+            format!(
+                "No {absent}: {sensor} does not measure {}, so there are no {} equations to estimate them from.",
+                p.name(),
+                p.name()
+            ),
+        );
+    }
     for dropped in &fit.dropped {
         ui.colored_label(UNDETERMINED, dropped_explanation(dropped.term, &dropped.why));
     }
@@ -216,25 +231,31 @@ pub fn error_model_ui(
         // range in km: what is left is offset + gain · range.
         let range_points = scatter(&rows, |r| {
             [r.range_m / 1000.0, r.range_residual_m + tau * r.rho_hat_mps]
-        });
-        regressor_plot_ui(
-            ui,
-            &sensor,
-            range_points,
-            RegressorPlot {
-                id: "error-range",
-                x_label: "range of the reference fit (km)",
-                y_label: "range residual + time bias × ρ (m)",
-                line: fit.term(Term::RangeOffset).map(|offset| {
-                    (
-                        "range offset + gain x range".to_owned(),
-                        [offset.value, gain * 1e-6 * 1000.0],
-                    )
-                }),
-            },
-            width,
-        );
-        let azimuth_points = scatter(&rows, |r| [r.azimuth_rate_deg_s, r.azimuth_residual_deg]);
+        })
+        .map(|points| points.into_iter().filter(|p| !p[1].is_nan()).collect::<Vec<_>>());
+        if range_points[0].is_empty() && range_points[1].is_empty() {
+            ui.label(format!("Range: not measured by {sensor}."));
+        } else {
+            regressor_plot_ui(
+                ui,
+                &sensor,
+                range_points,
+                RegressorPlot {
+                    id: "error-range",
+                    x_label: "range of the reference fit (km)",
+                    y_label: "range residual + time bias × ρ (m)",
+                    line: fit.term(Term::RangeOffset).map(|offset| {
+                        (
+                            "range offset + gain x range".to_owned(),
+                            [offset.value, gain * 1e-6 * 1000.0],
+                        )
+                    }),
+                },
+                width,
+            );
+        }
+        let azimuth_points = scatter(&rows, |r| [r.azimuth_rate_deg_s, r.azimuth_residual_deg])
+            .map(|points| points.into_iter().filter(|p| !p[1].is_nan()).collect::<Vec<_>>());
         regressor_plot_ui(
             ui,
             &sensor,

@@ -34,6 +34,8 @@ const NO_DIALOG_WITHIN: Duration = Duration::from_millis(400);
 
 enum PendingDialog {
     Open(Receiver<Option<Vec<PathBuf>>>, Instant),
+    /// The rename file (the first path picked).
+    Renames(Receiver<Option<Vec<PathBuf>>>, Instant),
     Save(Receiver<Option<PathBuf>>, Instant, SaveTarget),
 }
 
@@ -176,6 +178,18 @@ impl Workbench {
                     self.open_paths(paths);
                 }
             }
+            Action::PickRenames => {
+                self.pending_dialog = Some(PendingDialog::Renames(
+                    self.dialogs.pick_csv_files(),
+                    Instant::now(),
+                ));
+            }
+            Action::Reload => {
+                if self.apply_load_fields() {
+                    self.session.reload();
+                    self.refresh();
+                }
+            }
             Action::LoadDemo => self.session.load_demo(),
             Action::ClearTrial => {
                 self.session.clear();
@@ -211,8 +225,40 @@ impl Workbench {
     /// Opens paths the same way the dialog's answer does.
     pub fn open_paths(&mut self, paths: Vec<PathBuf>) {
         self.session.profiles.clone_from(&self.settings.import_profiles);
+        if !self.apply_load_fields() {
+            return;
+        }
         self.session.open_files(paths);
         self.refresh();
+    }
+
+    /// Checks the side panel's date and rename file and hands them to the session for
+    /// the next load; a bad one is reported and nothing loads.
+    fn apply_load_fields(&mut self) -> bool {
+        let fields = &self.settings.load;
+        let date = match fields.date.trim() {
+            "" => None,
+            text => match crate::analysis::clock::parse_date_days(text) {
+                Ok(days) => Some(days),
+                Err(e) => {
+                    self.notify(format!("Date: {e}"), true);
+                    return false;
+                }
+            },
+        };
+        let renames = match fields.rename.trim() {
+            "" => None,
+            path => match crate::analysis::io::rename::Renames::from_path(std::path::Path::new(path)) {
+                Ok(renames) => Some(renames),
+                Err(e) => {
+                    self.notify(format!("Renames: {e}"), true);
+                    return false;
+                }
+            },
+        };
+        self.session.date = date;
+        self.session.renames = renames;
+        true
     }
 
     fn save_to(&mut self, target: SaveTarget, path: PathBuf) {
@@ -282,6 +328,19 @@ impl Workbench {
                     self.pending_dialog = Some(PendingDialog::Open(receiver, started));
                 }
             },
+            PendingDialog::Renames(receiver, started) => match receiver.try_recv() {
+                Ok(Some(paths)) => {
+                    if let Some(path) = paths.into_iter().next() {
+                        self.settings.load.rename = path.display().to_string();
+                        self.apply(&Action::Reload);
+                    }
+                }
+                Ok(None) if started.elapsed() < NO_DIALOG_WITHIN => self.notify(no_dialog, true),
+                Ok(None) | Err(std::sync::mpsc::TryRecvError::Disconnected) => {}
+                Err(std::sync::mpsc::TryRecvError::Empty) => {
+                    self.pending_dialog = Some(PendingDialog::Renames(receiver, started));
+                }
+            },
             PendingDialog::Save(receiver, started, target) => match receiver.try_recv() {
                 Ok(Some(path)) => self.save_to(target, path),
                 Ok(None) if started.elapsed() < NO_DIALOG_WITHIN => self.notify(no_dialog, true),
@@ -341,7 +400,7 @@ impl Workbench {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     ui.heading("Boresight");
-                    controls::files_ui(ui, &mut self.typed_paths, &mut actions);
+                    controls::files_ui(ui, &mut self.typed_paths, &mut self.settings.load, &mut actions);
                     if let Some(progress) = self.session.load_progress() {
                         ui.add(egui::ProgressBar::new(progress).text("loading…").animate(true));
                     }

@@ -182,17 +182,21 @@ impl TrackPoints {
             trial: std::sync::Arc::downgrade(corrected),
             parameter,
             unit,
+            // SPEC §12: a sensor's rows without this parameter are not drawn, and a
+            // sensor that never measures it has no series here.
             series: corrected
                 .series()
                 .iter()
                 .map(|s| {
-                    let points = s
+                    let points: Vec<[f64; 2]> = s
                         .samples
                         .iter()
                         .map(|m| [m.time_s, track_value(parameter, m, unit)])
+                        .filter(|p| !p[1].is_nan())
                         .collect();
                     (s.sensor.clone(), s.target.clone(), points)
                 })
+                .filter(|(_, _, points)| !points.is_empty())
                 .collect(),
         }
     }
@@ -830,8 +834,15 @@ pub fn plan_ui(ui: &mut egui::Ui, corrected: &CorrectedTrial, settings: &UiSetti
                     .samples
                     .iter()
                     .step_by(step)
+                    .filter(|s| !(s.range_m.is_nan() || s.azimuth_rad.is_nan()))
                     .map(|s| {
-                        let q = cartesian_from_polar(s.range_m, s.azimuth_rad, s.elevation_rad);
+                        // A 2-D radar's plot: its slant range as the ground range.
+                        let elevation = if s.elevation_rad.is_nan() {
+                            0.0
+                        } else {
+                            s.elevation_rad
+                        };
+                        let q = cartesian_from_polar(s.range_m, s.azimuth_rad, elevation);
                         [q[0] / 1000.0, q[2] / 1000.0]
                     })
                     .collect();

@@ -9,8 +9,9 @@ use super::job::{INLINE_MEASUREMENTS, Job};
 use crate::analysis::checks::trial_warnings;
 use crate::analysis::error_model::{SensorErrorModel, error_models};
 use crate::analysis::geodesy::GeographicPlan;
-use crate::analysis::io::TrialLoader;
 use crate::analysis::io::profile::ImportProfile;
+use crate::analysis::io::rename::Renames;
+use crate::analysis::io::{LoadOptions, TrialLoader};
 use crate::analysis::simulate::{Scenario, simulate};
 use crate::analysis::sweep::{Sweep, compute_sweep};
 use crate::analysis::{CorrectedTrial, LoadError, Report, Settings, WindowMode, correct_trial, reanalyze};
@@ -93,10 +94,14 @@ pub struct LoadProgress {
 pub fn load_sources(
     sources: &[Source],
     bytes_read: &Arc<AtomicU64>,
-    profiles: &[ImportProfile],
+    options: &LoadOptions,
 ) -> Result<CorrectedTrial, LoadError> {
     let mut loader = TrialLoader::with_progress(Arc::clone(bytes_read));
-    loader.use_profiles(profiles.to_vec());
+    loader.use_profiles(options.profiles.clone());
+    loader.set_date(options.date);
+    if let Some(renames) = &options.renames {
+        loader.use_renames(renames.clone());
+    }
     for source in sources {
         match source {
             Source::File(path) => loader.add_path(path)?,
@@ -162,6 +167,12 @@ pub struct Session {
     pub profiles: Vec<ImportProfile>,
     /// A file whose header fitted no kind in the last load, for the import dialog.
     pub unknown_header: Option<PathBuf>,
+    /// The date of times of day (ASTERIX, NMEA without a date) for every load.
+    pub date: Option<i64>,
+    /// Sensor and target renames for every load.
+    pub renames: Option<Renames>,
+    /// The files of the last load asked for, loaded or not, for [`Session::reload`].
+    last_sources: Vec<Source>,
     /// Keyed by whether it loads the demo.
     loading: Option<Job<bool, LoadOutcome>>,
     load_progress: Option<LoadProgress>,
@@ -197,7 +208,10 @@ impl Session {
 
     /// Replaces the trial with the demo trial.
     pub fn load_demo(&mut self) {
-        let simulation = simulate(Scenario::ShipTrial, DEMO_SEED);
+        // The ship trial with a 2-D radar and an intermittent laser: a newcomer sees
+        // partial sensors too.
+        let simulation = simulate(Scenario::ShipPartial, DEMO_SEED);
+        self.last_sources.clear();
         let sources = simulation
             .files
             .into_iter()
@@ -213,11 +227,27 @@ impl Session {
     pub fn clear(&mut self) {
         let waker = self.waker.take();
         let profiles = std::mem::take(&mut self.profiles);
+        let (date, renames) = (self.date, self.renames.take());
         *self = Session {
             profiles,
+            date,
+            renames,
             waker,
             ..Session::default()
         };
+    }
+
+    /// Loads the files of the last load asked for again (a failed one too), with the
+    /// date and renames now set; the demo when that was the last.
+    pub fn reload(&mut self) {
+        match &self.loaded {
+            Some(loaded) if loaded.is_demo && self.last_sources.is_empty() => self.load_demo(),
+            _ if !self.last_sources.is_empty() => {
+                let sources = self.last_sources.clone();
+                self.start_load(sources, false);
+            }
+            _ => {}
+        }
     }
 
     /// Adds files to the trial (replacing the demo). On failure the trial stays as it was.
@@ -232,6 +262,7 @@ impl Session {
                 sources.push(Source::File(path));
             }
         }
+        self.last_sources.clone_from(&sources);
         self.start_load(sources, false);
     }
 
@@ -242,12 +273,16 @@ impl Session {
             total: total_bytes,
         };
         let done = Arc::clone(&progress.done);
-        let profiles = self.profiles.clone();
+        let options = LoadOptions {
+            profiles: self.profiles.clone(),
+            date: self.date,
+            renames: self.renames.clone(),
+        };
         let job = Job::start(
             is_demo,
             total_bytes <= INLINE_LOAD_BYTES,
             self.waker.as_ref(),
-            move || load_sources(&sources, &done, &profiles).map(|c| LoadedParts::of(sources, c)),
+            move || load_sources(&sources, &done, &options).map(|c| LoadedParts::of(sources, c)),
         );
         self.loading = Some(job);
         self.load_progress = Some(progress);

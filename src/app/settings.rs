@@ -117,6 +117,15 @@ impl View {
     }
 }
 
+/// The side panel's load options as typed: the date of times of day and the rename
+/// file's path (checked when a load starts).
+#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct LoadFields {
+    pub date: String,
+    pub rename: String,
+}
+
 /// Persisted UI state (eframe storage).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -144,6 +153,8 @@ pub struct UiSettings {
     pub plan_view: PlanView,
     /// Import profiles made in the import dialog, tried on every file opened.
     pub import_profiles: Vec<crate::analysis::io::profile::ImportProfile>,
+    /// The date of times of day and the rename file, as typed.
+    pub load: LoadFields,
 }
 
 /// What the plan view shows.
@@ -176,6 +187,7 @@ impl Default for UiSettings {
             robust: false,
             plan_view: PlanView::AroundShip,
             import_profiles: Vec::new(),
+            load: LoadFields::default(),
         }
     }
 }
