@@ -77,6 +77,31 @@ fn results_agree_with_the_independent_numpy_implementation() {
     }
 }
 
+/// SPEC §12's residual export against `bench/peer/analyze.py --residuals`: the rows of
+/// the intermittent laser (`eo`) and the 2-D radar (`surv`), empty fields included.
+#[test]
+fn partial_sensor_residuals_agree_with_the_independent_numpy_implementation() {
+    let expected = include_str!("data/peer/ship-partial-seed1-L7-W40-residuals.csv");
+    let mut out = Vec::new();
+    boresight::analysis::io::export::write_residuals(&report(Scenario::ShipPartial, 1, 7, 40), &mut out)
+        .unwrap();
+    let ours = String::from_utf8(out).unwrap();
+    let mut lines = ours.lines();
+    let mut filtered = format!("{}\n", lines.next().unwrap());
+    for line in lines.filter(|l| {
+        let sensor = l.split(',').nth(2).unwrap();
+        sensor == "eo" || sensor == "surv"
+    }) {
+        filtered.push_str(line);
+        filtered.push('\n');
+    }
+    assert!(
+        filtered.contains(",surv,") && filtered.contains(",,"),
+        "empty fields are exported"
+    );
+    assert_tables_agree(&filtered, expected, "ship-partial seed 1 residuals");
+}
+
 /// Bias within 4 standard errors of the set value (sensor's and reference's SE
 /// combined), precision within 15 % of the set noise.
 fn check_recovery(scenario: Scenario, seed: u64) -> Vec<Verdict> {

@@ -92,3 +92,41 @@ fn error_model_terms_are_calibrated_on_the_ship_rates_scenario() {
         );
     }
 }
+
+/// SPEC §12: the partial sensors' calibrated intervals cover and their verdicts hold
+/// like the complete ones', per parameter; the 2-D radar's elevation has no figures.
+#[test]
+fn partial_sensors_are_calibrated_per_parameter() {
+    let progress = AtomicUsize::new(0);
+    let figures = validate(Scenario::ShipPartial, SEEDS, &Settings::default(), &progress).unwrap();
+    let measured: Vec<_> = figures
+        .parameters
+        .iter()
+        .filter(|p| !p.never_measured())
+        .collect();
+    let unmeasured: Vec<String> = figures
+        .parameters
+        .iter()
+        .filter(|p| p.never_measured())
+        .map(|p| format!("{} {}", p.sensor, p.parameter.name()))
+        .collect();
+    assert_eq!(unmeasured, ["surv elevation"]);
+    for p in &measured {
+        // Each (sensor, parameter) alone: 80 intervals.
+        let coverage = p.coverage.calibrated;
+        assert_eq!(coverage.cases, 2 * SEEDS, "{} {}", p.sensor, p.parameter.name());
+        assert!(
+            (coverage.fraction() - 0.95).abs() <= Z * binomial_se(0.95, coverage.cases),
+            "{} {} coverage {coverage:?}",
+            p.sensor,
+            p.parameter.name()
+        );
+        let false_biased = p.false_biased.calibrated;
+        assert!(
+            false_biased.fraction() <= 0.01 + Z * binomial_se(0.01, false_biased.cases),
+            "{} {} false biased {false_biased:?}",
+            p.sensor,
+            p.parameter.name()
+        );
+    }
+}

@@ -227,15 +227,22 @@ def covered(data, sensor, target, w):
     return m if len(m) else None
 
 
-def analyze(paths, reference=None, L=7, W=40):
+RESIDUAL_COLUMNS = "window,target,sensor,time_s,range_residual_m,azimuth_residual_deg,elevation_residual_deg".split(",")
+
+
+def analyze(paths, reference=None, L=7, W=40, residuals=None):
+    """The results rows; with a list `residuals`, the SPEC §7 residual rows go into it
+    (NaN where a row did not measure, SPEC §12)."""
     tracks, mounts, att = load(paths)
     data = correct(tracks, mounts, att)
     reference, order = sensors_in_order(data, reference)
     pooled = {s: [[], [], []] for s in order}
     targets = sorted({t for s, t in data if s == reference}, key=lambda t: t.encode())
+    number = 0
     for target in targets:
         ref = data[(reference, target)]
         for a, b in windows_for(ref[:, 0], W, L):
+            number += 1
             w = ref[a : b + 1]
             fr, fa, fe = fit(w[:, 0], w[:, 1], L), fit(w[:, 0], unwrap(w[:, 2]), L), fit(w[:, 0], w[:, 3], L)
             for s in order:
@@ -250,6 +257,12 @@ def analyze(paths, reference=None, L=7, W=40):
                 dz = dz - 2 * math.pi * np.round(dz / (2 * math.pi))
                 pooled[s][1].extend(np.degrees(dz))
                 pooled[s][2].extend(np.degrees(m[:, 3] - fe(t)))
+                if residuals is not None:
+                    for k in range(len(t)):
+                        residuals.append({"window": number, "target": target, "sensor": s, "time_s": t[k],
+                                          "range_residual_m": m[k, 1] - fr(t)[k],
+                                          "azimuth_residual_deg": float(np.degrees(dz[k])),
+                                          "elevation_residual_deg": float(np.degrees(m[k, 3] - fe(t)[k]))})
     rows = []
     refres = [np.array(v) for v in pooled[reference]]
     for s in order:
@@ -267,7 +280,7 @@ def analyze(paths, reference=None, L=7, W=40):
 
 
 def fmt(v):
-    if v is None:
+    if v is None or (isinstance(v, float) and math.isnan(v)):
         return ""
     if isinstance(v, (bool, np.bool_)):
         return "true" if v else "false"
@@ -300,5 +313,10 @@ def write_table(columns, rows):
 
 
 if __name__ == "__main__":
-    args = parse_args(__doc__)
-    write_table(COLUMNS, analyze(args.files, args.reference, args.order, args.window))
+    args = parse_args(__doc__, [("--residuals", "write the residual export (not the results table)")])
+    residuals = [] if args.residuals else None
+    rows = analyze(args.files, args.reference, args.order, args.window, residuals)
+    if args.residuals:
+        write_table(RESIDUAL_COLUMNS, residuals)
+    else:
+        write_table(COLUMNS, rows)

@@ -122,18 +122,27 @@ pub fn files_ui(
         let label = ui.label("Date");
         ui.add(
             egui::TextEdit::singleline(&mut load.date)
-                .hint_text("YYYY-MM-DD")
-                .desired_width(80.0),
+                .hint_text("YYYY-MM-DD (UTC)")
+                .desired_width(120.0),
         )
         .labelled_by(label.id)
         .on_hover_text(
             "The UTC date of times of day: ASTERIX recordings need it, and NMEA logs without ZDA or RMC",
         );
+        if ui
+            .button("Reload")
+            .on_hover_text("Load the files again with this date and these renames")
+            .clicked()
+        {
+            actions.push(Action::Reload);
+        }
+    });
+    ui.horizontal(|ui| {
         let label = ui.label("Renames");
         ui.add(
             egui::TextEdit::singleline(&mut load.rename)
-                .hint_text("rename CSV")
-                .desired_width(90.0),
+                .hint_text("sensor,target,as_sensor,as_target CSV")
+                .desired_width(150.0),
         )
         .labelled_by(label.id)
         .on_hover_text(
@@ -141,17 +150,10 @@ pub fn files_ui(
         );
         if ui
             .button("Rename…")
-            .on_hover_text("Pick the rename CSV")
+            .on_hover_text("Pick the rename CSV (then the files load again)")
             .clicked()
         {
             actions.push(Action::PickRenames);
-        }
-        if ui
-            .button("Reload")
-            .on_hover_text("Load the files again with this date and these renames")
-            .clicked()
-        {
-            actions.push(Action::Reload);
         }
     });
     ui.horizontal_wrapped(|ui| {

@@ -4,9 +4,9 @@
 
 use super::palette::{BIASED, UNBIASED, UNDETERMINED};
 use super::settings::AngleUnit;
+use crate::analysis::Report;
 use crate::analysis::settings::SWEEP_ORDERS;
 use crate::analysis::sweep::Sweep;
-use crate::analysis::{Parameter, Report};
 
 /// One row of pass/fail per order, with the reasons on hover.
 fn validity_row(ui: &mut egui::Ui, sweep: &Sweep, label: &str, of: impl Fn(&Report) -> (bool, String)) {
@@ -97,7 +97,8 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) {
             }
             ui.end_row();
             for sensor in &first.sensors {
-                for p in Parameter::ALL {
+                // SPEC §12: a parameter the sensor never measured has no row.
+                for p in sensor.parameters() {
                     ui.label(&sensor.sensor);
                     let unit_label = unit.unit_of(p);
                     ui.label(format!("{} ({unit_label})", p.name()));
