@@ -96,6 +96,29 @@ fn a_linux_cooked_capture_reads_like_an_ethernet_one() {
     assert_eq!(without_offsets(&decoded), plots.to_vec());
 }
 
+/// A capture holds other traffic too: datagrams to ports that never carry whole data
+/// blocks are counted and left alone, while damage on the ASTERIX port is an error.
+#[test]
+fn other_udp_traffic_in_a_capture_is_counted_not_decoded() {
+    let plots = [plot(7, 128, 100, 200), plot(8, 256, 300, 400)];
+    let block = encode::block(CAT048, &plots.map(|p| encode::record(&p, Extras::default())));
+    // A DNS answer whose first bytes happen to read as a block that fits.
+    let dns = vec![0x30, 0x00, 0x08, 0x81, 0x80, 0x00, 0x01, 0x00, 0x01, 0x00, 0x00];
+    let capture = encode::pcap_to_ports(&[(53, dns.clone()), (8600, block.clone()), (53, dns)]);
+    let (decoded, counts) = read_plots("c.pcap", &capture).unwrap();
+    assert_eq!(without_offsets(&decoded), plots.to_vec());
+    assert_eq!(counts.other_packets, 2);
+    assert!(
+        counts.to_string().contains("2 packets without ASTERIX"),
+        "{counts}"
+    );
+    let mut damaged = block.clone();
+    damaged.truncate(block.len() - 3);
+    let capture = encode::pcap_to_ports(&[(8600, block), (8600, damaged)]);
+    let error = read_plots("c.pcap", &capture).unwrap_err().to_string();
+    assert!(error.starts_with("c.pcap:@") && error.contains("LEN"), "{error}");
+}
+
 #[test]
 fn times_are_exact_and_the_date_moves_on_after_midnight() {
     // 23:59:59.5, then 00:00:00.0078125 of the next day.

@@ -124,10 +124,17 @@ pub fn cat034_north_marker(sac: u8, sic: u8, time_of_day: u32) -> Vec<u8> {
     block(34, &[vec![0xE0, sac, sic, 0x01, tod[1], tod[2], tod[3]]])
 }
 
-/// A classic little-endian pcap capture (Ethernet) of UDP datagrams, one per payload,
-/// every third behind an 802.1Q tag.
+/// A classic little-endian pcap capture (Ethernet) of UDP datagrams to port 8600, one
+/// per payload, every third behind an 802.1Q tag.
 #[must_use]
 pub fn pcap(payloads: &[Vec<u8>]) -> Vec<u8> {
+    let to_port: Vec<(u16, Vec<u8>)> = payloads.iter().map(|p| (8600, p.clone())).collect();
+    pcap_to_ports(&to_port)
+}
+
+/// [`pcap`] with each datagram's destination port.
+#[must_use]
+pub fn pcap_to_ports(payloads: &[(u16, Vec<u8>)]) -> Vec<u8> {
     let mut out = Vec::new();
     out.extend(0xA1B2_C3D4u32.to_le_bytes());
     out.extend(2u16.to_le_bytes());
@@ -135,7 +142,7 @@ pub fn pcap(payloads: &[Vec<u8>]) -> Vec<u8> {
     out.extend([0u8; 8]);
     out.extend(65_535u32.to_le_bytes());
     out.extend(1u32.to_le_bytes());
-    for (i, payload) in payloads.iter().enumerate() {
+    for (i, (port, payload)) in payloads.iter().enumerate() {
         let mut frame = vec![
             0x01, 0x00, 0x5E, 0x00, 0x00, 0x01, 0x02, 0x00, 0x00, 0x00, 0x00, 0x01,
         ];
@@ -150,7 +157,7 @@ pub fn pcap(payloads: &[Vec<u8>]) -> Vec<u8> {
         frame.extend([0x00, 0x00, 0x40, 0x00, 0x40, 17, 0x00, 0x00]);
         frame.extend([10, 0, 0, 1, 239, 0, 0, 1]);
         frame.extend(8600u16.to_be_bytes());
-        frame.extend(8600u16.to_be_bytes());
+        frame.extend(port.to_be_bytes());
         frame.extend(udp_len.to_be_bytes());
         frame.extend([0x00, 0x00]);
         frame.extend(payload);

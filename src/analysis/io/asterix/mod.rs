@@ -210,8 +210,16 @@ pub fn read_plots(file: &str, bytes: &[u8]) -> Result<(Vec<Plot>, FileCounts), L
     let payloads: Vec<(u64, &[u8])> = match recognise_named(file, bytes) {
         Some(Container::Pcap) => {
             let capture = pcap::udp_payloads(bytes).map_err(|e| at_byte(file, e.offset, e.message))?;
-            counts.other_packets = capture.other_packets;
-            capture.udp
+            let (asterix, other) = asterix_datagrams(&capture.udp);
+            if asterix.is_empty() && !capture.udp.is_empty() {
+                return Err(at_byte(
+                    file,
+                    capture.udp[0].offset,
+                    "no UDP datagram of the capture holds whole ASTERIX data blocks",
+                ));
+            }
+            counts.other_packets = capture.other_packets + other;
+            asterix
         }
         _ => vec![(0, bytes)],
     };
@@ -252,6 +260,37 @@ pub fn read_plots(file: &str, bytes: &[u8]) -> Result<(Vec<Plot>, FileCounts), L
         }
     }
     Ok((plots, counts))
+}
+
+/// The datagrams sent to ports that carry ASTERIX: a port does when one of its
+/// datagrams is whole data blocks, chained exactly to its end. A capture also holds
+/// other traffic (DNS, NTP, …), which is counted, not decoded; a damaged datagram on an
+/// ASTERIX port is still decoded, so its damage is reported. Returns them and how many
+/// others there were.
+fn asterix_datagrams<'a>(datagrams: &[pcap::Datagram<'a>]) -> (Vec<(u64, &'a [u8])>, usize) {
+    let chains = |payload: &[u8]| {
+        let mut at = 0;
+        while at + 3 <= payload.len() {
+            let len = usize::from(u16::from_be_bytes([payload[at + 1], payload[at + 2]]));
+            if payload[at] == 0 || len < 3 {
+                return false;
+            }
+            at += len;
+        }
+        at == payload.len() && !payload.is_empty()
+    };
+    let ports: std::collections::BTreeSet<u16> = datagrams
+        .iter()
+        .filter(|d| chains(d.payload))
+        .map(|d| d.destination_port)
+        .collect();
+    let (asterix, other): (Vec<&pcap::Datagram<'a>>, Vec<&pcap::Datagram<'a>>) = datagrams
+        .iter()
+        .partition(|d| ports.contains(&d.destination_port));
+    (
+        asterix.into_iter().map(|d| (d.offset, d.payload)).collect(),
+        other.len(),
+    )
 }
 
 fn read_block(

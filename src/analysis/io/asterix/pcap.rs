@@ -28,11 +28,19 @@ fn byte_order(bytes: &[u8]) -> Option<bool> {
     }
 }
 
+/// One UDP datagram of a capture.
+#[derive(Debug, Clone, Copy)]
+pub struct Datagram<'a> {
+    /// The payload's byte offset in the file.
+    pub offset: u64,
+    pub destination_port: u16,
+    pub payload: &'a [u8],
+}
+
 /// A capture's UDP payloads, and how many packets carried something else.
 #[derive(Debug, Default)]
 pub struct Payloads<'a> {
-    /// (offset of the payload in the file, payload).
-    pub udp: Vec<(u64, &'a [u8])>,
+    pub udp: Vec<Datagram<'a>>,
     /// Packets that are not IPv4/UDP, or are IP fragments, skipped.
     pub other_packets: usize,
 }
@@ -89,9 +97,13 @@ pub fn udp_payloads(bytes: &[u8]) -> Result<Payloads<'_>, CaptureError> {
             ));
         };
         match ipv4_of(packet, link).and_then(|ip| udp_of(ip.1)) {
-            Some(payload) => {
+            Some((destination_port, payload)) => {
                 let offset = payload.as_ptr() as usize - bytes.as_ptr() as usize;
-                out.udp.push((offset as u64, payload));
+                out.udp.push(Datagram {
+                    offset: offset as u64,
+                    destination_port,
+                    payload,
+                });
             }
             None => out.other_packets += 1,
         }
@@ -138,11 +150,11 @@ fn ipv4_of(frame: &[u8], link: u32) -> Option<(usize, &[u8])> {
     Some((header, &ip[header..total]))
 }
 
-/// The payload of a UDP datagram (as far as it was captured).
-fn udp_of(udp: &[u8]) -> Option<&[u8]> {
+/// The destination port and payload of a UDP datagram (as far as it was captured).
+fn udp_of(udp: &[u8]) -> Option<(u16, &[u8])> {
     let length = usize::from(be16(udp, 4)?);
     if length < 8 {
         return None;
     }
-    udp.get(8..length.min(udp.len()))
+    Some((be16(udp, 2)?, udp.get(8..length.min(udp.len()))?))
 }
