@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The SPEC.md §1-§7 analysis the way a competent engineer would write it with pandas,
-numpy and scipy: vectorised loading and position correction, one least-squares fit
-per window. Used as the performance peer (`boresight bench` is the Rust side); its
+numpy and scipy: vectorised loading and position correction, all windows of one length
+fitted by one batched Cholesky solve, residuals evaluated for all measurements at once. Used as the performance peer (`boresight bench` is the Rust side); its
 results table matches `analyze.py` and Boresight on the simulated trials.
 Only valid input is handled. Statistics and table format come from analyze.py.
 
@@ -96,6 +96,30 @@ def tiles(times, W, L):
     return out
 
 
+def fit_windows(windows, L):
+    """SPEC §4 for every window at once: one batched Cholesky solve per window length.
+    `windows` is a list of (k_i, 4) arrays of reference rows (time, r, az, el); returns
+    the coefficients (n, L+1, 3), the centres and the half-spans."""
+    n = len(windows)
+    coeffs = np.empty((n, L + 1, 3))
+    centres, halves = np.empty(n), np.empty(n)
+    lengths = np.array([len(w) for w in windows])
+    powers = np.arange(L + 1)
+    for m in np.unique(lengths):
+        idx = np.nonzero(lengths == m)[0]
+        T = np.stack([windows[i] for i in idx])  # (k, m, 4)
+        t0, t1 = T[:, 0, 0], T[:, -1, 0]
+        tc, h = (t0 + t1) / 2, (t1 - t0) / 2
+        A = ((T[:, :, 0] - tc[:, None]) / h[:, None])[:, :, None] ** powers  # (k, m, L+1)
+        At = A.transpose(0, 2, 1)
+        Y = np.stack([T[:, :, 1], np.unwrap(T[:, :, 2], axis=1), T[:, :, 3]], axis=2)
+        G = np.linalg.cholesky(At @ A)
+        Z = np.linalg.solve(G, At @ Y)
+        coeffs[idx] = np.linalg.solve(G.transpose(0, 2, 1), Z)
+        centres[idx], halves[idx] = tc, h
+    return coeffs, centres, halves
+
+
 def analyze(paths, reference=None, L=7, W=40):
     tracks, mounts, att = load(paths)
     tracks = correct(tracks, mounts, att)
@@ -105,30 +129,56 @@ def analyze(paths, reference=None, L=7, W=40):
         best = counts.max()
         reference = min((s for s in sensors if counts[s] == best), key=lambda s: s.encode())
     order = [reference] + [s for s in sensors if s != reference]
-    series = {key: g[["time_s", "r", "az", "el"]].to_numpy() for key, g in tracks.groupby(["sensor", "target"], sort=False)}
-    pooled = {s: [[], [], []] for s in order}
-    for target in sorted({t for s, t in series if s == reference}, key=lambda t: t.encode()):
-        ref = series[(reference, target)]
-        others = [(s, series[(s, target)]) for s in order if (s, target) in series]
+    # The rows are sorted by (sensor, target, time): each series is a slice, found from
+    # integer codes without per-group copies.
+    sensor_codes, sensor_names = pd.factorize(tracks["sensor"])
+    target_codes, target_names = pd.factorize(tracks["target"])
+    key = sensor_codes.astype(np.int64) * len(target_names) + target_codes
+    cuts = np.concatenate([[0], np.flatnonzero(np.diff(key)) + 1, [len(key)]])
+    values = tracks[["time_s", "r", "az", "el"]].to_numpy()
+    bounds = {
+        (sensor_names[sensor_codes[a]], target_names[target_codes[a]]): (a, b) for a, b in zip(cuts[:-1], cuts[1:])
+    }
+
+    def series(s, t):
+        lo_hi = bounds.get((s, t))
+        return None if lo_hi is None else values[lo_hi[0] : lo_hi[1]]
+
+    targets = sorted({t for s, t in bounds if s == reference}, key=lambda t: t.encode())
+    windows, spans = [], {}
+    for target in targets:
+        ref = series(reference, target)
+        first_window = len(windows)
         for a, b in tiles(ref[:, 0], W, L):
-            w = ref[a : b + 1]
-            t0, t1 = w[0, 0], w[-1, 0]
-            tc, h = (t0 + t1) / 2, (t1 - t0) / 2
-            A = np.vander((w[:, 0] - tc) / h, L + 1, increasing=True)
-            G = np.linalg.cholesky(A.T @ A)
-            az = np.unwrap(w[:, 2])
-            Y = np.stack([w[:, 1], az, w[:, 3]], axis=1)
-            C = np.linalg.solve(G.T, np.linalg.solve(G, A.T @ Y))
-            for s, m in others:
-                lo, hi = np.searchsorted(m[:, 0], [t0, t1], side="left")[0], np.searchsorted(m[:, 0], t1, side="right")
-                if hi <= lo:
-                    continue
-                c = m[lo:hi]
-                fit = np.vander((c[:, 0] - tc) / h, L + 1, increasing=True) @ C
-                dz = c[:, 2] - fit[:, 1]
-                pooled[s][0].append(c[:, 1] - fit[:, 0])
-                pooled[s][1].append(np.degrees(dz - TAU * np.round(dz / TAU)))
-                pooled[s][2].append(np.degrees(c[:, 3] - fit[:, 2]))
+            windows.append(ref[a : b + 1])
+        spans[target] = (first_window, len(windows))
+    coeffs, centres, halves = fit_windows(windows, L)
+    starts = np.array([w[0, 0] for w in windows])
+    ends = np.array([w[-1, 0] for w in windows])
+    powers = np.arange(L + 1)
+    pooled = {s: [[], [], []] for s in order}
+    for target in targets:
+        lo_w, hi_w = spans[target]
+        if hi_w == lo_w:
+            continue
+        for s in order:
+            m = series(s, target)
+            if m is None:
+                continue
+            t = m[:, 0]
+            j = np.searchsorted(starts[lo_w:hi_w], t, side="right") - 1
+            covered = j >= 0
+            j = np.where(covered, j, 0) + lo_w
+            covered &= t <= ends[j]
+            c, j = m[covered], j[covered]
+            if len(c) == 0:
+                continue
+            basis = ((c[:, 0] - centres[j]) / halves[j])[:, None] ** powers
+            fit = np.einsum("nl,nlk->nk", basis, coeffs[j])
+            dz = c[:, 2] - fit[:, 1]
+            pooled[s][0].append(c[:, 1] - fit[:, 0])
+            pooled[s][1].append(np.degrees(dz - TAU * np.round(dz / TAU)))
+            pooled[s][2].append(np.degrees(c[:, 3] - fit[:, 2]))
     rows = []
     refres = [np.concatenate(p) for p in pooled[reference]]
     for s in order:
