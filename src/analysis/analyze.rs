@@ -85,7 +85,7 @@ pub fn reanalyze(
         },
     );
     // Other sensors, none of them compared: there is no result, only the reference's fit.
-    if corrected.trial.sensors().len() > 1 && report.sensors.len() <= 1 {
+    if corrected.sensors().len() > 1 && report.sensors.len() <= 1 {
         return Err(AnalysisError::NothingCompared {
             why: coverage_warning(&corrected.trial, &report).unwrap_or_default(),
         });

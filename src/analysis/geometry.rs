@@ -105,6 +105,36 @@ pub struct Attitude {
 /// arc); outside the series' span the nearest sample. Returns `(attitude, outside)`.
 #[must_use]
 pub fn attitude_at(series: &[AttitudeSample], time_s: f64) -> (Attitude, bool) {
+    let upper = series.partition_point(|s| s.time_s <= time_s);
+    attitude_below(series, upper, time_s)
+}
+
+/// [`attitude_at`] for times that mostly come in order (a series' measurements): the
+/// search starts where the last one ended, so a day's recording is not a binary search
+/// per measurement. The same attitude, to the bit.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct AttitudeCursor {
+    upper: usize,
+}
+
+impl AttitudeCursor {
+    #[must_use]
+    pub fn at(&mut self, series: &[AttitudeSample], time_s: f64) -> (Attitude, bool) {
+        let moved_back =
+            self.upper > series.len() || (self.upper > 0 && series[self.upper - 1].time_s > time_s);
+        if moved_back {
+            self.upper = series.partition_point(|s| s.time_s <= time_s);
+        } else {
+            while self.upper < series.len() && series[self.upper].time_s <= time_s {
+                self.upper += 1;
+            }
+        }
+        attitude_below(series, self.upper, time_s)
+    }
+}
+
+/// The attitude at `time_s`, `upper` being the number of samples at or before it.
+fn attitude_below(series: &[AttitudeSample], upper: usize, time_s: f64) -> (Attitude, bool) {
     let from_sample = |s: &AttitudeSample| Attitude {
         heading_rad: s.heading_deg.to_radians(),
         pitch_rad: s.pitch_deg.to_radians(),
@@ -126,7 +156,6 @@ pub fn attitude_at(series: &[AttitudeSample], time_s: f64) -> (Attitude, bool) {
     if time_s > last.time_s {
         return (from_sample(last), true);
     }
-    let upper = series.partition_point(|s| s.time_s <= time_s);
     if upper >= series.len() {
         return (from_sample(last), false);
     }
@@ -168,6 +197,9 @@ pub struct CorrectedTrial {
     pub outside_attitude: usize,
     /// Some measurement carries a range rate (SPEC §10.1).
     pub has_range_rates: bool,
+    /// The trial's sensor names in byte-wise order, computed once: every window needs
+    /// them, and a day's recording has thousands of series to gather them from.
+    sensor_names: Vec<String>,
 }
 
 impl CorrectedTrial {
@@ -183,13 +215,21 @@ impl CorrectedTrial {
         self.trial.series.iter().map(|s| s.samples.len()).sum()
     }
 
-    /// The corrected series of one sensor and target.
+    /// The corrected series of one sensor and target: a binary search, as the series
+    /// are sorted by (sensor, target).
     #[must_use]
     pub fn series_of(&self, sensor: &str, target: &str) -> Option<&Series> {
-        self.trial
-            .series
-            .iter()
-            .find(|s| s.sensor == sensor && s.target == target)
+        let series = &self.trial.series;
+        series
+            .binary_search_by(|s| (s.sensor.as_str(), s.target.as_str()).cmp(&(sensor, target)))
+            .ok()
+            .map(|i| &series[i])
+    }
+
+    /// Sensor names in byte-wise order.
+    #[must_use]
+    pub fn sensors(&self) -> Vec<&str> {
+        self.sensor_names.iter().map(String::as_str).collect()
     }
 }
 
@@ -208,8 +248,9 @@ pub fn correct_trial(mut trial: Trial) -> CorrectedTrial {
                 return 0;
             };
             let mut outside_count = 0;
+            let mut cursor = AttitudeCursor::default();
             for sample in &mut series.samples {
-                let (at, outside) = attitude_at(attitude, sample.time_s);
+                let (at, outside) = cursor.at(attitude, sample.time_s);
                 outside_count += usize::from(outside);
                 // SPEC §12: an incomplete row needs a window's prediction to be
                 // corrected, so it stays as measured until a window covers it.
@@ -224,10 +265,12 @@ pub fn correct_trial(mut trial: Trial) -> CorrectedTrial {
         .series
         .iter()
         .any(|s| s.samples.iter().any(|m| m.range_rate_mps.is_some()));
+    let sensor_names = trial.sensors().into_iter().map(str::to_owned).collect();
     CorrectedTrial {
         trial,
         outside_attitude,
         has_range_rates,
+        sensor_names,
     }
 }
 
@@ -370,6 +413,11 @@ mod tests {
         assert!(mid.roll_rad.abs() < 1e-15);
         let (before, outside) = attitude_at(&series, -5.0);
         assert!(outside);
+        // The cursor gives the same attitudes, in order and out of order.
+        let mut cursor = AttitudeCursor::default();
+        for t in [-1.0, 0.0, 0.5, 1.0, 2.0, 3.0, 0.25, 1.5, -2.0, 1.75] {
+            assert_eq!(cursor.at(&series, t), attitude_at(&series, t), "t = {t}");
+        }
         assert!((before.heading_rad - 350f64.to_radians()).abs() < 1e-15);
         let (_, at_end) = attitude_at(&series, 2.0);
         assert!(!at_end, "the last sample's own time is inside the span");

@@ -167,7 +167,7 @@ impl Report {
             reference_missing_rates,
             robust,
         } = analysed;
-        let all_sensors = corrected.trial.sensors();
+        let all_sensors = corrected.sensors();
         let names = reference_first(&reference, &all_sensors);
         let all_windows: Vec<&WindowAnalysis> = windows.iter().collect();
         let (pooled, uncovered) = pool_by_sensor(&all_windows, &names);

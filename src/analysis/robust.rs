@@ -173,7 +173,7 @@ pub fn robust_windows(
         })
         .collect::<Result<_, _>>()?;
     summary.excluded.push((reference.to_owned(), reference_excluded));
-    let sensors = corrected.trial.sensors();
+    let sensors = corrected.sensors();
     for sensor in sensors.into_iter().filter(|s| *s != reference) {
         let sets = windows.iter().filter_map(|w| w.residuals_of(sensor));
         let rules = outlier_rules(sets);

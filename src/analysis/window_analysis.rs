@@ -100,7 +100,7 @@ pub fn analyze_window_keeping(
     };
     let scale = TimeScale::of_window(window.t_start, window.t_end);
     let fit = WindowFit::from_points(&points, scale, order).ok_or_else(fit_failed)?;
-    let sensors = corrected.trial.sensors();
+    let sensors = corrected.sensors();
     let mut residuals: Vec<SensorResiduals> = reference_first(reference, &sensors)
         .into_iter()
         .filter_map(|sensor| corrected.series_of(sensor, &window.target))

@@ -37,11 +37,39 @@ pub use header::ACCEPTED_COLUMNS;
 #[derive(Debug, Clone, Copy)]
 struct Origin {
     file: usize,
-    line: u64,
-    column: usize,
+    place: Place,
     utc_ns: i64,
+}
+
+/// Where in its file a row is: 32 bytes an `Origin` with it, held for every row while
+/// a trial loads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Place {
+    /// A text file's line and 1-based column.
+    Text { line: u64, column: u32 },
     /// The byte offset of a record in a binary file (SPEC §13), which has no lines.
-    byte: Option<u64>,
+    Byte(u64),
+}
+
+impl Origin {
+    fn text(file: usize, line: u64, column: usize, utc_ns: i64) -> Self {
+        Origin {
+            file,
+            place: Place::Text {
+                line,
+                column: u32::try_from(column).unwrap_or(u32::MAX),
+            },
+            utc_ns,
+        }
+    }
+
+    fn byte(file: usize, offset: u64, utc_ns: i64) -> Self {
+        Origin {
+            file,
+            place: Place::Byte(offset),
+            utc_ns,
+        }
+    }
 }
 
 /// How one loaded file gives its times, for the all-or-none rule and the epoch.
@@ -91,7 +119,12 @@ pub struct TrialLoader {
     asterix_counts: Vec<asterix::FileCounts>,
     /// Sensor and target names changed on load.
     renames: Option<Renames>,
+    /// The rows of the (sensor, target) being read, until another's row comes.
+    current_run: Option<(SeriesKey, Vec<(Sample, Origin)>)>,
 }
+
+/// (sensor, target).
+type SeriesKey = (String, String);
 
 /// Loads and merges the files at `paths`.
 ///
@@ -258,13 +291,7 @@ impl TrialLoader {
         }
         let file = self.files.len();
         for row in rows {
-            let origin = Origin {
-                file,
-                line: 0,
-                column: 0,
-                utc_ns: row.utc_ns,
-                byte: Some(row.offset),
-            };
+            let origin = Origin::byte(file, row.offset, row.utc_ns);
             let sample = Sample {
                 time_s: 0.0,
                 range_m: row.range_m,
@@ -304,13 +331,7 @@ impl TrialLoader {
             ));
         }
         let file = self.files.len();
-        let origin = |line: u64, utc_ns: i64| Origin {
-            file,
-            line,
-            column: 1,
-            utc_ns,
-            byte: None,
-        };
+        let origin = |line: u64, utc_ns: i64| Origin::text(file, line, 1, utc_ns);
         for (utc_ns, [heading_deg, pitch_deg, roll_deg], line) in log.attitude {
             let sample = AttitudeSample {
                 time_s: 0.0,
@@ -553,6 +574,7 @@ impl TrialLoader {
                 FileKind::Ownship(cols) => self.add_ownship_row(&reader, cols, file_index)?,
             }
         }
+        self.end_run();
         Ok(data_rows)
     }
 
@@ -597,12 +619,12 @@ impl TrialLoader {
         file: usize,
     ) -> Result<(), LoadError> {
         let sensor = match cols.sensor {
-            Some(i) => reader.text(i)?.to_owned(),
-            None => stem.to_owned(),
+            Some(i) => reader.text(i)?,
+            None => stem,
         };
         let target = match cols.target {
-            Some(i) => reader.text(i)?.to_owned(),
-            None => "1".to_owned(),
+            Some(i) => reader.text(i)?,
+            None => "1",
         };
         let (time_s, utc_ns) = Self::time_of(reader, cols.time)?;
         // SPEC §12: an absent column or an empty field is "not measured" (NaN).
@@ -658,24 +680,31 @@ impl TrialLoader {
             Some(i) => reader.optional_number(i)?,
             None => None,
         };
-        let origin = Origin {
-            file,
-            line: reader.row.line,
-            column: cols.time.index + 1,
-            utc_ns,
-            byte: None,
+        let origin = Origin::text(file, reader.row.line, cols.time.index + 1, utc_ns);
+        let sample = Sample {
+            time_s,
+            range_m,
+            azimuth_rad,
+            elevation_rad,
+            range_rate_mps,
         };
-        self.series.entry((sensor, target)).or_default().push((
-            Sample {
-                time_s,
-                range_m,
-                azimuth_rad,
-                elevation_rad,
-                range_rate_mps,
-            },
-            origin,
-        ));
+        // Rows come in runs of one (sensor, target): the run being read is kept apart,
+        // so a row costs no key allocation and no map search.
+        match &mut self.current_run {
+            Some(((s, t), samples)) if s == sensor && t == target => samples.push((sample, origin)),
+            _ => {
+                self.end_run();
+                self.current_run = Some(((sensor.to_owned(), target.to_owned()), vec![(sample, origin)]));
+            }
+        }
         Ok(())
+    }
+
+    /// Moves the run of rows being read into the series.
+    fn end_run(&mut self) {
+        if let Some((key, mut samples)) = self.current_run.take() {
+            self.series.entry(key).or_default().append(&mut samples);
+        }
     }
 
     fn add_sensor_row(
@@ -690,18 +719,12 @@ impl TrialLoader {
             reader.number(cols.y)?,
             reader.number(cols.z)?,
         ];
-        let origin = Origin {
-            file,
-            line: reader.row.line,
-            column: cols.sensor + 1,
-            utc_ns: 0,
-            byte: None,
-        };
+        let origin = Origin::text(file, reader.row.line, cols.sensor + 1, 0);
         if let Some((_, first)) = self.mounts.get(&sensor) {
             return Err(LoadError::at(
                 reader.file,
-                origin.line,
-                origin.column,
+                reader.row.line,
+                cols.sensor + 1,
                 format!(
                     "sensor `{sensor}` is given twice in sensors files (first at {})",
                     describe(&self.files, *first, reader.file)
@@ -733,13 +756,7 @@ impl TrialLoader {
             pitch_deg: degrees(cols.pitch)?,
             roll_deg: degrees(cols.roll)?,
         };
-        let origin = Origin {
-            file,
-            line: reader.row.line,
-            column: cols.time.index + 1,
-            utc_ns,
-            byte: None,
-        };
+        let origin = Origin::text(file, reader.row.line, cols.time.index + 1, utc_ns);
         self.attitude.push((sample, origin));
         Ok(())
     }
@@ -781,13 +798,7 @@ impl TrialLoader {
         };
         let (time_s, utc_ns) = Self::time_of(reader, cols.time)?;
         let position = Self::position_of(reader, cols)?;
-        let origin = Origin {
-            file,
-            line: reader.row.line,
-            column: cols.time.index + 1,
-            utc_ns,
-            byte: None,
-        };
+        let origin = Origin::text(file, reader.row.line, cols.time.index + 1, utc_ns);
         self.truth.push((
             TruthRow {
                 sensor,
@@ -808,13 +819,7 @@ impl TrialLoader {
     ) -> Result<(), LoadError> {
         let (time_s, utc_ns) = Self::time_of(reader, cols.time)?;
         let position = Self::position_of(reader, cols)?;
-        let origin = Origin {
-            file,
-            line: reader.row.line,
-            column: cols.time.index + 1,
-            utc_ns,
-            byte: None,
-        };
+        let origin = Origin::text(file, reader.row.line, cols.time.index + 1, utc_ns);
         self.ownship.push((OwnshipSample { time_s, position }, origin));
         Ok(())
     }
@@ -844,7 +849,9 @@ impl TrialLoader {
             asterix_clock: _,
             asterix_counts,
             renames,
+            current_run,
         } = self;
+        debug_assert!(current_run.is_none(), "every read ends its run");
         if let Some(renames) = &renames {
             rename_all(renames, &mut raw_series, &mut truth, &mut notes);
         }
@@ -872,17 +879,7 @@ impl TrialLoader {
                 on_clock(&mut sample.time_s, origin);
             }
         }
-        let error_at = |origin: Origin, message: String| {
-            let file = files.get(origin.file).map_or("?", String::as_str);
-            match origin.byte {
-                Some(offset) => LoadError::AtByte {
-                    file: file.to_owned(),
-                    offset,
-                    message,
-                },
-                None => LoadError::at(file, origin.line, origin.column, message),
-            }
-        };
+        let error_at = |origin: Origin, message: String| error_at(&files, origin, message);
         let duplicate = |first: Origin, second: Origin, what: String| {
             error_at(
                 second,
@@ -916,13 +913,7 @@ impl TrialLoader {
         if let Some((file, line, column)) = first_truth_file {
             if ownship.is_empty() {
                 return Err(error_at(
-                    Origin {
-                        file,
-                        line,
-                        column,
-                        utc_ns: 0,
-                        byte: None,
-                    },
+                    Origin::text(file, line, column, 0),
                     "truth positions need the ship's own position: load an ownship file".into(),
                 ));
             }
@@ -1047,7 +1038,7 @@ fn coverage_of(
             for (missing, p) in coverage.missing.iter_mut().zip(Parameter::ALL) {
                 *missing += usize::from(sample.coordinate(p).is_none());
             }
-            let place = |o: &Origin| (o.file, o.line, o.byte);
+            let place = |o: &Origin| (o.file, o.place);
             if place(origin) < place(first) {
                 *first = *origin;
             }
@@ -1057,9 +1048,9 @@ fn coverage_of(
         .map(|(sensor, (mut coverage, first))| {
             coverage.rows = rows[sensor.as_str()];
             let file = files.get(first.file).map_or("?", String::as_str);
-            coverage.first_incomplete = match first.byte {
-                Some(offset) => format!("{file}:@{offset}"),
-                None => format!("{file}:{}", first.line),
+            coverage.first_incomplete = match first.place {
+                Place::Byte(offset) => format!("{file}:@{offset}"),
+                Place::Text { line, .. } => format!("{file}:{line}"),
             };
             (sensor, coverage)
         })
@@ -1090,10 +1081,9 @@ fn check_truth_names(
         } else {
             (*origin, *tracks_origin)
         };
-        return Err(LoadError::at(
-            files.get(later.file).map_or("?", String::as_str),
-            later.line,
-            later.column,
+        return Err(error_at(
+            files,
+            later,
             format!(
                 "sensor `{}` is both a truth sensor and a tracks sensor (also at {}); give the truth its own sensor name",
                 row.sensor,
@@ -1146,10 +1136,23 @@ fn clock_epoch(
 }
 
 /// `file:line:column` of an origin; `current` names the file being read (not yet in `files`).
+/// A load error at a row's place: `FILE:LINE:COLUMN` or `FILE:@OFFSET`.
+fn error_at(files: &[String], origin: Origin, message: String) -> LoadError {
+    let file = files.get(origin.file).map_or("?", String::as_str);
+    match origin.place {
+        Place::Byte(offset) => LoadError::AtByte {
+            file: file.to_owned(),
+            offset,
+            message,
+        },
+        Place::Text { line, column } => LoadError::at(file, line, column as usize, message),
+    }
+}
+
 fn describe(files: &[String], origin: Origin, current: &str) -> String {
     let file = files.get(origin.file).map_or(current, String::as_str);
-    match origin.byte {
-        Some(offset) => format!("{file}:@{offset}"),
-        None => format!("{file}:{}:{}", origin.line, origin.column),
+    match origin.place {
+        Place::Byte(offset) => format!("{file}:@{offset}"),
+        Place::Text { line, column } => format!("{file}:{line}:{column}"),
     }
 }
