@@ -583,9 +583,9 @@ mod tests {
         assert!(close(trace, 3.0, 1e-12));
         // A sensor at 1.5 s and 9.0 s: q = āᵀ(AᵀA)⁻¹ā, T = tr(P (AᵀA)⁻¹ Pᵀ) (numpy).
         let fit = crate::analysis::fit::WindowFit {
-            range_m: system.fit(&[0.0; 10]),
-            azimuth_rad: system.fit(&[0.0; 10]),
-            elevation_rad: system.fit(&[0.0; 10]),
+            range_m: system.fit(&times(), &[0.0; 10]),
+            azimuth_rad: system.fit(&times(), &[0.0; 10]),
+            elevation_rad: system.fit(&times(), &[0.0; 10]),
             system,
         };
         let set = |sensor: &str, time_s: Vec<f64>| SensorResiduals {

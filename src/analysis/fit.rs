@@ -85,9 +85,9 @@ impl WindowFit {
         let ranges: Vec<f64> = points.iter().map(|s| s.range_m).collect();
         let azimuths: Vec<f64> = points.iter().map(|s| s.azimuth_rad).collect();
         let elevations: Vec<f64> = points.iter().map(|s| s.elevation_rad).collect();
-        let range_m = system.fit(&ranges);
-        let azimuth_rad = system.fit(&unwrap_azimuths(&azimuths));
-        let elevation_rad = system.fit(&elevations);
+        let range_m = system.fit(&times, &ranges);
+        let azimuth_rad = system.fit(&times, &unwrap_azimuths(&azimuths));
+        let elevation_rad = system.fit(&times, &elevations);
         Some(WindowFit {
             system,
             range_m,
@@ -97,12 +97,13 @@ impl WindowFit {
     }
 }
 
-/// The Cholesky factor of a window's normal matrix AᵀA, shared by its three fits.
+/// The Cholesky factor of a window's normal matrix AᵀA, shared by its three fits. The
+/// design matrix A itself is not kept: a day's recording has hundreds of thousands of
+/// windows, and A is rebuilt row by row from the times when a fit needs it.
 #[derive(Debug, Clone)]
 pub struct NormalSystem {
     pub scale: TimeScale,
     pub order: usize,
-    design: DMatrix<f64>,
     cholesky: nalgebra::Cholesky<f64, nalgebra::Dyn>,
 }
 
@@ -124,23 +125,41 @@ impl NormalSystem {
         if !(scale.half_span_s > 0.0) {
             return None;
         }
-        let design = DMatrix::from_fn(times_s.len(), order + 1, |i, j| {
-            scale.u(times_s[i]).powi(j as i32)
-        });
-        let normal = design.transpose() * &design;
+        let terms = order + 1;
+        let mut normal = DMatrix::<f64>::zeros(terms, terms);
+        for &t in times_s {
+            let row = design_row(scale.u(t), terms);
+            for k in 0..terms {
+                for l in 0..=k {
+                    normal[(k, l)] += row[k] * row[l];
+                }
+            }
+        }
+        for k in 0..terms {
+            for l in 0..k {
+                normal[(l, k)] = normal[(k, l)];
+            }
+        }
         let cholesky = normal.cholesky()?;
         Some(NormalSystem {
             scale,
             order,
-            design,
             cholesky,
         })
     }
 
-    /// Least-squares polynomial for `values` at the system's times.
+    /// Least-squares polynomial for `values` at `times_s`, the times the system was
+    /// built from.
     #[must_use]
-    pub fn fit(&self, values: &[f64]) -> Polynomial {
-        let rhs = self.design.transpose() * DVector::from_column_slice(values);
+    pub fn fit(&self, times_s: &[f64], values: &[f64]) -> Polynomial {
+        let terms = self.order + 1;
+        let mut rhs = DVector::<f64>::zeros(terms);
+        for (&t, &y) in times_s.iter().zip(values) {
+            let row = design_row(self.scale.u(t), terms);
+            for k in 0..terms {
+                rhs[k] += row[k] * y;
+            }
+        }
         let solution = self.cholesky.solve(&rhs);
         Polynomial {
             scale: self.scale,
@@ -205,6 +224,15 @@ impl NormalSystem {
     }
 }
 
+/// One row of the design matrix A: u^j for j = 0..terms (SPEC §4).
+fn design_row(u: f64, terms: usize) -> [f64; MAX_TERMS] {
+    let mut row = [0.0; MAX_TERMS];
+    for (j, entry) in row.iter_mut().enumerate().take(terms) {
+        *entry = u.powi(j as i32);
+    }
+    row
+}
+
 /// Coefficients a fit can have: order 20 (the highest allowed) refitted at L + 2 for
 /// the lack-of-fit test, with room to spare.
 pub const MAX_TERMS: usize = 24;
@@ -243,7 +271,7 @@ mod tests {
         let truth = |t: f64| 3.0 - 2.0 * t + 0.25 * t * t;
         let values: Vec<f64> = times.iter().map(|&t| truth(t)).collect();
         let system = NormalSystem::new(&times, 3).unwrap();
-        let poly = system.fit(&values);
+        let poly = system.fit(&times, &values);
         for &t in &times {
             assert!((poly.value(t) - truth(t)).abs() < 1e-9);
             assert!((poly.rate(t) - (-2.0 + 0.5 * t)).abs() < 1e-9);
@@ -254,7 +282,7 @@ mod tests {
     fn hand_computed_line_fit() {
         // Points (0,0), (1,1), (2,3): least-squares line y = -1/6 + 1.5 t.
         let system = NormalSystem::new(&[0.0, 1.0, 2.0], 1).unwrap();
-        let poly = system.fit(&[0.0, 1.0, 3.0]);
+        let poly = system.fit(&[0.0, 1.0, 2.0], &[0.0, 1.0, 3.0]);
         assert!((poly.value(0.0) + 1.0 / 6.0).abs() < 1e-14);
         assert!((poly.rate(0.7) - 1.5).abs() < 1e-14);
         // u = t - 1 here, so the coefficients are (4/3, 3/2).

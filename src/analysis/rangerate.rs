@@ -183,7 +183,8 @@ impl FittedRate {
                 ))
             })
             .collect::<Option<_>>()?;
-        let polynomial = fit.system.fit(&rho);
+        let times: Vec<f64> = points.iter().map(|s| s.time_s).collect();
+        let polynomial = fit.system.fit(&times, &rho);
         let rss = points
             .iter()
             .zip(&rho)
