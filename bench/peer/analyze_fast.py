@@ -43,35 +43,53 @@ def load(paths):
             out["az"] = np.radians(df["azimuth_deg"]) if "azimuth_deg" in cols else df["azimuth_rad"]
             out["el"] = np.radians(df["elevation_deg"]) if "elevation_deg" in cols else df["elevation_rad"]
             tracks.append(out)
-    tracks = pd.concat(tracks, ignore_index=True).sort_values(["sensor", "target", "time_s"], kind="stable")
+    tracks = pd.concat(tracks, ignore_index=True)
+    # Sorting on integer codes (names in byte order) rather than on the strings.
+    sensor_codes, sensor_names = pd.factorize(tracks["sensor"], sort=True)
+    target_codes, target_names = pd.factorize(tracks["target"], sort=True)
+    order = np.lexsort((tracks["time_s"].to_numpy(), target_codes, sensor_codes))
+    tracks = tracks.take(order)
+    tracks["scode"], tracks["tcode"] = sensor_codes[order], target_codes[order]
+    tracks.attrs["names"] = (list(sensor_names), list(target_names))
     att = pd.concat(attitude).sort_values("time_s").to_numpy(float) if attitude else None
     return tracks.reset_index(drop=True), mounts, att
 
 
 def correct(tracks, mounts, att):
-    """SPEC §2, vectorised per sensor."""
-    for sensor, v in mounts.items():
-        rows = (tracks["sensor"] == sensor).to_numpy()
-        if not rows.any():
+    """SPEC §2, vectorised per sensor: the rows are sorted by sensor, so each sensor is
+    one slice of plain arrays."""
+    codes = tracks["scode"].to_numpy()
+    names = tracks.attrs["names"][0]
+    cuts = np.concatenate([[0], np.flatnonzero(np.diff(codes)) + 1, [len(codes)]])
+    time = tracks["time_s"].to_numpy()
+    r, az, el = (tracks[c].to_numpy().copy() for c in ("r", "az", "el"))
+    if att is not None:
+        heading = np.unwrap(att[:, 1], period=360.0)
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        v = mounts.get(names[codes[a]])
+        if v is None:
             continue
-        t = tracks.loc[rows, "time_s"].to_numpy()
+        t = time[a:b]
         if att is None:
-            h = p = b = np.zeros_like(t)
+            h = p = bank = np.zeros_like(t)
         else:
-            heading = np.unwrap(att[:, 1], period=360.0)
-            h, p, b = (np.radians(np.interp(t, att[:, 0], col)) for col in (heading, att[:, 2], att[:, 3]))
-        cb, sb, cp, sp, ch, sh = np.cos(b), np.sin(b), np.cos(p), np.sin(p), np.cos(h), np.sin(h)
+            h, p, bank = (np.radians(np.interp(t, att[:, 0], col)) for col in (heading, att[:, 2], att[:, 3]))
+        cb, sb, cp, sp, ch, sh = np.cos(bank), np.sin(bank), np.cos(p), np.sin(p), np.cos(h), np.sin(h)
         # Row vector v times B·P·H, expanded.
         x = v[0] * cb + v[1] * sb
         y1 = -v[0] * sb + v[1] * cb
         y = y1 * cp + v[2] * sp
         z1 = -y1 * sp + v[2] * cp
-        o = np.stack([x * ch + z1 * sh, y, -x * sh + z1 * ch], axis=1)
-        r, az, el = (tracks.loc[rows, c].to_numpy() for c in ("r", "az", "el"))
-        q = np.stack([r * np.cos(el) * np.sin(az), r * np.sin(el), r * np.cos(el) * np.cos(az)], axis=1) + o
-        tracks.loc[rows, "r"] = np.linalg.norm(q, axis=1)
-        tracks.loc[rows, "az"] = np.mod(np.arctan2(q[:, 0], q[:, 2]), TAU)
-        tracks.loc[rows, "el"] = np.arctan2(q[:, 1], np.hypot(q[:, 0], q[:, 2]))
+        ox, oy, oz = x * ch + z1 * sh, y, -x * sh + z1 * ch
+        rr, aa, ee = r[a:b], az[a:b], el[a:b]
+        qx = rr * np.cos(ee) * np.sin(aa) + ox
+        qy = rr * np.sin(ee) + oy
+        qz = rr * np.cos(ee) * np.cos(aa) + oz
+        horizontal = np.hypot(qx, qz)
+        r[a:b] = np.sqrt(qx * qx + qy * qy + qz * qz)
+        az[a:b] = np.mod(np.arctan2(qx, qz), TAU)
+        el[a:b] = np.arctan2(qy, horizontal)
+    tracks["r"], tracks["az"], tracks["el"] = r, az, el
     return tracks
 
 
@@ -123,16 +141,16 @@ def fit_windows(windows, L):
 def analyze(paths, reference=None, L=7, W=40):
     tracks, mounts, att = load(paths)
     tracks = correct(tracks, mounts, att)
-    counts = tracks.groupby("sensor").size()
-    sensors = sorted(counts.index, key=lambda s: s.encode())
+    sensor_names, target_names = tracks.attrs["names"]
+    sensor_codes, target_codes = tracks["scode"].to_numpy(), tracks["tcode"].to_numpy()
+    counts = dict(zip(sensor_names, np.bincount(sensor_codes, minlength=len(sensor_names))))
+    sensors = sorted(counts, key=lambda s: s.encode())
     if reference is None:
-        best = counts.max()
+        best = max(counts.values())
         reference = min((s for s in sensors if counts[s] == best), key=lambda s: s.encode())
     order = [reference] + [s for s in sensors if s != reference]
     # The rows are sorted by (sensor, target, time): each series is a slice, found from
     # integer codes without per-group copies.
-    sensor_codes, sensor_names = pd.factorize(tracks["sensor"])
-    target_codes, target_names = pd.factorize(tracks["target"])
     key = sensor_codes.astype(np.int64) * len(target_names) + target_codes
     cuts = np.concatenate([[0], np.flatnonzero(np.diff(key)) + 1, [len(key)]])
     values = tracks[["time_s", "r", "az", "el"]].to_numpy()
