@@ -209,10 +209,7 @@ fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
     }
     if let Some(renames) = &renames {
         for row in &mut rows {
-            if let Some((sensor, target)) = renames.apply(&row.sensor, &row.target) {
-                row.sensor = sensor;
-                row.target = target;
-            }
+            renames.rename(&mut row.sensor, &mut row.target);
         }
     }
     export(&args.out, |out| write_converted(&rows, out))?;

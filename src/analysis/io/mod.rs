@@ -1007,10 +1007,7 @@ fn rename_all(
         series.entry(key).or_default().extend(samples);
     }
     for (row, _) in truth {
-        if let Some((sensor, target)) = renames.apply(&row.sensor, &row.target) {
-            row.sensor = sensor;
-            row.target = target;
-        }
+        renames.rename(&mut row.sensor, &mut row.target);
     }
 }
 

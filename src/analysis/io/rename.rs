@@ -141,6 +141,14 @@ impl Renames {
         ))
     }
 
+    /// Renames a (sensor, target) in place, when a rule matches.
+    pub fn rename(&self, sensor: &mut String, target: &mut String) {
+        if let Some((new_sensor, new_target)) = self.apply(sensor, target) {
+            *sensor = new_sensor;
+            *target = new_target;
+        }
+    }
+
     /// The file the rules came from.
     #[must_use]
     pub fn file(&self) -> &str {
