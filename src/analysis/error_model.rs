@@ -115,8 +115,43 @@ struct Equation {
     /// v_i,j for ζ and τ (SPEC §10.5).
     v_gain: f64,
     v_tau: f64,
-    /// g_i,k: the fitted quantity and the derivative of the residual by its coefficients.
-    g: (EquationKind, [f64; MAX_TERMS]),
+    /// g_i,k: the derivative of the residual by the coefficients of one fitted quantity.
+    g: FitDerivative,
+}
+
+/// g_i of one equation, kept as these few numbers rather than as the vector (a trial
+/// has millions of equations) and rebuilt from the window's fit where it is needed:
+/// `scale`·φ(t)/`divisor`, or with φ'(t) for `slope`.
+#[derive(Debug, Clone, Copy)]
+struct FitDerivative {
+    quantity: EquationKind,
+    time_s: f64,
+    slope: bool,
+    scale: f64,
+    divisor: f64,
+}
+
+impl FitDerivative {
+    /// φ(t) of `quantity`'s fit.
+    fn basis(quantity: EquationKind, time_s: f64) -> Self {
+        FitDerivative {
+            quantity,
+            time_s,
+            slope: false,
+            scale: 1.0,
+            divisor: 1.0,
+        }
+    }
+
+    /// The vector (entries past L are 0).
+    fn vector(&self, system: &NormalSystem) -> [f64; MAX_TERMS] {
+        let basis = if self.slope {
+            system.basis_slope(self.time_s)
+        } else {
+            system.basis(self.time_s)
+        };
+        basis.map(|f| self.scale * f / self.divisor)
+    }
 }
 
 /// The window facts the equations need.
@@ -250,10 +285,10 @@ pub fn regressor_rows(report: &Report, sensor: &str) -> Vec<RegressorRow> {
 /// name order.
 #[must_use]
 pub fn error_models(corrected: &CorrectedTrial, report: &Report) -> Vec<SensorErrorModel> {
-    report
-        .sensors
-        .iter()
-        .skip(1)
+    use rayon::prelude::*;
+    // Sensors are independent: one task each.
+    report.sensors[1.min(report.sensors.len())..]
+        .par_iter()
         .map(|s| sensor_model(corrected, report, &s.sensor))
         .collect()
 }
@@ -309,7 +344,7 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
                     } else {
                         variance[0] * psi_slope
                     },
-                    g: (EquationKind::Range, phi),
+                    g: FitDerivative::basis(EquationKind::Range, t),
                 });
             }
             for (value, rate, kind) in [
@@ -333,7 +368,7 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
                     xi: value,
                     v_gain: 0.0,
                     v_tau: variance[kind.index()] * psi_slope,
-                    g: (kind, phi),
+                    g: FitDerivative::basis(kind, t),
                 });
             }
             let Some(&rate_residual) = set.range_rate_mps.get(k).filter(|v| !v.is_nan()) else {
@@ -344,15 +379,21 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
             let along = dot(state.line_of_sight_from(arm.offset), state.e_r());
             let mut x = [0.0; TERMS];
             x[EquationKind::RangeRate.offset() as usize] = 1.0;
-            let (g, v_tau) = match w.fitted_rate.as_ref().map(|f| f.polynomial.rate(t)) {
-                Some(slope) => {
-                    x[TAU] = -slope;
-                    (
-                        (EquationKind::RangeRate, phi.map(|f| along * f)),
-                        variance[3] * psi_slope,
-                    )
-                }
-                None => ((EquationKind::Range, phi_slope.map(|f| along * f / h)), 0.0),
+            let (g, v_tau) = if let Some(slope) = w.fitted_rate.as_ref().map(|f| f.polynomial.rate(t)) {
+                x[TAU] = -slope;
+                let g = FitDerivative {
+                    scale: along,
+                    ..FitDerivative::basis(EquationKind::RangeRate, t)
+                };
+                (g, variance[3] * psi_slope)
+            } else {
+                let g = FitDerivative {
+                    slope: true,
+                    scale: along,
+                    divisor: h,
+                    ..FitDerivative::basis(EquationKind::Range, t)
+                };
+                (g, 0.0)
             };
             equations.push(Equation {
                 kind: EquationKind::RangeRate,
@@ -632,73 +673,94 @@ fn uncertainty(
     let Some(inverse) = normal.clone().cholesky().map(|c| c.inverse()) else {
         return [None; TERMS];
     };
-    let sandwich = |m: &DMatrix<f64>| &inverse * m * &inverse;
+    let inverse: [[f64; TERMS]; TERMS] =
+        std::array::from_fn(|a| std::array::from_fn(|b| if a < k && b < k { inverse[(a, b)] } else { 0.0 }));
+    // Only the diagonal of V and of each part of it are needed: the standard errors
+    // and Satterthwaite's sum of squared parts. (N⁻¹ X N⁻¹)_aa = n_aᵀ X n_a, n_a the
+    // a-th column of N⁻¹.
+    let mut variance_diagonal = [0.0; TERMS];
+    let mut satterthwaite = [0.0; TERMS];
+    let mut add_part = |diagonal: [f64; TERMS], dof: f64| {
+        for a in 0..k {
+            variance_diagonal[a] += diagonal[a];
+            satterthwaite[a] += diagonal[a] * diagonal[a] / dof;
+        }
+    };
     // Own noise, per kind.
-    let mut own: Vec<(DMatrix<f64>, f64)> = Vec::new();
     for kind in EquationKind::ALL {
         let p = kind.index();
         let Some(kind_dof) = dof[p] else {
             continue;
         };
-        let mut xtx = DMatrix::zeros(k, k);
+        let mut xtx = [[0.0; TERMS]; TERMS];
         for e in equations.iter().filter(|e| e.kind == kind) {
             for (a, &ja) in indices.iter().enumerate() {
                 for (b, &jb) in indices.iter().enumerate() {
-                    xtx[(a, b)] += e.x[ja] * e.x[jb];
+                    xtx[a][b] += e.x[ja] * e.x[jb];
                 }
             }
         }
-        let o = xtx * (weights[p] * weights[p] * s2[p]);
-        own.push((sandwich(&o), kind_dof as f64));
+        let factor = weights[p] * weights[p] * s2[p];
+        let diagonal = std::array::from_fn(|a| {
+            let column = &inverse.map(|row| row[a]);
+            let quadratic: f64 = (0..k)
+                .map(|b| column[b] * (0..k).map(|c| xtx[b][c] * column[c]).sum::<f64>())
+                .sum();
+            quadratic * factor
+        });
+        add_part(diagonal, kind_dof as f64);
     }
-    // Reference-fit error, per window and fitted quantity.
-    let mut fit_terms: Vec<(DMatrix<f64>, f64)> = Vec::new();
+    // Reference-fit error, per window and fitted quantity: F = σ² M (AᵀA)⁻¹ Mᵀ =
+    // σ² WᵀW with W = G⁻¹Mᵀ, so n_aᵀ F n_a = σ² ‖W n_a‖².
     // Equations are pushed window by window, so each window's are one run.
     for run in equations.chunk_by(|a, b| a.window == b.window) {
         let window = &facts[run[0].window];
         let terms = window.system.order + 1;
         for quantity in EquationKind::ALL {
             let variance = window.variance[quantity.index()];
-            let mut m = DMatrix::zeros(k, terms);
+            let mut m = [[0.0; MAX_TERMS]; TERMS];
             let mut any = false;
-            for e in run.iter().filter(|e| e.g.0 == quantity) {
+            for e in run.iter().filter(|e| e.g.quantity == quantity) {
                 any = true;
                 let wi = weights[e.kind.index()];
+                let g = e.g.vector(window.system);
                 for (a, &ja) in indices.iter().enumerate() {
                     if e.x[ja] == 0.0 {
                         continue;
                     }
                     for c in 0..terms {
-                        m[(a, c)] += wi * e.x[ja] * e.g.1[c];
+                        m[a][c] += wi * e.x[ja] * g[c];
                     }
                 }
             }
             if !any || variance == 0.0 {
                 continue;
             }
-            // M (AᵀA)⁻¹ Mᵀ = (G⁻¹Mᵀ)ᵀ(G⁻¹Mᵀ), column by column.
-            let mut whitened = DMatrix::zeros(terms, k);
-            for a in 0..k {
-                let mut column = [0.0; MAX_TERMS];
-                for c in 0..terms {
-                    column[c] = m[(a, c)];
+            let whitened: [[f64; MAX_TERMS]; TERMS] = std::array::from_fn(|a| {
+                if a < k {
+                    window.system.whitened_of(&m[a])
+                } else {
+                    [0.0; MAX_TERMS]
                 }
-                let solved = window.system.whitened_of(&column);
-                for c in 0..terms {
-                    whitened[(c, a)] = solved[c];
+            });
+            let diagonal = std::array::from_fn(|a| {
+                if a >= k {
+                    return 0.0;
                 }
-            }
-            let f = whitened.transpose() * whitened * variance;
-            fit_terms.push((sandwich(&f), window.dof));
+                let norm2: f64 = (0..terms)
+                    .map(|c| {
+                        let y: f64 = (0..k).map(|b| whitened[b][c] * inverse[b][a]).sum();
+                        y * y
+                    })
+                    .sum();
+                norm2 * variance
+            });
+            add_part(diagonal, window.dof);
         }
-    }
-    let mut total = DMatrix::zeros(k, k);
-    for (m, _) in own.iter().chain(&fit_terms) {
-        total += m;
     }
     let mut out = [None; TERMS];
     for (a, &j) in indices.iter().enumerate() {
-        let v = total[(a, a)];
+        let v = variance_diagonal[a];
         let value = beta[j];
         if !(v > 0.0) {
             out[j] = Some(TermEstimate {
@@ -708,11 +770,7 @@ fn uncertainty(
             });
             continue;
         }
-        let denominator: f64 = own
-            .iter()
-            .chain(&fit_terms)
-            .map(|(m, dof)| m[(a, a)].powi(2) / dof)
-            .sum();
+        let denominator = satterthwaite[a];
         let dof = if denominator > 0.0 {
             v * v / denominator
         } else {

@@ -80,14 +80,71 @@ impl WindowFit {
     /// Fits the given reference points on the window's time axis.
     #[must_use]
     pub fn from_points(points: &[Sample], scale: TimeScale, order: usize) -> Option<Self> {
-        let times: Vec<f64> = points.iter().map(|s| s.time_s).collect();
-        let system = NormalSystem::with_scale(&times, order, scale)?;
-        let ranges: Vec<f64> = points.iter().map(|s| s.range_m).collect();
-        let azimuths: Vec<f64> = points.iter().map(|s| s.azimuth_rad).collect();
-        let elevations: Vec<f64> = points.iter().map(|s| s.elevation_rad).collect();
-        let range_m = system.fit(&times, &ranges);
-        let azimuth_rad = system.fit(&times, &unwrap_azimuths(&azimuths));
-        let elevation_rad = system.fit(&times, &elevations);
+        WindowSums::of(points, scale, order + 1).fit(order)
+    }
+
+    /// The fit at `order` and the same points fitted at `order + 2` (SPEC §9's lack of
+    /// fit; `None` when there are fewer than L + 4 points or it does not factor). Both
+    /// come from one pass over the points: the lower order's sums are the leading block
+    /// of the higher order's.
+    #[must_use]
+    pub fn with_refit(points: &[Sample], scale: TimeScale, order: usize) -> Option<(Self, Option<Self>)> {
+        let refit_wanted = points.len() >= order + 4;
+        let sums = WindowSums::of(points, scale, if refit_wanted { order + 3 } else { order + 1 });
+        let fit = sums.fit(order)?;
+        let refit = refit_wanted.then(|| sums.fit(order + 2)).flatten();
+        Some((fit, refit))
+    }
+}
+
+/// AᵀA and Aᵀy (range, unwrapped azimuth, elevation) of a window's reference points,
+/// up to `terms` columns; any order below shares them as the leading block.
+struct WindowSums {
+    scale: TimeScale,
+    points: usize,
+    terms: usize,
+    normal: [[f64; MAX_TERMS]; MAX_TERMS],
+    rhs: [[f64; MAX_TERMS]; 3],
+}
+
+impl WindowSums {
+    fn of(points: &[Sample], scale: TimeScale, terms: usize) -> Self {
+        let terms = terms.min(MAX_TERMS);
+        let mut normal = [[0.0; MAX_TERMS]; MAX_TERMS];
+        let mut rhs = [[0.0; MAX_TERMS]; 3];
+        let mut azimuths = AzimuthUnwrapper::default();
+        for point in points {
+            let row = design_row(scale.u(point.time_s), terms);
+            let values = [
+                point.range_m,
+                azimuths.next(point.azimuth_rad),
+                point.elevation_rad,
+            ];
+            for k in 0..terms {
+                for l in 0..=k {
+                    normal[k][l] += row[k] * row[l];
+                }
+                for (sums, value) in rhs.iter_mut().zip(values) {
+                    sums[k] += row[k] * value;
+                }
+            }
+        }
+        WindowSums {
+            scale,
+            points: points.len(),
+            terms,
+            normal,
+            rhs,
+        }
+    }
+
+    fn fit(&self, order: usize) -> Option<WindowFit> {
+        let terms = order + 1;
+        if terms > self.terms {
+            return None;
+        }
+        let system = NormalSystem::factor(&self.normal, self.points, order, self.scale)?;
+        let [range_m, azimuth_rad, elevation_rad] = self.rhs.map(|rhs| system.solve(&rhs));
         Some(WindowFit {
             system,
             range_m,
@@ -119,28 +176,36 @@ impl NormalSystem {
     /// window's t_c and h when points leave it.
     #[must_use]
     pub fn with_scale(times_s: &[f64], order: usize, scale: TimeScale) -> Option<Self> {
-        if times_s.len() <= order || order >= MAX_TERMS {
-            return None;
-        }
-        if !(scale.half_span_s > 0.0) {
+        if order >= MAX_TERMS {
             return None;
         }
         let terms = order + 1;
-        let mut normal = DMatrix::<f64>::zeros(terms, terms);
+        let mut normal = [[0.0; MAX_TERMS]; MAX_TERMS];
         for &t in times_s {
             let row = design_row(scale.u(t), terms);
             for k in 0..terms {
                 for l in 0..=k {
-                    normal[(k, l)] += row[k] * row[l];
+                    normal[k][l] += row[k] * row[l];
                 }
             }
         }
-        for k in 0..terms {
-            for l in 0..k {
-                normal[(l, k)] = normal[(k, l)];
-            }
+        Self::factor(&normal, times_s.len(), order, scale)
+    }
+
+    /// Factors the leading (L + 1) block of `normal` (lower triangle filled); `None`
+    /// with no more points than terms, or when it is not positive definite.
+    fn factor(
+        normal: &[[f64; MAX_TERMS]; MAX_TERMS],
+        points: usize,
+        order: usize,
+        scale: TimeScale,
+    ) -> Option<Self> {
+        if points <= order || order >= MAX_TERMS || !(scale.half_span_s > 0.0) {
+            return None;
         }
-        let cholesky = normal.cholesky()?;
+        let terms = order + 1;
+        let matrix = DMatrix::<f64>::from_fn(terms, terms, |k, l| normal[k.max(l)][k.min(l)]);
+        let cholesky = matrix.cholesky()?;
         Some(NormalSystem {
             scale,
             order,
@@ -148,23 +213,28 @@ impl NormalSystem {
         })
     }
 
+    /// The polynomial whose coefficients solve AᵀA c = `rhs` (its first L + 1 entries).
+    fn solve(&self, rhs: &[f64; MAX_TERMS]) -> Polynomial {
+        let rhs = DVector::<f64>::from_column_slice(&rhs[..=self.order]);
+        Polynomial {
+            scale: self.scale,
+            coefficients: self.cholesky.solve(&rhs).iter().copied().collect(),
+        }
+    }
+
     /// Least-squares polynomial for `values` at `times_s`, the times the system was
     /// built from.
     #[must_use]
     pub fn fit(&self, times_s: &[f64], values: &[f64]) -> Polynomial {
         let terms = self.order + 1;
-        let mut rhs = DVector::<f64>::zeros(terms);
+        let mut rhs = [0.0; MAX_TERMS];
         for (&t, &y) in times_s.iter().zip(values) {
             let row = design_row(self.scale.u(t), terms);
             for k in 0..terms {
                 rhs[k] += row[k] * y;
             }
         }
-        let solution = self.cholesky.solve(&rhs);
-        Polynomial {
-            scale: self.scale,
-            coefficients: solution.iter().copied().collect(),
-        }
+        self.solve(&rhs)
     }
 
     /// ‖G⁻¹φ(u)‖² with φ(u) = (1, u, …, u^L) and u the scaled time of `time_s`
@@ -224,11 +294,14 @@ impl NormalSystem {
     }
 }
 
-/// One row of the design matrix A: u^j for j = 0..terms (SPEC §4).
+/// One row of the design matrix A: u^j for j = 0..terms (SPEC §4), each power the
+/// previous one times u.
 fn design_row(u: f64, terms: usize) -> [f64; MAX_TERMS] {
     let mut row = [0.0; MAX_TERMS];
-    for (j, entry) in row.iter_mut().enumerate().take(terms) {
-        *entry = u.powi(j as i32);
+    let mut power = 1.0;
+    for entry in row.iter_mut().take(terms) {
+        *entry = power;
+        power *= u;
     }
     row
 }
@@ -241,11 +314,21 @@ pub const MAX_TERMS: usize = 24;
 /// within π of the previous, already moved one.
 #[must_use]
 pub fn unwrap_azimuths(azimuths_rad: &[f64]) -> Vec<f64> {
-    let mut out: Vec<f64> = Vec::with_capacity(azimuths_rad.len());
-    for &a in azimuths_rad {
-        let moved = match out.last() {
+    let mut unwrapper = AzimuthUnwrapper::default();
+    azimuths_rad.iter().map(|&a| unwrapper.next(a)).collect()
+}
+
+/// [`unwrap_azimuths`] one azimuth at a time.
+#[derive(Debug, Default)]
+struct AzimuthUnwrapper {
+    previous: Option<f64>,
+}
+
+impl AzimuthUnwrapper {
+    fn next(&mut self, a: f64) -> f64 {
+        let moved = match self.previous {
             None => a,
-            Some(&previous) => {
+            Some(previous) => {
                 let turns = ((a - previous) / TAU).round();
                 let mut candidate = a - turns * TAU;
                 if candidate - previous > PI {
@@ -256,9 +339,9 @@ pub fn unwrap_azimuths(azimuths_rad: &[f64]) -> Vec<f64> {
                 candidate
             }
         };
-        out.push(moved);
+        self.previous = Some(moved);
+        moved
     }
-    out
 }
 
 #[cfg(test)]
@@ -276,6 +359,34 @@ mod tests {
             assert!((poly.value(t) - truth(t)).abs() < 1e-9);
             assert!((poly.rate(t) - (-2.0 + 0.5 * t)).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn the_refit_from_shared_sums_is_the_refit_from_scratch() {
+        let points: Vec<Sample> = (0..30)
+            .map(|i| {
+                let t = 10.0 + 0.37 * f64::from(i);
+                Sample {
+                    time_s: t,
+                    range_m: 1000.0 + 3.0 * t + (t * 1.7).sin(),
+                    azimuth_rad: (6.2 + 0.01 * t) % TAU,
+                    elevation_rad: 0.1 + 0.001 * (t * 0.9).cos(),
+                    range_rate_mps: None,
+                }
+            })
+            .collect();
+        let scale = TimeScale::of_window(9.5, 22.0);
+        let (fit, refit) = WindowFit::with_refit(&points, scale, 3).unwrap();
+        let alone = WindowFit::from_points(&points, scale, 3).unwrap();
+        let higher = WindowFit::from_points(&points, scale, 5).unwrap();
+        let refit = refit.expect("30 points allow order 5");
+        for (a, b) in [(&fit, &alone), (&refit, &higher)] {
+            assert_eq!(a.range_m, b.range_m);
+            assert_eq!(a.azimuth_rad, b.azimuth_rad);
+            assert_eq!(a.elevation_rad, b.elevation_rad);
+        }
+        // Fewer than L + 4 points: no refit.
+        assert!(WindowFit::with_refit(&points[..6], scale, 3).unwrap().1.is_none());
     }
 
     #[test]

@@ -99,7 +99,7 @@ pub fn analyze_window_keeping(
             .collect(),
     };
     let scale = TimeScale::of_window(window.t_start, window.t_end);
-    let fit = WindowFit::from_points(&points, scale, order).ok_or_else(fit_failed)?;
+    let (fit, higher) = WindowFit::with_refit(&points, scale, order).ok_or_else(fit_failed)?;
     let sensors = corrected.sensors();
     let mut residuals: Vec<SensorResiduals> = reference_first(reference, &sensors)
         .into_iter()
@@ -115,10 +115,7 @@ pub fn analyze_window_keeping(
         .filter(|r| !r.is_empty())
         .collect();
     // SPEC §9 lack of fit: the same points refitted two orders higher.
-    let refit = (points.len() >= order + 4)
-        .then(|| WindowFit::from_points(&points, scale, order + 2))
-        .flatten()
-        .map(|higher| residuals_of(reference, &points, &higher));
+    let refit = higher.map(|higher| residuals_of(reference, &points, &higher));
     let fitted_rate = match rates {
         RateMode::Absent | RateMode::FromRange => None,
         RateMode::Fitted => Some(FittedRate::of(corrected, reference, &points, &fit).ok_or_else(fit_failed)?),

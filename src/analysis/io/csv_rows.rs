@@ -27,6 +27,32 @@ impl Row {
         &self.text[start..self.ends[index]]
     }
 
+    /// Fills the row from a line without quotes split at its delimiters: `None` (and
+    /// the row unfinished) at the first quote, for the full parser to redo; false
+    /// with more than `max_fields` fields.
+    fn split_unquoted(&mut self, line: u64, text: &str, delimiter: u8, max_fields: usize) -> Option<bool> {
+        self.line = line;
+        self.text.clear();
+        self.ends.clear();
+        let mut start = 0;
+        let bytes = text.as_bytes();
+        for end in 0..=bytes.len() {
+            match bytes.get(end) {
+                Some(b'"') => return None,
+                Some(&b) if b != delimiter => continue,
+                _ => {}
+            }
+            if self.ends.len() == max_fields {
+                return Some(false);
+            }
+            // The delimiter is ASCII, so `start..end` lies on character boundaries.
+            self.text.push_str(text[start..end].trim_ascii());
+            self.ends.push(self.text.len());
+            start = end + 1;
+        }
+        Some(true)
+    }
+
     /// All fields, for the header.
     #[must_use]
     pub fn fields(&self) -> Vec<&str> {
@@ -130,7 +156,7 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
             if available.is_empty() {
                 return Ok(!self.line.is_empty());
             }
-            let (chunk, found_end) = match available.iter().position(|&b| b == b'\n') {
+            let (chunk, found_end) = match memchr::memchr(b'\n', available) {
                 Some(i) => (&available[..i], true),
                 None => (available, false),
             };
@@ -201,6 +227,18 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
     }
 
     fn parse_line(&mut self) -> Result<(), LoadError> {
+        // Most lines have no quotes and are plain UTF-8: split them directly.
+        let delimiter = self.delimiter();
+        if let Ok(text) = std::str::from_utf8(&self.line) {
+            match self
+                .row
+                .split_unquoted(self.line_number, text, delimiter, self.ends.len())
+            {
+                Some(true) => return Ok(()),
+                Some(false) => return Err(too_many_fields(self.file, self.line_number)),
+                None => {}
+            }
+        }
         let line = self.line_number;
         // The terminator completes the record; without it csv_core waits for more input.
         self.line.push(b'\n');
@@ -211,14 +249,7 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
                 .read_record(&self.line, &mut self.output, &mut self.ends);
         match result {
             csv_core::ReadRecordResult::Record => {}
-            csv_core::ReadRecordResult::OutputEndsFull => {
-                return Err(LoadError::at(
-                    self.file,
-                    line,
-                    MAX_COLUMNS + 1,
-                    format!("line has more than {MAX_COLUMNS} fields"),
-                ));
-            }
+            csv_core::ReadRecordResult::OutputEndsFull => return Err(too_many_fields(self.file, line)),
             _ => {
                 // The fields before the open quote are complete; the open one is next.
                 return Err(LoadError::at(
@@ -243,6 +274,15 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
         }
         Ok(())
     }
+}
+
+fn too_many_fields(file: &str, line: u64) -> LoadError {
+    LoadError::at(
+        file,
+        line,
+        MAX_COLUMNS + 1,
+        format!("line has more than {MAX_COLUMNS} fields"),
+    )
 }
 
 /// The bytes of a file as the CSV reader takes them: UTF-16 (with its byte-order mark,
@@ -301,24 +341,38 @@ pub fn spreadsheet_bytes<'a>(name: &str, bytes: &'a [u8]) -> Result<std::borrow:
 pub fn parse_plain_decimal(text: &str) -> Option<f64> {
     let bytes = text.as_bytes();
     let mut i = 0;
+    let negative = bytes.first() == Some(&b'-');
     if matches!(bytes.first(), Some(b'+' | b'-')) {
         i += 1;
     }
+    // The digits as one integer while it stays exact, for the fast path below.
+    let mut mantissa: u64 = 0;
+    let mut push = |digit: u8| mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit - b'0'));
     let int_start = i;
     while i < bytes.len() && bytes[i].is_ascii_digit() {
+        push(bytes[i]);
         i += 1;
     }
     let mut digits = i - int_start;
+    let mut fraction_digits = 0;
     if i < bytes.len() && bytes[i] == b'.' {
         i += 1;
         let frac_start = i;
         while i < bytes.len() && bytes[i].is_ascii_digit() {
+            push(bytes[i]);
             i += 1;
         }
-        digits += i - frac_start;
+        fraction_digits = i - frac_start;
+        digits += fraction_digits;
     }
     if digits == 0 {
         return None;
+    }
+    if i == bytes.len() && digits <= EXACT_DIGITS {
+        // Clinger's fast path: the integer and the power of ten are both exact in f64,
+        // so the one division is correctly rounded, the same value `parse` gives.
+        let magnitude = mantissa as f64 / POWERS_OF_TEN[fraction_digits];
+        return Some(if negative { -magnitude } else { magnitude });
     }
     if i < bytes.len() && matches!(bytes[i], b'e' | b'E') {
         i += 1;
@@ -338,6 +392,13 @@ pub fn parse_plain_decimal(text: &str) -> Option<f64> {
     }
     text.parse().ok()
 }
+
+/// Decimal digits that always fit an f64's 53-bit significand exactly.
+const EXACT_DIGITS: usize = 15;
+/// 10^k for k ≤ 15, each exact in f64.
+const POWERS_OF_TEN: [f64; EXACT_DIGITS + 1] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+];
 
 /// Field access for one row with SPEC §1's error rules.
 pub struct RowReader<'a> {
@@ -475,6 +536,27 @@ impl RowReader<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_fast_path_gives_the_bits_the_standard_parser_gives() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..200_000 {
+            let width = rng.random_range(1..=17);
+            let digits: u64 = rng.random_range(0..10u64.pow(width));
+            let text = digits.to_string();
+            let point = rng.random_range(0..=text.len());
+            let sign = ["", "-", "+"][rng.random_range(0..3)];
+            let text = format!("{sign}{}.{}", &text[..point], &text[point..]);
+            let expected: f64 = text.parse().unwrap();
+            let parsed = parse_plain_decimal(&text).unwrap();
+            assert_eq!(parsed.to_bits(), expected.to_bits(), "{text}");
+        }
+        assert_eq!(
+            parse_plain_decimal("-0.0").map(f64::to_bits),
+            Some((-0.0f64).to_bits())
+        );
+    }
 
     #[test]
     fn plain_decimals_accepted_and_others_rejected() {
