@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use crate::analysis::quantity::{Parameter, RowKind};
 use crate::analysis::rangerate::RateMode;
 use crate::analysis::residuals::SensorResiduals;
-use crate::analysis::stats::{Comparison, ParamStats, param_stats, param_stats_against};
+use crate::analysis::stats::{Against, Moments, ParamStats, param_stats_of};
 use crate::analysis::window_analysis::WindowAnalysis;
 
 /// SPEC §6 statistics of one sensor, for range, azimuth and elevation.
@@ -51,72 +51,129 @@ impl SensorStats {
     }
 }
 
-/// Each named sensor's residuals pooled over `windows`, in the given order; the names
-/// no window covers come back separately.
+/// Each named sensor's residual sets in `windows`, in the given order; the names no
+/// window covers come back separately.
 #[must_use]
-pub fn pool_by_sensor(windows: &[&WindowAnalysis], sensors: &[&str]) -> (Vec<SensorResiduals>, Vec<String>) {
-    let mut pooled = Vec::new();
+pub fn sets_by_sensor<'a>(
+    windows: &[&'a WindowAnalysis],
+    sensors: &[&str],
+) -> (Vec<SensorSets<'a>>, Vec<String>) {
+    let mut covered = Vec::new();
     let mut uncovered = Vec::new();
     for &sensor in sensors {
-        let parts: Vec<&SensorResiduals> = windows.iter().filter_map(|w| w.residuals_of(sensor)).collect();
-        if parts.is_empty() {
+        let sets: Vec<&SensorResiduals> = windows.iter().filter_map(|w| w.residuals_of(sensor)).collect();
+        if sets.is_empty() {
             uncovered.push(sensor.to_owned());
         } else {
-            pooled.push(SensorResiduals::pooled(sensor, parts));
+            covered.push(SensorSets {
+                sensor: sensor.to_owned(),
+                sets,
+            });
         }
     }
-    (pooled, uncovered)
+    (covered, uncovered)
+}
+
+/// One sensor's residuals as they lie, one set per window: pooled statistics read
+/// them in place rather than from a copy of every column.
+#[derive(Debug, Clone)]
+pub struct SensorSets<'a> {
+    pub sensor: String,
+    pub sets: Vec<&'a SensorResiduals>,
+}
+
+impl SensorSets<'_> {
+    /// The residuals of `parameter` that exist, window after window.
+    pub fn values(&self, parameter: Parameter) -> impl Iterator<Item = f64> + Clone + '_ {
+        self.sets
+            .iter()
+            .flat_map(move |set| set.column(parameter).iter().copied())
+            .filter(|v| !v.is_nan())
+    }
+
+    /// The range-rate residuals that exist, window after window.
+    pub fn range_rates(&self) -> impl Iterator<Item = f64> + Clone + '_ {
+        self.sets
+            .iter()
+            .flat_map(|set| set.range_rate_mps.iter().copied())
+            .filter(|v| !v.is_nan())
+    }
 }
 
 /// Statistics for residual sets ordered reference first; the first is the reference.
 /// `rates` says how range-rate rows are tested (SPEC §10.4).
 #[must_use]
 pub fn stats_against_reference(residuals: &[SensorResiduals], rates: RateMode) -> Vec<SensorStats> {
-    let Some(reference) = residuals.first() else {
+    let sensors: Vec<SensorSets<'_>> = residuals
+        .iter()
+        .map(|r| SensorSets {
+            sensor: r.sensor.clone(),
+            sets: vec![r],
+        })
+        .collect();
+    pooled_stats(&sensors, rates)
+}
+
+/// SPEC §6 statistics of each sensor over all its sets, reference first.
+#[must_use]
+pub fn pooled_stats(sensors: &[SensorSets<'_>], rates: RateMode) -> Vec<SensorStats> {
+    let Some(reference) = sensors.first() else {
         return Vec::new();
     };
+    let reference_moments = Parameter::ALL.map(|p| Moments::of(reference.values(p)));
     // One task per (sensor, parameter): the reference's series dominate, so splitting
-    // by sensor alone would leave one core with most of the sorting.
-    let stats: Vec<ParamStats> = (0..residuals.len() * 3)
+    // by sensor alone would leave one core with most of the sorting. Each task gathers
+    // only its own column.
+    let stats: Vec<ParamStats> = (0..sensors.len() * 3)
         .into_par_iter()
         .map(|task| {
             let (i, p) = (task / 3, Parameter::ALL[task % 3]);
-            let reference_values = reference.values(p);
-            let against = (i > 0).then_some(&*reference_values);
-            param_stats(&residuals[i].values(p), against)
+            let against = if i == 0 {
+                Against::Reference
+            } else {
+                Against::TwoSample(reference_moments[p as usize])
+            };
+            param_stats_of(gathered(sensors[i].values(p)), against)
         })
         .collect();
-    let reference_rates = reference.range_rates();
-    residuals
+    let reference_rates = Moments::of(reference.range_rates());
+    sensors
         .iter()
         .zip(stats.chunks_exact(3))
         .enumerate()
-        .map(|(i, (r, chunk))| SensorStats {
-            sensor: r.sensor.clone(),
+        .map(|(i, (sets, chunk))| SensorStats {
+            sensor: sets.sensor.clone(),
             params: [chunk[0].clone(), chunk[1].clone(), chunk[2].clone()],
-            range_rate: range_rate_stats(r, i == 0, &reference_rates, rates),
+            range_rate: range_rate_stats(sets, i == 0, reference_rates, rates),
         })
         .collect()
 }
 
+/// The values into a buffer of exactly their number.
+fn gathered(values: impl Iterator<Item = f64> + Clone) -> Vec<f64> {
+    let mut out = Vec::with_capacity(values.clone().count());
+    out.extend(values);
+    out
+}
+
 fn range_rate_stats(
-    set: &SensorResiduals,
+    sets: &SensorSets<'_>,
     is_reference: bool,
-    reference_rates: &[f64],
+    reference_rates: Option<Moments>,
     rates: RateMode,
 ) -> Option<ParamStats> {
-    let values = set.range_rates();
+    let values = gathered(sets.range_rates());
     if values.is_empty() {
         return None;
     }
     let against = if is_reference {
-        Comparison::Reference
+        Against::Reference
     } else if rates == RateMode::Fitted {
-        Comparison::TwoSample(reference_rates)
+        Against::TwoSample(reference_rates)
     } else {
-        Comparison::OneSample
+        Against::OneSample
     };
-    Some(param_stats_against(&values, against))
+    Some(param_stats_of(values, against))
 }
 
 impl WindowAnalysis {

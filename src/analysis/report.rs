@@ -4,7 +4,7 @@
 
 use crate::analysis::calibrated::{AD_CRIT_01, CalibratedSensor, CalibrationInput, calibrated_stats};
 use crate::analysis::geometry::CorrectedTrial;
-use crate::analysis::pooled::{FitValidity, SensorStats, pool_by_sensor, stats_against_reference};
+use crate::analysis::pooled::{FitValidity, SensorSets, SensorStats, pooled_stats, sets_by_sensor};
 use crate::analysis::quantity::Parameter;
 use crate::analysis::rangerate::RateMode;
 use crate::analysis::residuals::SensorResiduals;
@@ -67,14 +67,14 @@ pub struct TruthAdequacy {
 impl TruthAdequacy {
     /// The rule over pooled statistics, reference first.
     #[must_use]
-    pub fn of(reference: &SensorResiduals, sensors: &[SensorStats]) -> Self {
+    pub fn of(reference: &SensorSets<'_>, sensors: &[SensorStats]) -> Self {
         let mut failures = Vec::new();
         for p in Parameter::ALL {
-            let values = reference.values(p);
-            if values.is_empty() {
+            let count = reference.values(p).count();
+            if count == 0 {
                 continue;
             }
-            let rms = (values.iter().map(|v| v * v).sum::<f64>() / values.len() as f64).sqrt();
+            let rms = (reference.values(p).map(|v| v * v).sum::<f64>() / count as f64).sqrt();
             let finest = sensors
                 .iter()
                 .skip(1)
@@ -170,11 +170,11 @@ impl Report {
         let all_sensors = corrected.sensors();
         let names = reference_first(&reference, &all_sensors);
         let all_windows: Vec<&WindowAnalysis> = windows.iter().collect();
-        let (pooled, uncovered) = pool_by_sensor(&all_windows, &names);
+        let (pooled, uncovered) = sets_by_sensor(&all_windows, &names);
         let inputs: Vec<CalibrationInput<'_>> =
             windows.iter().map(WindowAnalysis::calibration_input).collect();
         let (sensors, calibrated) = rayon::join(
-            || stats_against_reference(&pooled, rate_mode),
+            || pooled_stats(&pooled, rate_mode),
             || calibrated_stats(&inputs, &names),
         );
         let truth_fit = corrected
@@ -183,6 +183,7 @@ impl Report {
             .contains(&reference)
             .then(|| pooled.first().map(|r| TruthAdequacy::of(r, &sensors)))
             .flatten();
+        drop(pooled);
         Report {
             truth_fit,
             validity: FitValidity::of_reference(sensors.first()),
@@ -263,11 +264,8 @@ impl Report {
                     .iter()
                     .filter(|w| w.window.target == target)
                     .collect();
-                let (pooled, _) = pool_by_sensor(&windows, &names);
-                (
-                    target.to_owned(),
-                    stats_against_reference(&pooled, self.rate_mode),
-                )
+                let (pooled, _) = sets_by_sensor(&windows, &names);
+                (target.to_owned(), pooled_stats(&pooled, self.rate_mode))
             })
             .collect()
     }

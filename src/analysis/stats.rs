@@ -119,13 +119,35 @@ pub fn median(values: &mut [f64]) -> Option<f64> {
 /// Sample mean and standard deviation (divisor n − 1); `None` when n < 2.
 #[must_use]
 pub fn mean_and_sd(values: &[f64]) -> Option<(f64, f64)> {
-    let n = values.len();
-    if n < 2 {
-        return None;
+    Moments::of(values.iter().copied()).map(|m| (m.mean, m.sd))
+}
+
+/// n, mean and sample standard deviation: all a two-sample t-test needs of the
+/// reference's side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Moments {
+    pub n: usize,
+    pub mean: f64,
+    pub sd: f64,
+}
+
+impl Moments {
+    /// [`mean_and_sd`] of values met in order, e.g. spread over windows: the same
+    /// sums in the same order, so the same bits as over one slice. `None` when n < 2.
+    #[must_use]
+    pub fn of(values: impl Iterator<Item = f64> + Clone) -> Option<Self> {
+        let n = values.clone().count();
+        if n < 2 {
+            return None;
+        }
+        let mean = values.clone().sum::<f64>() / n as f64;
+        let ss: f64 = values.map(|v| (v - mean) * (v - mean)).sum();
+        Some(Moments {
+            n,
+            mean,
+            sd: (ss / (n - 1) as f64).sqrt(),
+        })
     }
-    let mean = values.iter().sum::<f64>() / n as f64;
-    let ss: f64 = values.iter().map(|v| (v - mean) * (v - mean)).sum();
-    Some((mean, (ss / (n - 1) as f64).sqrt()))
 }
 
 /// SPEC §6: bias, precision, standard error and 95 % interval.
@@ -303,10 +325,18 @@ pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
 /// has fewer than 2 values or the pooled variance is 0.
 #[must_use]
 pub fn t_test(sensor: &[f64], reference: &[f64]) -> Option<TTest> {
-    let (mean1, sd1) = mean_and_sd(sensor)?;
-    let (mean2, sd2) = mean_and_sd(reference)?;
-    let (n1, n2) = (sensor.len() as f64, reference.len() as f64);
-    let dof = sensor.len() + reference.len() - 2;
+    t_test_of_moments(
+        Moments::of(sensor.iter().copied())?,
+        Moments::of(reference.iter().copied())?,
+    )
+}
+
+/// [`t_test`] from the two sides' moments.
+#[must_use]
+pub fn t_test_of_moments(sensor: Moments, reference: Moments) -> Option<TTest> {
+    let (mean1, sd1, mean2, sd2) = (sensor.mean, sensor.sd, reference.mean, reference.sd);
+    let (n1, n2) = (sensor.n as f64, reference.n as f64);
+    let dof = sensor.n + reference.n - 2;
     let pooled = ((n1 - 1.0) * sd1 * sd1 + (n2 - 1.0) * sd2 * sd2) / dof as f64;
     let variance = pooled * (1.0 / n1 + 1.0 / n2);
     if !(variance > 0.0) {
@@ -337,13 +367,17 @@ pub enum Comparison<'a> {
 /// SPEC §10.4: t = ξ̄ / (σ/√n) with ν = n − 1; `None` when n < 2 or σ = 0.
 #[must_use]
 pub fn one_sample_t_test(values: &[f64]) -> Option<TTest> {
-    let (mean, sd) = mean_and_sd(values)?;
+    one_sample_t_test_of(Moments::of(values.iter().copied())?)
+}
+
+fn one_sample_t_test_of(moments: Moments) -> Option<TTest> {
+    let Moments { n, mean, sd } = moments;
     if !(sd > 0.0) {
         return None;
     }
-    let dof = values.len() - 1;
+    let dof = n - 1;
     let nu = dof as f64;
-    let t = mean / (sd / (values.len() as f64).sqrt());
+    let t = mean / (sd / (n as f64).sqrt());
     Some(TTest {
         t,
         dof,
@@ -366,19 +400,48 @@ pub fn param_stats(values: &[f64], reference: Option<&[f64]>) -> ParamStats {
 /// [`param_stats`] with the t-test chosen by `against`.
 #[must_use]
 pub fn param_stats_against(values: &[f64], against: Comparison<'_>) -> ParamStats {
+    let against = match against {
+        Comparison::Reference => Against::Reference,
+        Comparison::TwoSample(reference) => Against::TwoSample(Moments::of(reference.iter().copied())),
+        Comparison::OneSample => Against::OneSample,
+    };
+    param_stats_of(values.to_vec(), against)
+}
+
+/// [`Comparison`] with the reference's side reduced to its moments (`None` when it
+/// has fewer than 2 values).
+#[derive(Debug, Clone, Copy)]
+pub enum Against {
+    Reference,
+    TwoSample(Option<Moments>),
+    OneSample,
+}
+
+/// [`param_stats_against`] on values it may reorder: they are normalised and sorted
+/// in place for K-S and chi-square, so a million residuals need no second copy.
+#[must_use]
+pub fn param_stats_of(mut values: Vec<f64>, against: Against) -> ParamStats {
     let n = values.len();
-    let summary = summarize(values);
+    let summary = summarize(&values);
+    let own = summary.map(|s| Moments {
+        n,
+        mean: s.bias,
+        sd: s.precision,
+    });
     let (ks, chi2) = match &summary {
         Some(s) if s.precision > 0.0 => {
-            let z = normalised_sorted(values, s);
-            (Some(ks_test(&z)), chi2_test(&z))
+            for v in &mut values {
+                *v = (*v - s.bias) / s.precision;
+            }
+            values.sort_unstable_by(f64::total_cmp);
+            (Some(ks_test(&values)), chi2_test(&values))
         }
         _ => (None, None),
     };
     let test = match against {
-        Comparison::Reference => None,
-        Comparison::TwoSample(reference) => Some(t_test(values, reference)),
-        Comparison::OneSample => Some(one_sample_t_test(values)),
+        Against::Reference => None,
+        Against::TwoSample(reference) => Some(own.zip(reference).and_then(|(o, r)| t_test_of_moments(o, r))),
+        Against::OneSample => Some(own.and_then(one_sample_t_test_of)),
     };
     let (t_test, verdict) = match test {
         None => (None, Verdict::Reference),

@@ -9,6 +9,7 @@ mod header;
 pub mod nmea;
 pub mod profile;
 pub mod rename;
+mod rows;
 pub mod table;
 
 use std::collections::BTreeMap;
@@ -27,50 +28,10 @@ use header::{
 };
 use profile::ImportProfile;
 use rename::Renames;
+use rows::{Origin, Place, Rows};
 
 pub use csv_rows::parse_plain_decimal;
 pub use header::ACCEPTED_COLUMNS;
-
-/// Where a loaded value came from, for duplicate errors that name both places, and the
-/// row's `time_utc` in nanoseconds since 1970 (SPEC §11.1), kept exact until the epoch
-/// is known; 0 for other time formats, whose value is in the row's own `time_s`.
-#[derive(Debug, Clone, Copy)]
-struct Origin {
-    file: usize,
-    place: Place,
-    utc_ns: i64,
-}
-
-/// Where in its file a row is: 32 bytes an `Origin` with it, held for every row while
-/// a trial loads.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-enum Place {
-    /// A text file's line and 1-based column.
-    Text { line: u64, column: u32 },
-    /// The byte offset of a record in a binary file (SPEC §13), which has no lines.
-    Byte(u64),
-}
-
-impl Origin {
-    fn text(file: usize, line: u64, column: usize, utc_ns: i64) -> Self {
-        Origin {
-            file,
-            place: Place::Text {
-                line,
-                column: u32::try_from(column).unwrap_or(u32::MAX),
-            },
-            utc_ns,
-        }
-    }
-
-    fn byte(file: usize, offset: u64, utc_ns: i64) -> Self {
-        Origin {
-            file,
-            place: Place::Byte(offset),
-            utc_ns,
-        }
-    }
-}
 
 /// How one loaded file gives its times, for the all-or-none rule and the epoch.
 #[derive(Debug, Clone, Copy)]
@@ -96,7 +57,7 @@ pub struct TrialLoader {
     /// Bytes consumed so far over all files, for a progress bar.
     progress: Option<std::sync::Arc<std::sync::atomic::AtomicU64>>,
     files: Vec<String>,
-    series: BTreeMap<(String, String), Vec<(Sample, Origin)>>,
+    series: BTreeMap<(String, String), Rows>,
     mounts: BTreeMap<String, ([f64; 3], Origin)>,
     attitude: Vec<(AttitudeSample, Origin)>,
     truth: Vec<(TruthRow, Origin)>,
@@ -535,8 +496,8 @@ impl TrialLoader {
             let (loader, rows, empty) = part?;
             data_rows += rows;
             empty_rows += empty;
-            for (key, mut samples) in loader.series {
-                self.series.entry(key).or_default().append(&mut samples);
+            for (key, rows) in loader.series {
+                self.series.entry(key).or_default().append(rows);
             }
             self.attitude.extend(loader.attitude);
             self.truth.extend(loader.truth);
@@ -702,8 +663,8 @@ impl TrialLoader {
 
     /// Moves the run of rows being read into the series.
     fn end_run(&mut self) {
-        if let Some((key, mut samples)) = self.current_run.take() {
-            self.series.entry(key).or_default().append(&mut samples);
+        if let Some((key, samples)) = self.current_run.take() {
+            self.series.entry(key).or_default().push_run(samples);
         }
     }
 
@@ -866,7 +827,7 @@ impl TrialLoader {
                 Some(TimeFormat::Unix) => *time_s -= epoch as f64,
                 _ => {}
             };
-            for (sample, origin) in raw_series.values_mut().flatten() {
+            for (sample, origin) in raw_series.values_mut().flat_map(Rows::iter_mut) {
                 on_clock(&mut sample.time_s, origin);
             }
             for (sample, origin) in &mut attitude {
@@ -901,13 +862,13 @@ impl TrialLoader {
         };
         attitude.sort_by(|a, b| a.0.time_s.total_cmp(&b.0.time_s));
         no_repeated_time(&mut attitude.iter().map(|(a, o)| (a.time_s, *o)), "attitude")?;
-        let attitude: Vec<AttitudeSample> = attitude.into_iter().map(|(a, _)| a).collect();
+        let attitude = without_origins(&attitude);
         ownship.sort_by(|a, b| a.0.time_s.total_cmp(&b.0.time_s));
         no_repeated_time(
             &mut ownship.iter().map(|(o, origin)| (o.time_s, *origin)),
             "ownship",
         )?;
-        let ownship: Vec<OwnshipSample> = ownship.into_iter().map(|(o, _)| o).collect();
+        let ownship = without_origins(&ownship);
         let antenna_mount = mounts.remove(GNSS_MOUNT).map(|(m, _)| m);
         let mut truth_sensors: Vec<String> = Vec::new();
         if let Some((file, line, column)) = first_truth_file {
@@ -946,23 +907,18 @@ impl TrialLoader {
         }
         let partial = coverage_of(&files, &raw_series);
         let mut series = Vec::with_capacity(raw_series.len());
-        for ((sensor, target), mut samples) in raw_series {
-            // Stable sort: equal times stay in load order, so the error names the later one.
-            samples.sort_by(|a, b| a.0.time_s.total_cmp(&b.0.time_s));
-            if let Some(pair) = samples.windows(2).find(|p| p[0].0.time_s == p[1].0.time_s) {
-                return Err(duplicate(
-                    pair[0].1,
-                    pair[1].1,
-                    format!(
-                        "measurement of sensor `{sensor}`, target `{target}` at time_s {}",
-                        pair[1].0.time_s
-                    ),
-                ));
-            }
+        for ((sensor, target), rows) in raw_series {
+            let samples = rows.into_sorted().map_err(|(first, second, time_s)| {
+                duplicate(
+                    first,
+                    second,
+                    format!("measurement of sensor `{sensor}`, target `{target}` at time_s {time_s}"),
+                )
+            })?;
             series.push(Series {
                 sensor,
                 target,
-                samples: samples.into_iter().map(|(s, _)| s).collect(),
+                samples,
             });
         }
         Ok(Trial {
@@ -981,11 +937,19 @@ impl TrialLoader {
     }
 }
 
+/// The values alone, in a buffer of their own size (collecting in place would keep the
+/// larger buffer of the pairs for the whole session).
+fn without_origins<T: Copy>(pairs: &[(T, Origin)]) -> Vec<T> {
+    let mut values = Vec::with_capacity(pairs.len());
+    values.extend(pairs.iter().map(|(value, _)| *value));
+    values
+}
+
 /// Moves every series and truth row to its new names; series that meet under one name
 /// are merged (a clash of times is then found like any other).
 fn rename_all(
     renames: &Renames,
-    series: &mut BTreeMap<(String, String), Vec<(Sample, Origin)>>,
+    series: &mut BTreeMap<(String, String), Rows>,
     truth: &mut [(TruthRow, Origin)],
     notes: &mut Vec<LoadNote>,
 ) {
@@ -1004,7 +968,7 @@ fn rename_all(
     }
     for ((sensor, target), samples) in std::mem::take(series) {
         let key = renames.apply(&sensor, &target).unwrap_or((sensor, target));
-        series.entry(key).or_default().extend(samples);
+        series.entry(key).or_default().append(samples);
     }
     for (row, _) in truth {
         renames.rename(&mut row.sensor, &mut row.target);
@@ -1013,10 +977,7 @@ fn rename_all(
 
 /// SPEC §12: for each sensor with an incomplete row, how many rows lack each
 /// coordinate and where its first incomplete row is in load order.
-fn coverage_of(
-    files: &[String],
-    series: &BTreeMap<(String, String), Vec<(Sample, Origin)>>,
-) -> BTreeMap<String, Coverage> {
+fn coverage_of(files: &[String], series: &BTreeMap<(String, String), Rows>) -> BTreeMap<String, Coverage> {
     let mut out: BTreeMap<String, (Coverage, Origin)> = BTreeMap::new();
     let mut rows: BTreeMap<&str, usize> = BTreeMap::new();
     for ((sensor, _), samples) in series {
@@ -1061,7 +1022,7 @@ pub const GNSS_MOUNT: &str = "gnss";
 fn check_truth_names(
     files: &[String],
     truth: &[(TruthRow, Origin)],
-    series: &BTreeMap<(String, String), Vec<(Sample, Origin)>>,
+    series: &BTreeMap<(String, String), Rows>,
 ) -> Result<(), LoadError> {
     let mut first_tracks_row: BTreeMap<&str, Origin> = BTreeMap::new();
     for ((sensor, _), samples) in series {
@@ -1096,7 +1057,7 @@ fn check_truth_names(
 fn clock_epoch(
     files: &[String],
     file_times: &[FileTimes],
-    series: &BTreeMap<(String, String), Vec<(Sample, Origin)>>,
+    series: &BTreeMap<(String, String), Rows>,
     truth: &[(TruthRow, Origin)],
 ) -> Result<Option<i64>, LoadError> {
     if !file_times
@@ -1125,7 +1086,7 @@ fn clock_epoch(
     };
     let earliest = series
         .values()
-        .flatten()
+        .flat_map(Rows::iter)
         .map(|(s, o)| whole_second(s.time_s, o))
         .chain(truth.iter().map(|(r, o)| whole_second(r.time_s, o)))
         .min();
