@@ -9,7 +9,7 @@ use crate::analysis::fit::MAX_TERMS;
 use crate::analysis::fit::WindowFit;
 use crate::analysis::quantity::Parameter;
 use crate::analysis::residuals::SensorResiduals;
-use crate::analysis::stats::{Verdict, mean_and_sd};
+use crate::analysis::stats::{Verdict, mean_and_sd, sorted};
 
 /// Anderson–Darling critical values of A*² (SPEC §9): 5 % and 1 %.
 pub const AD_CRIT_05: f64 = 0.752;
@@ -391,8 +391,7 @@ pub fn anderson_darling(values: &[f64]) -> Option<AndersonDarling> {
     if !(sd > 0.0) || !sd.is_finite() {
         return None;
     }
-    let mut z: Vec<f64> = values.iter().map(|v| (v - mean) / sd).collect();
-    z.sort_unstable_by(f64::total_cmp);
+    let z = sorted(values.iter().map(|v| (v - mean) / sd).collect());
     let mut sum = NeumaierSum::default();
     for i in 0..n {
         let weight = (2 * i + 1) as f64;
