@@ -370,9 +370,64 @@ fn loading_reports_progress_in_bytes() {
         .map(boresight::app::session::Source::File)
         .collect();
     let read = Arc::new(AtomicU64::new(0));
-    boresight::app::session::load_sources(&sources, &read, &boresight::analysis::io::LoadOptions::default())
-        .unwrap();
+    let cancel = Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let options = boresight::analysis::io::LoadOptions::default();
+    boresight::app::session::load_sources(&sources, &read, &cancel, &options).unwrap();
     assert_eq!(read.load(Ordering::Relaxed), total);
+    cancel.store(true, Ordering::Relaxed);
+    let cancelled = boresight::app::session::load_sources(&sources, &read, &cancel, &options);
+    assert_eq!(cancelled.unwrap_err(), boresight::analysis::LoadError::Cancelled);
+}
+
+#[test]
+fn cancelling_a_load_keeps_the_trial_already_loaded() {
+    let dir = tempfile::tempdir().unwrap();
+    // Large enough to load off the UI thread.
+    let paths = boresight::analysis::simulate_large::write_large_trial(dir.path(), 200_000, 1).unwrap();
+    let mut h = harness(workbench(Some(paths), None));
+    let before = h
+        .state()
+        .session
+        .loaded
+        .as_ref()
+        .unwrap()
+        .corrected
+        .measurement_count();
+    h.get_by_label("Open…").click();
+    // The dialog answers on a later frame, then the load starts.
+    for _ in 0..10 {
+        h.step();
+        if h.state().session.load_progress().is_some() {
+            break;
+        }
+    }
+    assert!(
+        h.state().session.load_progress().is_some(),
+        "the load runs on a thread"
+    );
+    h.get_by_label("Cancel").click();
+    for _ in 0..500 {
+        h.step();
+        if !h.state().session.busy() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    h.step();
+    let notice = h.state().notice.clone().unwrap();
+    assert!(!notice.is_error);
+    assert_eq!(notice.text, "Loading cancelled. The trial already loaded stays.");
+    assert!(h.query_by_label_contains("Loading cancelled").is_some());
+    let after = h
+        .state()
+        .session
+        .loaded
+        .as_ref()
+        .unwrap()
+        .corrected
+        .measurement_count();
+    assert_eq!(after, before, "the demo trial stays");
+    assert!(h.state().session.report.is_some(), "and its results");
 }
 
 /// Opens files through the typed-path-free dialog stub and waits for the results.

@@ -34,6 +34,9 @@ pub enum LoadError {
         offset: u64,
         message: String,
     },
+    /// The user stopped the load (the workbench's Cancel).
+    #[error("loading cancelled")]
+    Cancelled,
 }
 
 impl LoadError {
@@ -60,7 +63,7 @@ impl LoadError {
     pub fn line(&self) -> Option<u64> {
         match self {
             LoadError::At { at, .. } | LoadError::UnknownHeader { at, .. } => Some(at.line),
-            LoadError::File { .. } | LoadError::AtByte { .. } => None,
+            LoadError::File { .. } | LoadError::AtByte { .. } | LoadError::Cancelled => None,
         }
     }
 

@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 
 use controls::{Action, ExportKind, ShotKind, SpanForm};
 use dialogs::{FileDialogs, RfdDialogs};
-use session::Session;
+use session::{LoadEnd, Session};
 use settings::{PlanView, UiSettings, View};
 
 use crate::analysis::io::export::{write_atomically, write_fit, write_residuals, write_results};
@@ -112,16 +112,15 @@ impl Workbench {
     pub fn refresh(&mut self) {
         self.session.poll();
         // Inline and background loads report the same way, once.
+        let kept = if self.session.loaded.is_some() {
+            " The trial already loaded stays."
+        } else {
+            ""
+        };
         match self.session.take_load_outcome() {
-            Some(Ok(files)) => self.notify(format!("Loaded {files} file(s)."), false),
-            Some(Err(error)) => {
-                let kept = if self.session.loaded.is_some() {
-                    " The trial already loaded stays."
-                } else {
-                    ""
-                };
-                self.notify(format!("Load failed: {error}.{kept}"), true);
-            }
+            Some(LoadEnd::Loaded(files)) => self.notify(format!("Loaded {files} file(s)."), false),
+            Some(LoadEnd::Failed(error)) => self.notify(format!("Load failed: {error}.{kept}"), true),
+            Some(LoadEnd::Cancelled) => self.notify(format!("Loading cancelled.{kept}"), false),
             None => {}
         }
         if let Some(loaded) = &self.session.loaded {
@@ -402,7 +401,18 @@ impl Workbench {
                     ui.heading("Boresight");
                     controls::files_ui(ui, &mut self.typed_paths, &mut self.settings.load, &mut actions);
                     if let Some(progress) = self.session.load_progress() {
-                        ui.add(egui::ProgressBar::new(progress).text("loading…").animate(true));
+                        ui.horizontal(|ui| {
+                            let cancelling = self.session.cancelling();
+                            let text = if cancelling { "cancelling…" } else { "loading…" };
+                            if ui
+                                .add_enabled(!cancelling, egui::Button::new("Cancel"))
+                                .on_hover_text("Stop this load; the trial already loaded stays")
+                                .clicked()
+                            {
+                                self.session.cancel_load();
+                            }
+                            ui.add(egui::ProgressBar::new(progress).text(text).animate(true));
+                        });
                     }
                     ui.separator();
                     controls::trial_ui(ui, &self.session);

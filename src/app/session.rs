@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use super::job::{INLINE_MEASUREMENTS, Job};
 use crate::analysis::checks::trial_warnings;
@@ -81,10 +81,21 @@ pub struct Loaded {
     pub is_demo: bool,
 }
 
-/// Progress of a background load: bytes read out of all.
+/// Progress of a background load: bytes read out of all, and the flag that stops it.
 pub struct LoadProgress {
     pub done: Arc<AtomicU64>,
     pub total: u64,
+    pub cancel: Arc<AtomicBool>,
+}
+
+/// How the last load ended, for a message in the UI.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LoadEnd {
+    /// This many files loaded.
+    Loaded(usize),
+    Failed(String),
+    /// The user stopped it.
+    Cancelled,
 }
 
 /// Loads sources into a corrected trial (SPEC §1–§2).
@@ -94,9 +105,11 @@ pub struct LoadProgress {
 pub fn load_sources(
     sources: &[Source],
     bytes_read: &Arc<AtomicU64>,
+    cancel: &Arc<AtomicBool>,
     options: &LoadOptions,
 ) -> Result<CorrectedTrial, LoadError> {
     let mut loader = TrialLoader::with_progress(Arc::clone(bytes_read));
+    loader.cancel_on(Arc::clone(cancel));
     loader.use_profiles(options.profiles.clone());
     loader.set_date(options.date);
     if let Some(renames) = &options.renames {
@@ -111,7 +124,14 @@ pub fn load_sources(
             }
         }
     }
-    Ok(correct_trial(loader.finish()?))
+    loader.check_cancelled()?;
+    let trial = loader.finish()?;
+    let corrected = correct_trial(trial);
+    // Correction is the last long step: a cancel during it still counts.
+    if cancel.load(Ordering::Relaxed) {
+        return Err(LoadError::Cancelled);
+    }
+    Ok(corrected)
 }
 
 /// What a finished load gives: the sources and their corrected trial, or the error.
@@ -180,7 +200,7 @@ pub struct Session {
     sweeping: Option<Job<Settings, Sweep>>,
     modelling: Option<Job<usize, Vec<SensorErrorModel>>>,
     /// How the last load ended (files loaded, or the error), until the UI takes it.
-    load_outcome: Option<Result<usize, String>>,
+    load_outcome: Option<LoadEnd>,
     /// Repainted when a job on a thread ends.
     waker: Option<egui::Context>,
 }
@@ -271,8 +291,10 @@ impl Session {
         let progress = LoadProgress {
             done: Arc::new(AtomicU64::new(0)),
             total: total_bytes,
+            cancel: Arc::new(AtomicBool::new(false)),
         };
         let done = Arc::clone(&progress.done);
+        let cancel = Arc::clone(&progress.cancel);
         let options = LoadOptions {
             profiles: self.profiles.clone(),
             date: self.date,
@@ -282,7 +304,7 @@ impl Session {
             is_demo,
             total_bytes <= INLINE_LOAD_BYTES,
             self.waker.as_ref(),
-            move || load_sources(&sources, &done, &options).map(|c| LoadedParts::of(sources, c)),
+            move || load_sources(&sources, &done, &cancel, &options).map(|c| LoadedParts::of(sources, c)),
         );
         self.loading = Some(job);
         self.load_progress = Some(progress);
@@ -297,7 +319,7 @@ impl Session {
                 warnings,
                 plan,
             }) => {
-                self.load_outcome = Some(Ok(sources.len()));
+                self.load_outcome = Some(LoadEnd::Loaded(sources.len()));
                 self.load_warnings = warnings;
                 self.geographic_plan = plan.map(Arc::new);
                 self.loaded = Some(Loaded {
@@ -310,16 +332,32 @@ impl Session {
                 self.sweep = None;
                 self.error_models = None;
             }
+            Err(LoadError::Cancelled) => self.load_outcome = Some(LoadEnd::Cancelled),
             Err(e) => {
                 self.unknown_header = e.unknown_header_file().map(PathBuf::from);
-                self.load_outcome = Some(Err(e.to_string()));
+                self.load_outcome = Some(LoadEnd::Failed(e.to_string()));
             }
         }
     }
 
     /// How the last load ended, once: for a message in the UI.
-    pub fn take_load_outcome(&mut self) -> Option<Result<usize, String>> {
+    pub fn take_load_outcome(&mut self) -> Option<LoadEnd> {
         self.load_outcome.take()
+    }
+
+    /// Stops the load under way; what was loaded before stays.
+    pub fn cancel_load(&self) {
+        if let Some(progress) = &self.load_progress {
+            progress.cancel.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// A cancel was asked for and the load has not stopped yet.
+    #[must_use]
+    pub fn cancelling(&self) -> bool {
+        self.load_progress
+            .as_ref()
+            .is_some_and(|p| p.cancel.load(Ordering::Relaxed))
     }
 
     /// Progress of a load under way, as a fraction.
@@ -361,7 +399,7 @@ impl Session {
         self.load_progress = None;
         match outcome {
             Some(outcome) => self.finish_load(outcome, is_demo),
-            None => self.load_outcome = Some(Err("loading stopped unexpectedly".into())),
+            None => self.load_outcome = Some(LoadEnd::Failed("loading stopped unexpectedly".into())),
         }
     }
 

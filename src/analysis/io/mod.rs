@@ -82,7 +82,12 @@ pub struct TrialLoader {
     renames: Option<Renames>,
     /// The rows of the (sensor, target) being read, until another's row comes.
     current_run: Option<(SeriesKey, Vec<(Sample, Origin)>)>,
+    /// Set by another thread to stop the load.
+    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
+
+/// Rows read between two looks at the cancel flag.
+const ROWS_PER_CANCEL_CHECK: usize = 1 << 16;
 
 /// (sensor, target).
 type SeriesKey = (String, String);
@@ -232,6 +237,23 @@ impl TrialLoader {
 
     /// The date (days since 1970) of sources that carry only a time of day: NMEA
     /// sentences and ASTERIX records (SPEC §13).
+    /// Stops the load with [`LoadError::Cancelled`] soon after `flag` is set: at the
+    /// next file, or within a few tens of thousands of rows.
+    pub fn cancel_on(&mut self, flag: std::sync::Arc<std::sync::atomic::AtomicBool>) {
+        self.cancel = Some(flag);
+    }
+
+    /// [`LoadError::Cancelled`] once the cancel flag is set.
+    ///
+    /// # Errors
+    /// The flag is set.
+    pub fn check_cancelled(&self) -> Result<(), LoadError> {
+        match &self.cancel {
+            Some(flag) if flag.load(std::sync::atomic::Ordering::Relaxed) => Err(LoadError::Cancelled),
+            _ => Ok(()),
+        }
+    }
+
     pub fn set_date(&mut self, days: Option<i64>) {
         self.date = days;
     }
@@ -371,6 +393,7 @@ impl TrialLoader {
     /// # Errors
     /// The contents break a SPEC §1 rule.
     pub fn add_bytes(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
+        self.check_cancelled()?;
         if asterix::recognise_named(name, bytes).is_some() {
             return self.add_asterix(name, bytes);
         }
@@ -484,7 +507,10 @@ impl TrialLoader {
             .par_iter()
             .zip(&first_lines)
             .map(|(part, &first_line)| {
-                let mut loader = TrialLoader::default();
+                let mut loader = TrialLoader {
+                    cancel: self.cancel.clone(),
+                    ..TrialLoader::default()
+                };
                 let mut rows = CsvRows::starting_at_line(name, *part, first_line, delimiter);
                 let data_rows = loader.read_rows(&mut rows, name, kind, &header, stem, file_index)?;
                 count(part.len());
@@ -521,6 +547,9 @@ impl TrialLoader {
         let mut data_rows = 0usize;
         while let Some(row) = rows.next_row()? {
             data_rows += 1;
+            if data_rows.is_multiple_of(ROWS_PER_CANCEL_CHECK) {
+                self.check_cancelled()?;
+            }
             let reader = RowReader {
                 file: name,
                 row,
@@ -811,6 +840,7 @@ impl TrialLoader {
             asterix_counts,
             renames,
             current_run,
+            cancel: _,
         } = self;
         debug_assert!(current_run.is_none(), "every read ends its run");
         if let Some(renames) = &renames {
