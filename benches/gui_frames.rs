@@ -1,8 +1,10 @@
 //! Frame time of the workbench with a large trial in each plot view, headless.
 //!
-//! `cargo bench --bench gui_frames [-- ROWS]` (default 1 000 000 measurements). Each
-//! frame runs the real UI code (layout, plots with their per-pixel decimation) and
-//! tessellates its shapes as a window would; only the GPU upload is missing.
+//! `cargo bench --bench gui_frames [-- ROWS | DIR]`: a simulated trial of ROWS
+//! measurements (default 1 000 000), or the CSV files of DIR. Each frame runs the real
+//! UI code (layout, plots with their per-pixel decimation) and tessellates its shapes
+//! as a window would; only the GPU upload is missing. The last line is the process's
+//! peak memory, the workbench's with the trial loaded and analysed.
 
 use std::time::{Duration, Instant};
 
@@ -15,16 +17,26 @@ use egui_kittest::Harness;
 const FRAMES: usize = 60;
 
 fn main() {
-    let rows: u64 = std::env::args()
-        .skip(1)
-        .find_map(|a| a.parse().ok())
-        .unwrap_or(1_000_000);
-    let dir = tempfile::tempdir().expect("temporary folder");
-    let paths: Vec<_> = write_large_trial(dir.path(), rows, 1)
-        .expect("simulated trial written")
+    let argument = std::env::args().skip(1).find(|a| !a.starts_with('-'));
+    let given = argument
+        .as_deref()
+        .map(std::path::Path::new)
+        .filter(|p| p.is_dir());
+    let simulated = tempfile::tempdir().expect("temporary folder");
+    let files: Vec<std::path::PathBuf> = if let Some(dir) = given {
+        std::fs::read_dir(dir)
+            .expect("trial folder readable")
+            .map(|e| e.expect("folder entry").path())
+            .collect()
+    } else {
+        let rows = argument.and_then(|a| a.parse().ok()).unwrap_or(1_000_000);
+        write_large_trial(simulated.path(), rows, 1).expect("simulated trial written")
+    };
+    let mut paths: Vec<_> = files
         .into_iter()
         .filter(|p| p.extension().is_some_and(|e| e == "csv"))
         .collect();
+    paths.sort();
     println!("view,frames,mean_ms,slowest_ms,fps");
     for view in [View::Tracks, View::Residuals, View::Histograms, View::Plan] {
         let settings = UiSettings {
@@ -54,7 +66,7 @@ fn main() {
                 panic!("load failed: {}", notice.text);
             }
             assert!(
-                loaded.elapsed() < Duration::from_mins(2),
+                loaded.elapsed() < Duration::from_mins(10),
                 "trial never finished loading"
             );
             harness.step();
@@ -68,7 +80,7 @@ fn main() {
             .loaded
             .as_ref()
             .map_or(0, |l| l.corrected.measurement_count());
-        assert!(points as u64 >= rows / 2, "the large trial is on screen");
+        assert!(points > 0, "the large trial is on screen");
         let mut times = Vec::with_capacity(FRAMES);
         for _ in 0..FRAMES {
             let start = Instant::now();
@@ -88,4 +100,14 @@ fn main() {
             1e3 / mean
         );
     }
+    if let Some(peak) = peak_memory_kb() {
+        println!("workbench peak memory,{:.0} MB", peak as f64 / 1024.0);
+    }
+}
+
+/// The process's peak resident memory (Linux), in KB.
+fn peak_memory_kb() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # Every benchmark in one command: bash scripts/bench.sh [ROWS]   (default 1000000)
-# Simulates a large trial, times each analysis step (boresight bench), the GUI's frame
-# time with that trial on screen (headless), and Boresight against the pandas/numpy/scipy
-# peer end to end on the same files, side by side, with wall time and peak memory.
+#
+# For a simulated trial of ROWS measurements: each analysis step timed (boresight
+# bench), the workbench's frame time in each view and its peak memory (headless), and
+# Boresight against the vectorised pandas/numpy/scipy peer end to end on the same
+# files, wall time and peak memory side by side, with their tables compared. When ROWS
+# is not 1 000 000 the 1 M-row figures (end to end and the interactive steps) are
+# measured too, in the same run. The last table puts every figure beside its target.
 set -euo pipefail
 rows="${1:-1000000}"
 dir="$(mktemp -d)"
@@ -10,27 +14,81 @@ trap 'rm -rf "$dir"' EXIT
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
 bin=target/release/boresight
-"$bin" simulate large --rows "$rows" --out "$dir/trial" --seed 1 >/dev/null 2>&1
-files=("$dir"/trial/*.csv)
-echo "== $rows rows, $(du -sh "$dir/trial" | cut -f1) of CSV"
-echo "== analysis steps (fastest of 3)"
-"$bin" bench "${files[@]}"
-echo "== GUI frame time (headless, 60 frames per view)"
-cargo bench --quiet --bench gui_frames -- "$rows" 2>/dev/null | grep -v '^$'
-echo "== end to end, side by side"
-measure() { # label, command...
+summary="$dir/summary.csv"
+echo "figure,Boresight,peer,target" >"$summary"
+
+# label, command...: runs once, prints "label,SECONDS,KB" (GNU time) or "label,SECONDS,".
+measure() {
     local label="$1"
     shift
     if [ -x /usr/bin/time ]; then
-        /usr/bin/time -f "$label,%e s wall,%M KB peak" "$@" >/dev/null 2>"$dir/time.txt" || { cat "$dir/time.txt"; exit 1; }
-        tail -1 "$dir/time.txt"
+        /usr/bin/time -f "$label,%e,%M" -o "$dir/time.txt" "$@"
+        cat "$dir/time.txt"
     else
-        local start=$SECONDS
-        "$@" >/dev/null
-        echo "$label,$((SECONDS - start)) s wall (install GNU time for peak memory)"
+        local start
+        start=$(date +%s.%N)
+        "$@"
+        echo "$label,$(echo "$(date +%s.%N) - $start" | bc),"
     fi
 }
-measure boresight "$bin" analyze "${files[@]}" --results "$dir/ours.csv"
-measure peer python3 bench/peer/analyze_fast.py "${files[@]}"
-python3 bench/peer/analyze_fast.py "${files[@]}" >"$dir/theirs.csv" 2>/dev/null
-python3 bench/peer/compare_tables.py "$dir/ours.csv" "$dir/theirs.csv"
+
+# The step's seconds in a `boresight bench` table.
+step() { grep "^$1" "$2" | head -1 | cut -d, -f2; }
+
+# rows: simulates, benchmarks the steps and compares end to end; sets the globals
+# ours_s, ours_kb, peer_s, peer_kb and steps (the bench table's file).
+run_size() {
+    local n="$1" trial="$dir/trial-$1"
+    "$bin" simulate large --rows "$n" --out "$trial" --seed 1 >/dev/null 2>&1
+    files=("$trial"/*.csv)
+    echo
+    echo "== $n rows, $(du -sh "$trial" | cut -f1) of CSV"
+    echo "== analysis steps (boresight bench; fastest of the repeats)"
+    local repeat=3
+    [ "$n" -gt 4000000 ] && repeat=1
+    steps="$dir/steps-$n.csv"
+    "$bin" bench --repeat "$repeat" "${files[@]}" | tee "$steps"
+    echo "== end to end, side by side (seconds, peak KB)"
+    local ours theirs
+    ours=$(measure boresight "$bin" analyze "${files[@]}" --results "$dir/ours-$n.csv" 2>/dev/null)
+    theirs=$(measure peer sh -c "python3 bench/peer/analyze_fast.py $(printf '%q ' "${files[@]}") >'$dir/theirs-$n.csv' 2>/dev/null")
+    echo "$ours"
+    echo "$theirs"
+    python3 bench/peer/compare_tables.py "$dir/ours-$n.csv" "$dir/theirs-$n.csv"
+    ours_s=$(echo "$ours" | cut -d, -f2)
+    ours_kb=$(echo "$ours" | cut -d, -f3)
+    peer_s=$(echo "$theirs" | cut -d, -f2)
+    peer_kb=$(echo "$theirs" | cut -d, -f3)
+}
+
+mb() { [ -n "$1" ] && echo "$(($1 / 1024)) MB" || echo "?"; }
+ratio() { python3 -c "print(f'{float($1) / float($2):.1f}x')"; }
+
+run_size "$rows"
+echo "$rows rows: analyze wall,$ours_s s,$peer_s s,<= 2 s and >= 5x the peer at 16 M ($(ratio "$peer_s" "$ours_s") now)" >>"$summary"
+echo "$rows rows: analyze peak memory,$(mb "$ours_kb"),$(mb "$peer_kb"),<= 1.2 GB at 16 M" >>"$summary"
+cli_kb="$ours_kb"
+
+echo
+echo "== workbench with the $rows-row trial (headless; 60 frames per view)"
+cargo bench --quiet --bench gui_frames -- "$dir/trial-$rows" 2>/dev/null | grep -v '^$' | tee "$dir/gui.csv"
+while IFS=, read -r view _ _ _ fps; do
+    echo "$rows rows: workbench $view,$fps fps,,>= 30 fps" >>"$summary"
+done < <(grep -v '^view,\|^workbench' "$dir/gui.csv")
+gui_mb=$(grep "^workbench peak memory" "$dir/gui.csv" | cut -d, -f2 | cut -d' ' -f1)
+if [ -n "$gui_mb" ] && [ -n "$cli_kb" ]; then
+    echo "$rows rows: workbench peak memory,$gui_mb MB ($(ratio "$gui_mb" "$((cli_kb / 1024))") the CLI's),,<= 1.5x the CLI's" >>"$summary"
+fi
+
+if [ "$rows" != 1000000 ]; then
+    run_size 1000000
+fi
+steps1="$dir/steps-1000000.csv"
+echo "1 M rows: analyze wall,$ours_s s,$peer_s s,>= 20x the peer ($(ratio "$peer_s" "$ours_s") now)" >>"$summary"
+echo "1 M rows: order change (full re-analysis),$(step "change order" "$steps1") s,,<= 0.1 s" >>"$summary"
+echo "1 M rows: error model of every sensor,$(step "error model" "$steps1") s,,<= 0.2 s" >>"$summary"
+echo "1 M rows: order sweep 3/5/7/9,$(step "order sweep" "$steps1") s,,<= 0.5 s" >>"$summary"
+
+echo
+echo "== every figure beside its target"
+column -s, -t <"$summary"

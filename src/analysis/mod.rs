@@ -14,6 +14,7 @@ pub mod geodesy;
 pub mod geometry;
 pub mod io;
 pub mod motion;
+pub mod normality;
 pub mod pooled;
 pub mod quantity;
 pub mod rangerate;

@@ -196,6 +196,29 @@ pub fn normalised_sorted(values: &[f64], summary: &Summary) -> Vec<f64> {
     )
 }
 
+/// K-S and chi-square of normalised values in any order: sorted when few, else from
+/// buckets without a sort (`normality.rs`), with the same numbers.
+#[must_use]
+pub fn ks_and_chi2(z: Vec<f64>) -> (KsTest, Option<Chi2Test>) {
+    let n = z.len();
+    if n < crate::analysis::normality::BUCKETED_FROM {
+        let z = sorted(z);
+        return (ks_test(&z), chi2_test(&z));
+    }
+    let edges = equiprobable_edges((n / 5).min(20));
+    let (d, bins) = crate::analysis::normality::ks_distance_and_bins(&z, &edges);
+    (ks_of_distance(d, n), Some(chi2_from_counts(&bins, n)))
+}
+
+fn ks_of_distance(d: f64, n: usize) -> KsTest {
+    let threshold = 1.36 / (n as f64 - 1.0).sqrt();
+    KsTest {
+        d,
+        threshold,
+        pass: d <= threshold,
+    }
+}
+
 /// SPEC §6: D = max_i max(i/n − Φ(z_(i)), Φ(z_(i)) − (i−1)/n), threshold 1.36/√(n−1).
 #[must_use]
 pub fn ks_test(sorted_z: &[f64]) -> KsTest {
@@ -219,12 +242,7 @@ pub fn ks_test(sorted_z: &[f64]) -> KsTest {
             d = d.max(gap(i, normal_cdf(z)));
         }
     }
-    let threshold = 1.36 / (n - 1.0).sqrt();
-    KsTest {
-        d,
-        threshold,
-        pass: d <= threshold,
-    }
+    ks_of_distance(d, sorted_z.len())
 }
 
 /// Values per block of [`ks_test`]'s bound.
@@ -340,6 +358,13 @@ pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
         start = end;
     }
     observed.push(n - start);
+    Some(chi2_from_counts(&observed, n))
+}
+
+/// The statistic of [`chi2_test`] from its bins' counts (k = their number) over n values.
+#[must_use]
+pub fn chi2_from_counts(observed: &[usize], n: usize) -> Chi2Test {
+    let k = observed.len();
     let expected = n as f64 / k as f64;
     let statistic = observed
         .iter()
@@ -347,12 +372,12 @@ pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
         .sum();
     let dof = k - 3;
     let threshold = CHI2_THRESHOLDS.with(|t| t[dof]);
-    Some(Chi2Test {
+    Chi2Test {
         statistic,
         dof,
         threshold,
         pass: statistic < threshold,
-    })
+    }
 }
 
 /// SPEC §6 (Eq. 17): sensor 1 against the reference (sensor 2). `None` when either
@@ -467,8 +492,8 @@ pub fn param_stats_of(mut values: Vec<f64>, against: Against) -> ParamStats {
             for v in &mut values {
                 *v = (*v - s.bias) / s.precision;
             }
-            let z = sorted(values);
-            (Some(ks_test(&z)), chi2_test(&z))
+            let (ks, chi2) = ks_and_chi2(values);
+            (Some(ks), chi2)
         }
         _ => (None, None),
     };
@@ -523,6 +548,43 @@ mod tests {
                 })
                 .fold(0.0, f64::max);
             assert_eq!(ks_test(&z).d.to_bits(), every.to_bits(), "n = {n}, sd = {shape}");
+        }
+    }
+
+    #[test]
+    fn bucketed_tests_give_the_sorted_tests_numbers() {
+        use rand::SeedableRng;
+        use rand_distr::Distribution;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let normal = rand_distr::Normal::new(0.0, 1.0).unwrap();
+        let samples: Vec<(&str, Vec<f64>)> = vec![
+            ("normal", (0..300_000).map(|_| normal.sample(&mut rng)).collect()),
+            (
+                "too wide",
+                (0..150_000).map(|_| 1.4 * normal.sample(&mut rng)).collect(),
+            ),
+            (
+                "two humps",
+                (0..200_000)
+                    .map(|i| normal.sample(&mut rng) * 0.4 + if i % 2 == 0 { 1.0 } else { -1.0 })
+                    .collect(),
+            ),
+            // Coarsely rounded: long runs of equal values, some on bucket edges.
+            (
+                "rounded",
+                (0..120_000)
+                    .map(|_| (normal.sample(&mut rng) * 20.0).round() / 20.0)
+                    .collect(),
+            ),
+        ];
+        for (name, z) in samples {
+            assert!(z.len() >= crate::analysis::normality::BUCKETED_FROM);
+            let (ks, chi2) = ks_and_chi2(z.clone());
+            let mut sorted_z = z;
+            sorted_z.sort_unstable_by(f64::total_cmp);
+            assert_eq!(ks.d.to_bits(), ks_test(&sorted_z).d.to_bits(), "{name}");
+            assert_eq!(ks, ks_test(&sorted_z), "{name}");
+            assert_eq!(chi2, chi2_test(&sorted_z), "{name}");
         }
     }
 
