@@ -250,7 +250,7 @@ pub fn trial_ui(ui: &mut egui::Ui, session: &Session) {
                         cell.on_hover_text(lacking);
                     }
                     ui.label(
-                        trial
+                        loaded
                             .data_rate_hz(sensor)
                             .map_or("-".into(), |r| format!("{r:.2} Hz")),
                     );

@@ -43,6 +43,26 @@ pub fn decimate(points: &[[f64; 2]], x_min: f64, x_max: f64, columns: usize) -> 
     out
 }
 
+/// The last decimation of one point set, kept while the view's span and width stay
+/// the same: a still plot of millions of points then costs nothing per frame.
+#[derive(Debug, Default)]
+pub struct Decimated {
+    key: Option<(u64, u64, usize)>,
+    points: Vec<[f64; 2]>,
+}
+
+impl Decimated {
+    /// [`decimate`] of `points` (the same set on every call), reused when unchanged.
+    pub fn of(&mut self, points: &[[f64; 2]], x_min: f64, x_max: f64, columns: usize) -> &[[f64; 2]] {
+        let key = (x_min.to_bits(), x_max.to_bits(), columns);
+        if self.key != Some(key) {
+            self.points = decimate(points, x_min, x_max, columns);
+            self.key = Some(key);
+        }
+        &self.points
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -59,6 +79,20 @@ mod tests {
         assert!(out.len() <= 2 * 800 + 2, "{}", out.len());
         assert!(out.iter().any(|p| p[1] > 9.0), "the spike survives");
         assert!(out.windows(2).all(|w| w[0][0] <= w[1][0]), "still sorted");
+    }
+
+    #[test]
+    fn a_kept_decimation_is_redone_only_when_the_view_changes() {
+        let points: Vec<[f64; 2]> = (0..10_000).map(|i| [f64::from(i), f64::from(i % 13)]).collect();
+        let mut kept = Decimated::default();
+        let first = kept.of(&points, 0.0, 10_000.0, 100).to_vec();
+        assert_eq!(first, decimate(&points, 0.0, 10_000.0, 100));
+        // Another set with the same view is not looked at: the key is the view.
+        assert_eq!(kept.of(&[], 0.0, 10_000.0, 100), &first[..]);
+        assert_eq!(
+            kept.of(&points, 0.0, 5_000.0, 100),
+            &decimate(&points, 0.0, 5_000.0, 100)[..]
+        );
     }
 
     #[test]

@@ -65,6 +65,7 @@ pub struct Workbench {
     pending_dialog: Option<PendingDialog>,
     track_points: Option<plots::TrackPoints>,
     residual_points: Option<plots::ResidualPoints>,
+    histogram_data: Option<plots::HistogramData>,
     /// Open while a file with an unknown header waits for a mapping.
     pub import: Option<import_view::ImportDialog>,
     /// The profile a save dialog is choosing a path for.
@@ -97,6 +98,7 @@ impl Workbench {
             pending_dialog: None,
             track_points: None,
             residual_points: None,
+            histogram_data: None,
             import: None,
             profile_to_save: None,
             view_rect: None,
@@ -541,7 +543,9 @@ impl Workbench {
             View::Residuals => {
                 plots::residuals_ui(ui, &report, &mut self.settings, &mut self.residual_points);
             }
-            View::Histograms => plots::histograms_ui(ui, &report, &mut self.settings),
+            View::Histograms => {
+                plots::histograms_ui(ui, &report, &mut self.settings, &mut self.histogram_data);
+            }
             View::KsTest => plots::ks_ui(ui, &report, &mut self.settings),
             View::OrderSweep => {
                 self.session.ensure_sweep(&self.settings.analysis());

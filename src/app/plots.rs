@@ -8,7 +8,7 @@ use egui_plot::{
     Span, Text, VLine,
 };
 
-use super::decimate::decimate;
+use super::decimate::Decimated;
 use super::palette;
 use super::settings::{AngleUnit, UiSettings};
 use crate::analysis::distributions::normal_cdf;
@@ -120,20 +120,27 @@ fn axis_label(p: Parameter, unit: AngleUnit) -> String {
     }
 }
 
-/// Decimates to the plot's current pixel columns.
-fn visible(plot_ui: &egui_plot::PlotUi<'_>, points: &[[f64; 2]]) -> Vec<[f64; 2]> {
+/// The x span and pixel columns to decimate to: the plot's bounds, or the points'
+/// extent before the plot has bounds.
+fn view_of(plot_ui: &egui_plot::PlotUi<'_>, points: &[[f64; 2]]) -> (f64, f64, usize) {
     let bounds = plot_ui.plot_bounds();
     let columns = plot_ui.response().rect.width().max(1.0) as usize;
     let (lo, hi) = (bounds.min()[0], bounds.max()[0]);
     if lo.is_finite() && hi.is_finite() && hi > lo {
-        decimate(points, lo, hi, columns)
+        (lo, hi, columns)
     } else {
-        let (first, last) = (
+        (
             points.first().map_or(0.0, |p| p[0]),
             points.last().map_or(1.0, |p| p[0]),
-        );
-        decimate(points, first, last, columns)
+            columns,
+        )
     }
+}
+
+/// Decimates to the plot's current pixel columns, redoing it only when the view moved.
+fn visible(plot_ui: &egui_plot::PlotUi<'_>, points: &[[f64; 2]], kept: &mut Decimated) -> Vec<[f64; 2]> {
+    let (lo, hi, columns) = view_of(plot_ui, points);
+    kept.of(points, lo, hi, columns).to_vec()
 }
 
 fn track_value(p: Parameter, s: &crate::analysis::trial::Sample, unit: AngleUnit) -> f64 {
@@ -172,8 +179,9 @@ pub struct TrackPoints {
     trial: std::sync::Weak<CorrectedTrial>,
     parameter: Parameter,
     unit: AngleUnit,
-    /// (sensor, target, [time, value]) per series, in trial order.
-    series: Vec<(String, String, Vec<[f64; 2]>)>,
+    /// (sensor, target, [time, value]) per series, in trial order, with its last
+    /// decimation.
+    series: Vec<(String, String, Vec<[f64; 2]>, Decimated)>,
 }
 
 impl TrackPoints {
@@ -194,9 +202,9 @@ impl TrackPoints {
                         .map(|m| [m.time_s, track_value(parameter, m, unit)])
                         .filter(|p| !p[1].is_nan())
                         .collect();
-                    (s.sensor.clone(), s.target.clone(), points)
+                    (s.sensor.clone(), s.target.clone(), points, Decimated::default())
                 })
-                .filter(|(_, _, points)| !points.is_empty())
+                .filter(|(_, _, points, _)| !points.is_empty())
                 .collect(),
         }
     }
@@ -238,7 +246,7 @@ pub fn tracks_ui(
     if cache.as_ref().is_none_or(|c| !c.is_for(corrected, p, unit)) {
         *cache = Some(TrackPoints::for_trial(corrected, p, unit));
     }
-    let track_points = cache.as_ref().map_or(&[][..], |c| c.series.as_slice());
+    let track_points = cache.as_mut().map_or(&mut [][..], |c| c.series.as_mut_slice());
     let lookup = std::sync::Arc::clone(corrected);
     let plot = Plot::new("tracks-plot")
         .legend(Legend::default())
@@ -291,9 +299,9 @@ pub fn tracks_ui(
             }
         }
         // Points first, fits on top, so the fitted line stays visible through dense tracks.
-        for (sensor, target, points) in track_points.iter().filter(|(_, t, _)| keep(t)) {
+        for (sensor, target, points, kept) in track_points.iter_mut().filter(|(_, t, _, _)| keep(t)) {
             let colour = sensor_colour(corrected, sensor);
-            let shown_points = visible(plot_ui, points);
+            let shown_points = visible(plot_ui, points, kept);
             // One legend entry per sensor: items with the same name toggle together.
             plot_ui.points(
                 Points::new(sensor.clone(), shown_points)
@@ -444,6 +452,7 @@ pub struct ResidualPoints {
     report: std::sync::Weak<Report>,
     key: (String, Option<String>, AngleUnit),
     per_parameter: [Vec<[f64; 2]>; 3],
+    decimated: [Decimated; 3],
     window_biases: Vec<WindowBias>,
 }
 
@@ -467,6 +476,7 @@ impl ResidualPoints {
             window_biases: report.window_biases(&key.0, key.1.as_deref()),
             key,
             per_parameter,
+            decimated: Default::default(),
         }
     }
 
@@ -489,7 +499,7 @@ pub fn residuals_ui(
     if !cache.as_ref().is_some_and(|c| c.is_for(report, &key)) {
         *cache = Some(ResidualPoints::build(report, key));
     }
-    let Some(cached) = cache.as_ref() else {
+    let Some(cached) = cache.as_mut() else {
         return;
     };
     let height = (ui.available_height() / 3.0 - 8.0).max(80.0);
@@ -507,7 +517,7 @@ pub fn residuals_ui(
             .x_axis_formatter(tick_label)
             .link_axis(egui::Id::unique("residual-x"), [true, false])
             .show(ui, |plot_ui| {
-                let shown_points = visible(plot_ui, points);
+                let shown_points = visible(plot_ui, points, &mut cached.decimated[p as usize]);
                 plot_ui.points(
                     Points::new(format!("{sensor} · residuals"), shown_points)
                         .color(palette::DATA)
@@ -583,30 +593,89 @@ fn calibrated_interval(report: &Report, sensor: &str, p: Parameter) -> Option<(f
 }
 
 /// Histogram of each parameter's residuals with the fitted normal density.
-pub fn histograms_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) {
+/// One parameter's histogram as the view draws it.
+struct HistogramPlot {
+    histogram: Histogram,
+    mean: f64,
+    sd: f64,
+    n: usize,
+}
+
+/// What the histogram view shows per parameter, built once per report, sensor, target
+/// filter and unit: pooling a million residuals takes longer than a frame.
+pub struct HistogramData {
+    report: std::sync::Weak<Report>,
+    key: (String, Option<String>, AngleUnit),
+    /// Per parameter: the plot, or the line shown instead of it.
+    per_parameter: [Result<HistogramPlot, Option<String>>; 3],
+}
+
+impl HistogramData {
+    fn build(report: &std::sync::Arc<Report>, key: (String, Option<String>, AngleUnit)) -> Self {
+        let residuals = report.pooled_residuals(&key.0, key.1.as_deref());
+        let per_parameter = Parameter::ALL.map(|p| {
+            if !residuals.is_empty() && residuals.count(p) == 0 {
+                return Err(Some(format!(
+                    "{}: not measured by {}",
+                    p.name(),
+                    residuals.sensor
+                )));
+            }
+            let scale = key.2.show(p, 1.0);
+            let values: Vec<f64> = residuals.values(p).iter().map(|v| v * scale).collect();
+            let bins = ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 40);
+            match (summarize(&values), Histogram::of(&values, bins)) {
+                (Some(summary), Some(histogram)) => Ok(HistogramPlot {
+                    histogram,
+                    mean: summary.bias,
+                    sd: summary.precision,
+                    n: values.len(),
+                }),
+                _ => Err(Some(format!("{}: fewer than 2 residuals", p.name()))),
+            }
+        });
+        HistogramData {
+            report: std::sync::Arc::downgrade(report),
+            key,
+            per_parameter,
+        }
+    }
+
+    fn is_for(&self, report: &std::sync::Arc<Report>, key: &(String, Option<String>, AngleUnit)) -> bool {
+        std::ptr::eq(self.report.as_ptr(), std::sync::Arc::as_ptr(report)) && &self.key == key
+    }
+}
+
+pub fn histograms_ui(
+    ui: &mut egui::Ui,
+    report: &std::sync::Arc<Report>,
+    settings: &mut UiSettings,
+    cache: &mut Option<HistogramData>,
+) {
     let sensor = focus_sensor_ui(ui, report, settings);
-    let residuals = report.pooled_residuals(&sensor, settings.target_filter.as_deref());
     let unit = settings.angle_unit;
+    let key = (sensor.clone(), settings.target_filter.clone(), unit);
+    if !cache.as_ref().is_some_and(|c| c.is_for(report, &key)) {
+        *cache = Some(HistogramData::build(report, key));
+    }
+    let Some(cached) = cache.as_ref() else {
+        return;
+    };
     let width = (ui.available_width() / 3.0 - 8.0).max(120.0);
     let height = (ui.available_height() - 30.0).max(150.0);
     ui.horizontal(|ui| {
         for p in Parameter::ALL {
-            if not_measured_label(ui, &residuals, p) {
-                continue;
-            }
-            let scale = unit.show(p, 1.0);
-            let values: Vec<f64> = residuals.values(p).iter().map(|v| v * scale).collect();
-            let (Some(summary), Some(histogram)) = (
-                summarize(&values),
-                Histogram::of(
-                    &values,
-                    ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 40),
-                ),
-            ) else {
-                ui.label(format!("{}: fewer than 2 residuals", p.name()));
-                continue;
+            let plot = match &cached.per_parameter[p as usize] {
+                Ok(plot) => plot,
+                Err(line) => {
+                    if let Some(line) = line {
+                        ui.label(line);
+                    }
+                    continue;
+                }
             };
-            let (mean, sd) = (summary.bias, summary.precision);
+            let scale = unit.show(p, 1.0);
+            let (histogram, mean, sd) = (&plot.histogram, plot.mean, plot.sd);
             let bars: Vec<Bar> = histogram
                 .counts
                 .iter()
@@ -632,7 +701,7 @@ pub fn histograms_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettin
                 ui.label(format!(
                     "{}: bias {mean:.4} {unit_label}, precision {sd:.4} {unit_label}, n = {}",
                     p.name(),
-                    values.len()
+                    plot.n
                 ));
                 Plot::new(("histogram", p.name()))
                     .width(width)

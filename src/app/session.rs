@@ -79,6 +79,20 @@ pub struct Loaded {
     pub sources: Vec<Source>,
     pub corrected: Arc<CorrectedTrial>,
     pub is_demo: bool,
+    /// Each sensor's median data rate, in name order: the median of every time step,
+    /// found once on the loading thread rather than on every frame.
+    pub data_rates: Vec<(String, Option<f64>)>,
+}
+
+impl Loaded {
+    /// The sensor's median data rate (Hz), if it has two measurements a step apart.
+    #[must_use]
+    pub fn data_rate_hz(&self, sensor: &str) -> Option<f64> {
+        self.data_rates
+            .iter()
+            .find(|(s, _)| s == sensor)
+            .and_then(|(_, r)| *r)
+    }
 }
 
 /// Progress of a background load: bytes read out of all, and the flag that stops it.
@@ -144,6 +158,7 @@ struct LoadedParts {
     corrected: CorrectedTrial,
     warnings: Vec<String>,
     plan: Option<GeographicPlan>,
+    data_rates: Vec<(String, Option<f64>)>,
 }
 
 impl LoadedParts {
@@ -154,6 +169,12 @@ impl LoadedParts {
                 .map(ToString::to_string)
                 .collect(),
             plan: GeographicPlan::of(&corrected),
+            data_rates: corrected
+                .trial
+                .sensors()
+                .into_iter()
+                .map(|sensor| (sensor.to_owned(), corrected.trial.data_rate_hz(sensor)))
+                .collect(),
             sources,
             corrected,
         }
@@ -318,6 +339,7 @@ impl Session {
                 corrected,
                 warnings,
                 plan,
+                data_rates,
             }) => {
                 self.load_outcome = Some(LoadEnd::Loaded(sources.len()));
                 self.load_warnings = warnings;
@@ -326,6 +348,7 @@ impl Session {
                     sources,
                     corrected: Arc::new(corrected),
                     is_demo,
+                    data_rates,
                 });
                 self.analysed = None;
                 self.report = None;
