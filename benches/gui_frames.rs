@@ -38,7 +38,13 @@ fn main() {
         .collect();
     paths.sort();
     println!("view,frames,mean_ms,slowest_ms,fps");
-    for view in [View::Tracks, View::Residuals, View::Histograms, View::Plan] {
+    for view in [
+        View::Tracks,
+        View::Residuals,
+        View::Histograms,
+        View::KsTest,
+        View::Plan,
+    ] {
         let settings = UiSettings {
             view,
             ..UiSettings::default()

@@ -66,6 +66,8 @@ pub struct Workbench {
     track_points: Option<plots::TrackPoints>,
     residual_points: Option<plots::ResidualPoints>,
     histogram_data: Option<plots::HistogramData>,
+    ks_data: Option<plots::KsData>,
+    plan_points: Option<plots::PlanPoints>,
     /// Open while a file with an unknown header waits for a mapping.
     pub import: Option<import_view::ImportDialog>,
     /// The profile a save dialog is choosing a path for.
@@ -99,6 +101,8 @@ impl Workbench {
             track_points: None,
             residual_points: None,
             histogram_data: None,
+            ks_data: None,
+            plan_points: None,
             import: None,
             profile_to_save: None,
             view_rect: None,
@@ -519,7 +523,7 @@ impl Workbench {
                     return;
                 }
             }
-            plots::plan_ui(ui, &corrected, &self.settings);
+            plots::plan_ui(ui, &corrected, &self.settings, &mut self.plan_points);
             return;
         }
         let Some(report) = report else {
@@ -546,7 +550,7 @@ impl Workbench {
             View::Histograms => {
                 plots::histograms_ui(ui, &report, &mut self.settings, &mut self.histogram_data);
             }
-            View::KsTest => plots::ks_ui(ui, &report, &mut self.settings),
+            View::KsTest => plots::ks_ui(ui, &report, &mut self.settings, &mut self.ks_data),
             View::OrderSweep => {
                 self.session.ensure_sweep(&self.settings.analysis());
                 if self.session.sweeping() {

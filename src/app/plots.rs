@@ -15,7 +15,6 @@ use crate::analysis::distributions::normal_cdf;
 use crate::analysis::geodesy::GeographicPlan;
 use crate::analysis::geometry::{cartesian_from_polar, wrap_to_tau};
 use crate::analysis::report::WindowBias;
-use crate::analysis::residuals::SensorResiduals;
 use crate::analysis::stats::{Histogram, ks_gap, ks_test, normalised_sorted, summarize};
 use crate::analysis::window_analysis::WindowAnalysis;
 use crate::analysis::{CorrectedTrial, ManualSpan, Parameter, Report};
@@ -221,6 +220,28 @@ impl TrackPoints {
     }
 }
 
+/// Markers the track view draws per pixel column at most, over all tracks.
+const TRACK_MARKERS_PER_COLUMN: usize = 16;
+/// The coarsest decimation the budget may impose, in columns across the plot.
+const MIN_TRACK_COLUMNS: usize = 64;
+
+/// An upper bound on the markers [`Decimated::of`] keeps of sorted `points` over
+/// [x_lo, x_hi] at `columns`: two per column the track covers, and never more than its
+/// points in view (plus the two ends kept outside it).
+fn markers_at_most(points: &[[f64; 2]], x_lo: f64, x_hi: f64, columns: usize) -> usize {
+    let (Some(first), Some(last)) = (points.first(), points.last()) else {
+        return 0;
+    };
+    if !(x_hi > x_lo) {
+        return points.len();
+    }
+    let start = points.partition_point(|p| p[0] < x_lo);
+    let end = points.partition_point(|p| p[0] <= x_hi);
+    let covered = (last[0].min(x_hi) - first[0].max(x_lo)).max(0.0) / (x_hi - x_lo);
+    let by_columns = 2 * ((covered * columns as f64).ceil() as usize + 1);
+    (end - start).min(by_columns) + 2
+}
+
 /// Track view. Returns a manual window the user dragged out, if any.
 pub fn tracks_ui(
     ui: &mut egui::Ui,
@@ -299,9 +320,25 @@ pub fn tracks_ui(
             }
         }
         // Points first, fits on top, so the fitted line stays visible through dense tracks.
+        // Many tracks at once (a day of targets, zoomed out) would each get two markers
+        // per pixel column: past a budget the columns widen, so a frame draws about as
+        // many markers as the plot has pixels across, however many tracks there are.
+        let columns = columns as usize;
+        let drawn: usize = track_points
+            .iter()
+            .filter(|(_, t, _, _)| keep(t))
+            .map(|(_, _, points, _)| markers_at_most(points, x_lo, x_hi, columns))
+            .sum();
+        let budget = TRACK_MARKERS_PER_COLUMN * columns;
+        let track_columns = if drawn > budget {
+            (columns * budget / drawn).max(MIN_TRACK_COLUMNS)
+        } else {
+            columns
+        };
         for (sensor, target, points, kept) in track_points.iter_mut().filter(|(_, t, _, _)| keep(t)) {
             let colour = sensor_colour(corrected, sensor);
-            let shown_points = visible(plot_ui, points, kept);
+            let (lo, hi, _) = view_of(plot_ui, points);
+            let shown_points = kept.of(points, lo, hi, track_columns).to_vec();
             // One legend entry per sensor: items with the same name toggle together.
             plot_ui.points(
                 Points::new(sensor.clone(), shown_points)
@@ -741,48 +778,94 @@ pub fn histograms_ui(
     });
 }
 
-/// SPEC §12: a sensor's residuals without any of `p` (it does not measure it) get a
-/// label instead of an empty plot. Returns whether it drew one.
-fn not_measured_label(ui: &mut egui::Ui, residuals: &SensorResiduals, p: Parameter) -> bool {
-    let missing = !residuals.is_empty() && residuals.count(p) == 0;
-    if missing {
-        ui.label(format!("{}: not measured by {}", p.name(), residuals.sensor));
+/// One parameter's K-S plot: the test, where D lies, and the empirical CDF's steps
+/// (thinned to what a plot can show).
+struct KsPlot {
+    test: crate::analysis::stats::KsTest,
+    gap: crate::analysis::stats::KsGap,
+    steps: Vec<[f64; 2]>,
+}
+
+/// What the K-S view shows per parameter, built once per report, sensor and target
+/// filter: normalising and sorting a million residuals takes longer than a frame.
+pub struct KsData {
+    report: std::sync::Weak<Report>,
+    key: (String, Option<String>),
+    per_parameter: [Result<KsPlot, String>; 3],
+}
+
+/// Steps of the empirical CDF drawn at most; the plot is a few hundred pixels wide.
+const KS_STEPS: usize = 4000;
+
+impl KsData {
+    fn build(report: &std::sync::Arc<Report>, key: (String, Option<String>)) -> Self {
+        let residuals = report.pooled_residuals(&key.0, key.1.as_deref());
+        let per_parameter = Parameter::ALL.map(|p| {
+            if !residuals.is_empty() && residuals.count(p) == 0 {
+                return Err(format!("{}: not measured by {}", p.name(), residuals.sensor));
+            }
+            let values = residuals.values(p);
+            let not_applicable = || format!("{}: not applicable (n < 2 or σ = 0)", p.name());
+            let summary = summarize(&values)
+                .filter(|s| s.precision > 0.0)
+                .ok_or_else(not_applicable)?;
+            let z = normalised_sorted(&values, &summary);
+            let (test, gap) = (ks_test(&z), ks_gap(&z).ok_or_else(not_applicable)?);
+            let n = z.len() as f64;
+            let stride = z.len().div_ceil(KS_STEPS).max(1);
+            let mut steps = Vec::with_capacity(2 * KS_STEPS + 2);
+            let last = z.len() - 1;
+            for i in (0..z.len()).step_by(stride).chain(std::iter::once(last)) {
+                steps.push([z[i], i as f64 / n]);
+                steps.push([z[i], (i as f64 + 1.0) / n]);
+            }
+            Ok(KsPlot { test, gap, steps })
+        });
+        KsData {
+            report: std::sync::Arc::downgrade(report),
+            key,
+            per_parameter,
+        }
     }
-    missing
+
+    fn is_for(&self, report: &std::sync::Arc<Report>, key: &(String, Option<String>)) -> bool {
+        std::ptr::eq(self.report.as_ptr(), std::sync::Arc::as_ptr(report)) && &self.key == key
+    }
 }
 
 /// Empirical CDF of the normalised residuals against Φ, with D marked where it lies.
-pub fn ks_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) {
+pub fn ks_ui(
+    ui: &mut egui::Ui,
+    report: &std::sync::Arc<Report>,
+    settings: &mut UiSettings,
+    cache: &mut Option<KsData>,
+) {
     let sensor = focus_sensor_ui(ui, report, settings);
-    let residuals = report.pooled_residuals(&sensor, settings.target_filter.as_deref());
+    let key = (sensor, settings.target_filter.clone());
+    if !cache.as_ref().is_some_and(|c| c.is_for(report, &key)) {
+        *cache = Some(KsData::build(report, key));
+    }
+    let Some(cached) = cache.as_ref() else {
+        return;
+    };
     let width = (ui.available_width() / 3.0 - 8.0).max(120.0);
     let height = (ui.available_height() - 30.0).max(150.0);
+    let theory: Vec<[f64; 2]> = (0..=120)
+        .map(|k| {
+            let x = -4.0 + 8.0 * f64::from(k) / 120.0;
+            [x, normal_cdf(x)]
+        })
+        .collect();
     ui.horizontal(|ui| {
         for p in Parameter::ALL {
-            if not_measured_label(ui, &residuals, p) {
-                continue;
-            }
-            let values = residuals.values(p);
-            let Some(summary) = summarize(&values).filter(|s| s.precision > 0.0) else {
-                ui.label(format!("{}: not applicable (n < 2 or σ = 0)", p.name()));
-                continue;
+            let plot = match &cached.per_parameter[p as usize] {
+                Ok(plot) => plot,
+                Err(line) => {
+                    ui.label(line);
+                    continue;
+                }
             };
-            let z = normalised_sorted(&values, &summary);
-            let (test, Some(gap)) = (ks_test(&z), ks_gap(&z)) else {
-                continue;
-            };
-            let n = z.len() as f64;
-            let mut steps = Vec::with_capacity(2 * z.len());
-            for (i, &zi) in z.iter().enumerate() {
-                steps.push([zi, i as f64 / n]);
-                steps.push([zi, (i as f64 + 1.0) / n]);
-            }
-            let theory: Vec<[f64; 2]> = (0..=120)
-                .map(|k| {
-                    let x = -4.0 + 8.0 * f64::from(k) / 120.0;
-                    [x, normal_cdf(x)]
-                })
-                .collect();
+            let (test, gap) = (plot.test, plot.gap);
             ui.vertical(|ui| {
                 let verdict = if test.pass { "pass" } else { "FAIL" };
                 ui.label(format!(
@@ -800,8 +883,8 @@ pub fn ks_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) {
                     .x_grid_spacer(nice_grid)
                     .x_axis_formatter(tick_label)
                     .show(ui, |plot_ui| {
-                        plot_ui.line(Line::new("empirical CDF", steps).color(palette::DATA));
-                        plot_ui.line(Line::new("Φ(z)", theory).color(palette::THEORY));
+                        plot_ui.line(Line::new("empirical CDF", plot.steps.clone()).color(palette::DATA));
+                        plot_ui.line(Line::new("Φ(z)", theory.clone()).color(palette::THEORY));
                         plot_ui.line(
                             Line::new(
                                 format!("D = {:.4}", gap.d),
@@ -869,9 +952,74 @@ pub fn geographic_plan_ui(
         });
 }
 
+/// The plan view's points, one set per sensor, built once per trial and target filter.
+pub struct PlanPoints {
+    trial: std::sync::Weak<CorrectedTrial>,
+    filter: Option<String>,
+    per_sensor: Vec<(String, Vec<[f64; 2]>)>,
+}
+
+impl PlanPoints {
+    fn build(corrected: &std::sync::Arc<CorrectedTrial>, filter: Option<String>) -> Self {
+        let series: Vec<&crate::analysis::trial::Series> = corrected
+            .series()
+            .iter()
+            .filter(|s| filter.as_deref().is_none_or(|f| f == s.target))
+            .collect();
+        // A plan view needs the tracks' shapes, not every point: one stride over all
+        // series keeps the frame fast however long the trial.
+        let total: usize = series.iter().map(|s| s.samples.len()).sum();
+        let step = total.div_ceil(PLAN_POINTS).max(1);
+        let mut per_sensor: Vec<(String, Vec<[f64; 2]>)> = Vec::new();
+        for series in series {
+            let thinned = series
+                .samples
+                .iter()
+                .step_by(step)
+                .filter(|s| !(s.range_m.is_nan() || s.azimuth_rad.is_nan()))
+                .map(|s| {
+                    // A 2-D radar's plot: its slant range as the ground range.
+                    let elevation = if s.elevation_rad.is_nan() {
+                        0.0
+                    } else {
+                        s.elevation_rad
+                    };
+                    let q = cartesian_from_polar(s.range_m, s.azimuth_rad, elevation);
+                    [q[0] / 1000.0, q[2] / 1000.0]
+                });
+            // Series come sorted by sensor: one set (and one plot item) per sensor.
+            match per_sensor.last_mut() {
+                Some((sensor, points)) if *sensor == series.sensor => points.extend(thinned),
+                _ => per_sensor.push((series.sensor.clone(), thinned.collect())),
+            }
+        }
+        PlanPoints {
+            trial: std::sync::Arc::downgrade(corrected),
+            filter,
+            per_sensor,
+        }
+    }
+
+    fn is_for(&self, corrected: &std::sync::Arc<CorrectedTrial>, filter: Option<&str>) -> bool {
+        std::ptr::eq(self.trial.as_ptr(), std::sync::Arc::as_ptr(corrected))
+            && self.filter.as_deref() == filter
+    }
+}
+
 /// The corrected tracks from above, east and north around the ship.
-pub fn plan_ui(ui: &mut egui::Ui, corrected: &CorrectedTrial, settings: &UiSettings) {
-    let filter = settings.target_filter.clone();
+pub fn plan_ui(
+    ui: &mut egui::Ui,
+    corrected: &std::sync::Arc<CorrectedTrial>,
+    settings: &UiSettings,
+    cache: &mut Option<PlanPoints>,
+) {
+    let filter = settings.target_filter.as_deref();
+    if !cache.as_ref().is_some_and(|c| c.is_for(corrected, filter)) {
+        *cache = Some(PlanPoints::build(corrected, filter.map(str::to_owned)));
+    }
+    let Some(cached) = cache.as_ref() else {
+        return;
+    };
     Plot::new("plan-plot")
         .data_aspect(1.0)
         .legend(Legend::default())
@@ -889,35 +1037,10 @@ pub fn plan_ui(ui: &mut egui::Ui, corrected: &CorrectedTrial, settings: &UiSetti
             }
         })
         .show(ui, |plot_ui| {
-            let series: Vec<&crate::analysis::trial::Series> = corrected
-                .series()
-                .iter()
-                .filter(|s| filter.as_deref().is_none_or(|f| f == s.target))
-                .collect();
-            // A plan view needs the tracks' shapes, not every point: one stride over
-            // all series keeps the frame fast however long the trial.
-            let total: usize = series.iter().map(|s| s.samples.len()).sum();
-            let step = total.div_ceil(PLAN_POINTS).max(1);
-            for series in series {
-                let thinned: Vec<[f64; 2]> = series
-                    .samples
-                    .iter()
-                    .step_by(step)
-                    .filter(|s| !(s.range_m.is_nan() || s.azimuth_rad.is_nan()))
-                    .map(|s| {
-                        // A 2-D radar's plot: its slant range as the ground range.
-                        let elevation = if s.elevation_rad.is_nan() {
-                            0.0
-                        } else {
-                            s.elevation_rad
-                        };
-                        let q = cartesian_from_polar(s.range_m, s.azimuth_rad, elevation);
-                        [q[0] / 1000.0, q[2] / 1000.0]
-                    })
-                    .collect();
+            for (sensor, points) in &cached.per_sensor {
                 plot_ui.points(
-                    Points::new(series.sensor.clone(), PlotPoints::new(thinned))
-                        .color(sensor_colour(corrected, &series.sensor))
+                    Points::new(sensor.clone(), PlotPoints::new(points.clone()))
+                        .color(sensor_colour(corrected, sensor))
                         .radius(1.5),
                 );
             }
