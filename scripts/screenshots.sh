@@ -27,16 +27,18 @@ shot() { # name, then x y to click first (optional)
     fi
     DISPLAY="$display" import -window root -crop 1500x920+0+0 +repage "$out/$name.png"
 }
+# Positions of the tabs and the "Verdicts first" buttons with the side panel as the
+# demo trial lays it out (check the PNGs after a layout change).
 shot results
-shot results-calibrated 517 50
+shot results-calibrated 546 50
 # Back to "Paper first" for the other views.
-DISPLAY="$display" xdotool mousemove 447 50 click 1
+DISPLAY="$display" xdotool mousemove 478 50 click 1
 sleep 1
-shot tracks 430 18
-shot residuals 499 18
-shot histograms 583 18
-shot ks 648 18
-shot sweep 718 18 8
-shot error-model 814 18 4
-shot plan 900 18
+shot tracks 461 18
+shot residuals 530 18
+shot histograms 615 18
+shot ks 680 18
+shot sweep 753 18 8
+shot error-model 846 18 4
+shot plan 933 18
 echo "wrote $out/*.png"
