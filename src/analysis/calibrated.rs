@@ -9,11 +9,13 @@ use crate::analysis::fit::MAX_TERMS;
 use crate::analysis::fit::WindowFit;
 use crate::analysis::quantity::Parameter;
 use crate::analysis::residuals::SensorResiduals;
-use crate::analysis::stats::{Verdict, mean_and_sd, sorted};
+use crate::analysis::stats::{Verdict, mean_and_sd, sorted, sorted_in_parallel};
 
 /// Anderson–Darling critical values of A*² (SPEC §9): 5 % and 1 %.
 pub const AD_CRIT_05: f64 = 0.752;
 pub const AD_CRIT_01: f64 = 1.035;
+/// From this many values Anderson–Darling sorts and evaluates on every core.
+const AD_PARALLEL_FROM: usize = 200_000;
 /// Below this many studentized residuals the Anderson–Darling test is not applied.
 const AD_MIN_POINTS: usize = 8;
 /// `lof_pass` when the lack-of-fit p-value is at least this.
@@ -391,11 +393,24 @@ pub fn anderson_darling(values: &[f64]) -> Option<AndersonDarling> {
     if !(sd > 0.0) || !sd.is_finite() {
         return None;
     }
-    let z = sorted(values.iter().map(|v| (v - mean) / sd).collect());
-    let mut sum = NeumaierSum::default();
-    for i in 0..n {
+    let term = |z: &[f64], i: usize| {
         let weight = (2 * i + 1) as f64;
-        sum.add(weight * (ln_normal_cdf(z[i]) + ln_normal_cdf(-z[n - 1 - i])));
+        weight * (ln_normal_cdf(z[i]) + ln_normal_cdf(-z[n - 1 - i]))
+    };
+    let mut sum = NeumaierSum::default();
+    if n < AD_PARALLEL_FROM {
+        let z = sorted(values.iter().map(|v| (v - mean) / sd).collect());
+        for i in 0..n {
+            sum.add(term(&z, i));
+        }
+    } else {
+        // The reference's residuals of a whole trial, and only three such tasks: use
+        // every core inside each, then sum in the same order as above.
+        let z = sorted_in_parallel(values.par_iter().map(|v| (v - mean) / sd).collect());
+        let terms: Vec<f64> = (0..n).into_par_iter().map(|i| term(&z, i)).collect();
+        for t in terms {
+            sum.add(t);
+        }
     }
     let nf = n as f64;
     let a2 = -nf - sum.total() / nf;
@@ -509,6 +524,24 @@ mod tests {
             1e-15
         ));
         assert!(ad.pass);
+    }
+
+    #[test]
+    fn anderson_darling_on_every_core_gives_the_sequential_bits() {
+        let values: Vec<f64> = (0..AD_PARALLEL_FROM + 17)
+            .map(|i| (f64::from(i as u32) * 0.618_033_988_75).fract() - 0.5 + 1e-3 * (i % 7) as f64)
+            .collect();
+        let parallel = anderson_darling(&values).unwrap();
+        // The same sum, in order, one value at a time.
+        let (mean, sd) = mean_and_sd(&values).unwrap();
+        let z = sorted(values.iter().map(|v| (v - mean) / sd).collect());
+        let n = z.len();
+        let mut sum = NeumaierSum::default();
+        for i in 0..n {
+            sum.add((2 * i + 1) as f64 * (ln_normal_cdf(z[i]) + ln_normal_cdf(-z[n - 1 - i])));
+        }
+        let a2 = -(n as f64) - sum.total() / n as f64;
+        assert_eq!(parallel.a2.to_bits(), a2.to_bits());
     }
 
     #[test]

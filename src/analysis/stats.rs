@@ -114,6 +114,16 @@ pub fn median_of_sorted(sorted: &[f64]) -> Option<f64> {
 /// faster than comparing floats, in the same buffer (the collects are in place).
 #[must_use]
 pub fn sorted(values: Vec<f64>) -> Vec<f64> {
+    sorted_on(values, false)
+}
+
+/// [`sorted`] on every core, for the largest samples.
+#[must_use]
+pub fn sorted_in_parallel(values: Vec<f64>) -> Vec<f64> {
+    sorted_on(values, true)
+}
+
+fn sorted_on(values: Vec<f64>, parallel: bool) -> Vec<f64> {
     const SIGN: u64 = 1 << 63;
     let mut keys: Vec<u64> = values
         .into_iter()
@@ -122,7 +132,11 @@ pub fn sorted(values: Vec<f64>) -> Vec<f64> {
             if bits & SIGN == 0 { bits | SIGN } else { !bits }
         })
         .collect();
-    keys.sort_unstable();
+    if parallel {
+        rayon::slice::ParallelSliceMut::par_sort_unstable(&mut keys[..]);
+    } else {
+        keys.sort_unstable();
+    }
     keys.into_iter()
         .map(|key| f64::from_bits(if key & SIGN == 0 { !key } else { key & !SIGN }))
         .collect()
