@@ -27,9 +27,16 @@ pub struct BenchArgs {
 
 /// The fastest of `repeat` runs of `f`, in seconds, and its last result.
 fn fastest<T>(repeat: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    fastest_on(repeat, || (), |()| f())
+}
+
+/// [`fastest`] of `f` on a fresh `input()` each run, made outside the timing (a copy
+/// of a large trial takes as long as some of the steps).
+fn fastest_on<I, T>(repeat: usize, mut input: impl FnMut() -> I, mut f: impl FnMut(I) -> T) -> (f64, T) {
     let mut timed = || {
+        let input = input();
         let start = std::time::Instant::now();
-        let value = f();
+        let value = f(input);
         (start.elapsed().as_secs_f64(), value)
     };
     let (mut best, mut last) = timed();
@@ -50,7 +57,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), CliError> {
     let (load_s, loaded) = fastest(args.repeat, || load_paths(&args.files));
     let trial = loaded.map_err(|e| CliError::load(&e))?;
     let rows: usize = trial.series.iter().map(|s| s.samples.len()).sum::<usize>() + trial.attitude.len();
-    let (correct_s, corrected) = fastest(args.repeat, || correct_trial(trial.clone()));
+    let (correct_s, corrected) = fastest_on(args.repeat, || trial.clone(), correct_trial);
     let settings = args.analysis.settings();
     let (analyze_s, report) = fastest(args.repeat, || analyze(&corrected, &settings));
     let report = report.map_err(|e| CliError::analysis(&e))?;
@@ -64,20 +71,18 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), CliError> {
             report.rate_mode,
         )
     });
-    let (pool_s, _) = fastest(args.repeat, || {
-        Report::pool(
-            &corrected,
-            &settings,
-            AnalysedWindows {
-                reference: report.reference.clone(),
-                windows: report.windows.clone(),
-                skipped: report.skipped.clone(),
-                rate_mode: report.rate_mode,
-                reference_missing_rates: report.reference_missing_rates,
-                robust: report.robust.clone(),
-            },
-        )
-    });
+    let (pool_s, _) = fastest_on(
+        args.repeat,
+        || AnalysedWindows {
+            reference: report.reference.clone(),
+            windows: report.windows.clone(),
+            skipped: report.skipped.clone(),
+            rate_mode: report.rate_mode,
+            reference_missing_rates: report.reference_missing_rates,
+            robust: report.robust.clone(),
+        },
+        |analysed| Report::pool(&corrected, &settings, analysed),
+    );
     let (order_s, _) = fastest(args.repeat, || {
         analyze(
             &corrected,
