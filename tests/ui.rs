@@ -701,3 +701,62 @@ fn a_cat048_recording_loads_with_the_date_and_renames_from_the_side_panel() {
     h.run();
     assert!(h.query_by_label("elevation: not measured by surv").is_some());
 }
+
+/// A report with its two run-specific fields (when, and by what) blanked.
+fn report_without_run_fields(html: &str) -> String {
+    let mut out = html.to_owned();
+    for marker in [
+        "Generated ",
+        "<th class=\"text\">generated</th><td class=\"text\">",
+    ] {
+        if let Some(at) = out.find(marker) {
+            let start = at + marker.len();
+            out.replace_range(start..start + "2026-01-01T00:00:00Z".len(), "WHEN");
+        }
+    }
+    let marker = "<th class=\"text\">produced by</th><td class=\"text\"><code>";
+    let start = out.find(marker).unwrap() + marker.len();
+    let end = start + out[start..].find("</code>").unwrap();
+    out.replace_range(start..end, "WHO");
+    out
+}
+
+#[test]
+fn the_workbench_report_is_the_cli_report_of_the_same_settings() {
+    let dir = tempfile::tempdir().unwrap();
+    let simulation = boresight::analysis::simulate::simulate(
+        boresight::analysis::simulate::Scenario::ShipPartial,
+        boresight::app::DEMO_SEED,
+    );
+    let inputs: Vec<PathBuf> = simulation
+        .write_to(&dir.path().join("inputs"))
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect();
+    let exported = dir.path().join("gui-report.html");
+    let mut h = harness(workbench(Some(inputs.clone()), Some(exported.clone())));
+    h.get_by_label("Open…").click();
+    h.run();
+    h.get_by_label("report").click();
+    h.run();
+    let gui = std::fs::read_to_string(&exported).unwrap();
+    assert!(gui.contains("the workbench"));
+
+    let cli_report = dir.path().join("cli-report.html");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_boresight"))
+        .arg("analyze")
+        .args(&inputs)
+        .args([
+            "--method",
+            "paper",
+            "--results",
+            dir.path().join("r.csv").to_str().unwrap(),
+        ])
+        .args(["--report", cli_report.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let cli = std::fs::read_to_string(&cli_report).unwrap();
+    assert_eq!(report_without_run_fields(&gui), report_without_run_fields(&cli));
+}

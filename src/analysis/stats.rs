@@ -14,6 +14,9 @@ pub enum Verdict {
 }
 
 impl Verdict {
+    /// Every verdict's text, as tables write it.
+    pub const ALL_TEXT: [&'static str; 4] = ["reference", "biased", "unbiased", "undetermined"];
+
     #[must_use]
     pub fn as_str(self) -> &'static str {
         match self {

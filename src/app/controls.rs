@@ -27,6 +27,8 @@ pub enum ExportKind {
     Results,
     Residuals,
     Fit,
+    /// The trial report (HTML).
+    Report,
 }
 
 impl ExportKind {
@@ -36,6 +38,7 @@ impl ExportKind {
             ExportKind::Results => "results.csv",
             ExportKind::Residuals => "residuals.csv",
             ExportKind::Fit => "fit.csv",
+            ExportKind::Report => "report.html",
         }
     }
 }
@@ -170,6 +173,13 @@ pub fn files_ui(
             {
                 actions.push(Action::Export(kind));
             }
+        }
+        if ui
+            .button("report")
+            .on_hover_text("Write the trial report: one HTML file with the verdicts, both tables, the plots, the settings and where the numbers came from (it prints to PDF from a browser)")
+            .clicked()
+        {
+            actions.push(Action::Export(ExportKind::Report));
         }
         if ui
             .button("PNG window")

@@ -216,6 +216,7 @@ impl Workbench {
         }
         let (name, extension) = match target {
             SaveTarget::Profile => ("profile.json", "json"),
+            SaveTarget::Csv(ExportKind::Report) => (ExportKind::Report.default_name(), "html"),
             SaveTarget::Csv(kind) => (kind.default_name(), "csv"),
             SaveTarget::Png(ShotKind::Window) => ("boresight.png", "png"),
             SaveTarget::Png(ShotKind::Plot) => ("plot.png", "png"),
@@ -225,6 +226,65 @@ impl Workbench {
             Instant::now(),
             target,
         ));
+    }
+
+    /// The trial report of `report`, as `boresight analyze --report` writes it: with the
+    /// order sweep (computed now if it was not) and the error models when they were.
+    fn trial_report(&self, report: &std::sync::Arc<crate::analysis::Report>) -> String {
+        use crate::analysis::io::report_html::{
+            FirstMethod, InputFile, Provenance, ReportInputs, generated_now, report_html,
+        };
+        let Some(loaded) = &self.session.loaded else {
+            return String::new();
+        };
+        let corrected = &loaded.corrected;
+        let records = |name: &str| {
+            corrected
+                .trial
+                .asterix
+                .iter()
+                .find(|c| c.file == name)
+                .map(|c| c.records as u64)
+        };
+        let inputs = loaded
+            .sources
+            .iter()
+            .filter_map(|source| match source {
+                session::Source::File(path) => InputFile::of(path, records(&path.display().to_string())).ok(),
+                session::Source::Memory { name, bytes } => {
+                    Some(InputFile::of_bytes(name, bytes, records(name)))
+                }
+            })
+            .collect();
+        let computed;
+        let sweep = match &self.session.sweep {
+            Some(sweep) if sweep.settings == report.settings => sweep,
+            _ => {
+                computed = crate::analysis::sweep::compute_sweep(corrected, &report.settings);
+                &computed
+            }
+        };
+        let models = self
+            .session
+            .error_models
+            .as_ref()
+            .filter(|m| std::sync::Arc::ptr_eq(&m.report, report))
+            .map(|m| m.models.as_slice());
+        report_html(&ReportInputs {
+            corrected,
+            report,
+            sweep: Some(sweep),
+            error_models: models,
+            first: match self.settings.method {
+                settings::Method::Paper => FirstMethod::Paper,
+                settings::Method::Calibrated => FirstMethod::Calibrated,
+            },
+            provenance: Provenance {
+                produced_by: "the workbench".to_owned(),
+                generated_utc: generated_now(),
+                inputs,
+            },
+        })
     }
 
     /// Opens paths the same way the dialog's answer does.
@@ -272,10 +332,12 @@ impl Workbench {
                 let Some(report) = self.session.report.clone() else {
                     return;
                 };
+                let html = (kind == ExportKind::Report).then(|| self.trial_report(&report));
                 let result = write_atomically(&path, |out| match kind {
                     ExportKind::Results => write_results(&report, out),
                     ExportKind::Residuals => write_residuals(&report, out),
                     ExportKind::Fit => write_fit(&report, out),
+                    ExportKind::Report => out.write_all(html.as_deref().unwrap_or_default().as_bytes()),
                 });
                 match result {
                     Ok(()) => self.notify(format!("Wrote {}", path.display()), false),

@@ -89,6 +89,13 @@ pub struct AnalyzeArgs {
     /// Write the error-model table (offsets, range gain, range-rate offset, time bias) here.
     #[arg(long = "error-model")]
     pub error_model: Option<PathBuf>,
+    /// Write the trial report here: one self-contained HTML file (verdicts, both
+    /// methods' tables, plots, settings, warnings, provenance). It runs the order sweep.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
+    /// The method whose table leads the report (the other is folded).
+    #[arg(long, value_enum, default_value_t = ReportMethod::Calibrated)]
+    pub method: ReportMethod,
     /// An import profile (JSON) mapping a file's own column names to Boresight's;
     /// repeat for several. It applies to each file whose header has one of its columns.
     #[arg(long = "profile")]
@@ -155,6 +162,13 @@ pub fn run(command: Command) -> ExitCode {
             ExitCode::from(error.status)
         }
     }
+}
+
+/// The method whose table leads the trial report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ReportMethod {
+    Paper,
+    Calibrated,
 }
 
 /// Loads the profiles and renames, then loads and corrects the input files (SPEC
@@ -307,9 +321,55 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     if let (Some(path), Some(models)) = (&args.error_model, &models) {
         export(path, |out| write_error_model(models, out))?;
     }
+    if let Some(path) = &args.report {
+        let html = trial_report(args, &corrected, &report, models.as_deref())?;
+        export(path, |out| out.write_all(html.as_bytes()))?;
+    }
     if args.results.is_none() {
         export(Path::new("-"), |out| write_results(&report, out))?;
     }
     eprint!("{}", summary(&corrected, &report, models.as_deref()));
     Ok(())
+}
+
+/// The trial report of this analysis, with the order sweep and the command line.
+fn trial_report(
+    args: &AnalyzeArgs,
+    corrected: &CorrectedTrial,
+    report: &Report,
+    models: Option<&[crate::analysis::error_model::SensorErrorModel]>,
+) -> Result<String, CliError> {
+    use crate::analysis::io::report_html::{
+        FirstMethod, InputFile, Provenance, ReportInputs, generated_now, report_html,
+    };
+    let inputs = args
+        .files
+        .iter()
+        .map(|path| {
+            let name = path.display().to_string();
+            let records = corrected.trial.asterix.iter().find(|c| c.file == name);
+            InputFile::of(path, records.map(|c| c.records as u64))
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| CliError::write("the report's input files", &e))?;
+    let sweep = crate::analysis::sweep::compute_sweep(corrected, &report.settings);
+    let produced_by = std::iter::once("boresight".to_owned())
+        .chain(std::env::args().skip(1))
+        .collect::<Vec<_>>()
+        .join(" ");
+    Ok(report_html(&ReportInputs {
+        corrected,
+        report,
+        sweep: Some(&sweep),
+        error_models: models,
+        first: match args.method {
+            ReportMethod::Paper => FirstMethod::Paper,
+            ReportMethod::Calibrated => FirstMethod::Calibrated,
+        },
+        provenance: Provenance {
+            produced_by,
+            generated_utc: generated_now(),
+            inputs,
+        },
+    }))
 }

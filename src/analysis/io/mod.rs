@@ -9,6 +9,8 @@ mod header;
 pub mod nmea;
 pub mod profile;
 pub mod rename;
+pub mod report_html;
+pub mod report_svg;
 mod rows;
 pub mod table;
 

@@ -1,0 +1,168 @@
+//! The trial report (`analyze --report`): self-contained, every number of the tables.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use boresight::analysis::simulate::{Scenario, simulate};
+use boresight::analysis::stats::Verdict;
+
+fn trial(dir: &Path) -> Vec<String> {
+    simulate(Scenario::ShipPartial, 1)
+        .write_to(dir)
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .map(|p| p.display().to_string())
+        .collect()
+}
+
+/// Runs `analyze FILES --report R --results … --calibrated …` with a fixed date; the
+/// report, the results CSV and the calibrated CSV.
+fn run(dir: &Path, files: &[String], extra: &[&str]) -> (String, String, String) {
+    let [report, results, calibrated]: [PathBuf; 3] =
+        ["report.html", "results.csv", "calibrated.csv"].map(|n| dir.join(n));
+    let out = Command::new(env!("CARGO_BIN_EXE_boresight"))
+        .arg("analyze")
+        .args(files)
+        .args(["--report", report.to_str().unwrap()])
+        .args(["--results", results.to_str().unwrap()])
+        .args(["--calibrated", calibrated.to_str().unwrap()])
+        .args(extra)
+        .env("SOURCE_DATE_EPOCH", "1780000000")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let read = |p: &Path| std::fs::read_to_string(p).unwrap();
+    (read(&report), read(&results), read(&calibrated))
+}
+
+/// A CSV data row as the report's table writes it.
+fn html_row(line: &str) -> String {
+    line.split(',')
+        .map(|cell| {
+            if Verdict::ALL_TEXT.contains(&cell) {
+                format!("<td class=\"{cell}\">{cell}</td>")
+            } else {
+                format!("<td>{cell}</td>")
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn the_report_holds_every_row_of_both_tables_and_needs_nothing_from_outside() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = trial(dir.path());
+    let (html, results, calibrated) = run(
+        dir.path(),
+        &files,
+        &["--error-model", &dir.path().join("em.csv").display().to_string()],
+    );
+    for table in [&results, &calibrated] {
+        let mut lines = table.lines();
+        lines.next();
+        let mut rows = 0;
+        for line in lines {
+            assert!(
+                html.contains(&html_row(line)),
+                "row missing from the report: {line}"
+            );
+            rows += 1;
+        }
+        assert!(rows >= 9, "{rows} rows");
+    }
+    // Every verdict of the results CSV is in the verdict matrix too.
+    let verdict_column = results
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "verdict")
+        .unwrap();
+    for line in results.lines().skip(1) {
+        let verdict = line.split(',').nth(verdict_column).unwrap();
+        assert!(html.contains(&format!("<td class=\"{verdict}\">{verdict}</td>")));
+    }
+    for external in [
+        "<script",
+        "<img",
+        "<link",
+        "src=\"http",
+        "href=\"http",
+        "@import",
+        "url(",
+    ] {
+        assert!(
+            !html.contains(external),
+            "the report refers outside itself: {external}"
+        );
+    }
+    for section in [
+        "Verdicts",
+        "Results tables",
+        "Plots",
+        "Order sweep",
+        "Error model",
+        "Settings",
+        "Provenance",
+        "Warnings and skipped windows",
+    ] {
+        assert!(html.contains(&format!(">{section}</h")), "no section {section}");
+    }
+    assert!(html.matches("<svg").count() >= 10, "the plots are inline SVG");
+    assert!(html.contains("@media print"), "a print stylesheet");
+    // Provenance: each input with its hash, and the fixed date.
+    for file in &files {
+        assert!(html.contains(file.as_str()), "{file}");
+    }
+    assert!(
+        html.contains("2026-05-28T20:26:40Z"),
+        "SOURCE_DATE_EPOCH sets the date"
+    );
+    assert!(
+        html.contains("elevation not measured (2-D)"),
+        "the trial's warnings"
+    );
+}
+
+#[test]
+fn the_same_analysis_gives_the_same_bytes_and_the_method_picks_the_first_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = trial(dir.path());
+    let (first, _, _) = run(dir.path(), &files, &[]);
+    let (again, _, _) = run(dir.path(), &files, &[]);
+    assert_eq!(first, again);
+    let calibrated_at = |html: &str| html.find("The calibrated method").unwrap();
+    let paper_at = |html: &str| {
+        html.find("The paper&#39;s method")
+            .or_else(|| html.find("The paper's method"))
+            .unwrap()
+    };
+    assert!(
+        calibrated_at(&first) < paper_at(&first),
+        "calibrated first by default"
+    );
+    let (paper, _, _) = run(dir.path(), &files, &["--method", "paper"]);
+    assert!(paper_at(&paper) < calibrated_at(&paper));
+}
+
+#[test]
+fn an_unwritable_report_exits_4_and_leaves_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = trial(dir.path());
+    let target = dir.path().join("missing-folder").join("report.html");
+    let out = Command::new(env!("CARGO_BIN_EXE_boresight"))
+        .arg("analyze")
+        .args(&files)
+        .args(["--report", target.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(4),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!target.exists());
+}
