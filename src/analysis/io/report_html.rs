@@ -136,7 +136,8 @@ code { font-size: .9em; } details summary { cursor: pointer; margin: .5em 0; }
 @page { size: A4 landscape; margin: 10mm; }
 @media print {
   body { margin: 0; max-width: none; } section { break-before: page; } section.first { break-before: auto; }
-  table { font-size: 6.5pt; } th, td { padding: .1em .25em; } .wide { overflow: visible; }
+  table { font-size: 5.5pt; } th, td { padding: .1em .2em; } .wide { overflow: visible; }
+  h2, h3 { break-after: avoid; }
   details > summary { display: none; } details::details-content { display: block; content-visibility: visible; }
   .plots svg { break-inside: avoid; }
 }
