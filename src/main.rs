@@ -2,12 +2,10 @@
 
 use std::process::ExitCode;
 
-use clap::Parser;
-
-use boresight::cli::{Cli, EXIT_USAGE, run};
+use boresight::cli::{EXIT_USAGE, parse_cli, run};
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli = match parse_cli() {
         Ok(cli) => cli,
         // --help and --version print to stdout and succeed; anything else is a usage
         // error with a status of its own (2 means a file cannot be loaded).

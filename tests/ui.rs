@@ -760,3 +760,88 @@ fn the_workbench_report_is_the_cli_report_of_the_same_settings() {
     let cli = std::fs::read_to_string(&cli_report).unwrap();
     assert_eq!(report_without_run_fields(&gui), report_without_run_fields(&cli));
 }
+
+fn results_csv(report: &boresight::analysis::Report) -> String {
+    let mut out = Vec::new();
+    boresight::analysis::io::export::write_results(report, &mut out).unwrap();
+    String::from_utf8(out).unwrap()
+}
+
+#[test]
+fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let simulation = boresight::analysis::simulate::simulate(
+        boresight::analysis::simulate::Scenario::ShipPartial,
+        boresight::app::DEMO_SEED,
+    );
+    let inputs: Vec<PathBuf> = simulation
+        .write_to(&dir.path().join("inputs"))
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect();
+    let session_path = dir.path().join("s.boresight.json");
+    let mut h = harness(workbench(Some(inputs.clone()), Some(session_path.clone())));
+    h.get_by_label("Open…").click();
+    h.run();
+    h.state_mut().settings.order = 5;
+    h.get_by_label("Manual").click();
+    h.run();
+    for (field, value) in [("from", "20"), ("to", "140")] {
+        h.get_by_role_and_label(Role::TextInput, field).focus();
+        h.run();
+        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
+        h.run();
+    }
+    h.get_by_label("Add window").click();
+    h.run();
+    h.get_by_label("Histograms").click();
+    h.run();
+    h.get_by_label("Save session…").click();
+    h.run();
+    let saved = h.state().session.report.clone().unwrap();
+    assert_eq!(saved.settings.order, 5);
+    assert!(matches!(
+        saved.settings.windows,
+        boresight::analysis::WindowMode::Manual(_)
+    ));
+    let saved_csv = results_csv(&saved);
+    assert!(session_path.exists(), "{:?}", h.state().notice);
+    assert_eq!(h.state().settings.recent_sessions.len(), 1);
+
+    // The CLI reproduces the workbench's table from the session alone.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_boresight"))
+        .args(["analyze", "--session", session_path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), saved_csv);
+
+    // Another workbench (on the demo) opens it: the same settings, view and table.
+    let mut h = harness(workbench(Some(vec![session_path.clone()]), None));
+    h.get_by_label("Open session…").click();
+    h.run();
+    let settings = &h.state().settings;
+    assert_eq!((settings.order, settings.manual_windows), (5, true));
+    assert_eq!(settings.view, boresight::app::settings::View::Histograms);
+    assert_eq!(results_csv(&h.state().session.report.clone().unwrap()), saved_csv);
+
+    // A changed input: the dialog says so, and the session opens with it on request.
+    let changed = &inputs[inputs.len() - 1];
+    let mut text = std::fs::read_to_string(changed).unwrap();
+    text.push('\n');
+    std::fs::write(changed, text).unwrap();
+    let mut h = harness(workbench(Some(vec![session_path]), None));
+    h.get_by_label("Open session…").click();
+    h.run();
+    assert!(h.state().opening.is_some());
+    assert!(h.query_by_label("changed").is_some());
+    assert!(
+        h.state().session.loaded.as_ref().unwrap().is_demo,
+        "nothing loads before the user says"
+    );
+    h.get_by_label("Open with these files").click();
+    h.run();
+    assert!(h.state().opening.is_none());
+    assert_eq!(results_csv(&h.state().session.report.clone().unwrap()), saved_csv);
+}

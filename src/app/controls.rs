@@ -20,6 +20,11 @@ pub enum Action {
     ClearTrial,
     Export(ExportKind),
     Screenshot(ShotKind),
+    SaveSession,
+    /// Pick a session file with the file dialog.
+    OpenSessionDialog,
+    /// Open this entry of the recent sessions.
+    OpenRecentSession(usize),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -80,13 +85,47 @@ impl SpanForm {
     }
 }
 
+/// Save and open session files, and the recent ones.
+fn session_ui(ui: &mut egui::Ui, recent: &[String], actions: &mut Vec<Action>) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Session:");
+        if ui
+            .button("Save session…")
+            .on_hover_text("Write a .boresight.json file: the input files with their hashes, every setting, the manual windows, profiles, renames and the view; open it again next time or hand it on")
+            .clicked()
+        {
+            actions.push(Action::SaveSession);
+        }
+        if ui
+            .button("Open session…")
+            .on_hover_text("Open a .boresight.json file: its files load with its settings")
+            .clicked()
+        {
+            actions.push(Action::OpenSessionDialog);
+        }
+        ui.add_enabled_ui(!recent.is_empty(), |ui| {
+            ui.menu_button("Recent", |ui| {
+                for (i, path) in recent.iter().enumerate() {
+                    if ui.button(path).clicked() {
+                        actions.push(Action::OpenRecentSession(i));
+                    }
+                }
+            })
+            .response
+            .on_hover_text("Sessions saved or opened lately");
+        });
+    });
+}
+
 /// Files, the typed-path fallback, exports.
 pub fn files_ui(
     ui: &mut egui::Ui,
     typed_paths: &mut String,
-    load: &mut super::settings::LoadFields,
+    settings: &mut UiSettings,
     actions: &mut Vec<Action>,
 ) {
+    session_ui(ui, &settings.recent_sessions, actions);
+    let load = &mut settings.load;
     ui.horizontal_wrapped(|ui| {
         if ui
             .button("Open…")

@@ -10,6 +10,8 @@ use std::sync::mpsc::{Receiver, channel};
 pub trait FileDialogs {
     fn pick_csv_files(&self) -> Receiver<Option<Vec<PathBuf>>>;
     fn pick_save_path(&self, default_name: &str, extension: &str) -> Receiver<Option<PathBuf>>;
+    /// One session file (`.boresight.json`) to open.
+    fn pick_session_file(&self) -> Receiver<Option<PathBuf>>;
 }
 
 /// The desktop's dialogs through rfd (xdg-portal on Linux).
@@ -46,6 +48,18 @@ impl FileDialogs for RfdDialogs {
         });
         receiver
     }
+
+    fn pick_session_file(&self) -> Receiver<Option<PathBuf>> {
+        let (sender, receiver) = channel();
+        std::thread::spawn(move || {
+            let picked = rfd::FileDialog::new()
+                .add_filter("Boresight session", &["json"])
+                .add_filter("All files", &["*"])
+                .pick_file();
+            let _ = sender.send(picked);
+        });
+        receiver
+    }
 }
 
 /// Answers every dialog at once with fixed paths (tests, scripted use).
@@ -64,6 +78,13 @@ impl FileDialogs for FixedDialogs {
     fn pick_save_path(&self, _default_name: &str, _extension: &str) -> Receiver<Option<PathBuf>> {
         let (sender, receiver) = channel();
         let _ = sender.send(self.save.clone());
+        receiver
+    }
+
+    /// The first of the files to open.
+    fn pick_session_file(&self) -> Receiver<Option<PathBuf>> {
+        let (sender, receiver) = channel();
+        let _ = sender.send(self.open.as_ref().and_then(|paths| paths.first().cloned()));
         receiver
     }
 }

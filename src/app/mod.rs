@@ -11,6 +11,7 @@ pub mod palette;
 pub mod plots;
 pub mod results_view;
 pub mod session;
+pub mod session_dialog;
 pub mod settings;
 pub mod sweep;
 
@@ -37,6 +38,7 @@ enum PendingDialog {
     /// The rename file (the first path picked).
     Renames(Receiver<Option<Vec<PathBuf>>>, Instant),
     Save(Receiver<Option<PathBuf>>, Instant, SaveTarget),
+    Session(Receiver<Option<PathBuf>>, Instant),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -45,6 +47,8 @@ enum SaveTarget {
     Png(ShotKind),
     /// An import profile the import dialog made.
     Profile,
+    /// A session file of the workbench's state.
+    Session,
 }
 
 /// A message at the bottom of the window.
@@ -70,6 +74,8 @@ pub struct Workbench {
     plan_points: Option<plots::PlanPoints>,
     /// Open while a file with an unknown header waits for a mapping.
     pub import: Option<import_view::ImportDialog>,
+    /// A session whose inputs moved or changed, waiting in its dialog.
+    pub opening: Option<session_dialog::OpeningSession>,
     /// The profile a save dialog is choosing a path for.
     profile_to_save: Option<crate::analysis::io::profile::ImportProfile>,
     /// Where the current view was drawn, for plot screenshots (points).
@@ -104,6 +110,7 @@ impl Workbench {
             ks_data: None,
             plan_points: None,
             import: None,
+            opening: None,
             profile_to_save: None,
             view_rect: None,
             pending_shot: None,
@@ -202,11 +209,53 @@ impl Workbench {
             }
             Action::Export(kind) => self.start_save(SaveTarget::Csv(kind)),
             Action::Screenshot(kind) => self.start_save(SaveTarget::Png(kind)),
+            Action::SaveSession => self.start_save(SaveTarget::Session),
+            Action::OpenSessionDialog => match self.typed_path_list().into_iter().next() {
+                Some(path) => self.open_session(&path),
+                None => {
+                    self.pending_dialog = Some(PendingDialog::Session(
+                        self.dialogs.pick_session_file(),
+                        Instant::now(),
+                    ));
+                }
+            },
+            Action::OpenRecentSession(i) => {
+                if let Some(path) = self.settings.recent_sessions.get(i).cloned() {
+                    self.open_session(std::path::Path::new(&path));
+                }
+            }
+        }
+    }
+
+    /// Reads a session file and opens it, or shows its dialog when an input moved or
+    /// changed. A damaged file is reported and nothing changes.
+    pub fn open_session(&mut self, path: &std::path::Path) {
+        match crate::analysis::io::session_file::SessionFile::read(path) {
+            Ok(file) => {
+                let opening = session_dialog::OpeningSession::of(path.to_path_buf(), file);
+                if opening.intact() {
+                    self.open_opening(&opening);
+                } else {
+                    self.opening = Some(opening);
+                }
+            }
+            Err(e) => self.notify(format!("Could not open the session: {e}"), true),
+        }
+    }
+
+    /// Takes on the session's settings and loads its files in place of the trial's.
+    fn open_opening(&mut self, opening: &session_dialog::OpeningSession) {
+        session_dialog::apply_settings(opening, &mut self.settings);
+        session_dialog::remember(&mut self.settings.recent_sessions, &opening.path);
+        self.session.profiles.clone_from(&self.settings.import_profiles);
+        if self.apply_load_fields() {
+            self.session.open_exactly(opening.files());
+            self.refresh();
         }
     }
 
     fn start_save(&mut self, target: SaveTarget) {
-        if self.session.report.is_none() && matches!(target, SaveTarget::Csv(_)) {
+        if self.session.report.is_none() && matches!(target, SaveTarget::Csv(_) | SaveTarget::Session) {
             self.notify("Nothing to export: no analysis results yet.", true);
             return;
         }
@@ -216,6 +265,7 @@ impl Workbench {
         }
         let (name, extension) = match target {
             SaveTarget::Profile => ("profile.json", "json"),
+            SaveTarget::Session => ("trial.boresight.json", "json"),
             SaveTarget::Csv(ExportKind::Report) => (ExportKind::Report.default_name(), "html"),
             SaveTarget::Csv(kind) => (kind.default_name(), "csv"),
             SaveTarget::Png(ShotKind::Window) => ("boresight.png", "png"),
@@ -345,6 +395,20 @@ impl Workbench {
                 }
             }
             SaveTarget::Png(kind) => self.pending_shot = Some((path, kind)),
+            SaveTarget::Session => {
+                let result =
+                    session_dialog::session_of(&self.settings, &self.session, &path).and_then(|file| {
+                        write_atomically(&path, |out| out.write_all(file.to_json().as_bytes()))
+                            .map_err(|e| e.to_string())
+                    });
+                match result {
+                    Ok(()) => {
+                        session_dialog::remember(&mut self.settings.recent_sessions, &path);
+                        self.notify(format!("Wrote the session {}", path.display()), false);
+                    }
+                    Err(e) => self.notify(format!("Could not write {}: {e}", path.display()), true),
+                }
+            }
             SaveTarget::Profile => {
                 let Some(profile) = self.profile_to_save.take() else {
                     return;
@@ -416,6 +480,14 @@ impl Workbench {
                     self.pending_dialog = Some(PendingDialog::Save(receiver, started, target));
                 }
             },
+            PendingDialog::Session(receiver, started) => match receiver.try_recv() {
+                Ok(Some(path)) => self.open_session(&path),
+                Ok(None) if started.elapsed() < NO_DIALOG_WITHIN => self.notify(no_dialog, true),
+                Ok(None) | Err(std::sync::mpsc::TryRecvError::Disconnected) => {}
+                Err(std::sync::mpsc::TryRecvError::Empty) => {
+                    self.pending_dialog = Some(PendingDialog::Session(receiver, started));
+                }
+            },
         }
     }
 
@@ -467,7 +539,7 @@ impl Workbench {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     ui.heading("Boresight");
-                    controls::files_ui(ui, &mut self.typed_paths, &mut self.settings.load, &mut actions);
+                    controls::files_ui(ui, &mut self.typed_paths, &mut self.settings, &mut actions);
                     if let Some(progress) = self.session.load_progress() {
                         ui.horizontal(|ui| {
                             let cancelling = self.session.cancelling();
@@ -509,6 +581,13 @@ impl Workbench {
             && let Some(action) = import_view::import_ui(&ctx, dialog)
         {
             self.apply_import(action);
+        }
+        if let Some(opening) = &mut self.opening
+            && let Some(action) = session_dialog::opening_ui(&ctx, opening)
+            && let Some(opening) = self.opening.take()
+            && action == session_dialog::OpeningAction::Open
+        {
+            self.open_opening(&opening);
         }
         self.refresh();
         let elapsed = started.elapsed().as_secs_f64() * 1000.0;

@@ -307,6 +307,14 @@ impl Session {
         self.start_load(sources, false);
     }
 
+    /// Loads exactly these files in place of the trial (a session's inputs). On
+    /// failure the trial stays as it was.
+    pub fn open_exactly(&mut self, paths: Vec<PathBuf>) {
+        let sources: Vec<Source> = paths.into_iter().map(Source::File).collect();
+        self.last_sources.clone_from(&sources);
+        self.start_load(sources, false);
+    }
+
     fn start_load(&mut self, sources: Vec<Source>, is_demo: bool) {
         let total_bytes: u64 = sources.iter().map(Source::size).sum();
         let progress = LoadProgress {

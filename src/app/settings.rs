@@ -155,6 +155,8 @@ pub struct UiSettings {
     pub import_profiles: Vec<crate::analysis::io::profile::ImportProfile>,
     /// The date of times of day and the rename file, as typed.
     pub load: LoadFields,
+    /// Session files saved or opened, newest first.
+    pub recent_sessions: Vec<String>,
 }
 
 /// What the plan view shows.
@@ -188,6 +190,7 @@ impl Default for UiSettings {
             plan_view: PlanView::AroundShip,
             import_profiles: Vec::new(),
             load: LoadFields::default(),
+            recent_sessions: Vec::new(),
         }
     }
 }

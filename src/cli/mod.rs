@@ -12,6 +12,7 @@ use args::parse_scenario;
 mod args;
 mod bench;
 mod exit;
+mod session;
 mod summary;
 mod validate;
 
@@ -29,6 +30,7 @@ use crate::analysis::io::export::{
 };
 use crate::analysis::io::profile::ImportProfile;
 use crate::analysis::io::rename::Renames;
+use crate::analysis::io::report_html::FirstMethod;
 use crate::analysis::io::{LoadOptions, load_paths_with};
 use crate::analysis::simulate::{
     ASTERIX_EPOCH_S, ASTERIX_RENAME_FILE, Scenario, SimulationOptions, simulate_with,
@@ -64,8 +66,19 @@ pub enum Command {
 #[derive(Debug, Args)]
 pub struct AnalyzeArgs {
     /// Input CSV files (tracks, sensors, attitude; the kind is read from the header).
-    #[arg(required = true)]
+    /// With --session: files that replace the session's inputs (re-pointing them).
+    #[arg(required_unless_present = "session")]
     pub files: Vec<PathBuf>,
+    /// Analyse as a saved session (`.boresight.json`) says: its inputs, every setting,
+    /// its manual windows, profiles, renames and date. Flags typed here win over it.
+    #[arg(long)]
+    pub session: Option<PathBuf>,
+    /// Save this analysis as a session file, its inputs relative to it.
+    #[arg(long = "save-session")]
+    pub save_session: Option<PathBuf>,
+    /// The session flags the user typed (filled in by [`parse_cli`]).
+    #[arg(skip)]
+    pub typed: Vec<String>,
     #[command(flatten)]
     pub analysis: AnalysisArgs,
     /// Write the results table here instead of stdout. Every FILE may be `-` for stdout.
@@ -145,6 +158,23 @@ pub struct SimulateArgs {
     pub asterix: bool,
 }
 
+/// Parses the command line, noting which of `analyze`'s flags were typed (so that a
+/// session's values give way only to those).
+///
+/// # Errors
+/// Clap's usage error, or its `--help` and `--version` output.
+pub fn parse_cli() -> Result<Cli, clap::Error> {
+    use clap::{CommandFactory as _, FromArgMatches as _};
+    let matches = Cli::command().try_get_matches()?;
+    let mut cli = Cli::from_arg_matches(&matches)?;
+    if let (Some(Command::Analyze(args)), Some(analyze)) =
+        (&mut cli.command, matches.subcommand_matches("analyze"))
+    {
+        args.typed = session::typed_flags(analyze);
+    }
+    Ok(cli)
+}
+
 /// Runs a parsed command and returns the process exit status.
 #[must_use]
 pub fn run(command: Command) -> ExitCode {
@@ -171,21 +201,23 @@ pub enum ReportMethod {
     Calibrated,
 }
 
-/// Loads the profiles and renames, then loads and corrects the input files (SPEC
-/// §1–§2, §11–§13).
-fn load_and_correct(args: &AnalyzeArgs) -> Result<CorrectedTrial, CliError> {
-    let profiles = args
-        .profiles
-        .iter()
-        .map(|p| ImportProfile::from_path(p))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| CliError::load(&e))?;
+impl From<ReportMethod> for FirstMethod {
+    fn from(method: ReportMethod) -> Self {
+        match method {
+            ReportMethod::Paper => FirstMethod::Paper,
+            ReportMethod::Calibrated => FirstMethod::Calibrated,
+        }
+    }
+}
+
+/// Loads the renames, then loads and corrects the input files (SPEC §1–§2, §11–§13).
+fn load_and_correct(plan: &session::Plan) -> Result<CorrectedTrial, CliError> {
     let options = LoadOptions {
-        profiles,
-        date: args.date,
-        renames: read_renames(args.rename.as_deref())?,
+        profiles: plan.profiles.clone(),
+        date: plan.date,
+        renames: read_renames(plan.rename.as_deref())?,
     };
-    load_paths_with(&args.files, options)
+    load_paths_with(&plan.files, options)
         .map(correct_trial)
         .map_err(|e| CliError::load(&e))
 }
@@ -298,9 +330,35 @@ fn export(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>
     write_atomically(path, write).map_err(|e| CliError::write(&path.display().to_string(), &e))
 }
 
+/// What `analyze` runs on: its own flags, or a session's values where it has one.
+fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
+    let own = session::Plan {
+        files: args.files.clone(),
+        settings: args.analysis.settings(),
+        method: args.method.into(),
+        profiles: args
+            .profiles
+            .iter()
+            .map(|p| ImportProfile::from_path(p))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| CliError::load(&e))?,
+        date: args.date,
+        rename: args.rename.clone(),
+    };
+    match &args.session {
+        Some(path) => session::with_session(own, path, &args.typed),
+        None => Ok(own),
+    }
+}
+
 fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
-    let corrected = load_and_correct(args)?;
-    let report = analyze(&corrected, &args.analysis.settings()).map_err(|e| CliError::analysis(&e))?;
+    let plan = plan_of(args)?;
+    let corrected = load_and_correct(&plan)?;
+    let report = analyze(&corrected, &plan.settings).map_err(|e| CliError::analysis(&e))?;
+    if let Some(path) = &args.save_session {
+        let json = session::session_of(path, &plan)?.to_json();
+        export(path, |out| out.write_all(json.as_bytes()))?;
+    }
     let outputs: [(Option<&Path>, WriteFn); 6] = [
         (args.calibrated.as_deref(), |r, w| write_calibrated(r, w)),
         (args.per_target.as_deref(), |r, w| write_per_target(r, w)),
@@ -322,7 +380,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         export(path, |out| write_error_model(models, out))?;
     }
     if let Some(path) = &args.report {
-        let html = trial_report(args, &corrected, &report, models.as_deref())?;
+        let html = trial_report(&plan, &corrected, &report, models.as_deref())?;
         export(path, |out| out.write_all(html.as_bytes()))?;
     }
     if args.results.is_none() {
@@ -334,15 +392,13 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
 
 /// The trial report of this analysis, with the order sweep and the command line.
 fn trial_report(
-    args: &AnalyzeArgs,
+    plan: &session::Plan,
     corrected: &CorrectedTrial,
     report: &Report,
     models: Option<&[crate::analysis::error_model::SensorErrorModel]>,
 ) -> Result<String, CliError> {
-    use crate::analysis::io::report_html::{
-        FirstMethod, InputFile, Provenance, ReportInputs, generated_now, report_html,
-    };
-    let inputs = args
+    use crate::analysis::io::report_html::{InputFile, Provenance, ReportInputs, generated_now, report_html};
+    let inputs = plan
         .files
         .iter()
         .map(|path| {
@@ -362,10 +418,7 @@ fn trial_report(
         report,
         sweep: Some(&sweep),
         error_models: models,
-        first: match args.method {
-            ReportMethod::Paper => FirstMethod::Paper,
-            ReportMethod::Calibrated => FirstMethod::Calibrated,
-        },
+        first: plan.method,
         provenance: Provenance {
             produced_by,
             generated_utc: generated_now(),

@@ -12,6 +12,7 @@ pub mod rename;
 pub mod report_html;
 pub mod report_svg;
 mod rows;
+pub mod session_file;
 pub mod table;
 
 use std::collections::BTreeMap;

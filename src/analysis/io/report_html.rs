@@ -25,7 +25,8 @@ use crate::analysis::sweep::Sweep;
 use crate::analysis::trial::Sample;
 
 /// Which method's table comes first (the other is folded).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum FirstMethod {
     Paper,
     Calibrated,
@@ -72,7 +73,7 @@ impl InputFile {
             name: name.to_owned(),
             bytes: bytes.len() as u64,
             rows: asterix_records.unwrap_or_else(|| text_rows(bytes)),
-            sha256: hex(&Sha256::digest(bytes)),
+            sha256: sha256_of(bytes),
         }
     }
 }
@@ -87,6 +88,12 @@ fn text_rows(bytes: &[u8]) -> u64 {
         })
         .count() as u64;
     lines.saturating_sub(1)
+}
+
+/// The SHA-256 of `bytes`, in lower-case hex.
+#[must_use]
+pub fn sha256_of(bytes: &[u8]) -> String {
+    hex(&Sha256::digest(bytes))
 }
 
 fn hex(bytes: &[u8]) -> String {

@@ -1,0 +1,173 @@
+//! `analyze --session` and `--save-session`: what an analysis runs on, from the command
+//! line, from a session file, or from both (a flag given on the command line wins over
+//! the session's value; files given with `--session` re-point its inputs).
+
+use std::path::{Path, PathBuf};
+
+use super::exit::{CliError, EXIT_LOAD_ERROR};
+use crate::analysis::Settings;
+use crate::analysis::error::LoadError;
+use crate::analysis::io::profile::ImportProfile;
+use crate::analysis::io::report_html::FirstMethod;
+use crate::analysis::io::session_file::{InputState, SCHEMA_VERSION, SessionFile, SessionInput};
+
+/// Everything one analysis runs on.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub files: Vec<PathBuf>,
+    pub settings: Settings,
+    pub method: FirstMethod,
+    pub profiles: Vec<ImportProfile>,
+    pub date: Option<i64>,
+    pub rename: Option<PathBuf>,
+}
+
+/// The argument ids of `analyze` a session's values give way to.
+const SESSION_FLAGS: [&str; 9] = [
+    "reference",
+    "order",
+    "window",
+    "spans",
+    "robust",
+    "method",
+    "profiles",
+    "date",
+    "rename",
+];
+
+/// The ids of `analyze`'s arguments the user typed (not defaults), so that a session's
+/// values give way only to those.
+#[must_use]
+pub fn typed_flags(matches: &clap::ArgMatches) -> Vec<String> {
+    SESSION_FLAGS
+        .iter()
+        .filter(|id| matches.value_source(id) == Some(clap::parser::ValueSource::CommandLine))
+        .map(|id| (*id).to_owned())
+        .collect()
+}
+
+/// The plan of `analyze --session`: the session's values, but for the flags typed
+/// (`own` holds the command line's values, `typed` the ids of the flags typed).
+///
+/// # Errors
+/// The session file cannot be read; an input of the session is missing or changed
+/// (exit 2).
+pub fn with_session(own: Plan, session_path: &Path, typed: &[String]) -> Result<Plan, CliError> {
+    let session = SessionFile::read(session_path).map_err(|e| CliError::load(&e))?;
+    let folder = folder_of(session_path);
+    let typed = |id: &str| typed.iter().any(|t| t == id);
+    let files = if own.files.is_empty() {
+        session
+            .inputs
+            .iter()
+            .map(|input| checked(session_path, &folder, input))
+            .collect::<Result<Vec<_>, _>>()?
+    } else {
+        own.files
+    };
+    let rename = if typed("rename") {
+        own.rename
+    } else {
+        session
+            .renames
+            .as_ref()
+            .map(|input| checked(session_path, &folder, input))
+            .transpose()?
+    };
+    let saved = session.settings;
+    let settings = Settings {
+        reference: if typed("reference") {
+            own.settings.reference
+        } else {
+            saved.reference
+        },
+        order: if typed("order") {
+            own.settings.order
+        } else {
+            saved.order
+        },
+        window_len: if typed("window") {
+            own.settings.window_len
+        } else {
+            saved.window_len
+        },
+        windows: if typed("spans") {
+            own.settings.windows
+        } else {
+            saved.windows
+        },
+        robust: if typed("robust") {
+            own.settings.robust
+        } else {
+            saved.robust
+        },
+    };
+    Ok(Plan {
+        files,
+        settings,
+        method: if typed("method") {
+            own.method
+        } else {
+            session.method
+        },
+        profiles: if typed("profiles") {
+            own.profiles
+        } else {
+            session.profiles
+        },
+        date: if typed("date") { own.date } else { session.date },
+        rename,
+    })
+}
+
+/// The session's input where it is now, if it is still the file that was saved.
+fn checked(session_path: &Path, folder: &Path, input: &SessionInput) -> Result<PathBuf, CliError> {
+    let resolved = input.resolve(folder);
+    let problem = match resolved.state {
+        InputState::Same => return Ok(resolved.path),
+        InputState::Missing => "is missing",
+        InputState::Changed => "has changed since the session was saved (its SHA-256 differs)",
+    };
+    Err(CliError {
+        status: EXIT_LOAD_ERROR,
+        message: format!(
+            "{}: input {} {problem}; give the files after --session to re-point them",
+            session_path.display(),
+            resolved.path.display()
+        ),
+    })
+}
+
+/// The folder a session file's relative paths start from.
+fn folder_of(session_path: &Path) -> PathBuf {
+    match session_path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// The plan as a session file to be written at `path`, its inputs relative to it.
+///
+/// # Errors
+/// An input cannot be read for its hash (exit 2).
+pub fn session_of(path: &Path, plan: &Plan) -> Result<SessionFile, CliError> {
+    let folder = folder_of(path);
+    let input = |file: &Path| {
+        SessionInput::of(file, &folder).map_err(|e| {
+            CliError::load(&LoadError::file(
+                &file.display().to_string(),
+                format!("cannot read for the session's hash: {e}"),
+            ))
+        })
+    };
+    Ok(SessionFile {
+        schema_version: SCHEMA_VERSION,
+        inputs: plan.files.iter().map(|f| input(f)).collect::<Result<_, _>>()?,
+        settings: plan.settings.clone(),
+        method: plan.method,
+        profiles: plan.profiles.clone(),
+        renames: plan.rename.as_deref().map(input).transpose()?,
+        date: plan.date,
+        view: serde_json::Value::Null,
+    })
+}
