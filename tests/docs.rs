@@ -92,6 +92,7 @@ fn the_verdicts_and_exit_statuses_are_the_ones_the_code_gives() {
         boresight::cli::EXIT_LOAD_ERROR,
         boresight::cli::EXIT_ANALYSIS_ERROR,
         boresight::cli::EXIT_WRITE_ERROR,
+        boresight::cli::EXIT_SOME_TRIALS_FAILED,
         boresight::cli::EXIT_USAGE,
     ] {
         assert!(cli.contains(&format!("\n| {status} |")), "exit status {status}");

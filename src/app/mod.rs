@@ -27,6 +27,7 @@ use session::{LoadEnd, Session};
 use settings::{PlanView, UiSettings, View};
 
 use crate::analysis::io::export::{write_atomically, write_fit, write_residuals, write_results};
+use crate::analysis::io::parquet_table::write_table_export;
 
 pub use session::DEMO_SEED;
 
@@ -74,6 +75,8 @@ pub struct Workbench {
     plan_points: Option<plots::PlanPoints>,
     /// Open while a file with an unknown header waits for a mapping.
     pub import: Option<import_view::ImportDialog>,
+    /// The name of the session last saved or opened (Parquet exports carry it).
+    pub session_name: Option<String>,
     /// A session whose inputs moved or changed, waiting in its dialog.
     pub opening: Option<session_dialog::OpeningSession>,
     /// The profile a save dialog is choosing a path for.
@@ -111,6 +114,7 @@ impl Workbench {
             plan_points: None,
             import: None,
             opening: None,
+            session_name: None,
             profile_to_save: None,
             view_rect: None,
             pending_shot: None,
@@ -247,6 +251,7 @@ impl Workbench {
     fn open_opening(&mut self, opening: &session_dialog::OpeningSession) {
         session_dialog::apply_settings(opening, &mut self.settings);
         session_dialog::remember(&mut self.settings.recent_sessions, &opening.path);
+        self.session_name = Some(crate::analysis::io::session_file::session_name(&opening.path));
         self.session.profiles.clone_from(&self.settings.import_profiles);
         if self.apply_load_fields() {
             self.session.open_exactly(opening.files());
@@ -337,6 +342,25 @@ impl Workbench {
         })
     }
 
+    /// What Parquet exports carry: the session's name (else the folder of the first
+    /// input file) and the trial's epoch.
+    fn table_tag(&self) -> crate::analysis::io::parquet_table::TableTag {
+        let loaded = self.session.loaded.as_ref();
+        let first_file = loaded.and_then(|l| {
+            l.sources.iter().find_map(|s| match s {
+                session::Source::File(path) => Some(path.as_path()),
+                session::Source::Memory { .. } => None,
+            })
+        });
+        crate::analysis::io::parquet_table::TableTag {
+            trial: self
+                .session_name
+                .clone()
+                .unwrap_or_else(|| crate::analysis::io::parquet_table::trial_name_of(first_file)),
+            epoch_unix_s: loaded.and_then(|l| l.corrected.trial.epoch_unix_s),
+        }
+    }
+
     /// Opens paths the same way the dialog's answer does.
     pub fn open_paths(&mut self, paths: Vec<PathBuf>) {
         self.session.profiles.clone_from(&self.settings.import_profiles);
@@ -383,7 +407,9 @@ impl Workbench {
                     return;
                 };
                 let html = (kind == ExportKind::Report).then(|| self.trial_report(&report));
-                let result = write_atomically(&path, |out| match kind {
+                let tag = self.table_tag();
+                // A table export ending in .parquet is written as Parquet, as on the command line.
+                let result = write_table_export(&path, &tag, |out| match kind {
                     ExportKind::Results => write_results(&report, out),
                     ExportKind::Residuals => write_residuals(&report, out),
                     ExportKind::Fit => write_fit(&report, out),
@@ -404,6 +430,7 @@ impl Workbench {
                 match result {
                     Ok(()) => {
                         session_dialog::remember(&mut self.settings.recent_sessions, &path);
+                        self.session_name = Some(crate::analysis::io::session_file::session_name(&path));
                         self.notify(format!("Wrote the session {}", path.display()), false);
                     }
                     Err(e) => self.notify(format!("Could not write {}: {e}", path.display()), true),

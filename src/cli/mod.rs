@@ -10,6 +10,7 @@ use clap::{Args, Parser, Subcommand};
 use args::parse_scenario;
 
 mod args;
+mod batch;
 mod bench;
 mod exit;
 mod session;
@@ -17,6 +18,7 @@ mod summary;
 mod validate;
 
 pub use args::{AnalysisArgs, FitArgs};
+pub use batch::EXIT_SOME_TRIALS_FAILED;
 pub use exit::{CliError, EXIT_ANALYSIS_ERROR, EXIT_LOAD_ERROR, EXIT_USAGE, EXIT_WRITE_ERROR};
 pub use summary::summary;
 
@@ -28,14 +30,14 @@ use crate::analysis::io::export::write_converted;
 use crate::analysis::io::export::{
     write_atomically, write_fit, write_per_target, write_residuals, write_results, write_window_stats,
 };
+use crate::analysis::io::parquet_table::{TableTag, trial_name_of, write_table_export};
 use crate::analysis::io::profile::ImportProfile;
-use crate::analysis::io::rename::Renames;
 use crate::analysis::io::report_html::FirstMethod;
-use crate::analysis::io::{LoadOptions, load_paths_with};
+use crate::analysis::io::session_file::session_name;
 use crate::analysis::simulate::{
     ASTERIX_EPOCH_S, ASTERIX_RENAME_FILE, Scenario, SimulationOptions, simulate_with,
 };
-use crate::analysis::{CorrectedTrial, Report, analyze, correct_trial};
+use crate::analysis::{CorrectedTrial, Report, analyze};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -58,6 +60,9 @@ pub enum Command {
     Convert(ConvertArgs),
     /// Time loading, correction, analysis, one-window re-analysis and the order sweep.
     Bench(bench::BenchArgs),
+    /// Analyse every trial of a manifest in parallel into Hive-style Parquet partitions
+    /// (`DIR/results/trial=<id>/part-0.parquet`, …) and `DIR/summary.csv`.
+    Batch(batch::BatchArgs),
     /// Simulate many seeded trials with and without bias; report how often each mode's
     /// verdicts are wrong and its intervals cover the set bias.
     Validate(validate::ValidateArgs),
@@ -76,12 +81,17 @@ pub struct AnalyzeArgs {
     /// Save this analysis as a session file, its inputs relative to it.
     #[arg(long = "save-session")]
     pub save_session: Option<PathBuf>,
+    /// The trial's name in Parquet exports (default: the session's name, else the
+    /// folder of the first input file).
+    #[arg(long)]
+    pub trial: Option<String>,
     /// The session flags the user typed (filled in by [`parse_cli`]).
     #[arg(skip)]
     pub typed: Vec<String>,
     #[command(flatten)]
     pub analysis: AnalysisArgs,
-    /// Write the results table here instead of stdout. Every FILE may be `-` for stdout.
+    /// Write the results table here instead of stdout. Every FILE may be `-` for stdout;
+    /// a table export whose FILE ends in `.parquet` is written as Parquet.
     #[arg(long)]
     pub results: Option<PathBuf>,
     /// Write the residuals export here.
@@ -183,6 +193,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Simulate(args) => run_simulate(&args),
         Command::Convert(args) => run_convert(&args),
         Command::Bench(args) => bench::run_bench(&args),
+        Command::Batch(args) => batch::run_batch(&args),
         Command::Validate(args) => validate::run_validate(&args),
     };
     match outcome {
@@ -210,27 +221,9 @@ impl From<ReportMethod> for FirstMethod {
     }
 }
 
-/// Loads the renames, then loads and corrects the input files (SPEC §1–§2, §11–§13).
-fn load_and_correct(plan: &session::Plan) -> Result<CorrectedTrial, CliError> {
-    let options = LoadOptions {
-        profiles: plan.profiles.clone(),
-        date: plan.date,
-        renames: read_renames(plan.rename.as_deref())?,
-    };
-    load_paths_with(&plan.files, options)
-        .map(correct_trial)
-        .map_err(|e| CliError::load(&e))
-}
-
-fn read_renames(path: Option<&Path>) -> Result<Option<Renames>, CliError> {
-    path.map(Renames::from_path)
-        .transpose()
-        .map_err(|e| CliError::load(&e))
-}
-
 /// SPEC §13: ASTERIX files to one tracks CSV, rows in file order, duplicates removed.
 fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
-    let renames = read_renames(args.rename.as_deref())?;
+    let renames = session::read_renames(args.rename.as_deref())?;
     let mut clock = AsterixClock::new(args.date);
     let mut rows = Vec::new();
     let mut reports = Vec::new();
@@ -327,7 +320,19 @@ fn export(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>
             .and_then(|()| out.flush())
             .map_err(|e| CliError::write("to stdout", &e));
     }
-    write_atomically(path, write).map_err(|e| CliError::write(&path.display().to_string(), &e))
+    write_atomically(path, |out| write(out)).map_err(|e| CliError::write(&path.display().to_string(), &e))
+}
+
+/// Writes one table export: as [`export`], but Parquet when `path` ends in `.parquet`.
+fn export_table(
+    path: &Path,
+    tag: &TableTag,
+    write_csv: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), CliError> {
+    if path == Path::new("-") {
+        return export(path, write_csv);
+    }
+    write_table_export(path, tag, write_csv).map_err(|e| CliError::write(&path.display().to_string(), &e))
 }
 
 /// What `analyze` runs on: its own flags, or a session's values where it has one.
@@ -344,6 +349,10 @@ fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
             .map_err(|e| CliError::load(&e))?,
         date: args.date,
         rename: args.rename.clone(),
+        trial: args.trial.clone().unwrap_or_else(|| match &args.session {
+            Some(session) => session_name(session),
+            None => trial_name_of(args.files.first().map(PathBuf::as_path)),
+        }),
     };
     match &args.session {
         Some(path) => session::with_session(own, path, &args.typed),
@@ -353,7 +362,7 @@ fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
 
 fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     let plan = plan_of(args)?;
-    let corrected = load_and_correct(&plan)?;
+    let corrected = plan.load()?;
     let report = analyze(&corrected, &plan.settings).map_err(|e| CliError::analysis(&e))?;
     if let Some(path) = &args.save_session {
         let json = session::session_of(path, &plan)?.to_json();
@@ -367,9 +376,13 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         (args.window_stats.as_deref(), |r, w| write_window_stats(r, w)),
         (args.results.as_deref(), |r, w| write_results(r, w)),
     ];
+    let tag = TableTag {
+        trial: plan.trial.clone(),
+        epoch_unix_s: corrected.trial.epoch_unix_s,
+    };
     for (path, write) in outputs {
         if let Some(path) = path {
-            export(path, |out| write(&report, out))?;
+            export_table(path, &tag, |out| write(&report, out))?;
         }
     }
     let models = args
@@ -377,7 +390,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         .as_ref()
         .map(|_| error_models(&corrected, &report));
     if let (Some(path), Some(models)) = (&args.error_model, &models) {
-        export(path, |out| write_error_model(models, out))?;
+        export_table(path, &tag, |out| write_error_model(models, out))?;
     }
     if let Some(path) = &args.report {
         let html = trial_report(&plan, &corrected, &report, models.as_deref())?;

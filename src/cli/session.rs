@@ -5,11 +5,13 @@
 use std::path::{Path, PathBuf};
 
 use super::exit::{CliError, EXIT_LOAD_ERROR};
-use crate::analysis::Settings;
 use crate::analysis::error::LoadError;
 use crate::analysis::io::profile::ImportProfile;
+use crate::analysis::io::rename::Renames;
 use crate::analysis::io::report_html::FirstMethod;
 use crate::analysis::io::session_file::{InputState, SCHEMA_VERSION, SessionFile, SessionInput};
+use crate::analysis::io::{LoadOptions, load_paths_with};
+use crate::analysis::{CorrectedTrial, Settings, correct_trial};
 
 /// Everything one analysis runs on.
 #[derive(Debug, Clone)]
@@ -20,6 +22,35 @@ pub struct Plan {
     pub profiles: Vec<ImportProfile>,
     pub date: Option<i64>,
     pub rename: Option<PathBuf>,
+    /// The name in Parquet exports.
+    pub trial: String,
+}
+
+impl Plan {
+    /// Loads the renames, then loads and corrects the input files (SPEC §1–§2, §11–§13).
+    ///
+    /// # Errors
+    /// A file that cannot be loaded (exit 2).
+    pub fn load(&self) -> Result<CorrectedTrial, CliError> {
+        let options = LoadOptions {
+            profiles: self.profiles.clone(),
+            date: self.date,
+            renames: read_renames(self.rename.as_deref())?,
+        };
+        load_paths_with(&self.files, options)
+            .map(correct_trial)
+            .map_err(|e| CliError::load(&e))
+    }
+}
+
+/// The renames file, when one is given.
+///
+/// # Errors
+/// It cannot be read or is damaged (exit 2).
+pub fn read_renames(path: Option<&Path>) -> Result<Option<Renames>, CliError> {
+    path.map(Renames::from_path)
+        .transpose()
+        .map_err(|e| CliError::load(&e))
 }
 
 /// The argument ids of `analyze` a session's values give way to.
@@ -117,6 +148,7 @@ pub fn with_session(own: Plan, session_path: &Path, typed: &[String]) -> Result<
         },
         date: if typed("date") { own.date } else { session.date },
         rename,
+        trial: own.trial,
     })
 }
 

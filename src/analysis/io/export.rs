@@ -348,7 +348,7 @@ pub fn write_fit<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
 /// Creating, writing, syncing or renaming fails; the target is untouched then.
 pub fn write_atomically(
     path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    write: impl FnOnce(&mut (dyn Write + Send)) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
     // A device or a pipe (`/dev/null`, `/dev/stdout`, a FIFO) is written in place:
     // renaming a temporary file over it would replace the device with a plain file.

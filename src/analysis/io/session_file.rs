@@ -106,6 +106,21 @@ fn relative_to(path: &Path, folder: &Path) -> PathBuf {
     out
 }
 
+/// A session's name: its file name without `.boresight.json` (or `.json`).
+#[must_use]
+pub fn session_name(path: &Path) -> String {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let lower = name.to_ascii_lowercase();
+    let cut = [".boresight.json", ".json"]
+        .iter()
+        .find(|suffix| lower.ends_with(*suffix))
+        .map_or(0, |suffix| suffix.len());
+    name[..name.len() - cut].to_owned()
+}
+
 impl SessionFile {
     /// Reads a session file, migrating older schemas.
     ///
@@ -185,6 +200,16 @@ mod date_text {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_session_is_named_after_its_file() {
+        assert_eq!(
+            session_name(Path::new("/a/sea-trial-3.boresight.json")),
+            "sea-trial-3"
+        );
+        assert_eq!(session_name(Path::new("b.JSON")), "b");
+        assert_eq!(session_name(Path::new("c")), "c");
+    }
 
     #[test]
     fn paths_are_kept_relative_to_the_session_folder() {
