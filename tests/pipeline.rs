@@ -414,3 +414,119 @@ fn error_model_tables_and_range_rate_rows_agree_with_the_independent_numpy_imple
     }
     assert!(checked >= 8, "only {checked} golden error-model files");
 }
+
+/// SPEC §10.9 as revised against `bench/peer/robust.py` on `ship-outliers` trials
+/// (three gross errors planted in every sensor): the results tables, the residual
+/// export with its `excluded` column, and the excluded rows of two more trials.
+#[test]
+fn robust_statistics_agree_with_the_independent_numpy_implementation() {
+    fn robust_report(
+        seed: u64,
+        reference: Option<&str>,
+        order: usize,
+        window_len: usize,
+    ) -> boresight::analysis::Report {
+        let settings = Settings {
+            reference: reference.map(str::to_owned),
+            order,
+            window_len,
+            robust: true,
+            ..Settings::default()
+        };
+        analyze(&corrected(Scenario::ShipOutliers, seed), &settings).unwrap()
+    }
+    fn residuals_csv(report: &boresight::analysis::Report) -> String {
+        let mut out = Vec::new();
+        boresight::analysis::io::export::write_residuals(report, &mut out).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+    fn excluded_rows(csv: &str) -> String {
+        let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+        let mut out = format!("{}\n", lines.next().unwrap());
+        for line in lines.filter(|l| l.ends_with(",true")) {
+            out.push_str(line);
+            out.push('\n');
+        }
+        out
+    }
+    let seed1 = robust_report(1, Some("eo"), 7, 40);
+    assert_tables_agree(
+        &results_csv(&seed1),
+        include_str!("data/peer/robust/ship-outliers-seed1-L7-W40-eo.csv"),
+        "ship-outliers seed 1, reference eo",
+    );
+    assert_tables_agree(
+        &residuals_csv(&seed1),
+        include_str!("data/peer/robust/ship-outliers-seed1-L7-W40-eo-residuals.csv"),
+        "ship-outliers seed 1 residuals",
+    );
+    for (seed, reference, order, window_len, results, excluded) in [
+        (
+            2,
+            Some("eo"),
+            7,
+            40,
+            include_str!("data/peer/robust/ship-outliers-seed2-L7-W40-eo.csv"),
+            include_str!("data/peer/robust/ship-outliers-seed2-L7-W40-eo-excluded.csv"),
+        ),
+        (
+            3,
+            None,
+            5,
+            25,
+            include_str!("data/peer/robust/ship-outliers-seed3-L5-W25.csv"),
+            include_str!("data/peer/robust/ship-outliers-seed3-L5-W25-excluded.csv"),
+        ),
+    ] {
+        let report = robust_report(seed, reference, order, window_len);
+        let context = format!("ship-outliers seed {seed}");
+        assert_tables_agree(&results_csv(&report), results, &context);
+        let ours = excluded_rows(&residuals_csv(&report));
+        assert_eq!(
+            ours.lines().count(),
+            excluded_rows(excluded).lines().count(),
+            "{context}: excluded rows"
+        );
+        assert_tables_agree(&ours, excluded, &context);
+    }
+}
+
+/// Every planted gross error covered by a window is excluded, and nothing else, with
+/// the finest sensor as the reference (issue 17's acceptance, on seeds 1 to 5).
+#[test]
+fn robust_statistics_exclude_exactly_the_planted_gross_errors() {
+    for seed in 1..=5 {
+        let simulation = simulate(Scenario::ShipOutliers, seed);
+        let settings = Settings {
+            reference: Some("eo".into()),
+            robust: true,
+            ..Settings::default()
+        };
+        let report = analyze(&correct_trial(simulation.load().unwrap()), &settings).unwrap();
+        let covered = |target: &str, t: f64| {
+            report
+                .windows
+                .iter()
+                .any(|w| w.window.target == target && w.window.t_start <= t && t <= w.window.t_end)
+        };
+        let mut planted: Vec<(String, String, u64)> = simulation
+            .truth
+            .gross_errors
+            .iter()
+            .filter(|g| covered(&g.target, g.time_s))
+            .map(|g| (g.sensor.clone(), g.target.clone(), g.time_s.to_bits()))
+            .collect();
+        let mut excluded: Vec<(String, String, u64)> = report
+            .robust
+            .as_ref()
+            .unwrap()
+            .exclusions
+            .iter()
+            .map(|e| (e.sensor.clone(), e.target.clone(), e.time_s.to_bits()))
+            .collect();
+        planted.sort();
+        excluded.sort();
+        assert!(planted.len() >= 6, "seed {seed}: most planted errors are covered");
+        assert_eq!(excluded, planted, "seed {seed}");
+    }
+}

@@ -2,8 +2,11 @@
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use boresight::analysis::Parameter;
+use boresight::analysis::robust::ReferenceRule;
 use boresight::analysis::simulate::{Scenario, Simulation, simulate};
-use boresight::analysis::{CorrectedTrial, Report, Settings, analyze, correct_trial};
+use boresight::analysis::{
+    CorrectedTrial, ManualSpan, Report, Settings, WindowMode, analyze, analyze_with_rule, correct_trial,
+};
 
 /// Adds `delta` to field `column` of every `every`-th data row (from row `first`) of a
 /// sensor's file; returns the data rows changed.
@@ -150,4 +153,121 @@ fn a_reference_outlier_leaves_its_window_fit_and_is_reported_per_window() {
             .precision
     };
     assert!(precision(&report) < 3.5 && precision(&plain) > precision(&report) * 1.5);
+}
+
+/// Adds `delta` to the range of data row `row` of `file`; returns that row's time.
+fn spoil_row(simulation: &mut Simulation, file: &str, row: usize, delta: f64) -> f64 {
+    let (_, text) = simulation.files.iter_mut().find(|(n, _)| n == file).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    let mut fields: Vec<String> = lines[row + 1].split(',').map(str::to_owned).collect();
+    let time: f64 = fields[2].parse().unwrap();
+    fields[3] = format!("{:?}", fields[3].parse::<f64>().unwrap() + delta);
+    lines[row + 1] = fields.join(",");
+    *text = lines.join("\n") + "\n";
+    time
+}
+
+fn run_with(simulation: &Simulation, settings: &Settings, rule: ReferenceRule) -> Report {
+    let corrected = correct_trial(simulation.load().unwrap());
+    analyze_with_rule(&corrected, settings, rule).unwrap()
+}
+
+fn reference_exclusions(report: &Report) -> Vec<(f64, &'static str)> {
+    let summary = report.robust.as_ref().unwrap();
+    summary
+        .exclusions
+        .iter()
+        .filter(|e| e.sensor == report.reference)
+        .map(|e| (e.time_s, e.parameter))
+        .collect()
+}
+
+#[test]
+fn a_reference_outlier_among_good_points_leaves_alone_where_all_at_once_takes_its_neighbours() {
+    let mut spoiled = simulate(Scenario::ShipRates, 3);
+    let time = spoil_row(&mut spoiled, "fcr.csv", 101, 2000.0);
+    let robust = Settings {
+        robust: true,
+        ..Settings::default()
+    };
+    let report = run_with(&spoiled, &robust, ReferenceRule::OneAtATime);
+    assert_eq!(reference_exclusions(&report), [(time, "range")]);
+    let summary = report.robust.clone().unwrap();
+    assert_eq!(summary.excluded_of("fcr"), 1);
+    assert_eq!(summary.reference_per_window.len(), 1);
+    let score = summary.exclusions[0].score;
+    assert!(score > 1.0, "{score}");
+    // The first rule: the outlier pulls the fit, and good neighbours are flagged too.
+    let first_rule = run_with(&spoiled, &robust, ReferenceRule::AllAtOnce);
+    let flagged = reference_exclusions(&first_rule);
+    assert!(
+        flagged.contains(&(time, "range")) && flagged.len() > 1,
+        "{flagged:?}"
+    );
+}
+
+#[test]
+fn two_outliers_in_one_window_both_leave_the_worst_first() {
+    let mut spoiled = simulate(Scenario::ShipRates, 3);
+    let smaller = spoil_row(&mut spoiled, "fcr.csv", 100, 400.0);
+    let larger = spoil_row(&mut spoiled, "fcr.csv", 110, -900.0);
+    let robust = Settings {
+        robust: true,
+        ..Settings::default()
+    };
+    let report = run_with(&spoiled, &robust, ReferenceRule::OneAtATime);
+    assert_eq!(
+        reference_exclusions(&report),
+        [(larger, "range"), (smaller, "range")]
+    );
+    let summary = report.robust.unwrap();
+    assert_eq!(
+        summary.reference_per_window.len(),
+        1,
+        "one window: {:?}",
+        summary.reference_per_window
+    );
+    assert!(summary.exclusions[0].score > summary.exclusions[1].score);
+}
+
+#[test]
+fn a_window_that_would_keep_fewer_than_l_plus_2_points_is_dropped_and_reported() {
+    let mut spoiled = simulate(Scenario::ShipRates, 3);
+    // fcr measures every 0.25 s: 0 to 2 s is L + 2 = 9 points of target T1.
+    let (_, text) = spoiled.files.iter().find(|(n, _)| n == "fcr.csv").unwrap();
+    let first_row = text
+        .lines()
+        .skip(1)
+        .position(|l| l.starts_with("fcr,T1,0.0,"))
+        .unwrap();
+    spoil_row(&mut spoiled, "fcr.csv", first_row + 4, 2000.0);
+    let spans = vec![
+        ManualSpan {
+            target: "T1".into(),
+            t0: 0.0,
+            t1: 2.0,
+        },
+        ManualSpan {
+            target: "T1".into(),
+            t0: 20.0,
+            t1: 40.0,
+        },
+    ];
+    let settings = Settings {
+        robust: true,
+        windows: WindowMode::Manual(spans),
+        ..Settings::default()
+    };
+    let report = run_with(&spoiled, &settings, ReferenceRule::OneAtATime);
+    let summary = report.robust.clone().unwrap();
+    assert_eq!(summary.dropped_windows, [1]);
+    assert_eq!(
+        report.windows.iter().map(|w| w.window.number).collect::<Vec<_>>(),
+        [2]
+    );
+    assert!(
+        report.robust_note().unwrap().contains("windows 1 were dropped"),
+        "{:?}",
+        report.robust_note()
+    );
 }

@@ -11,7 +11,7 @@ use crate::analysis::error::AnalysisError;
 use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::rangerate::rate_mode;
 use crate::analysis::report::{AnalysedWindows, Report};
-use crate::analysis::robust::robust_windows;
+use crate::analysis::robust::{ReferenceRule, robust_windows};
 use crate::analysis::settings::Settings;
 use crate::analysis::window::{choose_reference, plan_windows};
 use crate::analysis::window_analysis::{WindowAnalysis, analyze_window};
@@ -35,6 +35,28 @@ pub fn reanalyze(
     corrected: &CorrectedTrial,
     settings: &Settings,
     previous: Option<&Report>,
+) -> Result<Report, AnalysisError> {
+    analyze_with(corrected, settings, previous, ReferenceRule::OneAtATime)
+}
+
+/// [`analyze`] with the robust statistics' first reference rule, for the validation
+/// study's comparison of the two.
+///
+/// # Errors
+/// As [`analyze`].
+pub fn analyze_with_rule(
+    corrected: &CorrectedTrial,
+    settings: &Settings,
+    rule: ReferenceRule,
+) -> Result<Report, AnalysisError> {
+    analyze_with(corrected, settings, None, rule)
+}
+
+fn analyze_with(
+    corrected: &CorrectedTrial,
+    settings: &Settings,
+    previous: Option<&Report>,
+    rule: ReferenceRule,
 ) -> Result<Report, AnalysisError> {
     let reference = choose_reference(corrected, settings)?;
     let plan = plan_windows(corrected, &reference, settings)?;
@@ -67,7 +89,7 @@ pub fn reanalyze(
         })
         .collect::<Result<Vec<_>, _>>()?;
     let (windows, robust) = if settings.robust {
-        let (windows, summary) = robust_windows(corrected, &reference, settings.order, rates, windows)?;
+        let (windows, summary) = robust_windows(corrected, &reference, settings.order, rates, windows, rule)?;
         (windows, Some(summary))
     } else {
         (windows, None)

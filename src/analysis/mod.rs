@@ -25,14 +25,16 @@ pub mod settings;
 pub mod simulate;
 pub mod simulate_geo;
 pub mod simulate_large;
+pub mod simulate_outliers;
 pub mod stats;
 pub mod sweep;
 pub mod trial;
 pub mod validate;
+pub mod validate_outliers;
 pub mod window;
 pub mod window_analysis;
 
-pub use analyze::{analyze, reanalyze};
+pub use analyze::{analyze, analyze_with_rule, reanalyze};
 pub use error::{AnalysisError, LoadError};
 pub use geometry::{CorrectedTrial, correct_trial};
 pub use quantity::{Parameter, RowKind};

@@ -360,7 +360,7 @@ impl Report {
             .map(|(sensor, n)| format!("{n} of `{sensor}`"))
             .collect();
         let reference_points: usize = robust.reference_per_window.iter().map(|(_, n)| n).sum();
-        if robust.excluded.iter().all(|(_, n)| *n == 0) {
+        if robust.excluded.iter().all(|(_, n)| *n == 0) && robust.dropped_windows.is_empty() {
             return Some(
                 "outliers: none found (none beyond 5 x 1.4826 x MAD of its sensor's residuals)".to_owned(),
             );

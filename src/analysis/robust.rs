@@ -53,6 +53,9 @@ pub struct RobustSummary {
     pub reference_per_window: Vec<(usize, usize)>,
     /// Windows left with fewer than L + 2 points, by number.
     pub dropped_windows: Vec<usize>,
+    /// Every measurement excluded, with its score and the parameter that gave it: the
+    /// reference's in the order they left, then each other sensor's in time order.
+    pub exclusions: Vec<Exclusion>,
 }
 
 impl RobustSummary {
@@ -118,6 +121,183 @@ fn is_outlier_in_any(rules: &[Option<OutlierRule>; 4], set: &SensorResiduals, i:
         .any(|(rule, value)| matches!((rule, value), (Some(rule), Some(v)) if rule.is_outlier(v)))
 }
 
+/// How the reference's outliers leave its window fits (SPEC §10.9 step 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ReferenceRule {
+    /// The rule in force: the worst-scoring point leaves and the window is refitted,
+    /// until no score is above 1.
+    #[default]
+    OneAtATime,
+    /// The first rule, kept for the validation study's comparison: every point flagged
+    /// after the first fit leaves at once. One large outlier pulls its window's fit,
+    /// so its neighbours are flagged with it.
+    AllAtOnce,
+}
+
+/// One measurement robust statistics excluded, and why (shown on hover).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Exclusion {
+    pub sensor: String,
+    pub target: String,
+    pub window: usize,
+    pub time_s: f64,
+    /// max_p |ξ_p − med_p| / c_p over the parameters with c_p > 0; above 1.
+    pub score: f64,
+    /// The parameter that gave the score: range, azimuth, elevation or range_rate.
+    pub parameter: &'static str,
+}
+
+const PARAMETER_NAMES: [&str; 4] = ["range", "azimuth", "elevation", "range_rate"];
+
+/// The score of measurement `i` of `set`, and the parameter that gives it (the first
+/// of range, azimuth, elevation, range rate on a tie); `None` when no rule applies.
+fn score(rules: &[Option<OutlierRule>; 4], set: &SensorResiduals, i: usize) -> Option<(f64, &'static str)> {
+    let values = [
+        Some(set.range_m[i]),
+        Some(set.azimuth_deg[i]),
+        Some(set.elevation_deg[i]),
+        set.range_rate_mps.get(i).copied(),
+    ];
+    let mut best: Option<(f64, &'static str)> = None;
+    for ((rule, value), name) in rules.iter().zip(values).zip(PARAMETER_NAMES) {
+        if let (Some(rule), Some(v)) = (rule, value)
+            && !v.is_nan()
+        {
+            let s = (v - rule.median).abs() / rule.limit;
+            if best.is_none_or(|(b, _)| s > b) {
+                best = Some((s, name));
+            }
+        }
+    }
+    best
+}
+
+/// How one window's reference came out of step 3.
+struct RefittedWindow {
+    /// `None`: dropped, too few points were left.
+    analysis: Option<WindowAnalysis>,
+    number: usize,
+    exclusions: Vec<Exclusion>,
+}
+
+/// Step 3 as revised: the worst-scoring reference point leaves the fit (the earliest
+/// on a tie) and the window is analysed again, until no score is above 1; a window that
+/// would keep fewer than L + 2 points is dropped.
+fn one_at_a_time(
+    corrected: &CorrectedTrial,
+    reference: &str,
+    order: usize,
+    rates: RateMode,
+    rules: &[Option<OutlierRule>; 4],
+    first: WindowAnalysis,
+) -> Result<RefittedWindow, AnalysisError> {
+    let number = first.window.number;
+    let points = first.window.last - first.window.first + 1;
+    let mut keep = vec![true; points];
+    let mut exclusions = Vec::new();
+    let mut current = first;
+    while let Some(set) = current.residuals.first() {
+        // The reference's residual set holds exactly the kept points, in time order.
+        let mut worst: Option<(usize, f64, &'static str)> = None;
+        for i in 0..set.len() {
+            if let Some((s, parameter)) = score(rules, set, i)
+                && worst.is_none_or(|(_, w, _)| s > w)
+            {
+                worst = Some((i, s, parameter));
+            }
+        }
+        let Some((kept_index, worst_score, parameter)) = worst.filter(|(_, s, _)| *s > 1.0) else {
+            break;
+        };
+        let Some(index) = keep
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| **k)
+            .map(|(i, _)| i)
+            .nth(kept_index)
+        else {
+            break;
+        };
+        if set.len() - 1 < order + 2 {
+            return Ok(RefittedWindow {
+                analysis: None,
+                number,
+                exclusions,
+            });
+        }
+        exclusions.push(Exclusion {
+            sensor: reference.to_owned(),
+            target: current.window.target.clone(),
+            window: number,
+            time_s: set.time_s[kept_index],
+            score: worst_score,
+            parameter,
+        });
+        keep[index] = false;
+        current = analyze_window_keeping(corrected, reference, &current.window, order, rates, Some(&keep))?;
+    }
+    Ok(RefittedWindow {
+        analysis: Some(current),
+        number,
+        exclusions,
+    })
+}
+
+/// The first step 3: every point flagged after the first fit leaves at once.
+fn all_at_once(
+    corrected: &CorrectedTrial,
+    reference: &str,
+    order: usize,
+    rates: RateMode,
+    rules: &[Option<OutlierRule>; 4],
+    first: WindowAnalysis,
+) -> Result<RefittedWindow, AnalysisError> {
+    let number = first.window.number;
+    let Some(set) = first.residuals.first() else {
+        return Ok(RefittedWindow {
+            analysis: Some(first),
+            number,
+            exclusions: Vec::new(),
+        });
+    };
+    let mut exclusions = Vec::new();
+    let keep: Vec<bool> = (0..set.len())
+        .map(|i| match score(rules, set, i) {
+            Some((s, parameter)) if s > 1.0 => {
+                exclusions.push(Exclusion {
+                    sensor: reference.to_owned(),
+                    target: first.window.target.clone(),
+                    window: number,
+                    time_s: set.time_s[i],
+                    score: s,
+                    parameter,
+                });
+                false
+            }
+            _ => true,
+        })
+        .collect();
+    let analysis = if exclusions.is_empty() {
+        Some(first)
+    } else if keep.len() - exclusions.len() < order + 2 {
+        None
+    } else {
+        Some(analyze_window_keeping(
+            corrected,
+            reference,
+            &first.window,
+            order,
+            rates,
+            Some(&keep),
+        )?)
+    };
+    Ok(RefittedWindow {
+        analysis,
+        number,
+        exclusions,
+    })
+}
+
 /// Steps 2–5 on a first analysis of the windows: the windows with the reference's
 /// outliers refitted without them (or dropped), every other sensor's outliers moved
 /// out of the statistics, and what was excluded.
@@ -130,57 +310,62 @@ pub fn robust_windows(
     order: usize,
     rates: RateMode,
     first: Vec<WindowAnalysis>,
+    rule: ReferenceRule,
 ) -> Result<(Vec<WindowAnalysis>, RobustSummary), AnalysisError> {
     let mut summary = RobustSummary::default();
-    // The reference: its range rate counts only when it has range rate.
+    // Step 2: the reference's scale, from the first pass, fixed from here on. Its range
+    // rate counts only when it has range rate.
     let mut rules = outlier_rules(first.iter().filter_map(|w| w.residuals.first()));
     if rates != RateMode::Fitted {
         rules[3] = None;
     }
-    // Per window: which reference points stay; windows with outliers are refitted, in
-    // parallel like the first analysis.
-    let keeps: Vec<Vec<bool>> = first
-        .iter()
-        .map(|w| {
-            w.residuals.first().map_or_else(Vec::new, |set| {
-                (0..set.len())
-                    .map(|i| !is_outlier_in_any(&rules, set, i))
-                    .collect()
-            })
-        })
-        .collect();
-    let mut reference_excluded = 0;
-    for (w, keep) in first.iter().zip(&keeps) {
-        let dropped = keep.iter().filter(|k| !**k).count();
-        if dropped > 0 {
-            summary.reference_per_window.push((w.window.number, dropped));
-            reference_excluded += dropped;
-            if keep.len() - dropped < order + 2 {
-                summary.dropped_windows.push(w.window.number);
-            }
-        }
-    }
-    let mut windows: Vec<WindowAnalysis> = first
+    let refitted: Vec<RefittedWindow> = first
         .into_par_iter()
-        .zip(keeps)
-        .filter(|(w, _)| !summary.dropped_windows.contains(&w.window.number))
-        .map(|(w, keep)| {
-            if keep.iter().all(|k| *k) {
-                Ok(w)
-            } else {
-                analyze_window_keeping(corrected, reference, &w.window, order, rates, Some(&keep))
-            }
+        .map(|w| match rule {
+            ReferenceRule::OneAtATime => one_at_a_time(corrected, reference, order, rates, &rules, w),
+            ReferenceRule::AllAtOnce => all_at_once(corrected, reference, order, rates, &rules, w),
         })
         .collect::<Result<_, _>>()?;
+    let mut windows = Vec::with_capacity(refitted.len());
+    let mut reference_excluded = 0;
+    for window in refitted {
+        if !window.exclusions.is_empty() {
+            summary
+                .reference_per_window
+                .push((window.number, window.exclusions.len()));
+            reference_excluded += window.exclusions.len();
+        }
+        summary.exclusions.extend(window.exclusions);
+        match window.analysis {
+            Some(analysis) => windows.push(analysis),
+            None => summary.dropped_windows.push(window.number),
+        }
+    }
     summary.excluded.push((reference.to_owned(), reference_excluded));
+    // Step 5: every other sensor by its own residuals from the final fits.
     let sensors = corrected.sensors();
     for sensor in sensors.into_iter().filter(|s| *s != reference) {
         let sets = windows.iter().filter_map(|w| w.residuals_of(sensor));
         let rules = outlier_rules(sets);
-        let count: usize = windows
-            .iter_mut()
-            .map(|w| exclude(w, sensor, |set, i| is_outlier_in_any(&rules, set, i)))
-            .sum();
+        let mut count = 0;
+        for w in &mut windows {
+            let number = w.window.number;
+            if let Some(set) = w.residuals_of(sensor) {
+                for i in 0..set.len() {
+                    if let Some((s, parameter)) = score(&rules, set, i).filter(|(s, _)| *s > 1.0) {
+                        summary.exclusions.push(Exclusion {
+                            sensor: sensor.to_owned(),
+                            target: w.window.target.clone(),
+                            window: number,
+                            time_s: set.time_s[i],
+                            score: s,
+                            parameter,
+                        });
+                    }
+                }
+            }
+            count += exclude(w, sensor, |set, i| is_outlier_in_any(&rules, set, i));
+        }
         summary.excluded.push((sensor.to_owned(), count));
     }
     Ok((windows, summary))

@@ -38,16 +38,20 @@ pub enum Scenario {
     /// SPEC §11: a moving ship on the clock with GNSS truth as the reference, NMEA
     /// navigation and a radar in a foreign dialect read through an import profile.
     GeoTrial,
+    /// SPEC §10.9: the ship trial with gross errors planted at random, three in each
+    /// sensor, listed in `truth.json` (`gross_errors`).
+    ShipOutliers,
 }
 
 impl Scenario {
-    pub const ALL: [Scenario; 6] = [
+    pub const ALL: [Scenario; 7] = [
         Scenario::PaperSet1,
         Scenario::PaperSet2,
         Scenario::ShipTrial,
         Scenario::ShipRates,
         Scenario::ShipPartial,
         Scenario::GeoTrial,
+        Scenario::ShipOutliers,
     ];
 
     #[must_use]
@@ -59,6 +63,7 @@ impl Scenario {
             Scenario::ShipRates => "ship-rates",
             Scenario::ShipPartial => "ship-partial",
             Scenario::GeoTrial => "geo-trial",
+            Scenario::ShipOutliers => "ship-outliers",
         }
     }
 
@@ -120,6 +125,9 @@ pub struct TargetTruth {
 pub struct Truth {
     pub scenario: String,
     pub seed: u64,
+    /// Measurements given a gross error (ship-outliers).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub gross_errors: Vec<crate::analysis::simulate_outliers::GrossError>,
     pub sensors: Vec<SensorTruth>,
     pub targets: Vec<TargetTruth>,
     pub ship_motion: Option<String>,
@@ -541,7 +549,7 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
         Scenario::GeoTrial => return crate::analysis::simulate_geo::simulate_geo(seed, options),
         Scenario::PaperSet1 => paper_plan([100.0, 1.5, 1.5]),
         Scenario::PaperSet2 => paper_plan([5.0, 0.05, 0.05]),
-        Scenario::ShipTrial => ship_plan(),
+        Scenario::ShipTrial | Scenario::ShipOutliers => ship_plan(),
         Scenario::ShipRates => ship_rates_plan(),
         Scenario::ShipPartial => ship_partial_plan(),
     };
@@ -556,7 +564,7 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
     }
     let ship_motion = matches!(
         scenario,
-        Scenario::ShipTrial | Scenario::ShipRates | Scenario::ShipPartial
+        Scenario::ShipTrial | Scenario::ShipRates | Scenario::ShipPartial | Scenario::ShipOutliers
     );
     let with_rates = sensors.iter().any(|s| s.truth.range_rate_noise_mps.is_some());
     let asterix = options.asterix && scenario == Scenario::ShipPartial;
@@ -701,9 +709,19 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
         }
         files.push(("attitude.csv".into(), attitude));
     }
+    let gross_errors = if scenario == Scenario::ShipOutliers {
+        let truths: Vec<(String, [f64; 3])> = sensors
+            .iter()
+            .map(|s| (s.truth.name.clone(), s.truth.noise))
+            .collect();
+        crate::analysis::simulate_outliers::plant_gross_errors(&mut files, &truths, seed)
+    } else {
+        Vec::new()
+    };
     let truth = Truth {
         scenario: scenario.name().into(),
         seed,
+        gross_errors,
         sensors: sensors.into_iter().map(|s| s.truth).collect(),
         targets: targets.into_iter().map(|t| t.truth).collect(),
         ship_motion: ship_motion.then(|| {

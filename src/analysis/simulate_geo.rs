@@ -276,6 +276,7 @@ pub fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation {
             ("sensors.csv".into(), sensors),
         ],
         truth: Truth {
+            gross_errors: Vec::new(),
             scenario: "geo-trial".into(),
             seed,
             sensors: sensor_truths,

@@ -69,7 +69,7 @@ impl Rate {
         (p * (1.0 - p) / self.cases as f64).sqrt()
     }
 
-    fn count(outcomes: impl Iterator<Item = bool>) -> Self {
+    pub(crate) fn count(outcomes: impl Iterator<Item = bool>) -> Self {
         let mut rate = Rate { hits: 0, cases: 0 };
         for hit in outcomes {
             rate.cases += 1;

@@ -11,8 +11,10 @@ use super::args::{FitArgs, validate_scenarios};
 use super::exit::{CliError, EXIT_ANALYSIS_ERROR};
 
 use crate::analysis::Settings;
+use crate::analysis::robust::ReferenceRule;
 use crate::analysis::simulate::Scenario;
 use crate::analysis::validate::{ModeRates, Rate, ScenarioFigures, validate};
+use crate::analysis::validate_outliers::outlier_study;
 
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
@@ -24,9 +26,20 @@ pub struct ValidateArgs {
     pub seeds: usize,
     #[command(flatten)]
     pub fit: FitArgs,
+    /// The outlier study instead: `ship-outliers` trials (gross errors planted in every
+    /// sensor) with robust statistics, under the one-at-a-time reference rule and the
+    /// first, all-at-once one.
+    #[arg(long)]
+    pub outliers: bool,
+    /// The reference of the outlier study (default: the sensor with the most measurements).
+    #[arg(long)]
+    pub reference: Option<String>,
 }
 
 pub fn run_validate(args: &ValidateArgs) -> Result<(), CliError> {
+    if args.outliers {
+        return run_outlier_study(args);
+    }
     let scenarios = if args.scenarios.is_empty() {
         Scenario::ALL.to_vec()
     } else {
@@ -61,6 +74,75 @@ pub fn run_validate(args: &ValidateArgs) -> Result<(), CliError> {
             Err(_) => return Err(failed("a worker thread panicked")),
         }
     }
+    Ok(())
+}
+
+/// The outlier study under both reference rules, one table.
+fn run_outlier_study(args: &ValidateArgs) -> Result<(), CliError> {
+    let settings = Settings {
+        reference: args.reference.clone(),
+        order: args.fit.order,
+        window_len: args.fit.window,
+        ..Settings::default()
+    };
+    println!(
+        "Outlier study: {} ship-outliers trials ({} gross errors of 30 to 60 sigma planted in each sensor), robust statistics, order {}, W = {}.",
+        args.seeds,
+        crate::analysis::simulate_outliers::GROSS_ERRORS_PER_SENSOR,
+        args.fit.order,
+        args.fit.window
+    );
+    println!("Figures are percentages ± one binomial standard error.");
+    let mut table = String::new();
+    for (label, rule) in [
+        ("one at a time", ReferenceRule::OneAtATime),
+        ("all at once (first rule)", ReferenceRule::AllAtOnce),
+    ] {
+        let progress = AtomicUsize::new(0);
+        let outcome = std::thread::scope(|scope| {
+            let worker = scope.spawn(|| outlier_study(args.seeds, &settings, rule, &progress));
+            while !worker.is_finished() {
+                show_progress("outliers", progress.load(Ordering::Relaxed), args.seeds);
+                std::thread::sleep(Duration::from_millis(200));
+            }
+            worker.join()
+        });
+        show_progress("outliers", args.seeds, args.seeds);
+        eprintln!();
+        let figures = match outcome {
+            Ok(Ok(figures)) => figures,
+            Ok(Err(e)) => return Err(failed(&e.to_string())),
+            Err(_) => return Err(failed("a worker thread panicked")),
+        };
+        if table.is_empty() {
+            let _ = writeln!(table, "\nreference `{}`", figures.reference);
+            let _ = writeln!(
+                table,
+                "  {:<26} {:>17} {:>17} {:>21} {:>17} {:>17} {:>17}",
+                "reference rule",
+                "planted excluded",
+                "in the reference",
+                "clean excluded",
+                "trials exact",
+                "paper covers",
+                "calibrated covers"
+            );
+        }
+        let _ = writeln!(
+            table,
+            "  {label:<26} {:>17} {:>17} {:>21} {:>17} {:>17} {:>17}",
+            percent(figures.recall),
+            percent(figures.reference_recall),
+            format!(
+                "{} of {}",
+                figures.false_exclusions.hits, figures.false_exclusions.cases
+            ),
+            percent(figures.exact),
+            percent(figures.coverage.paper),
+            percent(figures.coverage.calibrated),
+        );
+    }
+    print!("{table}");
     Ok(())
 }
 
