@@ -845,3 +845,39 @@ fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
     assert!(h.state().opening.is_none());
     assert_eq!(results_csv(&h.state().session.report.clone().unwrap()), saved_csv);
 }
+
+#[test]
+fn excluded_outliers_show_in_the_track_and_residual_views() {
+    let dir = tempfile::tempdir().unwrap();
+    let simulation =
+        boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::ShipOutliers, 1);
+    let paths: Vec<PathBuf> = simulation
+        .write_to(dir.path())
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect();
+    let mut h = open_trial(paths);
+    h.get_by_label("Residuals").click();
+    h.run();
+    assert!(
+        h.query_by_label("excluded (outliers)").is_none(),
+        "robust statistics are off"
+    );
+    h.get_by_label("Exclude outliers").click();
+    h.run();
+    let report = h.state().session.report.clone().unwrap();
+    assert_eq!(
+        report.robust.as_ref().unwrap().exclusions.len(),
+        9,
+        "the nine planted errors"
+    );
+    assert_eq!(
+        h.query_all_by_label("excluded (outliers)").count(),
+        3,
+        "residual view: each parameter"
+    );
+    h.get_by_label("Tracks").click();
+    h.run();
+    assert!(h.query_by_label("excluded (outliers)").is_some(), "track view");
+}

@@ -28,7 +28,7 @@ pub const DATA: Color32 = SKY_BLUE;
 /// An estimate drawn over the data: a bias line, a fitted density, a model line.
 pub const ESTIMATE: Color32 = REDDISH_PURPLE;
 /// Points left out by robust statistics.
-pub const EXCLUDED: Color32 = YELLOW;
+pub const EXCLUDED: Color32 = ORANGE;
 /// A theoretical curve or zero line the data is compared with.
 pub const THEORY: Color32 = GREY;
 /// The reference fit drawn over the tracks.

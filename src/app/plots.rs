@@ -172,6 +172,57 @@ fn target_at(
         .map(|(_, target)| target)
 }
 
+/// Excluded measurements where a view draws them, each with why it was excluded.
+type ExcludedPoints = Vec<([f64; 2], String)>;
+
+/// The legend entry of the measurements robust statistics excluded.
+const EXCLUDED_POINTS: &str = "excluded (outliers)";
+
+/// Why an excluded measurement was excluded: its score and the parameter that gave it.
+fn exclusion_text(e: &crate::analysis::robust::Exclusion) -> String {
+    format!(
+        "excluded: {} {}, window {}, t = {:.3} s\nscore {:.2} in {} (above 1: more than 5 x 1.4826 x MAD from the median)",
+        e.sensor, e.target, e.window, e.time_s, e.score, e.parameter
+    )
+}
+
+/// The reason of the excluded point nearest (t, y) among `points`.
+fn why_excluded(points: &[([f64; 2], String)], t: f64, y: f64) -> String {
+    points
+        .iter()
+        .min_by(|a, b| {
+            let d = |p: &[f64; 2]| ((p[0] - t).abs(), (p[1] - y).abs());
+            d(&a.0).partial_cmp(&d(&b.0)).unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .map_or_else(String::new, |(_, why)| why.clone())
+}
+
+/// The measurements robust statistics excluded, where the track view draws them, with
+/// why each was excluded (the shown target only, when one is chosen).
+fn excluded_track_points(
+    corrected: &CorrectedTrial,
+    report: Option<&Report>,
+    settings: &UiSettings,
+    p: Parameter,
+    unit: AngleUnit,
+) -> ExcludedPoints {
+    let Some(robust) = report.and_then(|r| r.robust.as_ref()) else {
+        return Vec::new();
+    };
+    robust
+        .exclusions
+        .iter()
+        .filter(|e| settings.target_filter.as_deref().is_none_or(|t| t == e.target))
+        .filter_map(|e| {
+            let series = corrected.series_of(&e.sensor, &e.target)?;
+            let i = series.samples.partition_point(|m| m.time_s < e.time_s);
+            let m = series.samples.get(i).filter(|m| m.time_s == e.time_s)?;
+            let y = track_value(p, m, unit);
+            (!y.is_nan()).then(|| ([e.time_s, y], exclusion_text(e)))
+        })
+        .collect()
+}
+
 /// The track view's points, built once per trial, parameter and unit rather than
 /// on every frame (a million points take tens of milliseconds to gather).
 pub struct TrackPoints {
@@ -269,6 +320,8 @@ pub fn tracks_ui(
     }
     let track_points = cache.as_mut().map_or(&mut [][..], |c| c.series.as_mut_slice());
     let lookup = std::sync::Arc::clone(corrected);
+    let excluded = std::sync::Arc::new(excluded_track_points(corrected, report, settings, p, unit));
+    let excluded_hover = std::sync::Arc::clone(&excluded);
     let plot = Plot::new("tracks-plot")
         .legend(Legend::default())
         .x_axis_label("time (s)")
@@ -276,6 +329,9 @@ pub fn tracks_ui(
         .allow_drag(!drag_adds)
         .allow_boxed_zoom(!drag_adds)
         .label_formatter(move |pos| match pos {
+            egui_plot::HoverPosition::NearDataPoint {
+                plot_name, position, ..
+            } if *plot_name == EXCLUDED_POINTS => Some(why_excluded(&excluded_hover, position.x, position.y)),
             egui_plot::HoverPosition::NearDataPoint {
                 plot_name, position, ..
             } => {
@@ -345,6 +401,14 @@ pub fn tracks_ui(
                     .color(colour)
                     .radius(1.8)
                     .id(("pts", sensor, target)),
+            );
+        }
+        if !excluded.is_empty() {
+            let points: Vec<[f64; 2]> = excluded.iter().map(|(point, _)| *point).collect();
+            plot_ui.points(
+                Points::new(EXCLUDED_POINTS, points)
+                    .color(palette::EXCLUDED)
+                    .radius(3.5),
             );
         }
         if let Some(report) = report.filter(|_| shade) {
@@ -489,6 +553,8 @@ pub struct ResidualPoints {
     report: std::sync::Weak<Report>,
     key: (String, Option<String>, AngleUnit),
     per_parameter: [Vec<[f64; 2]>; 3],
+    /// The sensor's excluded measurements per parameter, with why each was excluded.
+    excluded: [std::sync::Arc<ExcludedPoints>; 3],
     decimated: [Decimated; 3],
     window_biases: Vec<WindowBias>,
 }
@@ -508,8 +574,35 @@ impl ResidualPoints {
             points.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]));
             points
         });
+        let reasons: Vec<(f64, String)> = report
+            .robust
+            .iter()
+            .flat_map(|r| &r.exclusions)
+            .filter(|e| e.sensor == key.0 && key.1.as_deref().is_none_or(|t| t == e.target))
+            .map(|e| (e.time_s, exclusion_text(e)))
+            .collect();
+        let excluded = Parameter::ALL.map(|p| {
+            let scale = key.2.show(p, 1.0);
+            let points: ExcludedPoints = report
+                .windows
+                .iter()
+                .filter(|w| key.1.as_deref().is_none_or(|t| t == w.window.target))
+                .flat_map(|w| w.excluded.iter().filter(|s| s.sensor == key.0))
+                .flat_map(|set| set.time_s.iter().zip(set.column(p)))
+                .filter(|(_, v)| !v.is_nan())
+                .map(|(&t, &v)| {
+                    let why = reasons
+                        .iter()
+                        .find(|(time, _)| *time == t)
+                        .map(|(_, w)| w.clone());
+                    ([t, v * scale], why.unwrap_or_default())
+                })
+                .collect();
+            std::sync::Arc::new(points)
+        });
         ResidualPoints {
             report: std::sync::Arc::downgrade(report),
+            excluded,
             window_biases: report.window_biases(&key.0, key.1.as_deref()),
             key,
             per_parameter,
@@ -545,6 +638,9 @@ pub fn residuals_ui(
         let points = &cached.per_parameter[p as usize];
         let stats = report.stats(&sensor, p);
         let name = format!("{} residual ({})", p.name(), unit.unit_of(p));
+        let excluded = std::sync::Arc::clone(&cached.excluded[p as usize]);
+        let excluded_hover = std::sync::Arc::clone(&excluded);
+        let y_name = name.clone();
         Plot::new(("residual-plot", p.name()))
             .height(height)
             .legend(Legend::default())
@@ -553,6 +649,20 @@ pub fn residuals_ui(
             .x_grid_spacer(nice_grid)
             .x_axis_formatter(tick_label)
             .link_axis(egui::Id::unique("residual-x"), [true, false])
+            .label_formatter(move |pos| match pos {
+                egui_plot::HoverPosition::NearDataPoint {
+                    plot_name, position, ..
+                } if *plot_name == EXCLUDED_POINTS => {
+                    Some(why_excluded(&excluded_hover, position.x, position.y))
+                }
+                egui_plot::HoverPosition::NearDataPoint {
+                    plot_name, position, ..
+                } => Some(format!(
+                    "{plot_name}\nt = {:.3} s\n{y_name} = {:.5}",
+                    position.x, position.y
+                )),
+                egui_plot::HoverPosition::Elsewhere { position } => Some(format!("t = {:.2} s", position.x)),
+            })
             .show(ui, |plot_ui| {
                 let shown_points = visible(plot_ui, points, &mut cached.decimated[p as usize]);
                 plot_ui.points(
@@ -560,6 +670,14 @@ pub fn residuals_ui(
                         .color(palette::DATA)
                         .radius(1.8),
                 );
+                if !excluded.is_empty() {
+                    let points: Vec<[f64; 2]> = excluded.iter().map(|(point, _)| *point).collect();
+                    plot_ui.points(
+                        Points::new(EXCLUDED_POINTS, points)
+                            .color(palette::EXCLUDED)
+                            .radius(3.5),
+                    );
+                }
                 plot_ui.hline(HLine::new("", 0.0).color(palette::THEORY));
                 window_bias_bars(plot_ui, &cached.window_biases, p, scale);
                 if let Some(summary) = stats.and_then(|s| s.summary) {
@@ -1056,6 +1174,28 @@ pub fn plan_ui(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hovering_an_excluded_point_names_its_score_and_parameter() {
+        let exclusion = |t: f64, score: f64, parameter| crate::analysis::robust::Exclusion {
+            sensor: "eo".into(),
+            target: "T1".into(),
+            window: 3,
+            time_s: t,
+            score,
+            parameter,
+        };
+        let points: ExcludedPoints = vec![
+            ([10.0, 5.0], exclusion_text(&exclusion(10.0, 4.25, "range"))),
+            ([11.0, -3.0], exclusion_text(&exclusion(11.0, 1.5, "azimuth"))),
+        ];
+        let why = why_excluded(&points, 10.9, -2.0);
+        assert!(
+            why.contains("score 1.50 in azimuth") && why.contains("t = 11.000 s"),
+            "{why}"
+        );
+        assert!(why_excluded(&points, 9.0, 5.0).contains("score 4.25 in range"));
+    }
 
     /// The labelled marks of a plot `width_points` wide over `bounds`.
     fn labelled(bounds: (f64, f64), width_points: f64) -> Vec<f64> {
