@@ -11,7 +11,9 @@ use super::session::{Session, Source};
 use super::settings::{AngleUnit, Method, PlanView, UiSettings, View};
 use crate::analysis::WindowMode;
 use crate::analysis::io::report_html::FirstMethod;
-use crate::analysis::io::session_file::{InputState, SCHEMA_VERSION, SessionFile, SessionInput};
+use crate::analysis::io::session_file::{
+    InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder,
+};
 
 /// How many sessions the *Recent* menu keeps.
 pub const RECENT_SESSIONS: usize = 8;
@@ -36,7 +38,7 @@ pub fn session_of(settings: &UiSettings, session: &Session, path: &Path) -> Resu
     let Some(loaded) = session.loaded.as_ref().filter(|l| !l.is_demo) else {
         return Err("no trial from files is loaded: a session refers to its input files".into());
     };
-    let folder = folder_of(path);
+    let folder = session_folder(path);
     let input = |file: &Path| {
         SessionInput::of(file, &folder)
             .map_err(|e| format!("cannot read {} for its hash: {e}", file.display()))
@@ -75,14 +77,6 @@ pub fn session_of(settings: &UiSettings, session: &Session, path: &Path) -> Resu
     })
 }
 
-/// The folder a session's relative paths start from.
-fn folder_of(path: &Path) -> PathBuf {
-    match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
-        _ => PathBuf::from("."),
-    }
-}
-
 /// One input of a session being opened: where it is now, what became of it, and the
 /// path typed to re-point it.
 pub struct PendingInput {
@@ -104,7 +98,7 @@ impl OpeningSession {
     /// Resolves the session's inputs against its folder.
     #[must_use]
     pub fn of(path: PathBuf, file: SessionFile) -> Self {
-        let folder = folder_of(&path);
+        let folder = session_folder(&path);
         let pending = |input: &SessionInput| {
             let resolved = input.resolve(&folder);
             PendingInput {

@@ -9,7 +9,9 @@ use crate::analysis::error::LoadError;
 use crate::analysis::io::profile::ImportProfile;
 use crate::analysis::io::rename::Renames;
 use crate::analysis::io::report_html::FirstMethod;
-use crate::analysis::io::session_file::{InputState, SCHEMA_VERSION, SessionFile, SessionInput};
+use crate::analysis::io::session_file::{
+    InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder,
+};
 use crate::analysis::io::{LoadOptions, load_paths_with};
 use crate::analysis::{CorrectedTrial, Settings, correct_trial};
 
@@ -85,7 +87,7 @@ pub fn typed_flags(matches: &clap::ArgMatches) -> Vec<String> {
 /// (exit 2).
 pub fn with_session(own: Plan, session_path: &Path, typed: &[String]) -> Result<Plan, CliError> {
     let session = SessionFile::read(session_path).map_err(|e| CliError::load(&e))?;
-    let folder = folder_of(session_path);
+    let folder = session_folder(session_path);
     let typed = |id: &str| typed.iter().any(|t| t == id);
     let files = if own.files.is_empty() {
         session
@@ -170,20 +172,12 @@ fn checked(session_path: &Path, folder: &Path, input: &SessionInput) -> Result<P
     })
 }
 
-/// The folder a session file's relative paths start from.
-fn folder_of(session_path: &Path) -> PathBuf {
-    match session_path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
-        _ => PathBuf::from("."),
-    }
-}
-
 /// The plan as a session file to be written at `path`, its inputs relative to it.
 ///
 /// # Errors
 /// An input cannot be read for its hash (exit 2).
 pub fn session_of(path: &Path, plan: &Plan) -> Result<SessionFile, CliError> {
-    let folder = folder_of(path);
+    let folder = session_folder(path);
     let input = |file: &Path| {
         SessionInput::of(file, &folder).map_err(|e| {
             CliError::load(&LoadError::file(

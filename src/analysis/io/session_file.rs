@@ -106,6 +106,15 @@ fn relative_to(path: &Path, folder: &Path) -> PathBuf {
     out
 }
 
+/// The folder a session file's relative paths start from.
+#[must_use]
+pub fn session_folder(session_path: &Path) -> PathBuf {
+    match session_path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
 /// A session's name: its file name without `.boresight.json` (or `.json`).
 #[must_use]
 pub fn session_name(path: &Path) -> String {
