@@ -352,7 +352,11 @@ pub fn robust_windows(
             let number = w.window.number;
             if let Some(set) = w.residuals_of(sensor) {
                 for i in 0..set.len() {
-                    if let Some((s, parameter)) = score(&rules, set, i).filter(|(s, _)| *s > 1.0) {
+                    // Step 1's rule decides (as `exclude` below); the score is what the
+                    // workbench shows.
+                    if is_outlier_in_any(&rules, set, i)
+                        && let Some((s, parameter)) = score(&rules, set, i)
+                    {
                         summary.exclusions.push(Exclusion {
                             sensor: sensor.to_owned(),
                             target: w.window.target.clone(),
