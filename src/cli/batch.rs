@@ -14,15 +14,12 @@ use rayon::prelude::*;
 use super::exit::{CliError, EXIT_USAGE};
 use super::session::{Plan, with_session};
 use crate::analysis::error_model::error_models;
-use crate::analysis::io::calibrated_table::write_calibrated;
-use crate::analysis::io::error_model_table::write_error_model;
-use crate::analysis::io::export::{
-    write_atomically, write_fit, write_per_target, write_residuals, write_results, write_window_stats,
-};
+use crate::analysis::io::export::write_atomically;
 use crate::analysis::io::manifest::{ManifestTrial, read_manifest};
 use crate::analysis::io::parquet_table::{TableTag, write_table_export};
 use crate::analysis::io::report_html::FirstMethod;
 use crate::analysis::io::table::write_table;
+use crate::analysis::io::table_kind::TableKind;
 use crate::analysis::settings::Settings;
 use crate::analysis::stats::Verdict;
 use crate::analysis::{Report, analyze};
@@ -49,17 +46,6 @@ pub struct BatchArgs {
     #[arg(long)]
     pub robust: bool,
 }
-
-/// The tables every trial writes, as `DIR/<name>/trial=<id>/part-0.parquet`.
-const TABLES: [&str; 7] = [
-    "results",
-    "calibrated",
-    "per_target",
-    "window_stats",
-    "residuals",
-    "fit",
-    "error_model",
-];
 
 /// How one trial went, for the summary.
 struct TrialOutcome {
@@ -192,9 +178,12 @@ fn plan_of(trial: &ManifestTrial, robust: bool) -> Result<Plan, CliError> {
 
 /// Analyses one trial and writes its partitions (replacing those of an earlier run).
 fn run_trial(trial: &ManifestTrial, out: &Path, robust: bool) -> Result<Analysed, CliError> {
-    let partitions: Vec<PathBuf> = TABLES
+    let partitions: Vec<PathBuf> = TableKind::ALL
         .iter()
-        .map(|table| out.join(table).join(format!("trial={}", trial.id)))
+        .map(|table| {
+            out.join(table.partition_name())
+                .join(format!("trial={}", trial.id))
+        })
         .collect();
     // A failed rerun must not leave the last run's tables to be read as this one's.
     for folder in &partitions {
@@ -211,18 +200,10 @@ fn run_trial(trial: &ManifestTrial, out: &Path, robust: bool) -> Result<Analysed
         trial: trial.id.clone(),
         epoch_unix_s: corrected.trial.epoch_unix_s,
     };
-    for (table, folder) in TABLES.iter().zip(&partitions) {
+    for (table, folder) in TableKind::ALL.iter().zip(&partitions) {
         std::fs::create_dir_all(folder).map_err(|e| CliError::write(&folder.display().to_string(), &e))?;
         let path = folder.join("part-0.parquet");
-        let written = write_table_export(&path, &tag, |w| match *table {
-            "results" => write_results(&report, w),
-            "calibrated" => write_calibrated(&report, w),
-            "per_target" => write_per_target(&report, w),
-            "window_stats" => write_window_stats(&report, w),
-            "residuals" => write_residuals(&report, w),
-            "fit" => write_fit(&report, w),
-            _ => write_error_model(&models, w),
-        });
+        let written = write_table_export(&path, &tag, |w| table.write(&report, &models, w));
         written.map_err(|e| CliError::write(&path.display().to_string(), &e))?;
     }
     Ok(Analysed {

@@ -24,16 +24,13 @@ pub use summary::summary;
 
 use crate::analysis::error_model::error_models;
 use crate::analysis::io::asterix::AsterixClock;
-use crate::analysis::io::calibrated_table::write_calibrated;
-use crate::analysis::io::error_model_table::write_error_model;
 use crate::analysis::io::export::write_converted;
-use crate::analysis::io::export::{
-    write_atomically, write_fit, write_per_target, write_residuals, write_results, write_window_stats,
-};
+use crate::analysis::io::export::{write_atomically, write_results};
 use crate::analysis::io::parquet_table::{TableTag, trial_name_of, write_table_export};
 use crate::analysis::io::profile::ImportProfile;
 use crate::analysis::io::report_html::FirstMethod;
 use crate::analysis::io::session_file::session_name;
+use crate::analysis::io::table_kind::TableKind;
 use crate::analysis::simulate::{
     ASTERIX_EPOCH_S, ASTERIX_RENAME_FILE, Scenario, SimulationOptions, simulate_with,
 };
@@ -308,9 +305,6 @@ fn run_simulate(args: &SimulateArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Writes one export of a report.
-type WriteFn = fn(&Report, &mut dyn Write) -> std::io::Result<()>;
-
 /// Writes one export to `path`, or to stdout for `-`.
 fn export(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), CliError> {
     if path == Path::new("-") {
@@ -368,29 +362,28 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         let json = session::session_of(path, &plan)?.to_json();
         export(path, |out| out.write_all(json.as_bytes()))?;
     }
-    let outputs: [(Option<&Path>, WriteFn); 6] = [
-        (args.calibrated.as_deref(), |r, w| write_calibrated(r, w)),
-        (args.per_target.as_deref(), |r, w| write_per_target(r, w)),
-        (args.residuals.as_deref(), |r, w| write_residuals(r, w)),
-        (args.fit.as_deref(), |r, w| write_fit(r, w)),
-        (args.window_stats.as_deref(), |r, w| write_window_stats(r, w)),
-        (args.results.as_deref(), |r, w| write_results(r, w)),
+    let models = args
+        .error_model
+        .as_ref()
+        .map(|_| error_models(&corrected, &report));
+    let outputs = [
+        (args.calibrated.as_deref(), TableKind::Calibrated),
+        (args.per_target.as_deref(), TableKind::PerTarget),
+        (args.residuals.as_deref(), TableKind::Residuals),
+        (args.fit.as_deref(), TableKind::Fit),
+        (args.window_stats.as_deref(), TableKind::WindowStats),
+        (args.results.as_deref(), TableKind::Results),
+        (args.error_model.as_deref(), TableKind::ErrorModel),
     ];
     let tag = TableTag {
         trial: plan.trial.clone(),
         epoch_unix_s: corrected.trial.epoch_unix_s,
     };
-    for (path, write) in outputs {
+    for (path, table) in outputs {
         if let Some(path) = path {
-            export_table(path, &tag, |out| write(&report, out))?;
+            let models = models.as_deref().unwrap_or_default();
+            export_table(path, &tag, |out| table.write(&report, models, out))?;
         }
-    }
-    let models = args
-        .error_model
-        .as_ref()
-        .map(|_| error_models(&corrected, &report));
-    if let (Some(path), Some(models)) = (&args.error_model, &models) {
-        export_table(path, &tag, |out| write_error_model(models, out))?;
     }
     if let Some(path) = &args.report {
         let html = trial_report(&plan, &corrected, &report, models.as_deref())?;

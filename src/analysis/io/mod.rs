@@ -16,6 +16,7 @@ pub mod report_svg;
 mod rows;
 pub mod session_file;
 pub mod table;
+pub mod table_kind;
 
 use std::collections::BTreeMap;
 use std::path::Path;
