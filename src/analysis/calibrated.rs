@@ -62,17 +62,22 @@ impl WindowCalibration {
             |set: &SensorResiduals| Parameter::ALL.map(|p| set.values(p).iter().map(|v| v * v).sum());
         let rss = residuals.first().map_or([0.0; 3], rss_of);
         let rss_plus = refit.filter(|_| reference_points >= system.order + 4).map(rss_of);
-        let leverages = residuals
-            .first()
-            .map(|r| r.time_s.iter().map(|&t| system.whitened_norm2(t)).collect())
-            .unwrap_or_default();
-        let loading_of = |times: &[f64]| {
+        let whitener = system.whitener();
+        let norms_of = |times: &[f64]| -> Vec<f64> {
+            times
+                .iter()
+                .map(|&t| whitener.norm2_of(&system.basis(t)))
+                .collect()
+        };
+        let leverages = residuals.first().map(|r| norms_of(&r.time_s)).unwrap_or_default();
+        // `norms` are the sets' ‖G⁻¹φ‖² when already at hand (the reference's leverages).
+        let loading_of = |times: &[f64], norms: Option<&[f64]>| {
             let n = times.len();
             let mut mean_basis = [0.0; MAX_TERMS];
             let mut t_sum = 0.0;
-            for &t in times {
+            for (k, &t) in times.iter().enumerate() {
                 let phi = system.basis(t);
-                t_sum += system.whitened_norm2_of(&phi);
+                t_sum += norms.map_or_else(|| whitener.norm2_of(&phi), |norms| norms[k]);
                 for (m, f) in mean_basis.iter_mut().zip(phi) {
                     *m += f;
                 }
@@ -82,19 +87,21 @@ impl WindowCalibration {
             }
             FitLoading {
                 n,
-                q: system.whitened_norm2_of(&mean_basis),
+                q: whitener.norm2_of(&mean_basis),
                 t_sum,
             }
         };
         let loadings = residuals
             .iter()
-            .map(|set| {
+            .enumerate()
+            .map(|(i, set)| {
                 let all = set.len();
                 let counts = Parameter::ALL.map(|p| set.count(p));
                 if counts.iter().all(|&n| n == all) {
-                    [loading_of(&set.time_s); 3]
+                    let norms = (i == 0).then_some(leverages.as_slice());
+                    [loading_of(&set.time_s, norms); 3]
                 } else {
-                    Parameter::ALL.map(|p| loading_of(&set.times(p)))
+                    Parameter::ALL.map(|p| loading_of(&set.times(p), None))
                 }
             })
             .collect();

@@ -7,7 +7,7 @@ use std::fmt;
 
 use crate::analysis::geometry::{CorrectedTrial, cartesian_from_polar};
 use crate::analysis::report::Report;
-use crate::analysis::trial::{LoadNote, Series, Trial};
+use crate::analysis::trial::{LoadNote, Sample, Series, Trial};
 
 /// A step between consecutive rows of one series is a jump when the position moves by
 /// more than this much …
@@ -91,7 +91,12 @@ pub fn trial_warnings(corrected: &CorrectedTrial) -> Vec<TrialWarning> {
             out.push(TrialWarning::LeverArmsWithoutAttitude { sensors });
         }
     }
-    out.extend(trial.series.iter().filter_map(merged_track));
+    // Series are independent, and a day's recording has millions of steps to check.
+    let merged: Vec<TrialWarning> = {
+        use rayon::prelude::*;
+        trial.series.par_iter().filter_map(merged_track).collect()
+    };
+    out.extend(merged);
     out
 }
 
@@ -99,9 +104,12 @@ pub fn trial_warnings(corrected: &CorrectedTrial) -> Vec<TrialWarning> {
 fn merged_track(series: &Series) -> Option<TrialWarning> {
     let mut first: Option<(f64, f64, f64)> = None;
     let mut jumps = 0;
+    let position = |s: &Sample| cartesian_from_polar(s.range_m, s.azimuth_rad, s.elevation_rad);
+    let mut b = series.samples.first().map(position).unwrap_or_default();
     for pair in series.samples.windows(2) {
-        let [a, b] =
-            [pair[0], pair[1]].map(|s| cartesian_from_polar(s.range_m, s.azimuth_rad, s.elevation_rad));
+        // Each position once: it is the next pair's start.
+        let a = b;
+        b = position(&pair[1]);
         let step_m = (0..3).map(|k| (b[k] - a[k]).powi(2)).sum::<f64>().sqrt();
         let dt_s = pair[1].time_s - pair[0].time_s;
         if step_m > JUMP_MIN_M && step_m > JUMP_SPEED_MPS * dt_s {

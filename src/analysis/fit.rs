@@ -294,6 +294,46 @@ impl NormalSystem {
     }
 }
 
+/// G⁻¹ of one window, formed once for the many vectors a window whitens (every
+/// measurement's φ in SPEC §9's leverages and loadings): a product per vector where
+/// forward substitution needs a division per term, a third of a whole analysis.
+pub struct Whitener {
+    terms: usize,
+    /// Lower triangle of G⁻¹, row by row.
+    inverse: [[f64; MAX_TERMS]; MAX_TERMS],
+}
+
+impl Whitener {
+    /// ‖G⁻¹v‖² for a vector of L + 1 entries (the rest ignored).
+    #[must_use]
+    pub fn norm2_of(&self, v: &[f64; MAX_TERMS]) -> f64 {
+        let mut norm2 = 0.0;
+        for (i, row) in self.inverse.iter().enumerate().take(self.terms) {
+            let x: f64 = row[..=i].iter().zip(&v[..=i]).map(|(g, v)| g * v).sum();
+            norm2 += x * x;
+        }
+        norm2
+    }
+}
+
+impl NormalSystem {
+    /// G⁻¹ by forward substitution on each unit vector.
+    #[must_use]
+    pub fn whitener(&self) -> Whitener {
+        let terms = self.order + 1;
+        let mut inverse = [[0.0; MAX_TERMS]; MAX_TERMS];
+        for column in 0..terms {
+            let mut unit = [0.0; MAX_TERMS];
+            unit[column] = 1.0;
+            let x = self.whitened_of(&unit);
+            for (row, value) in inverse.iter_mut().zip(x).take(terms) {
+                row[column] = value;
+            }
+        }
+        Whitener { terms, inverse }
+    }
+}
+
 /// One row of the design matrix A: u^j for j = 0..terms (SPEC §4), each power the
 /// previous one times u.
 fn design_row(u: f64, terms: usize) -> [f64; MAX_TERMS] {

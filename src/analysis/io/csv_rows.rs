@@ -10,6 +10,8 @@ pub struct Row {
     /// Numbers may use a decimal comma: the file is `;`- or tab-separated (SPEC §11.4).
     pub decimal_comma: bool,
     text: String,
+    /// Field `i` (trimmed) is `text[starts[i]..ends[i]]`.
+    starts: Vec<usize>,
     ends: Vec<usize>,
 }
 
@@ -23,8 +25,7 @@ impl Row {
     /// Field `index` (trimmed, unquoted).
     #[must_use]
     pub fn field(&self, index: usize) -> &str {
-        let start = if index == 0 { 0 } else { self.ends[index - 1] };
-        &self.text[start..self.ends[index]]
+        &self.text[self.starts[index]..self.ends[index]]
     }
 
     /// Fills the row from a line without quotes split at its delimiters: `None` (and
@@ -33,24 +34,44 @@ impl Row {
     fn split_unquoted(&mut self, line: u64, text: &str, delimiter: u8, max_fields: usize) -> Option<bool> {
         self.line = line;
         self.text.clear();
+        self.starts.clear();
         self.ends.clear();
-        let mut start = 0;
         let bytes = text.as_bytes();
-        for end in 0..=bytes.len() {
-            match bytes.get(end) {
-                Some(b'"') => return None,
-                Some(&b) if b != delimiter => continue,
-                _ => {}
-            }
+        // A SIMD search for a quote, then one copy of the line and each field's trimmed
+        // range: splitting byte by byte and copying field by field was a tenth of a
+        // whole analysis.
+        if memchr::memchr(b'"', bytes).is_some() {
+            return None;
+        }
+        self.text.push_str(text);
+        let mut start = 0;
+        // Fields are a few bytes long: a plain scan beats a search call per field.
+        let ends = bytes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, &b)| (b == delimiter).then_some(i))
+            .chain(std::iter::once(bytes.len()));
+        for end in ends {
             if self.ends.len() == max_fields {
                 return Some(false);
             }
-            // The delimiter is ASCII, so `start..end` lies on character boundaries.
-            self.text.push_str(text[start..end].trim_ascii());
-            self.ends.push(self.text.len());
+            let (mut first, mut last) = (start, end);
+            while first < last && bytes[first].is_ascii_whitespace() {
+                first += 1;
+            }
+            while last > first && bytes[last - 1].is_ascii_whitespace() {
+                last -= 1;
+            }
+            self.starts.push(first);
+            self.ends.push(last);
             start = end + 1;
         }
         Some(true)
+    }
+
+    /// Every field empty (a line of only delimiters and spaces).
+    fn is_all_empty(&self) -> bool {
+        self.starts.iter().zip(&self.ends).all(|(s, e)| s == e)
     }
 
     /// All fields, for the header.
@@ -218,7 +239,7 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
                 self.set_delimiter(delimiter);
             }
             self.parse_line()?;
-            if self.row.ends.last().is_some_and(|&end| end == 0) {
+            if self.row.is_all_empty() {
                 self.empty_rows += 1;
                 continue;
             }
@@ -262,6 +283,7 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
         }
         self.row.line = line;
         self.row.text.clear();
+        self.row.starts.clear();
         self.row.ends.clear();
         let mut start = 0;
         for (index, &end) in self.ends[..field_count].iter().enumerate() {
@@ -269,6 +291,7 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
             start = end;
             let text = std::str::from_utf8(raw)
                 .map_err(|_| LoadError::at(self.file, line, index + 1, "field is not valid UTF-8"))?;
+            self.row.starts.push(self.row.text.len());
             self.row.text.push_str(text);
             self.row.ends.push(self.row.text.len());
         }
