@@ -75,11 +75,14 @@ impl WindowCalibration {
             let n = times.len();
             let mut mean_basis = [0.0; MAX_TERMS];
             let mut t_sum = 0.0;
+            let terms = system.order + 1;
             for (k, &t) in times.iter().enumerate() {
-                let phi = system.basis(t);
-                t_sum += norms.map_or_else(|| whitener.norm2_of(&phi), |norms| norms[k]);
-                for (m, f) in mean_basis.iter_mut().zip(phi) {
-                    *m += f;
+                t_sum += norms.map_or_else(|| whitener.norm2_at(t), |norms| norms[k]);
+                let u = system.scale.u(t);
+                let mut power = 1.0;
+                for m in &mut mean_basis[..terms] {
+                    *m += power;
+                    power *= u;
                 }
             }
             for m in &mut mean_basis {

@@ -110,23 +110,35 @@ struct WindowSums {
 impl WindowSums {
     fn of(points: &[Sample], scale: TimeScale, terms: usize) -> Self {
         let terms = terms.min(MAX_TERMS);
-        let mut normal = [[0.0; MAX_TERMS]; MAX_TERMS];
+        // AᵀA is a Hankel matrix, (AᵀA)_kl = Σ u^(k+l): 2·terms − 1 power sums per
+        // point instead of a product per matrix entry.
+        let mut power_sums = [0.0; 2 * MAX_TERMS - 1];
         let mut rhs = [[0.0; MAX_TERMS]; 3];
         let mut azimuths = AzimuthUnwrapper::default();
         for point in points {
-            let row = design_row(scale.u(point.time_s), terms);
+            let u = scale.u(point.time_s);
             let values = [
                 point.range_m,
                 azimuths.next(point.azimuth_rad),
                 point.elevation_rad,
             ];
+            let mut power = 1.0;
             for k in 0..terms {
-                for l in 0..=k {
-                    normal[k][l] += row[k] * row[l];
-                }
+                power_sums[k] += power;
                 for (sums, value) in rhs.iter_mut().zip(values) {
-                    sums[k] += row[k] * value;
+                    sums[k] += power * value;
                 }
+                power *= u;
+            }
+            for sum in &mut power_sums[terms..2 * terms - 1] {
+                *sum += power;
+                power *= u;
+            }
+        }
+        let mut normal = [[0.0; MAX_TERMS]; MAX_TERMS];
+        for (k, row) in normal.iter_mut().enumerate().take(terms) {
+            for (l, entry) in row.iter_mut().enumerate().take(k + 1) {
+                *entry = power_sums[k + l];
             }
         }
         WindowSums {
@@ -298,12 +310,27 @@ impl NormalSystem {
 /// measurement's φ in SPEC §9's leverages and loadings): a product per vector where
 /// forward substitution needs a division per term, a third of a whole analysis.
 pub struct Whitener {
+    scale: TimeScale,
     terms: usize,
     /// Lower triangle of G⁻¹, row by row.
     inverse: [[f64; MAX_TERMS]; MAX_TERMS],
 }
 
 impl Whitener {
+    /// ‖G⁻¹φ(u)‖² at the scaled time of `time_s`: row i of G⁻¹ holds the coefficients
+    /// of a polynomial in u (the window's i-th orthonormal one), evaluated by Horner's
+    /// rule, so φ is never built.
+    #[must_use]
+    pub fn norm2_at(&self, time_s: f64) -> f64 {
+        let u = self.scale.u(time_s);
+        let mut norm2 = 0.0;
+        for (i, row) in self.inverse.iter().enumerate().take(self.terms) {
+            let x = row[..=i].iter().rev().fold(0.0, |acc, &g| acc * u + g);
+            norm2 += x * x;
+        }
+        norm2
+    }
+
     /// ‖G⁻¹v‖² for a vector of L + 1 entries (the rest ignored).
     #[must_use]
     pub fn norm2_of(&self, v: &[f64; MAX_TERMS]) -> f64 {
@@ -330,7 +357,11 @@ impl NormalSystem {
                 row[column] = value;
             }
         }
-        Whitener { terms, inverse }
+        Whitener {
+            scale: self.scale,
+            terms,
+            inverse,
+        }
     }
 }
 
@@ -387,6 +418,27 @@ impl AzimuthUnwrapper {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_whitener_gives_the_forward_substitution_norms() {
+        // Uneven times and order 9: the worst-conditioned case the sweep fits.
+        let times: Vec<f64> = (0..50)
+            .map(|i| 10.0 + 0.2 * f64::from(i) + 0.01 * f64::from(i % 7))
+            .collect();
+        let system = NormalSystem::new(&times, 9).unwrap();
+        let whitener = system.whitener();
+        for t in [10.0, 10.37, 14.9, 19.98, 21.5] {
+            let by_substitution = system.whitened_norm2(t);
+            assert!(
+                (whitener.norm2_at(t) - by_substitution).abs() <= 1e-10 * by_substitution,
+                "t = {t}"
+            );
+            assert!((whitener.norm2_of(&system.basis(t)) - by_substitution).abs() <= 1e-10 * by_substitution);
+        }
+        // Σ h_i over the fitted points is the trace of the hat matrix, L + 1.
+        let trace: f64 = times.iter().map(|&t| whitener.norm2_at(t)).sum();
+        assert!((trace - 10.0).abs() < 1e-9, "trace {trace}");
+    }
 
     #[test]
     fn exact_polynomial_is_recovered() {
