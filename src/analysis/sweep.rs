@@ -1,14 +1,18 @@
 //! The order sweep (SPEC §9): the trial analysed at every order of [`SWEEP_ORDERS`]
 //! and the current one, like the paper's Tables 3–5, and the order to recommend.
 
+use std::sync::Arc;
+
 use crate::analysis::report::recommended_order;
 use crate::analysis::settings::SWEEP_ORDERS;
 use crate::analysis::{CorrectedTrial, Report, Settings, analyze};
 
-/// One order's outcome.
+/// One order's outcome: its statistics and verdicts. The windows of the orders
+/// analysed for the sweep are dropped once pooled, or five copies of a day's
+/// residuals would be held; the current order's report is the caller's own.
 pub struct SweepColumn {
     pub order: usize,
-    pub outcome: Result<Report, String>,
+    pub outcome: Result<Arc<Report>, String>,
 }
 
 /// Results of the sweep for the settings it was computed with.
@@ -19,10 +23,26 @@ pub struct Sweep {
     pub recommended: Option<usize>,
 }
 
-/// Analyses the trial at each sweep order (and the current one).
+/// Analyses the trial at each sweep order (and the current one). `current`, a report
+/// already computed for `settings`, is used for its order rather than analysed again.
 #[must_use]
-pub fn compute_sweep(corrected: &CorrectedTrial, settings: &Settings) -> Sweep {
-    let mut orders: Vec<usize> = SWEEP_ORDERS.collect();
+pub fn compute_sweep(
+    corrected: &CorrectedTrial,
+    settings: &Settings,
+    current: Option<&Arc<Report>>,
+) -> Sweep {
+    sweep_over(corrected, settings, SWEEP_ORDERS, current)
+}
+
+/// [`compute_sweep`] over the given orders (and the current one).
+#[must_use]
+pub fn sweep_over(
+    corrected: &CorrectedTrial,
+    settings: &Settings,
+    orders: impl IntoIterator<Item = usize>,
+    current: Option<&Arc<Report>>,
+) -> Sweep {
+    let mut orders: Vec<usize> = orders.into_iter().collect();
     if !orders.contains(&settings.order) {
         orders.push(settings.order);
         orders.sort_unstable();
@@ -32,15 +52,23 @@ pub fn compute_sweep(corrected: &CorrectedTrial, settings: &Settings) -> Sweep {
         .map(|order| {
             let mut s = settings.clone();
             s.order = order;
-            SweepColumn {
-                order,
-                outcome: analyze(corrected, &s).map_err(|e| e.to_string()),
-            }
+            let outcome = match current.filter(|r| r.settings == s) {
+                Some(report) => Ok(Arc::clone(report)),
+                None => analyze(corrected, &s)
+                    .map(|mut report| {
+                        report.windows = Vec::new();
+                        Arc::new(report)
+                    })
+                    .map_err(|e| e.to_string()),
+            };
+            SweepColumn { order, outcome }
         })
         .collect::<Vec<_>>();
     let recommended = recommended_order(columns.iter().filter_map(|c| {
         let report = c.outcome.as_ref().ok()?;
-        SWEEP_ORDERS.contains(&c.order).then_some((c.order, report))
+        SWEEP_ORDERS
+            .contains(&c.order)
+            .then_some((c.order, report.as_ref()))
     }));
     Sweep {
         settings: settings.clone(),

@@ -315,7 +315,7 @@ impl Workbench {
         let sweep = match &self.session.sweep {
             Some(sweep) if sweep.settings == report.settings => sweep,
             _ => {
-                computed = crate::analysis::sweep::compute_sweep(corrected, &report.settings);
+                computed = crate::analysis::sweep::compute_sweep(corrected, &report.settings, Some(report));
                 &computed
             }
         };

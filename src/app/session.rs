@@ -502,11 +502,13 @@ impl Session {
         }
         let trial = Arc::clone(&loaded.corrected);
         let job_settings = settings.clone();
+        // The report on screen is the sweep's column for its order when it matches.
+        let report = self.report.clone();
         self.sweeping = Some(Job::start(
             settings.clone(),
             false,
             self.waker.as_ref(),
-            move || compute_sweep(&trial, &job_settings),
+            move || compute_sweep(&trial, &job_settings, report.as_ref()),
         ));
     }
 

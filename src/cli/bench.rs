@@ -8,6 +8,8 @@ use super::exit::CliError;
 use crate::analysis::error_model::error_models;
 use crate::analysis::io::load_paths;
 use crate::analysis::report::AnalysedWindows;
+use crate::analysis::settings::SWEEP_ORDERS;
+use crate::analysis::sweep::{compute_sweep, sweep_over};
 use crate::analysis::window_analysis::analyze_window;
 use crate::analysis::{
     CorrectedTrial, ManualSpan, Report, Settings, WindowMode, analyze, correct_trial, reanalyze,
@@ -60,7 +62,8 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), CliError> {
     let (correct_s, corrected) = fastest_on(args.repeat, || trial.clone(), correct_trial);
     let settings = args.analysis.settings();
     let (analyze_s, report) = fastest(args.repeat, || analyze(&corrected, &settings));
-    let report = report.map_err(|e| CliError::analysis(&e))?;
+    // Shared, as in the workbench, with the order sweep below.
+    let report = std::sync::Arc::new(report.map_err(|e| CliError::analysis(&e))?);
     let middle = &report.windows[report.windows.len() / 2];
     let (window_s, _) = fastest(args.repeat.max(20), || {
         analyze_window(
@@ -94,17 +97,14 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), CliError> {
     });
     let (edit_s, manual_windows) = bench_manual_edit(&corrected, &report, args.repeat.max(20));
     let (model_s, _) = fastest(args.repeat, || error_models(&corrected, &report));
+    // As the workbench computes it: the report on screen is the current order's column.
     let (sweep_s, _) = fastest(1, || {
-        [3, 5, 7, 9].map(|order| {
-            analyze(
-                &corrected,
-                &Settings {
-                    order,
-                    ..settings.clone()
-                },
-            )
-            .is_ok()
-        })
+        sweep_over(&corrected, &settings, [3, 5, 7, 9], Some(&report))
+            .columns
+            .len()
+    });
+    let (full_sweep_s, _) = fastest(1, || {
+        compute_sweep(&corrected, &settings, Some(&report)).columns.len()
     });
     let mb = bytes as f64 / 1e6;
     println!("step,seconds,throughput");
@@ -125,7 +125,12 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), CliError> {
     println!("re-analyse one window,{window_s:.6},");
     println!("re-pool all windows,{pool_s:.4},");
     println!("edit one of {manual_windows} manual windows (re-fit it and re-pool),{edit_s:.6},");
-    println!("order sweep 3/5/7/9,{sweep_s:.4},");
+    println!("order sweep 3/5/7/9 (the current order's report reused),{sweep_s:.4},");
+    println!(
+        "the workbench's order sweep {}..={},{full_sweep_s:.4},",
+        SWEEP_ORDERS.start(),
+        SWEEP_ORDERS.end()
+    );
     println!("error model of every sensor,{model_s:.4},");
     Ok(())
 }

@@ -357,7 +357,9 @@ fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
 fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     let plan = plan_of(args)?;
     let corrected = plan.load()?;
-    let report = analyze(&corrected, &plan.settings).map_err(|e| CliError::analysis(&e))?;
+    // Shared with the order sweep of `--report`, which reuses it for its order.
+    let report =
+        std::sync::Arc::new(analyze(&corrected, &plan.settings).map_err(|e| CliError::analysis(&e))?);
     if let Some(path) = &args.save_session {
         let json = session::session_of(path, &plan)?.to_json();
         export(path, |out| out.write_all(json.as_bytes()))?;
@@ -400,7 +402,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
 fn trial_report(
     plan: &session::Plan,
     corrected: &CorrectedTrial,
-    report: &Report,
+    report: &std::sync::Arc<Report>,
     models: Option<&[crate::analysis::error_model::SensorErrorModel]>,
 ) -> Result<String, CliError> {
     use crate::analysis::io::report_html::{InputFile, Provenance, ReportInputs, generated_now, report_html};
@@ -414,7 +416,7 @@ fn trial_report(
         })
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| CliError::write("the report's input files", &e))?;
-    let sweep = crate::analysis::sweep::compute_sweep(corrected, &report.settings);
+    let sweep = crate::analysis::sweep::compute_sweep(corrected, &report.settings, Some(report));
     let produced_by = std::iter::once("boresight".to_owned())
         .chain(std::env::args().skip(1))
         .collect::<Vec<_>>()
