@@ -96,8 +96,8 @@ fn the_valid_file_loads_with_units_converted() {
     let a = &trial.series[0];
     assert_eq!((a.sensor.as_str(), a.target.as_str()), ("a", "1"));
     assert_eq!(a.samples[0].range_m, 10_500.0);
-    assert_eq!(a.samples[0].range_rate_mps, Some(-3.0));
-    assert_eq!(a.samples[1].range_rate_mps, None);
+    assert_eq!(a.samples[0].range_rate(), Some(-3.0));
+    assert_eq!(a.samples[1].range_rate(), None);
     assert!((a.samples[1].azimuth_rad - 0.1f64.to_radians()).abs() < 1e-15);
     assert_eq!(trial.series[1].target, "x,y");
 }

@@ -9,13 +9,16 @@ use crate::analysis::fit::MAX_TERMS;
 use crate::analysis::fit::WindowFit;
 use crate::analysis::quantity::Parameter;
 use crate::analysis::residuals::SensorResiduals;
-use crate::analysis::stats::{Verdict, mean_and_sd, sorted, sorted_in_parallel};
+use crate::analysis::stats::{Moments, Verdict, mean_and_sd, sorted, sorted_in_parallel};
 
 /// Anderson–Darling critical values of A*² (SPEC §9): 5 % and 1 %.
 pub const AD_CRIT_05: f64 = 0.752;
 pub const AD_CRIT_01: f64 = 1.035;
 /// From this many values Anderson–Darling sorts and evaluates on every core.
 const AD_PARALLEL_FROM: usize = 200_000;
+/// Terms computed in parallel before they are summed in order: a few hundred
+/// kilobytes, where all of them would be as large as the values.
+const AD_BLOCK: usize = 1 << 16;
 /// Below this many studentized residuals the Anderson–Darling test is not applied.
 const AD_MIN_POINTS: usize = 8;
 /// `lof_pass` when the lack-of-fit p-value is at least this.
@@ -357,12 +360,12 @@ fn sensor_param(all_covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
 
 fn reference_param(windows: &[CalibrationInput<'_>], p: Parameter) -> CalibratedParam {
     let n: usize = windows.iter().map(|w| w.calibration.reference_points).sum();
-    // The reference is complete (SPEC §12), so its columns are its values.
-    let values: Vec<f64> = windows
+    // The reference is complete (SPEC §12), so its columns are its values; read in
+    // place, as the studentised copy is the one the test needs.
+    let values = windows
         .iter()
         .filter_map(|w| w.residuals.first())
-        .flat_map(|r| r.column(p).iter().copied())
-        .collect();
+        .flat_map(|r| r.column(p).iter().copied());
     let rss: f64 = windows.iter().map(|w| w.calibration.rss[p as usize]).sum();
     let dof: usize = windows.iter().map(|w| w.calibration.dof).sum();
     let studentized: Vec<f64> = windows
@@ -379,27 +382,28 @@ fn reference_param(windows: &[CalibrationInput<'_>], p: Parameter) -> Calibrated
         is_reference: true,
         n,
         windows: windows.len(),
-        bias: mean_and_sd(&values)
-            .map(|(mean, _)| mean)
-            .or_else(|| values.first().copied()),
+        bias: Moments::of(values.clone())
+            .map(|m| m.mean)
+            .or_else(|| values.clone().next()),
         precision_cal: (dof > 0).then(|| (rss / dof as f64).sqrt()),
         test: None,
         verdict: Verdict::Reference,
         se_windows: None,
-        anderson_darling: anderson_darling(&studentized),
+        anderson_darling: anderson_darling(studentized),
         lack_of_fit: Some(lack_of_fit(windows, p)),
     }
 }
 
 /// SPEC §9: A² of the standardised values against N(0, 1), with compensated sums.
-/// `None` when n < 8 or the values do not vary.
+/// `None` when n < 8 or the values do not vary. The values are standardised and
+/// sorted in place: the reference's residuals of a day are hundreds of megabytes.
 #[must_use]
-pub fn anderson_darling(values: &[f64]) -> Option<AndersonDarling> {
+pub fn anderson_darling(mut values: Vec<f64>) -> Option<AndersonDarling> {
     let n = values.len();
     if n < AD_MIN_POINTS {
         return None;
     }
-    let (mean, sd) = mean_and_sd(values)?;
+    let (mean, sd) = mean_and_sd(&values)?;
     if !(sd > 0.0) || !sd.is_finite() {
         return None;
     }
@@ -409,17 +413,29 @@ pub fn anderson_darling(values: &[f64]) -> Option<AndersonDarling> {
     };
     let mut sum = NeumaierSum::default();
     if n < AD_PARALLEL_FROM {
-        let z = sorted(values.iter().map(|v| (v - mean) / sd).collect());
+        for v in &mut values {
+            *v = (*v - mean) / sd;
+        }
+        let z = sorted(values);
         for i in 0..n {
             sum.add(term(&z, i));
         }
     } else {
         // The reference's residuals of a whole trial, and only three such tasks: use
-        // every core inside each, then sum in the same order as above.
-        let z = sorted_in_parallel(values.par_iter().map(|v| (v - mean) / sd).collect());
-        let terms: Vec<f64> = (0..n).into_par_iter().map(|i| term(&z, i)).collect();
-        for t in terms {
-            sum.add(t);
+        // every core inside each, a block of terms at a time, then sum in the same
+        // order as above.
+        values.par_iter_mut().for_each(|v| *v = (*v - mean) / sd);
+        let z = sorted_in_parallel(values);
+        let mut block = vec![0.0; AD_BLOCK.min(n)];
+        for start in (0..n).step_by(AD_BLOCK) {
+            let block = &mut block[..(n - start).min(AD_BLOCK)];
+            block
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(k, t)| *t = term(&z, start + k));
+            for &t in block.iter() {
+                sum.add(t);
+            }
         }
     }
     let nf = n as f64;
@@ -526,7 +542,7 @@ mod tests {
     #[test]
     fn anderson_darling_matches_scipy() {
         // scipy 1.17: scipy.stats.anderson(SAMPLE, 'norm').statistic (ddof=1 standardising)
-        let ad = anderson_darling(&SAMPLE).unwrap();
+        let ad = anderson_darling(SAMPLE.to_vec()).unwrap();
         assert!(close(ad.a2, 0.105_044_334_617_437_23, 1e-12), "{}", ad.a2);
         assert!(close(
             ad.a2_star,
@@ -541,7 +557,7 @@ mod tests {
         let values: Vec<f64> = (0..AD_PARALLEL_FROM + 17)
             .map(|i| (f64::from(i as u32) * 0.618_033_988_75).fract() - 0.5 + 1e-3 * (i % 7) as f64)
             .collect();
-        let parallel = anderson_darling(&values).unwrap();
+        let parallel = anderson_darling(values.clone()).unwrap();
         // The same sum, in order, one value at a time.
         let (mean, sd) = mean_and_sd(&values).unwrap();
         let z = sorted(values.iter().map(|v| (v - mean) / sd).collect());
@@ -556,9 +572,9 @@ mod tests {
 
     #[test]
     fn anderson_darling_is_not_applicable_below_eight_points_or_without_spread() {
-        assert_eq!(anderson_darling(&SAMPLE[..7]), None);
-        assert!(anderson_darling(&SAMPLE[..8]).is_some());
-        assert_eq!(anderson_darling(&[2.5; 20]), None);
+        assert_eq!(anderson_darling(SAMPLE[..7].to_vec()), None);
+        assert!(anderson_darling(SAMPLE[..8].to_vec()).is_some());
+        assert_eq!(anderson_darling(vec![2.5; 20]), None);
     }
 
     #[test]

@@ -173,7 +173,7 @@ mod tests {
                     range_m,
                     azimuth_rad: 0.5,
                     elevation_rad: 0.02,
-                    range_rate_mps: None,
+                    range_rate_mps: f64::NAN,
                 })
                 .collect(),
         }

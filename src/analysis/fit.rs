@@ -463,7 +463,7 @@ mod tests {
                     range_m: 1000.0 + 3.0 * t + (t * 1.7).sin(),
                     azimuth_rad: (6.2 + 0.01 * t) % TAU,
                     elevation_rad: 0.1 + 0.001 * (t * 0.9).cos(),
-                    range_rate_mps: None,
+                    range_rate_mps: f64::NAN,
                 }
             })
             .collect();

@@ -152,7 +152,7 @@ pub fn truth_measurement(
         range_m,
         azimuth_rad,
         elevation_rad,
-        range_rate_mps: None,
+        range_rate_mps: f64::NAN,
     })
 }
 

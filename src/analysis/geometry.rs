@@ -264,7 +264,7 @@ pub fn correct_trial(mut trial: Trial) -> CorrectedTrial {
     let has_range_rates = trial
         .series
         .iter()
-        .any(|s| s.samples.iter().any(|m| m.range_rate_mps.is_some()));
+        .any(|s| s.samples.iter().any(|m| m.range_rate().is_some()));
     let sensor_names = trial.sensors().into_iter().map(str::to_owned).collect();
     CorrectedTrial {
         trial,
@@ -444,7 +444,7 @@ mod tests {
             range_m: range,
             azimuth_rad: azimuth,
             elevation_rad: f64::NAN,
-            range_rate_mps: None,
+            range_rate_mps: f64::NAN,
         };
         let completion = Completion {
             mount,

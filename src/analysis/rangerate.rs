@@ -140,7 +140,7 @@ pub fn rate_mode(corrected: &CorrectedTrial, reference: &str, windows: &[Window]
             Some(
                 series.samples[w.first..=w.last]
                     .iter()
-                    .filter(|s| s.range_rate_mps.is_none())
+                    .filter(|s| s.range_rate().is_none())
                     .count(),
             )
         })
@@ -174,7 +174,7 @@ impl FittedRate {
         let rho: Vec<f64> = points
             .iter()
             .map(|s| {
-                let measured = s.range_rate_mps?;
+                let measured = s.range_rate()?;
                 let state = FitState::of(fit, s.time_s);
                 Some(rate_at_reference_point(
                     measured,
@@ -212,7 +212,7 @@ pub fn range_rate_residuals(
     covered
         .iter()
         .map(|s| {
-            s.range_rate_mps.map_or(f64::NAN, |measured| {
+            s.range_rate().map_or(f64::NAN, |measured| {
                 let state = FitState::of(fit, s.time_s);
                 let arm = LeverArm::of(corrected, sensor, s.time_s);
                 measured - predicted_rate(&state, rho_hat(fit, fitted, s.time_s), &arm)

@@ -209,7 +209,7 @@ mod tests {
             range_m,
             azimuth_rad: azimuth_deg.to_radians(),
             elevation_rad: elevation_deg.to_radians(),
-            range_rate_mps: None,
+            range_rate_mps: f64::NAN,
         }
     }
 

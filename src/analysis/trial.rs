@@ -8,17 +8,36 @@ use crate::analysis::quantity::Parameter;
 /// One measurement in SI units: metres, radians, seconds. A coordinate the sensor did
 /// not measure in this row is NaN (SPEC §12); the loader rejects NaN in the files, so
 /// NaN means nothing else.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct Sample {
     pub time_s: f64,
     pub range_m: f64,
     pub azimuth_rad: f64,
     pub elevation_rad: f64,
-    /// Doppler range rate from the sensor's centre (SPEC §10.1), when the file has one.
-    pub range_rate_mps: Option<f64>,
+    /// Doppler range rate from the sensor's centre (SPEC §10.1); NaN when the row has
+    /// none, like the coordinates (an `Option` would cost 8 bytes a row).
+    pub range_rate_mps: f64,
+}
+
+/// NaN marks "not measured", so two rows that both lack a value agree on it.
+impl PartialEq for Sample {
+    fn eq(&self, other: &Self) -> bool {
+        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+        same(self.time_s, other.time_s)
+            && same(self.range_m, other.range_m)
+            && same(self.azimuth_rad, other.azimuth_rad)
+            && same(self.elevation_rad, other.elevation_rad)
+            && same(self.range_rate_mps, other.range_rate_mps)
+    }
 }
 
 impl Sample {
+    /// The measured range rate, `None` when the row has none.
+    #[must_use]
+    pub fn range_rate(&self) -> Option<f64> {
+        (!self.range_rate_mps.is_nan()).then_some(self.range_rate_mps)
+    }
+
     /// The measured coordinate of one parameter, `None` when the row lacks it.
     #[must_use]
     pub fn coordinate(&self, parameter: Parameter) -> Option<f64> {

@@ -280,7 +280,7 @@ mod tests {
                     range_m: 1.0,
                     azimuth_rad: 0.0,
                     elevation_rad: 0.0,
-                    range_rate_mps: None,
+                    range_rate_mps: f64::NAN,
                 })
                 .collect(),
         }

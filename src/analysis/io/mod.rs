@@ -286,7 +286,7 @@ impl TrialLoader {
                 range_m: row.range_m,
                 azimuth_rad: AngleUnit::Degrees.to_radians(row.azimuth_deg),
                 elevation_rad: f64::NAN,
-                range_rate_mps: None,
+                range_rate_mps: f64::NAN,
             };
             self.series
                 .entry((row.sensor, row.target))
@@ -673,8 +673,8 @@ impl TrialLoader {
             ));
         }
         let range_rate_mps = match cols.range_rate {
-            Some(i) => reader.optional_number(i)?,
-            None => None,
+            Some(i) => reader.optional_number(i)?.unwrap_or(f64::NAN),
+            None => f64::NAN,
         };
         let origin = Origin::text(file, reader.row.line, cols.time.index + 1, utc_ns);
         let sample = Sample {

@@ -138,7 +138,7 @@ mod tests {
             range_m: 1.0,
             azimuth_rad: 0.0,
             elevation_rad: 0.0,
-            range_rate_mps: None,
+            range_rate_mps: f64::NAN,
         };
         (sample, Origin::text(0, line, 1, 0))
     }
