@@ -320,13 +320,12 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
         windows += 1;
         n += set.len();
         let h = system.scale.half_span_s;
+        let whitener = system.whitener();
         for k in 0..set.len() {
             let t = set.time_s[k];
             let Regressors { state, rho_hat } = Regressors::at(w, t);
-            let phi = system.basis(t);
-            let psi = system.whitened_norm2_of(&phi);
-            let phi_slope = system.basis_slope(t);
-            let psi_slope = system.whitened_norm2_of(&phi_slope) / (h * h);
+            let psi = whitener.norm2_at(t);
+            let psi_slope = whitener.norm2_of(&system.basis_slope(t)) / (h * h);
             let mut range = [0.0; TERMS];
             range[EquationKind::Range.offset() as usize] = 1.0;
             range[GAIN] = 1e-6 * state.range_m;
@@ -508,8 +507,10 @@ fn normal_equations(
     kept: &[usize],
 ) -> (DMatrix<f64>, DVector<f64>) {
     let k = kept.len();
-    let mut normal = DMatrix::zeros(k, k);
-    let mut rhs = DVector::zeros(k);
+    // Fixed arrays while summing (a matrix index per product was most of the time);
+    // the same sums in the same order.
+    let mut normal = [[0.0; TERMS]; TERMS];
+    let mut rhs = [0.0; TERMS];
     for e in equations {
         let w = weights[e.kind.index()];
         for (a, &ja) in kept.iter().enumerate() {
@@ -518,11 +519,14 @@ fn normal_equations(
             }
             rhs[a] += w * e.x[ja] * e.xi;
             for (b, &jb) in kept.iter().enumerate() {
-                normal[(a, b)] += w * e.x[ja] * e.x[jb];
+                normal[a][b] += w * e.x[ja] * e.x[jb];
             }
         }
     }
-    (normal, rhs)
+    (
+        DMatrix::from_fn(k, k, |a, b| normal[a][b]),
+        DVector::from_fn(k, |a, _| rhs[a]),
+    )
 }
 
 /// SPEC §10.7: drops τ or ζ while the smaller ι is below 1. Returns the dropped terms
@@ -686,20 +690,25 @@ fn uncertainty(
             satterthwaite[a] += diagonal[a] * diagonal[a] / dof;
         }
     };
-    // Own noise, per kind.
+    // Own noise, per kind: XᵀX of every kind in one pass over the equations, its
+    // lower triangle summed (the same sums in the same order) and mirrored.
+    let mut xtx_of_kind = [[[0.0; TERMS]; TERMS]; 4];
+    for e in equations {
+        let xtx = &mut xtx_of_kind[e.kind.index()];
+        for (a, &ja) in indices.iter().enumerate() {
+            for (b, &jb) in indices.iter().enumerate().take(a + 1) {
+                xtx[a][b] += e.x[ja] * e.x[jb];
+            }
+        }
+    }
     for kind in EquationKind::ALL {
         let p = kind.index();
         let Some(kind_dof) = dof[p] else {
             continue;
         };
-        let mut xtx = [[0.0; TERMS]; TERMS];
-        for e in equations.iter().filter(|e| e.kind == kind) {
-            for (a, &ja) in indices.iter().enumerate() {
-                for (b, &jb) in indices.iter().enumerate() {
-                    xtx[a][b] += e.x[ja] * e.x[jb];
-                }
-            }
-        }
+        let lower = xtx_of_kind[p];
+        let xtx: [[f64; TERMS]; TERMS] =
+            std::array::from_fn(|a| std::array::from_fn(|b| lower[a.max(b)][a.min(b)]));
         let factor = weights[p] * weights[p] * s2[p];
         let diagonal = std::array::from_fn(|a| {
             let column = &inverse.map(|row| row[a]);
