@@ -66,12 +66,7 @@ impl WindowCalibration {
         let rss = residuals.first().map_or([0.0; 3], rss_of);
         let rss_plus = refit.filter(|_| reference_points >= system.order + 4).map(rss_of);
         let whitener = system.whitener();
-        let norms_of = |times: &[f64]| -> Vec<f64> {
-            times
-                .iter()
-                .map(|&t| whitener.norm2_of(&system.basis(t)))
-                .collect()
-        };
+        let norms_of = |times: &[f64]| -> Vec<f64> { times.iter().map(|&t| whitener.norm2_at(t)).collect() };
         let leverages = residuals.first().map(|r| norms_of(&r.time_s)).unwrap_or_default();
         // `norms` are the sets' ‖G⁻¹φ‖² when already at hand (the reference's leverages).
         let loading_of = |times: &[f64], norms: Option<&[f64]>| {
