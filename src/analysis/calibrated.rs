@@ -629,10 +629,10 @@ mod tests {
             0.293_377_066_904_100_2,
             0.168_522_489_982_498_6,
         ]) {
-            assert!(close(system.whitened_norm2(t), h, 1e-12));
+            assert!(close(system.whitener().norm2_at(t), h, 1e-12));
         }
         // The leverages of the fitted points sum to L + 1 (trace of the hat matrix).
-        let trace: f64 = times().into_iter().map(|t| system.whitened_norm2(t)).sum();
+        let trace: f64 = times().into_iter().map(|t| system.whitener().norm2_at(t)).sum();
         assert!(close(trace, 3.0, 1e-12));
         // A sensor at 1.5 s and 9.0 s: q = āᵀ(AᵀA)⁻¹ā, T = tr(P (AᵀA)⁻¹ Pᵀ) (numpy).
         let fit = crate::analysis::fit::WindowFit {

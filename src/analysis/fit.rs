@@ -249,13 +249,6 @@ impl NormalSystem {
         self.solve(&rhs)
     }
 
-    /// ‖G⁻¹φ(u)‖² with φ(u) = (1, u, …, u^L) and u the scaled time of `time_s`
-    /// (SPEC §9): by forward substitution, so G⁻¹ is never formed.
-    #[must_use]
-    pub fn whitened_norm2(&self, time_s: f64) -> f64 {
-        self.whitened_norm2_of(&self.basis(time_s))
-    }
-
     /// φ(u) at the scaled time of `time_s`; entries past L are zero.
     #[must_use]
     pub fn basis(&self, time_s: f64) -> [f64; MAX_TERMS] {
@@ -282,12 +275,6 @@ impl NormalSystem {
         out
     }
 
-    /// ‖G⁻¹v‖² for a vector of L + 1 entries (the rest ignored).
-    #[must_use]
-    pub fn whitened_norm2_of(&self, v: &[f64; MAX_TERMS]) -> f64 {
-        self.whitened_of(v).iter().map(|x| x * x).sum()
-    }
-
     /// G⁻¹v by forward substitution, for a vector of L + 1 entries (the rest ignored
     /// and returned as 0).
     #[must_use]
@@ -308,7 +295,7 @@ impl NormalSystem {
 
 /// G⁻¹ of one window, formed once for the many vectors a window whitens (every
 /// measurement's φ in SPEC §9's leverages and loadings): a product per vector where
-/// forward substitution needs a division per term, a third of a whole analysis.
+/// forward substitution needs a division per term (a tenth of a whole analysis).
 pub struct Whitener {
     scale: TimeScale,
     terms: usize,
@@ -428,7 +415,7 @@ mod tests {
         let system = NormalSystem::new(&times, 9).unwrap();
         let whitener = system.whitener();
         for t in [10.0, 10.37, 14.9, 19.98, 21.5] {
-            let by_substitution = system.whitened_norm2(t);
+            let by_substitution: f64 = system.whitened_of(&system.basis(t)).iter().map(|x| x * x).sum();
             assert!(
                 (whitener.norm2_at(t) - by_substitution).abs() <= 1e-10 * by_substitution,
                 "t = {t}"
