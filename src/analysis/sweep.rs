@@ -8,8 +8,8 @@ use crate::analysis::settings::SWEEP_ORDERS;
 use crate::analysis::{CorrectedTrial, Report, Settings, analyze};
 
 /// One order's outcome: its statistics and verdicts. The windows of the orders
-/// analysed for the sweep are dropped once pooled, or five copies of a day's
-/// residuals would be held; the current order's report is the caller's own.
+/// analysed for the sweep are dropped once pooled, or a copy of a day's residuals
+/// would be held per order; the current order's report is the caller's own.
 pub struct SweepColumn {
     pub order: usize,
     pub outcome: Result<Arc<Report>, String>,
