@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 
-use crate::analysis::distributions::{chi2_sf, normal_cdf, t_quantile, t_two_sided_p};
+use crate::analysis::distributions::{chi2_sf, normal_cdf, normal_sf, t_quantile, t_two_sided_p};
 use crate::analysis::fit::MAX_TERMS;
 use crate::analysis::fit::WindowFit;
 use crate::analysis::quantity::Parameter;
@@ -402,9 +402,11 @@ pub fn anderson_darling(mut values: Vec<f64>) -> Option<AndersonDarling> {
     if !(sd > 0.0) || !sd.is_finite() {
         return None;
     }
-    let term = |z: &[f64], i: usize| {
-        let weight = (2 * i + 1) as f64;
-        weight * (ln_normal_cdf(z[i]) + ln_normal_cdf(-z[n - 1 - i]))
+    // Σᵢ (2i+1)·(ln Φ(z₍ᵢ₎) + ln(1 − Φ(z₍ₙ₋₁₋ᵢ₎))) regrouped by value: each z₍ⱼ₎
+    // carries both its logarithms, from one tail probability.
+    let term = |z: &[f64], j: usize| {
+        let (lower, upper) = ln_normal_cdf_and_sf(z[j]);
+        (2 * j + 1) as f64 * lower + (2 * (n - j) - 1) as f64 * upper
     };
     let mut sum = NeumaierSum::default();
     if n < AD_PARALLEL_FROM {
@@ -457,6 +459,23 @@ pub fn anderson_darling_p(a: f64) -> f64 {
         1.0 - (-8.318 + 42.796 * a - 59.938 * a * a).exp()
     } else {
         1.0 - (-13.436 + 101.14 * a - 223.73 * a * a).exp()
+    }
+}
+
+/// (ln Φ(z), ln(1 − Φ(z))) from one evaluation of the smaller tail, each accurate
+/// where its probability is tiny.
+fn ln_normal_cdf_and_sf(z: f64) -> (f64, f64) {
+    let tail = normal_sf(z.abs());
+    let ln_tail = if z.abs() < 30.0 {
+        tail.ln()
+    } else {
+        ln_normal_cdf(-z.abs())
+    };
+    let ln_rest = (-tail).ln_1p();
+    if z < 0.0 {
+        (ln_tail, ln_rest)
+    } else {
+        (ln_rest, ln_tail)
     }
 }
 
@@ -558,8 +577,9 @@ mod tests {
         let z = sorted(values.iter().map(|v| (v - mean) / sd).collect());
         let n = z.len();
         let mut sum = NeumaierSum::default();
-        for i in 0..n {
-            sum.add((2 * i + 1) as f64 * (ln_normal_cdf(z[i]) + ln_normal_cdf(-z[n - 1 - i])));
+        for (j, &value) in z.iter().enumerate() {
+            let (lower, upper) = ln_normal_cdf_and_sf(value);
+            sum.add((2 * j + 1) as f64 * lower + (2 * (n - j) - 1) as f64 * upper);
         }
         let a2 = -(n as f64) - sum.total() / n as f64;
         assert_eq!(parallel.a2.to_bits(), a2.to_bits());
@@ -605,6 +625,31 @@ mod tests {
         assert!(close(ln_normal_cdf(-40.0), -804.608_442_013_753_9, 1e-13));
         assert!(close(ln_normal_cdf(-31.0), -484.853_963_627_179_4, 1e-13));
         assert!(close(ln_normal_cdf(-29.0), normal_cdf(-29.0).ln(), 1e-13));
+    }
+
+    #[test]
+    fn both_logarithms_from_one_tail_match_each_on_its_own() {
+        // scipy 1.17: scipy.special.log_ndtr at ±2 and ±5; the side near zero is where
+        // ln(Φ) of a rounded Φ would lose digits.
+        for (z, lower, upper) in [
+            (2.0, -0.023_012_909_328_963_476, -3.783_184_333_682_031_7),
+            (5.0, -2.866_516_129_637_629_4e-7, -15.064_998_393_988_727),
+        ] {
+            let (got_lower, got_upper) = ln_normal_cdf_and_sf(z);
+            assert!(close(got_lower, lower, 1e-14), "{z}: {got_lower}");
+            assert!(close(got_upper, upper, 1e-14), "{z}: {got_upper}");
+            assert_eq!(ln_normal_cdf_and_sf(-z), (got_upper, got_lower));
+        }
+        for z in [-45.0, -31.0, -8.5, -0.3, 0.0, 0.7, 29.5, 40.0] {
+            let (lower, upper) = ln_normal_cdf_and_sf(z);
+            let (tail, rest) = if z < 0.0 { (lower, upper) } else { (upper, lower) };
+            assert!(close(tail, ln_normal_cdf(-f64::abs(z)), 1e-13), "{z}: {tail}");
+            // The larger side: within rounding of ln Φ, never a tail's size away.
+            assert!(
+                (rest - normal_cdf(f64::abs(z)).ln()).abs() <= 1e-15,
+                "{z}: {rest}"
+            );
+        }
     }
 
     #[test]
