@@ -31,11 +31,22 @@ pub fn ks_distance_and_bins(z: &[f64], bin_edges: &[f64]) -> (f64, Vec<usize>) {
         buckets,
         scale: buckets as f64 / (2.0 * GRID_HALF_WIDTH),
     };
+    // A bucket is far narrower than a bin: the edges below a bucket's lowest value are
+    // looked up once per bucket, and a value steps over at most the few edges inside
+    // its bucket (a binary search per value was a tenth of the pooling).
+    let first_bin: Vec<usize> = (0..buckets)
+        .map(|b| bin_edges.partition_point(|&e| e <= grid.below(b)))
+        .collect();
     let mut bins = vec![0usize; bin_edges.len() + 1];
     let mut spans = vec![Span::EMPTY; buckets];
     for &v in z {
-        spans[grid.bucket_of(v)].add(v);
-        bins[bin_edges.partition_point(|&e| e <= v)] += 1;
+        let b = grid.bucket_of(v);
+        spans[b].add(v);
+        let mut bin = first_bin[b];
+        while bin_edges.get(bin).is_some_and(|&e| e <= v) {
+            bin += 1;
+        }
+        bins[bin] += 1;
     }
     (ks_of_buckets(z, &spans, &grid), bins)
 }
@@ -54,6 +65,16 @@ impl Grid {
             0
         } else {
             (x as usize).min(self.buckets - 1)
+        }
+    }
+
+    /// A value below every value of bucket `b`, with half a bucket to spare for the
+    /// rounding in [`Self::bucket_of`].
+    fn below(&self, b: usize) -> f64 {
+        if b == 0 {
+            f64::NEG_INFINITY
+        } else {
+            (b as f64 - 0.5) / self.scale - GRID_HALF_WIDTH
         }
     }
 }
@@ -145,5 +166,8 @@ mod tests {
         let values = [-1e300, -7.0, -6.0, -0.01, 0.0, 0.004, 5.999, 6.0, 1e300];
         let buckets: Vec<usize> = values.iter().map(|&v| grid.bucket_of(v)).collect();
         assert_eq!(buckets, vec![0, 0, 0, 599, 600, 600, 1199, 1199, 1199]);
+        for (&v, &b) in values.iter().zip(&buckets) {
+            assert!(grid.below(b) < v, "{v} in bucket {b}");
+        }
     }
 }
