@@ -4,13 +4,15 @@
 //! error propagated into their uncertainty.
 
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 
 use crate::analysis::distributions::{t_quantile, t_two_sided_p};
-use crate::analysis::fit::{MAX_TERMS, NormalSystem};
+use crate::analysis::fit::{MAX_TERMS, NormalSystem, Whitener};
 use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::quantity::Parameter;
 use crate::analysis::rangerate::{FitState, LeverArm, RateMode, dot, rho_hat};
 use crate::analysis::report::Report;
+use crate::analysis::residuals::SensorResiduals;
 use crate::analysis::stats::Verdict;
 use crate::analysis::window_analysis::WindowAnalysis;
 
@@ -109,7 +111,6 @@ impl EquationKind {
 /// One equation ξ_i = x_iᵀβ + e_i (SPEC §10.5).
 struct Equation {
     kind: EquationKind,
-    window: usize,
     x: [f64; TERMS],
     xi: f64,
     /// v_i,j for ζ and τ (SPEC §10.5).
@@ -160,6 +161,48 @@ struct WindowFacts<'a> {
     dof: f64,
     /// σ² of range, azimuth, elevation (m², deg²) and range rate ((m/s)², when fitted).
     variance: [f64; 4],
+}
+
+/// One covered window's equations of a sensor, with the facts of its fit.
+struct WindowEquations<'a> {
+    facts: WindowFacts<'a>,
+    whitener: Whitener,
+    equations: Vec<Equation>,
+    /// Covered measurements, and those with a range rate.
+    measurements: usize,
+    range_rates: usize,
+}
+
+/// Windows summed per task: each task sums its windows' equations in order, and the
+/// tasks' sums are added in window order, so a sum is the same on any number of cores.
+const WINDOWS_PER_TASK: usize = 64;
+
+/// Σ over all windows of `part`, a task's sums over its windows' equations.
+fn summed<const N: usize>(
+    windows: &[WindowEquations<'_>],
+    part: impl Fn(&mut [f64; N], &Equation) + Sync,
+) -> [f64; N] {
+    let parts: Vec<[f64; N]> = windows
+        .par_chunks(WINDOWS_PER_TASK)
+        .map(|chunk| {
+            let mut sums = [0.0; N];
+            for e in chunk.iter().flat_map(|w| &w.equations) {
+                part(&mut sums, e);
+            }
+            sums
+        })
+        .collect();
+    let mut total = [0.0; N];
+    for sums in &parts {
+        for (t, v) in total.iter_mut().zip(sums) {
+            *t += v;
+        }
+    }
+    total
+}
+
+fn all_equations<'e>(windows: &'e [WindowEquations<'_>]) -> impl Iterator<Item = &'e Equation> {
+    windows.iter().flat_map(|w| &w.equations)
 }
 
 /// One term's estimate (SPEC §10.8).
@@ -285,8 +328,8 @@ pub fn regressor_rows(report: &Report, sensor: &str) -> Vec<RegressorRow> {
 /// name order.
 #[must_use]
 pub fn error_models(corrected: &CorrectedTrial, report: &Report) -> Vec<SensorErrorModel> {
-    use rayon::prelude::*;
-    // Sensors are independent: one task each.
+    // Sensors are independent: one task each (and each sensor's windows split again,
+    // as one sensor usually has most of the measurements).
     report.sensors[1.min(report.sensors.len())..]
         .par_iter()
         .map(|s| sensor_model(corrected, report, &s.sensor))
@@ -295,116 +338,24 @@ pub fn error_models(corrected: &CorrectedTrial, report: &Report) -> Vec<SensorEr
 
 fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> SensorErrorModel {
     let fitted_rates = report.rate_mode == RateMode::Fitted;
-    let mut equations: Vec<Equation> = Vec::new();
-    let mut facts: Vec<WindowFacts<'_>> = Vec::new();
-    let (mut n, mut n_range_rate, mut windows) = (0, 0, 0);
-    for w in &report.windows {
-        let Some(set) = w.residuals.iter().find(|r| r.sensor == sensor) else {
-            continue;
-        };
-        let system = &w.fit.system;
-        let dof = w.calibration.dof as f64;
-        let rate_variance = w.fitted_rate.as_ref().map_or(0.0, |f| f.rss / dof);
-        let variance = [
-            w.calibration.rss[0] / dof,
-            w.calibration.rss[1] / dof,
-            w.calibration.rss[2] / dof,
-            rate_variance,
-        ];
-        let index = facts.len();
-        facts.push(WindowFacts {
-            system,
-            dof,
-            variance,
-        });
-        windows += 1;
-        n += set.len();
-        let h = system.scale.half_span_s;
-        let whitener = system.whitener();
-        for k in 0..set.len() {
-            let t = set.time_s[k];
-            let Regressors { state, rho_hat } = Regressors::at(w, t);
-            let psi = whitener.norm2_at(t);
-            let psi_slope = whitener.norm2_of(&system.basis_slope(t)) / (h * h);
-            let mut range = [0.0; TERMS];
-            range[EquationKind::Range.offset() as usize] = 1.0;
-            range[GAIN] = 1e-6 * state.range_m;
-            range[TAU] = -rho_hat;
-            // SPEC §12: a coordinate the row did not measure has no equation.
-            if !set.range_m[k].is_nan() {
-                equations.push(Equation {
-                    kind: EquationKind::Range,
-                    window: index,
-                    x: range,
-                    xi: set.range_m[k],
-                    v_gain: 1e-12 * variance[0] * psi,
-                    v_tau: if fitted_rates {
-                        variance[3] * psi
-                    } else {
-                        variance[0] * psi_slope
-                    },
-                    g: FitDerivative::basis(EquationKind::Range, t),
-                });
-            }
-            for (value, rate, kind) in [
-                (set.azimuth_deg[k], state.azimuth_rate, EquationKind::Azimuth),
-                (
-                    set.elevation_deg[k],
-                    state.elevation_rate,
-                    EquationKind::Elevation,
-                ),
-            ] {
-                if value.is_nan() {
-                    continue;
-                }
-                let mut x = [0.0; TERMS];
-                x[kind.offset() as usize] = 1.0;
-                x[TAU] = -rate.to_degrees();
-                equations.push(Equation {
-                    kind,
-                    window: index,
-                    x,
-                    xi: value,
-                    v_gain: 0.0,
-                    v_tau: variance[kind.index()] * psi_slope,
-                    g: FitDerivative::basis(kind, t),
-                });
-            }
-            let Some(&rate_residual) = set.range_rate_mps.get(k).filter(|v| !v.is_nan()) else {
-                continue;
-            };
-            n_range_rate += 1;
-            let arm = LeverArm::of(corrected, sensor, t);
-            let along = dot(state.line_of_sight_from(arm.offset), state.e_r());
-            let mut x = [0.0; TERMS];
-            x[EquationKind::RangeRate.offset() as usize] = 1.0;
-            let (g, v_tau) = if let Some(slope) = w.fitted_rate.as_ref().map(|f| f.polynomial.rate(t)) {
-                x[TAU] = -slope;
-                let g = FitDerivative {
-                    scale: along,
-                    ..FitDerivative::basis(EquationKind::RangeRate, t)
-                };
-                (g, variance[3] * psi_slope)
-            } else {
-                let g = FitDerivative {
-                    slope: true,
-                    scale: along,
-                    divisor: h,
-                    ..FitDerivative::basis(EquationKind::Range, t)
-                };
-                (g, 0.0)
-            };
-            equations.push(Equation {
-                kind: EquationKind::RangeRate,
-                window: index,
-                x,
-                xi: rate_residual,
-                v_gain: 0.0,
-                v_tau,
-                g,
-            });
-        }
-    }
+    let covered: Vec<(&WindowAnalysis, &SensorResiduals)> = report
+        .windows
+        .iter()
+        .filter_map(|w| {
+            w.residuals
+                .iter()
+                .find(|r| r.sensor == sensor)
+                .map(|set| (w, set))
+        })
+        .collect();
+    // Windows are independent: their equations are built on every core, in order.
+    let mut equations: Vec<WindowEquations<'_>> = covered
+        .par_iter()
+        .map(|&(w, set)| window_equations(corrected, sensor, w, set, fitted_rates))
+        .collect();
+    let windows = equations.len();
+    let n = equations.iter().map(|w| w.measurements).sum();
+    let n_range_rate = equations.iter().map(|w| w.range_rates).sum();
     let mut model = SensorErrorModel {
         sensor: sensor.to_owned(),
         n,
@@ -438,7 +389,9 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
         .map_or(0.0, |s| s.precision);
     let with_rates = n_range_rate >= 3 && rate_precision > 0.0;
     if !with_rates {
-        equations.retain(|e| e.kind != EquationKind::RangeRate);
+        for w in &mut equations {
+            w.equations.retain(|e| e.kind != EquationKind::RangeRate);
+        }
     }
     let mut kept = [true; TERMS];
     kept[RATE_OFFSET] = with_rates;
@@ -460,8 +413,9 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
         rate_precision,
     ]
     .map(|sd| if sd > 0.0 { 1.0 / (sd * sd) } else { 0.0 });
-    let (dropped, idents) = identify(&equations, &pass1, &mut kept);
-    let Some(first) = solve(&equations, &pass1, kept) else {
+    let first_sums = WeightedSums::of(&equations, &pass1);
+    let (dropped, idents) = identify(&first_sums, &mut kept);
+    let Some(first) = first_sums.solve(kept) else {
         return model;
     };
     // n_p − k_p per kind, k_p counting the kept terms that SPEC §10.5 puts in p's
@@ -471,13 +425,14 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
         return model;
     };
     let pass2 = s2.map(|v| if v > 0.0 { 1.0 / v } else { 0.0 });
-    let Some(beta) = solve(&equations, &pass2, kept) else {
+    let second_sums = WeightedSums::of(&equations, &pass2);
+    let Some(beta) = second_sums.solve(kept) else {
         return model;
     };
     let Some(s2) = residual_variances(&equations, &beta, &dof) else {
         return model;
     };
-    let terms = uncertainty(&equations, &facts, &pass2, &s2, kept, &beta, &dof);
+    let terms = uncertainty(&equations, &second_sums, &s2, kept, &beta, &dof);
     model.fit = Some(ModelFit {
         terms,
         sigma: [0, 1, 2, 3].map(|p| {
@@ -495,52 +450,189 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
     model
 }
 
+/// SPEC §10.5: the equations of one sensor's covered measurements in one window.
+fn window_equations<'a>(
+    corrected: &CorrectedTrial,
+    sensor: &str,
+    w: &'a WindowAnalysis,
+    set: &SensorResiduals,
+    fitted_rates: bool,
+) -> WindowEquations<'a> {
+    let system = &w.fit.system;
+    let dof = w.calibration.dof as f64;
+    let rate_variance = w.fitted_rate.as_ref().map_or(0.0, |f| f.rss / dof);
+    let variance = [
+        w.calibration.rss[0] / dof,
+        w.calibration.rss[1] / dof,
+        w.calibration.rss[2] / dof,
+        rate_variance,
+    ];
+    let mut equations = Vec::with_capacity(3 * set.len());
+    let mut range_rates = 0;
+    let h = system.scale.half_span_s;
+    let whitener = system.whitener();
+    for k in 0..set.len() {
+        let t = set.time_s[k];
+        let Regressors { state, rho_hat } = Regressors::at(w, t);
+        let psi = whitener.norm2_at(t);
+        let psi_slope = whitener.norm2_of(&system.basis_slope(t)) / (h * h);
+        let mut range = [0.0; TERMS];
+        range[EquationKind::Range.offset() as usize] = 1.0;
+        range[GAIN] = 1e-6 * state.range_m;
+        range[TAU] = -rho_hat;
+        // SPEC §12: a coordinate the row did not measure has no equation.
+        if !set.range_m[k].is_nan() {
+            equations.push(Equation {
+                kind: EquationKind::Range,
+                x: range,
+                xi: set.range_m[k],
+                v_gain: 1e-12 * variance[0] * psi,
+                v_tau: if fitted_rates {
+                    variance[3] * psi
+                } else {
+                    variance[0] * psi_slope
+                },
+                g: FitDerivative::basis(EquationKind::Range, t),
+            });
+        }
+        for (value, rate, kind) in [
+            (set.azimuth_deg[k], state.azimuth_rate, EquationKind::Azimuth),
+            (
+                set.elevation_deg[k],
+                state.elevation_rate,
+                EquationKind::Elevation,
+            ),
+        ] {
+            if value.is_nan() {
+                continue;
+            }
+            let mut x = [0.0; TERMS];
+            x[kind.offset() as usize] = 1.0;
+            x[TAU] = -rate.to_degrees();
+            equations.push(Equation {
+                kind,
+                x,
+                xi: value,
+                v_gain: 0.0,
+                v_tau: variance[kind.index()] * psi_slope,
+                g: FitDerivative::basis(kind, t),
+            });
+        }
+        let Some(&rate_residual) = set.range_rate_mps.get(k).filter(|v| !v.is_nan()) else {
+            continue;
+        };
+        range_rates += 1;
+        let arm = LeverArm::of(corrected, sensor, t);
+        let along = dot(state.line_of_sight_from(arm.offset), state.e_r());
+        let mut x = [0.0; TERMS];
+        x[EquationKind::RangeRate.offset() as usize] = 1.0;
+        let (g, v_tau) = if let Some(slope) = w.fitted_rate.as_ref().map(|f| f.polynomial.rate(t)) {
+            x[TAU] = -slope;
+            let g = FitDerivative {
+                scale: along,
+                ..FitDerivative::basis(EquationKind::RangeRate, t)
+            };
+            (g, variance[3] * psi_slope)
+        } else {
+            let g = FitDerivative {
+                slope: true,
+                scale: along,
+                divisor: h,
+                ..FitDerivative::basis(EquationKind::Range, t)
+            };
+            (g, 0.0)
+        };
+        equations.push(Equation {
+            kind: EquationKind::RangeRate,
+            x,
+            xi: rate_residual,
+            v_gain: 0.0,
+            v_tau,
+            g,
+        });
+    }
+    WindowEquations {
+        facts: WindowFacts {
+            system,
+            dof,
+            variance,
+        },
+        whitener,
+        equations,
+        measurements: set.len(),
+        range_rates,
+    }
+}
+
 /// The kept terms' indices, in term order.
 fn kept_indices(kept: [bool; TERMS]) -> Vec<usize> {
     (0..TERMS).filter(|&j| kept[j]).collect()
 }
 
-/// N = Σ w x xᵀ and Σ w x ξ over the kept terms.
-fn normal_equations(
-    equations: &[Equation],
-    weights: &[f64; 4],
-    kept: &[usize],
-) -> (DMatrix<f64>, DVector<f64>) {
-    let k = kept.len();
-    // Fixed arrays while summing (a matrix index per product was most of the time);
-    // the same sums in the same order.
-    let mut normal = [[0.0; TERMS]; TERMS];
-    let mut rhs = [0.0; TERMS];
-    for e in equations {
-        let w = weights[e.kind.index()];
-        for (a, &ja) in kept.iter().enumerate() {
-            if e.x[ja] == 0.0 {
-                continue;
+/// The sums of one weighting: N = Σ w x xᵀ and Σ w x ξ over all six terms (a set of
+/// kept terms reads its rows and columns, the same sums), and E_τ, E_ζ of SPEC §10.7.
+/// One pass over the equations serves the identifiability rule and the solve.
+struct WeightedSums {
+    weights: [f64; 4],
+    normal: [[f64; TERMS]; TERMS],
+    rhs: [f64; TERMS],
+    noise_tau: f64,
+    noise_gain: f64,
+}
+
+impl WeightedSums {
+    fn of(equations: &[WindowEquations<'_>], weights: &[f64; 4]) -> Self {
+        const RHS: usize = TERMS * TERMS;
+        const NOISE: usize = RHS + TERMS;
+        let sums = summed::<{ NOISE + 2 }>(equations, |sums, e| {
+            let w = weights[e.kind.index()];
+            for a in 0..TERMS {
+                if e.x[a] == 0.0 {
+                    continue;
+                }
+                sums[RHS + a] += w * e.x[a] * e.xi;
+                for b in 0..TERMS {
+                    sums[a * TERMS + b] += w * e.x[a] * e.x[b];
+                }
             }
-            rhs[a] += w * e.x[ja] * e.xi;
-            for (b, &jb) in kept.iter().enumerate() {
-                normal[a][b] += w * e.x[ja] * e.x[jb];
-            }
+            sums[NOISE] += w * e.v_tau;
+            sums[NOISE + 1] += w * e.v_gain;
+        });
+        WeightedSums {
+            weights: *weights,
+            normal: std::array::from_fn(|a| std::array::from_fn(|b| sums[a * TERMS + b])),
+            rhs: std::array::from_fn(|a| sums[RHS + a]),
+            noise_tau: sums[NOISE],
+            noise_gain: sums[NOISE + 1],
         }
     }
-    (
-        DMatrix::from_fn(k, k, |a, b| normal[a][b]),
-        DVector::from_fn(k, |a, _| rhs[a]),
-    )
+
+    /// N over the kept terms' indices.
+    fn normal_of(&self, kept: &[usize]) -> DMatrix<f64> {
+        DMatrix::from_fn(kept.len(), kept.len(), |a, b| self.normal[kept[a]][kept[b]])
+    }
+
+    /// β̂ over all six terms (0 for dropped ones); `None` when N does not factor.
+    fn solve(&self, kept: [bool; TERMS]) -> Option<[f64; TERMS]> {
+        let indices = kept_indices(kept);
+        let rhs = DVector::from_fn(indices.len(), |a, _| self.rhs[indices[a]]);
+        let solution = self.normal_of(&indices).cholesky()?.solve(&rhs);
+        let mut beta = [0.0; TERMS];
+        for (a, &j) in indices.iter().enumerate() {
+            beta[j] = solution[a];
+        }
+        Some(beta)
+    }
 }
 
 /// SPEC §10.7: drops τ or ζ while the smaller ι is below 1. Returns the dropped terms
 /// in order and the last ι computed for τ and ζ.
-fn identify(
-    equations: &[Equation],
-    weights: &[f64; 4],
-    kept: &mut [bool; TERMS],
-) -> (Vec<DroppedTerm>, [Option<f64>; TERMS]) {
+fn identify(sums: &WeightedSums, kept: &mut [bool; TERMS]) -> (Vec<DroppedTerm>, [Option<f64>; TERMS]) {
     let mut dropped = Vec::new();
     let mut idents = [None; TERMS];
     loop {
         let indices = kept_indices(*kept);
-        let (normal, _) = normal_equations(equations, weights, &indices);
+        let normal = sums.normal_of(&indices);
         let mut worst: Option<(usize, f64, bool)> = None;
         // ζ first, so that it wins a tie.
         for j in [GAIN, TAU] {
@@ -558,10 +650,7 @@ fn identify(
                 explained_by(sub, &column)
             };
             let schur = n_jj - explained;
-            let e_j: f64 = equations
-                .iter()
-                .map(|e| weights[e.kind.index()] * if j == TAU { e.v_tau } else { e.v_gain })
-                .sum();
+            let e_j = if j == TAU { sums.noise_tau } else { sums.noise_gain };
             let noise_bound = 10.0 * e_j >= 0.01 * n_jj;
             let limit = (10.0 * e_j).max(0.01 * n_jj);
             // A regressor that is 0 everywhere (an order-0 fit has no rates) and
@@ -604,20 +693,12 @@ fn explained_by(others: DMatrix<f64>, column: &DVector<f64>) -> f64 {
         .map_or(f64::NAN, |inverse| column.dot(&(inverse * column)))
 }
 
-/// β̂ over all six terms (0 for dropped ones); `None` when N does not factor.
-fn solve(equations: &[Equation], weights: &[f64; 4], kept: [bool; TERMS]) -> Option<[f64; TERMS]> {
-    let indices = kept_indices(kept);
-    let (normal, rhs) = normal_equations(equations, weights, &indices);
-    let solution = normal.cholesky()?.solve(&rhs);
-    let mut beta = [0.0; TERMS];
-    for (a, &j) in indices.iter().enumerate() {
-        beta[j] = solution[a];
-    }
-    Some(beta)
-}
-
 /// n_p − k_p for each kind of equation; `None` for a kind without equations.
-fn kind_dof(equations: &[Equation], kept: [bool; TERMS], fitted_rates: bool) -> [Option<usize>; 4] {
+fn kind_dof(
+    equations: &[WindowEquations<'_>],
+    kept: [bool; TERMS],
+    fitted_rates: bool,
+) -> [Option<usize>; 4] {
     let count = |terms: &[usize]| terms.iter().filter(|&&j| kept[j]).count();
     let k = [
         count(&[Term::RangeOffset as usize, GAIN, TAU]),
@@ -626,7 +707,7 @@ fn kind_dof(equations: &[Equation], kept: [bool; TERMS], fitted_rates: bool) -> 
         count(&[RATE_OFFSET]) + usize::from(fitted_rates && kept[TAU]),
     ];
     let mut n = [0usize; 4];
-    for e in equations {
+    for e in all_equations(equations) {
         n[e.kind.index()] += 1;
     }
     [0, 1, 2, 3].map(|p| (n[p] > 0).then(|| n[p].saturating_sub(k[p])))
@@ -634,7 +715,7 @@ fn kind_dof(equations: &[Equation], kept: [bool; TERMS], fitted_rates: bool) -> 
 
 /// s_p² = Σ e²/(n_p − k_p); `None` when any is 0 or has no degrees of freedom.
 fn residual_variances(
-    equations: &[Equation],
+    equations: &[WindowEquations<'_>],
     beta: &[f64; TERMS],
     dof: &[Option<usize>; 4],
 ) -> Option<[f64; 4]> {
@@ -652,20 +733,17 @@ fn residual_variances(
     Some(out)
 }
 
-fn squared_residuals_per_kind(equations: &[Equation], beta: &[f64; TERMS]) -> [f64; 4] {
-    let mut sums = [0.0; 4];
-    for e in equations {
+fn squared_residuals_per_kind(equations: &[WindowEquations<'_>], beta: &[f64; TERMS]) -> [f64; 4] {
+    summed(equations, |sums, e| {
         let fitted: f64 = e.x.iter().zip(beta).map(|(x, b)| x * b).sum();
         sums[e.kind.index()] += (e.xi - fitted).powi(2);
-    }
-    sums
+    })
 }
 
 /// SPEC §10.8: V = N⁻¹(Σ O_p + Σ F_k,w)N⁻¹, SE, Satterthwaite ν, t, interval, verdict.
 fn uncertainty(
-    equations: &[Equation],
-    facts: &[WindowFacts<'_>],
-    weights: &[f64; 4],
+    equations: &[WindowEquations<'_>],
+    sums: &WeightedSums,
     s2: &[f64; 4],
     kept: [bool; TERMS],
     beta: &[f64; TERMS],
@@ -673,8 +751,8 @@ fn uncertainty(
 ) -> [Option<TermEstimate>; TERMS] {
     let indices = kept_indices(kept);
     let k = indices.len();
-    let (normal, _) = normal_equations(equations, weights, &indices);
-    let Some(inverse) = normal.clone().cholesky().map(|c| c.inverse()) else {
+    let weights = &sums.weights;
+    let Some(inverse) = sums.normal_of(&indices).cholesky().map(|c| c.inverse()) else {
         return [None; TERMS];
     };
     let inverse: [[f64; TERMS]; TERMS] =
@@ -692,23 +770,22 @@ fn uncertainty(
     };
     // Own noise, per kind: XᵀX of every kind in one pass over the equations, its
     // lower triangle summed (the same sums in the same order) and mirrored.
-    let mut xtx_of_kind = [[[0.0; TERMS]; TERMS]; 4];
-    for e in equations {
-        let xtx = &mut xtx_of_kind[e.kind.index()];
+    let xtx_of_kind = summed::<{ 4 * TERMS * TERMS }>(equations, |sums, e| {
+        let xtx = &mut sums[e.kind.index() * TERMS * TERMS..][..TERMS * TERMS];
         for (a, &ja) in indices.iter().enumerate() {
             for (b, &jb) in indices.iter().enumerate().take(a + 1) {
-                xtx[a][b] += e.x[ja] * e.x[jb];
+                xtx[a * TERMS + b] += e.x[ja] * e.x[jb];
             }
         }
-    }
+    });
     for kind in EquationKind::ALL {
         let p = kind.index();
         let Some(kind_dof) = dof[p] else {
             continue;
         };
-        let lower = xtx_of_kind[p];
+        let lower = &xtx_of_kind[p * TERMS * TERMS..][..TERMS * TERMS];
         let xtx: [[f64; TERMS]; TERMS] =
-            std::array::from_fn(|a| std::array::from_fn(|b| lower[a.max(b)][a.min(b)]));
+            std::array::from_fn(|a| std::array::from_fn(|b| lower[a.max(b) * TERMS + a.min(b)]));
         let factor = weights[p] * weights[p] * s2[p];
         let diagonal = std::array::from_fn(|a| {
             let column = &inverse.map(|row| row[a]);
@@ -720,51 +797,15 @@ fn uncertainty(
         add_part(diagonal, kind_dof as f64);
     }
     // Reference-fit error, per window and fitted quantity: F = σ² M (AᵀA)⁻¹ Mᵀ =
-    // σ² WᵀW with W = G⁻¹Mᵀ, so n_aᵀ F n_a = σ² ‖W n_a‖².
-    // Equations are pushed window by window, so each window's are one run.
-    for run in equations.chunk_by(|a, b| a.window == b.window) {
-        let window = &facts[run[0].window];
-        let terms = window.system.order + 1;
-        for quantity in EquationKind::ALL {
-            let variance = window.variance[quantity.index()];
-            let mut m = [[0.0; MAX_TERMS]; TERMS];
-            let mut any = false;
-            for e in run.iter().filter(|e| e.g.quantity == quantity) {
-                any = true;
-                let wi = weights[e.kind.index()];
-                let g = e.g.vector(window.system);
-                for (a, &ja) in indices.iter().enumerate() {
-                    if e.x[ja] == 0.0 {
-                        continue;
-                    }
-                    for c in 0..terms {
-                        m[a][c] += wi * e.x[ja] * g[c];
-                    }
-                }
-            }
-            if !any || variance == 0.0 {
-                continue;
-            }
-            let whitened: [[f64; MAX_TERMS]; TERMS] = std::array::from_fn(|a| {
-                if a < k {
-                    window.system.whitened_of(&m[a])
-                } else {
-                    [0.0; MAX_TERMS]
-                }
-            });
-            let diagonal = std::array::from_fn(|a| {
-                if a >= k {
-                    return 0.0;
-                }
-                let norm2: f64 = (0..terms)
-                    .map(|c| {
-                        let y: f64 = (0..k).map(|b| whitened[b][c] * inverse[b][a]).sum();
-                        y * y
-                    })
-                    .sum();
-                norm2 * variance
-            });
-            add_part(diagonal, window.dof);
+    // σ² WᵀW with W = G⁻¹Mᵀ, so n_aᵀ F n_a = σ² ‖W n_a‖². Windows on every core, their
+    // parts added in window order.
+    let parts: Vec<Vec<[f64; TERMS]>> = equations
+        .par_iter()
+        .map(|w| window_fit_parts(w, weights, &indices, &inverse))
+        .collect();
+    for (w, window_parts) in equations.iter().zip(parts) {
+        for diagonal in window_parts {
+            add_part(diagonal, w.facts.dof);
         }
     }
     let mut out = [None; TERMS];
@@ -803,4 +844,59 @@ fn uncertainty(
         });
     }
     out
+}
+
+/// The diagonal of one window's reference-fit parts of V, one per fitted quantity
+/// with equations and noise (SPEC §10.8).
+fn window_fit_parts(
+    w: &WindowEquations<'_>,
+    weights: &[f64; 4],
+    indices: &[usize],
+    inverse: &[[f64; TERMS]; TERMS],
+) -> Vec<[f64; TERMS]> {
+    let k = indices.len();
+    let window = &w.facts;
+    let terms = window.system.order + 1;
+    let mut parts = Vec::new();
+    for quantity in EquationKind::ALL {
+        let variance = window.variance[quantity.index()];
+        let mut m = [[0.0; MAX_TERMS]; TERMS];
+        let mut any = false;
+        for e in w.equations.iter().filter(|e| e.g.quantity == quantity) {
+            any = true;
+            let wi = weights[e.kind.index()];
+            let g = e.g.vector(window.system);
+            for (a, &ja) in indices.iter().enumerate() {
+                if e.x[ja] == 0.0 {
+                    continue;
+                }
+                for c in 0..terms {
+                    m[a][c] += wi * e.x[ja] * g[c];
+                }
+            }
+        }
+        if !any || variance == 0.0 {
+            continue;
+        }
+        let whitened: [[f64; MAX_TERMS]; TERMS] = std::array::from_fn(|a| {
+            if a < k {
+                w.whitener.whitened(&m[a])
+            } else {
+                [0.0; MAX_TERMS]
+            }
+        });
+        parts.push(std::array::from_fn(|a| {
+            if a >= k {
+                return 0.0;
+            }
+            let norm2: f64 = (0..terms)
+                .map(|c| {
+                    let y: f64 = (0..k).map(|b| whitened[b][c] * inverse[b][a]).sum();
+                    y * y
+                })
+                .sum();
+            norm2 * variance
+        }));
+    }
+    parts
 }

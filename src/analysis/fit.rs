@@ -318,6 +318,16 @@ impl Whitener {
         norm2
     }
 
+    /// G⁻¹v for a vector of L + 1 entries (the rest ignored and returned as 0).
+    #[must_use]
+    pub fn whitened(&self, v: &[f64; MAX_TERMS]) -> [f64; MAX_TERMS] {
+        let mut x = [0.0; MAX_TERMS];
+        for (i, row) in self.inverse.iter().enumerate().take(self.terms) {
+            x[i] = row[..=i].iter().zip(&v[..=i]).map(|(g, v)| g * v).sum();
+        }
+        x
+    }
+
     /// ‖G⁻¹v‖² for a vector of L + 1 entries (the rest ignored).
     #[must_use]
     pub fn norm2_of(&self, v: &[f64; MAX_TERMS]) -> f64 {
