@@ -87,16 +87,22 @@ fn nice_step_at_least(minimum: f64) -> f64 {
         .unwrap_or(10.0 * decade)
 }
 
-/// A stable colour per sensor (its index in the trial's name order).
-#[must_use]
-pub fn sensor_colour(corrected: &CorrectedTrial, sensor: &str) -> Color32 {
-    let index = corrected
-        .trial
-        .sensors()
-        .iter()
-        .position(|s| *s == sensor)
-        .unwrap_or(0);
-    palette::SENSORS[index % palette::SENSORS.len()]
+/// A stable colour per sensor (its index in the trial's name order), from the names
+/// gathered once per plot: gathering them for each of a day's thousands of tracks
+/// was most of a frame.
+pub struct SensorColours<'a>(Vec<&'a str>);
+
+impl<'a> SensorColours<'a> {
+    #[must_use]
+    pub fn of(corrected: &'a CorrectedTrial) -> Self {
+        SensorColours(corrected.trial.sensors())
+    }
+
+    #[must_use]
+    pub fn colour(&self, sensor: &str) -> Color32 {
+        let index = self.0.iter().position(|s| *s == sensor).unwrap_or(0);
+        palette::SENSORS[index % palette::SENSORS.len()]
+    }
 }
 
 fn parameter_of(index: usize) -> Parameter {
@@ -391,8 +397,9 @@ pub fn tracks_ui(
         } else {
             columns
         };
+        let colours = SensorColours::of(corrected);
         for (sensor, target, points, kept) in track_points.iter_mut().filter(|(_, t, _, _)| keep(t)) {
-            let colour = sensor_colour(corrected, sensor);
+            let colour = colours.colour(sensor);
             let (lo, hi, _) = view_of(plot_ui, points);
             let shown_points = kept.of(points, lo, hi, track_columns).to_vec();
             // One legend entry per sensor: items with the same name toggle together.
@@ -557,6 +564,8 @@ pub struct ResidualPoints {
     excluded: [std::sync::Arc<ExcludedPoints>; 3],
     decimated: [Decimated; 3],
     window_biases: Vec<WindowBias>,
+    /// The first and last time over all three parameters.
+    time_extent: Option<(f64, f64)>,
 }
 
 impl ResidualPoints {
@@ -600,7 +609,12 @@ impl ResidualPoints {
                 .collect();
             std::sync::Arc::new(points)
         });
+        let time_extent = per_parameter
+            .iter()
+            .filter_map(|points| Some((points.first()?[0], points.last()?[0])))
+            .reduce(|(lo, hi), (a, b)| (lo.min(a), hi.max(b)));
         ResidualPoints {
+            time_extent,
             report: std::sync::Arc::downgrade(report),
             excluded,
             window_biases: report.window_biases(&key.0, key.1.as_deref()),
@@ -633,6 +647,11 @@ pub fn residuals_ui(
         return;
     };
     let height = (ui.available_height() / 3.0 - 8.0).max(80.0);
+    // The three plots share their x axis. Each fits its own points unless all include
+    // the same extent: a parameter missing at a track's first time then made the
+    // shared range alternate between two plots' choices, redoing the decimation of
+    // every point on every frame.
+    let (t_first, t_last) = cached.time_extent.unwrap_or((0.0, 1.0));
     for p in Parameter::ALL {
         let scale = unit.show(p, 1.0);
         let points = &cached.per_parameter[p as usize];
@@ -649,6 +668,8 @@ pub fn residuals_ui(
             .x_grid_spacer(nice_grid)
             .x_axis_formatter(tick_label)
             .link_axis(egui::Id::unique("residual-x"), [true, false])
+            .include_x(t_first)
+            .include_x(t_last)
             .label_formatter(move |pos| match pos {
                 egui_plot::HoverPosition::NearDataPoint {
                     plot_name, position, ..
@@ -707,15 +728,14 @@ pub fn residuals_ui(
 fn window_bias_bars(plot_ui: &mut egui_plot::PlotUi<'_>, biases: &[WindowBias], p: Parameter, scale: f64) {
     let bounds = plot_ui.plot_bounds();
     let (lo, hi) = (bounds.min()[0], bounds.max()[0]);
-    let in_view: Vec<&WindowBias> = biases
-        .iter()
-        .filter(|b| b.t_end >= lo && b.t_start <= hi)
-        .collect();
-    let columns = plot_ui.response().rect.width().max(1.0);
-    if in_view.is_empty() || in_view.len() as f32 > columns / 6.0 {
+    let in_view = || biases.iter().filter(|b| b.t_end >= lo && b.t_start <= hi);
+    // Too many to tell apart: counted only up to the limit (a day has 10⁵ windows).
+    let limit = (plot_ui.response().rect.width().max(1.0) / 6.0) as usize;
+    let count = in_view().take(limit + 1).count();
+    if count == 0 || count > limit {
         return;
     }
-    for bias in in_view {
+    for bias in in_view() {
         let Some((mean, low, high)) = bias.per_parameter[p as usize] else {
             continue;
         };
@@ -1054,11 +1074,12 @@ pub fn geographic_plan_ui(
                 .collect();
             let total: usize = shown.iter().map(|(_, _, p)| p.len()).sum();
             let step = total.div_ceil(PLAN_POINTS).max(1);
+            let colours = SensorColours::of(corrected);
             for (sensor, _, points) in shown {
                 let thinned: Vec<[f64; 2]> = points.iter().step_by(step).copied().collect();
                 plot_ui.points(
                     Points::new(sensor.clone(), PlotPoints::new(thinned))
-                        .color(sensor_colour(corrected, sensor))
+                        .color(colours.colour(sensor))
                         .radius(1.5),
                 );
             }
@@ -1155,10 +1176,11 @@ pub fn plan_ui(
             }
         })
         .show(ui, |plot_ui| {
+            let colours = SensorColours::of(corrected);
             for (sensor, points) in &cached.per_sensor {
                 plot_ui.points(
                     Points::new(sensor.clone(), PlotPoints::new(points.clone()))
-                        .color(sensor_colour(corrected, sensor))
+                        .color(colours.colour(sensor))
                         .radius(1.5),
                 );
             }
