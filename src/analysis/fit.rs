@@ -83,6 +83,23 @@ impl WindowFit {
         WindowSums::of(points, scale, order + 1).fit(order)
     }
 
+    /// (r̂, θ̂, φ̂) at one time, the same numbers as each polynomial's `value`: the
+    /// scaled time once and the three Horner chains side by side (residuals of every
+    /// covered measurement need all three).
+    #[must_use]
+    pub fn values_at(&self, time_s: f64) -> [f64; 3] {
+        let u = self.range_m.scale.u(time_s);
+        let coefficients = self
+            .range_m
+            .coefficients
+            .iter()
+            .zip(&self.azimuth_rad.coefficients)
+            .zip(&self.elevation_rad.coefficients);
+        coefficients.rev().fold([0.0; 3], |[r, a, e], ((&cr, &ca), &ce)| {
+            [r * u + cr, a * u + ca, e * u + ce]
+        })
+    }
+
     /// The fit at `order` and the same points fitted at `order + 2` (SPEC §9's lack of
     /// fit; `None` when there are fewer than L + 4 points or it does not factor). Both
     /// come from one pass over the points: the lower order's sums are the leading block
@@ -476,6 +493,13 @@ mod tests {
         }
         // Fewer than L + 4 points: no refit.
         assert!(WindowFit::with_refit(&points[..6], scale, 3).unwrap().1.is_none());
+        // The three chains side by side give each polynomial's own value, bit for bit.
+        for t in [9.5, 10.0, 13.37, 22.0, 25.0] {
+            let [r, a, e] = refit.values_at(t);
+            assert_eq!(r.to_bits(), refit.range_m.value(t).to_bits());
+            assert_eq!(a.to_bits(), refit.azimuth_rad.value(t).to_bits());
+            assert_eq!(e.to_bits(), refit.elevation_rad.value(t).to_bits());
+        }
     }
 
     #[test]

@@ -43,6 +43,10 @@ pub fn wrap_to_tau(angle_rad: f64) -> f64 {
 /// Wraps an angle difference into (−π, π].
 #[must_use]
 pub fn wrap_to_pi(angle_rad: f64) -> f64 {
+    // Residuals are nearly always in range already: no rounding call for them.
+    if angle_rad > -std::f64::consts::PI && angle_rad <= std::f64::consts::PI {
+        return angle_rad;
+    }
     let wrapped = angle_rad - TAU * (angle_rad / TAU).round();
     if wrapped <= -std::f64::consts::PI {
         wrapped + TAU
@@ -471,6 +475,12 @@ mod tests {
     fn wraps() {
         assert!((wrap_to_pi(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
         assert!((wrap_to_pi(-std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
+        // In range already: returned as it is, as the rounding formula gives it.
+        for angle in [-3.1, -1e-300, 0.0, 0.5, std::f64::consts::PI - 1e-15] {
+            let by_rounding = angle - TAU * (angle / TAU).round();
+            assert_eq!(wrap_to_pi(angle).to_bits(), by_rounding.to_bits(), "{angle}");
+        }
+        assert_eq!(wrap_to_pi(std::f64::consts::PI), std::f64::consts::PI);
         assert_eq!(wrap_to_tau(-1e-300), 0.0);
         assert_eq!(wrap_degrees_180(-180.0), 180.0);
         assert_eq!(wrap_degrees_180(350.0), -10.0);

@@ -158,13 +158,8 @@ pub fn residuals_in_window(
                     if s.is_complete() {
                         *s
                     } else {
-                        let t = s.time_s;
-                        let predicted = (
-                            fit.range_m.value(t),
-                            fit.azimuth_rad.value(t),
-                            fit.elevation_rad.value(t),
-                        );
-                        completion.correct(s, predicted)
+                        let [range, azimuth, elevation] = fit.values_at(s.time_s);
+                        completion.correct(s, (range, azimuth, elevation))
                     }
                 })
                 .collect();
@@ -187,13 +182,12 @@ pub fn residuals_of(sensor: &str, covered: &[Sample], fit: &WindowFit) -> Sensor
         range_rate_mps: Vec::new(),
     };
     for s in covered {
-        let t = s.time_s;
-        out.time_s.push(t);
-        out.range_m.push(s.range_m - fit.range_m.value(t));
+        let [range, azimuth, elevation] = fit.values_at(s.time_s);
+        out.time_s.push(s.time_s);
+        out.range_m.push(s.range_m - range);
         out.azimuth_deg
-            .push(wrap_to_pi(s.azimuth_rad - fit.azimuth_rad.value(t)).to_degrees());
-        out.elevation_deg
-            .push((s.elevation_rad - fit.elevation_rad.value(t)).to_degrees());
+            .push(wrap_to_pi(s.azimuth_rad - azimuth).to_degrees());
+        out.elevation_deg.push((s.elevation_rad - elevation).to_degrees());
     }
     out
 }
