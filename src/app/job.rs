@@ -9,6 +9,13 @@ use std::sync::mpsc::{Receiver, TryRecvError, channel};
 /// finishes within a frame, so it runs inline.
 pub const INLINE_MEASUREMENTS: usize = 200_000;
 
+/// Drops `value` on a thread of its own. Freeing a replaced report of a day's trial
+/// (millions of residuals in hundreds of thousands of buffers) takes longer than a
+/// frame; the UI thread only hands it over.
+pub fn drop_off_thread<T: Send + 'static>(value: T) {
+    std::thread::spawn(move || drop(value));
+}
+
 /// One piece of work, done inline or on a thread, for the inputs `key` names.
 pub struct Job<K, T> {
     key: K,

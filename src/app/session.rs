@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use super::job::{INLINE_MEASUREMENTS, Job};
+use super::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
 use crate::analysis::checks::trial_warnings;
 use crate::analysis::error_model::{SensorErrorModel, error_models};
 use crate::analysis::geodesy::GeographicPlan;
@@ -352,16 +352,19 @@ impl Session {
                 self.load_outcome = Some(LoadEnd::Loaded(sources.len()));
                 self.load_warnings = warnings;
                 self.geographic_plan = plan.map(Arc::new);
-                self.loaded = Some(Loaded {
+                let replaced = self.loaded.replace(Loaded {
                     sources,
                     corrected: Arc::new(corrected),
                     is_demo,
                     data_rates,
                 });
                 self.analysed = None;
-                self.report = None;
-                self.sweep = None;
-                self.error_models = None;
+                drop_off_thread((
+                    replaced,
+                    self.report.take(),
+                    self.sweep.take(),
+                    self.error_models.take(),
+                ));
             }
             Err(LoadError::Cancelled) => self.load_outcome = Some(LoadEnd::Cancelled),
             Err(e) => {
@@ -456,7 +459,9 @@ impl Session {
     fn finish_analysis(&mut self, outcome: Result<Report, String>, settings: Settings) {
         match outcome {
             Ok(report) => {
-                self.report = Some(Arc::new(report));
+                if let Some(old) = self.report.replace(Arc::new(report)) {
+                    drop_off_thread(old);
+                }
                 self.analysis_error = None;
             }
             // The last good results stay on screen beside the message.
