@@ -108,16 +108,30 @@ impl EquationKind {
     }
 }
 
-/// One equation ξ_i = x_iᵀβ + e_i (SPEC §10.5).
+/// One equation ξ_i = x_iᵀβ + e_i (SPEC §10.5). x_i is 1 at its kind's offset and
+/// has at most two more entries, kept as these numbers (a trial has millions of
+/// equations, each summed several times).
 struct Equation {
     kind: EquationKind,
-    x: [f64; TERMS],
+    /// x_i at the range gain (range equations only) and at the time bias.
+    x_gain: f64,
+    x_tau: f64,
     xi: f64,
     /// v_i,j for ζ and τ (SPEC §10.5).
     v_gain: f64,
     v_tau: f64,
     /// g_i,k: the derivative of the residual by the coefficients of one fitted quantity.
     g: FitDerivative,
+}
+
+impl Equation {
+    fn x(&self) -> [f64; TERMS] {
+        let mut x = [0.0; TERMS];
+        x[self.kind.offset() as usize] = 1.0;
+        x[GAIN] = self.x_gain;
+        x[TAU] = self.x_tau;
+        x
+    }
 }
 
 /// g_i of one equation, kept as these few numbers rather than as the vector (a trial
@@ -476,15 +490,12 @@ fn window_equations<'a>(
         let Regressors { state, rho_hat } = Regressors::at(w, t);
         let psi = whitener.norm2_at(t);
         let psi_slope = whitener.norm2_of(&system.basis_slope(t)) / (h * h);
-        let mut range = [0.0; TERMS];
-        range[EquationKind::Range.offset() as usize] = 1.0;
-        range[GAIN] = 1e-6 * state.range_m;
-        range[TAU] = -rho_hat;
         // SPEC §12: a coordinate the row did not measure has no equation.
         if !set.range_m[k].is_nan() {
             equations.push(Equation {
                 kind: EquationKind::Range,
-                x: range,
+                x_gain: 1e-6 * state.range_m,
+                x_tau: -rho_hat,
                 xi: set.range_m[k],
                 v_gain: 1e-12 * variance[0] * psi,
                 v_tau: if fitted_rates {
@@ -506,12 +517,10 @@ fn window_equations<'a>(
             if value.is_nan() {
                 continue;
             }
-            let mut x = [0.0; TERMS];
-            x[kind.offset() as usize] = 1.0;
-            x[TAU] = -rate.to_degrees();
             equations.push(Equation {
                 kind,
-                x,
+                x_gain: 0.0,
+                x_tau: -rate.to_degrees(),
                 xi: value,
                 v_gain: 0.0,
                 v_tau: variance[kind.index()] * psi_slope,
@@ -524,15 +533,12 @@ fn window_equations<'a>(
         range_rates += 1;
         let arm = LeverArm::of(corrected, sensor, t);
         let along = dot(state.line_of_sight_from(arm.offset), state.e_r());
-        let mut x = [0.0; TERMS];
-        x[EquationKind::RangeRate.offset() as usize] = 1.0;
-        let (g, v_tau) = if let Some(slope) = w.fitted_rate.as_ref().map(|f| f.polynomial.rate(t)) {
-            x[TAU] = -slope;
+        let (x_tau, g, v_tau) = if let Some(slope) = w.fitted_rate.as_ref().map(|f| f.polynomial.rate(t)) {
             let g = FitDerivative {
                 scale: along,
                 ..FitDerivative::basis(EquationKind::RangeRate, t)
             };
-            (g, variance[3] * psi_slope)
+            (-slope, g, variance[3] * psi_slope)
         } else {
             let g = FitDerivative {
                 slope: true,
@@ -540,11 +546,12 @@ fn window_equations<'a>(
                 divisor: h,
                 ..FitDerivative::basis(EquationKind::Range, t)
             };
-            (g, 0.0)
+            (0.0, g, 0.0)
         };
         equations.push(Equation {
             kind: EquationKind::RangeRate,
-            x,
+            x_gain: 0.0,
+            x_tau,
             xi: rate_residual,
             v_gain: 0.0,
             v_tau,
@@ -586,13 +593,14 @@ impl WeightedSums {
         const NOISE: usize = RHS + TERMS;
         let sums = summed::<{ NOISE + 2 }>(equations, |sums, e| {
             let w = weights[e.kind.index()];
+            let x = e.x();
             for a in 0..TERMS {
-                if e.x[a] == 0.0 {
+                if x[a] == 0.0 {
                     continue;
                 }
-                sums[RHS + a] += w * e.x[a] * e.xi;
+                sums[RHS + a] += w * x[a] * e.xi;
                 for b in 0..TERMS {
-                    sums[a * TERMS + b] += w * e.x[a] * e.x[b];
+                    sums[a * TERMS + b] += w * x[a] * x[b];
                 }
             }
             sums[NOISE] += w * e.v_tau;
@@ -735,7 +743,7 @@ fn residual_variances(
 
 fn squared_residuals_per_kind(equations: &[WindowEquations<'_>], beta: &[f64; TERMS]) -> [f64; 4] {
     summed(equations, |sums, e| {
-        let fitted: f64 = e.x.iter().zip(beta).map(|(x, b)| x * b).sum();
+        let fitted: f64 = e.x().iter().zip(beta).map(|(x, b)| x * b).sum();
         sums[e.kind.index()] += (e.xi - fitted).powi(2);
     })
 }
@@ -772,9 +780,10 @@ fn uncertainty(
     // lower triangle summed (the same sums in the same order) and mirrored.
     let xtx_of_kind = summed::<{ 4 * TERMS * TERMS }>(equations, |sums, e| {
         let xtx = &mut sums[e.kind.index() * TERMS * TERMS..][..TERMS * TERMS];
+        let x = e.x();
         for (a, &ja) in indices.iter().enumerate() {
             for (b, &jb) in indices.iter().enumerate().take(a + 1) {
-                xtx[a * TERMS + b] += e.x[ja] * e.x[jb];
+                xtx[a * TERMS + b] += x[ja] * x[jb];
             }
         }
     });
@@ -866,12 +875,13 @@ fn window_fit_parts(
             any = true;
             let wi = weights[e.kind.index()];
             let g = e.g.vector(window.system);
+            let x = e.x();
             for (a, &ja) in indices.iter().enumerate() {
-                if e.x[ja] == 0.0 {
+                if x[ja] == 0.0 {
                     continue;
                 }
                 for c in 0..terms {
-                    m[a][c] += wi * e.x[ja] * g[c];
+                    m[a][c] += wi * x[ja] * g[c];
                 }
             }
         }

@@ -316,11 +316,17 @@ impl NormalSystem {
 pub struct Whitener {
     scale: TimeScale,
     terms: usize,
-    /// Lower triangle of G⁻¹, row by row.
-    inverse: [[f64; MAX_TERMS]; MAX_TERMS],
+    /// Lower triangle of G⁻¹, row by row, packed: (L + 1)(L + 2)/2 numbers rather than
+    /// a fixed square (an error model keeps one per window and sensor).
+    lower: Vec<f64>,
 }
 
 impl Whitener {
+    /// Row i of G⁻¹'s lower triangle: its first i + 1 entries.
+    fn rows(&self) -> impl Iterator<Item = &[f64]> {
+        (0..self.terms).map(|i| &self.lower[i * (i + 1) / 2..][..=i])
+    }
+
     /// ‖G⁻¹φ(u)‖² at the scaled time of `time_s`: row i of G⁻¹ holds the coefficients
     /// of a polynomial in u (the window's i-th orthonormal one), evaluated by Horner's
     /// rule, so φ is never built.
@@ -328,8 +334,8 @@ impl Whitener {
     pub fn norm2_at(&self, time_s: f64) -> f64 {
         let u = self.scale.u(time_s);
         let mut norm2 = 0.0;
-        for (i, row) in self.inverse.iter().enumerate().take(self.terms) {
-            let x = row[..=i].iter().rev().fold(0.0, |acc, &g| acc * u + g);
+        for row in self.rows() {
+            let x = row.iter().rev().fold(0.0, |acc, &g| acc * u + g);
             norm2 += x * x;
         }
         norm2
@@ -339,8 +345,8 @@ impl Whitener {
     #[must_use]
     pub fn whitened(&self, v: &[f64; MAX_TERMS]) -> [f64; MAX_TERMS] {
         let mut x = [0.0; MAX_TERMS];
-        for (i, row) in self.inverse.iter().enumerate().take(self.terms) {
-            x[i] = row[..=i].iter().zip(&v[..=i]).map(|(g, v)| g * v).sum();
+        for (x, row) in x.iter_mut().zip(self.rows()) {
+            *x = row.iter().zip(v).map(|(g, v)| g * v).sum();
         }
         x
     }
@@ -349,8 +355,8 @@ impl Whitener {
     #[must_use]
     pub fn norm2_of(&self, v: &[f64; MAX_TERMS]) -> f64 {
         let mut norm2 = 0.0;
-        for (i, row) in self.inverse.iter().enumerate().take(self.terms) {
-            let x: f64 = row[..=i].iter().zip(&v[..=i]).map(|(g, v)| g * v).sum();
+        for row in self.rows() {
+            let x: f64 = row.iter().zip(v).map(|(g, v)| g * v).sum();
             norm2 += x * x;
         }
         norm2
@@ -362,19 +368,20 @@ impl NormalSystem {
     #[must_use]
     pub fn whitener(&self) -> Whitener {
         let terms = self.order + 1;
-        let mut inverse = [[0.0; MAX_TERMS]; MAX_TERMS];
+        let mut lower = vec![0.0; terms * (terms + 1) / 2];
         for column in 0..terms {
             let mut unit = [0.0; MAX_TERMS];
             unit[column] = 1.0;
             let x = self.whitened_of(&unit);
-            for (row, value) in inverse.iter_mut().zip(x).take(terms) {
-                row[column] = value;
+            // G⁻¹ is lower triangular: column j has entries in rows j and below.
+            for (row, &value) in x.iter().enumerate().take(terms).skip(column) {
+                lower[row * (row + 1) / 2 + column] = value;
             }
         }
         Whitener {
             scale: self.scale,
             terms,
-            inverse,
+            lower,
         }
     }
 }
