@@ -60,10 +60,11 @@ struct Grid {
 impl Grid {
     /// Rises with v (rounding keeps the order), so buckets hold consecutive ranks.
     fn bucket_of(&self, v: f64) -> usize {
-        let x = ((v + GRID_HALF_WIDTH) * self.scale).floor();
+        let x = (v + GRID_HALF_WIDTH) * self.scale;
         if x < 0.0 {
             0
         } else {
+            // Truncation is the floor of a value ≥ 0, without a libm call per value.
             (x as usize).min(self.buckets - 1)
         }
     }

@@ -172,11 +172,14 @@ impl Moments {
     /// sums in the same order, so the same bits as over one slice. `None` when n < 2.
     #[must_use]
     pub fn of(values: impl Iterator<Item = f64> + Clone) -> Option<Self> {
-        let n = values.clone().count();
+        // Counted while summing: one pass fewer over values spread across windows.
+        let (n, sum) = values
+            .clone()
+            .fold((0usize, -0.0), |(n, sum), v| (n + 1, sum + v));
         if n < 2 {
             return None;
         }
-        let mean = values.clone().sum::<f64>() / n as f64;
+        let mean = sum / n as f64;
         let ss: f64 = values.map(|v| (v - mean) * (v - mean)).sum();
         Some(Moments {
             n,
