@@ -89,8 +89,10 @@ pub fn analyze_window_keeping(
         .series_of(reference, &window.target)
         .ok_or_else(fit_failed)?;
     let all_points = &reference_series.samples[window.first..=window.last];
-    let points: Vec<Sample> = match keep {
-        None => all_points.to_vec(),
+    // Borrowed unless robust statistics leave points out (each window copied its
+    // reference points before).
+    let points: std::borrow::Cow<'_, [Sample]> = match keep {
+        None => std::borrow::Cow::Borrowed(all_points),
         Some(keep) => all_points
             .iter()
             .zip(keep)
