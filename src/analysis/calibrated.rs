@@ -298,10 +298,13 @@ fn sensor_param(all_covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
     if n < 2 {
         return row;
     }
-    let values: Vec<f64> = covered
-        .iter()
-        .flat_map(|(_, r, _)| r.values(p).into_owned())
-        .collect();
+    // Read in place, into one buffer of its final size (a copy per window before).
+    let mut values = Vec::with_capacity(n);
+    values.extend(
+        covered
+            .iter()
+            .flat_map(|(_, r, _)| r.column(p).iter().copied().filter(|v| !v.is_nan())),
+    );
     let Some((bias, sd)) = mean_and_sd(&values) else {
         return row;
     };
