@@ -647,10 +647,10 @@ pub fn residuals_ui(
         return;
     };
     let height = (ui.available_height() / 3.0 - 8.0).max(80.0);
-    // The three plots share their x axis. Each fits its own points unless all include
-    // the same extent: a parameter missing at a track's first time then made the
-    // shared range alternate between two plots' choices, redoing the decimation of
-    // every point on every frame.
+    // The three plots share their x axis, and each would fit the points it is given:
+    // a decimation keeps each pixel column's extremes, whose times differ by
+    // parameter, so the shared range alternated between two plots' fits and every
+    // point was decimated again on every frame. All include the same extent instead.
     let (t_first, t_last) = cached.time_extent.unwrap_or((0.0, 1.0));
     for p in Parameter::ALL {
         let scale = unit.show(p, 1.0);
