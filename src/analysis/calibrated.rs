@@ -9,7 +9,7 @@ use crate::analysis::fit::MAX_TERMS;
 use crate::analysis::fit::WindowFit;
 use crate::analysis::quantity::Parameter;
 use crate::analysis::residuals::SensorResiduals;
-use crate::analysis::stats::{Moments, Verdict, mean_and_sd, sorted, sorted_in_parallel};
+use crate::analysis::stats::{Moments, Verdict, mean_and_sd, sorted};
 
 /// Anderson–Darling critical values of A*² (SPEC §9): 5 % and 1 %.
 pub const AD_CRIT_05: f64 = 0.752;
@@ -54,17 +54,18 @@ pub struct WindowCalibration {
 }
 
 impl WindowCalibration {
-    /// `residuals` are the window's sets, reference first; `refit` is the same window
-    /// fitted at order L + 2, with the reference's residuals against it.
+    /// `residuals` are the window's sets, reference first; `refit_rss` are the
+    /// reference's squared residuals summed per parameter against the same window
+    /// fitted at order L + 2.
     #[must_use]
-    pub fn new(fit: &WindowFit, residuals: &[SensorResiduals], refit: Option<&SensorResiduals>) -> Self {
+    pub fn new(fit: &WindowFit, residuals: &[SensorResiduals], refit_rss: Option<[f64; 3]>) -> Self {
         let system = &fit.system;
         let reference_points = residuals.first().map_or(0, SensorResiduals::len);
         let dof = reference_points.saturating_sub(system.order + 1);
         let rss_of =
             |set: &SensorResiduals| Parameter::ALL.map(|p| set.values(p).iter().map(|v| v * v).sum());
         let rss = residuals.first().map_or([0.0; 3], rss_of);
-        let rss_plus = refit.filter(|_| reference_points >= system.order + 4).map(rss_of);
+        let rss_plus = refit_rss.filter(|_| reference_points >= system.order + 4);
         let whitener = system.whitener();
         let norms_of = |times: &[f64]| -> Vec<f64> { times.iter().map(|&t| whitener.norm2_at(t)).collect() };
         let leverages = residuals.first().map(|r| norms_of(&r.time_s)).unwrap_or_default();
@@ -298,14 +299,11 @@ fn sensor_param(all_covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
     if n < 2 {
         return row;
     }
-    // Read in place, into one buffer of its final size (a copy per window before).
-    let mut values = Vec::with_capacity(n);
-    values.extend(
-        covered
-            .iter()
-            .flat_map(|(_, r, _)| r.column(p).iter().copied().filter(|v| !v.is_nan())),
-    );
-    let Some((bias, sd)) = mean_and_sd(&values) else {
+    // Read in place: the same sums in the same order as over a copy of the values.
+    let values = covered
+        .iter()
+        .flat_map(|(_, r, _)| r.column(p).iter().copied().filter(|v| !v.is_nan()));
+    let Some(Moments { mean: bias, sd, .. }) = Moments::of(values) else {
         return row;
     };
     let big_n = n as f64;
@@ -425,7 +423,7 @@ pub fn anderson_darling(mut values: Vec<f64>) -> Option<AndersonDarling> {
         // every core inside each, a block of terms at a time, then sum in the same
         // order as above.
         values.par_iter_mut().for_each(|v| *v = (*v - mean) / sd);
-        let z = sorted_in_parallel(values);
+        let z = sorted(values);
         let mut block = vec![0.0; AD_BLOCK.min(n)];
         for start in (0..n).step_by(AD_BLOCK) {
             let block = &mut block[..(n - start).min(AD_BLOCK)];

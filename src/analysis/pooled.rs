@@ -83,6 +83,11 @@ pub struct SensorSets<'a> {
 }
 
 impl SensorSets<'_> {
+    /// The measurements over all sets.
+    fn measurements(&self) -> usize {
+        self.sets.iter().map(|set| set.len()).sum()
+    }
+
     /// The residuals of `parameter` that exist, window after window.
     pub fn values(&self, parameter: Parameter) -> impl Iterator<Item = f64> + Clone + '_ {
         self.sets
@@ -133,7 +138,7 @@ pub fn pooled_stats(sensors: &[SensorSets<'_>], rates: RateMode) -> Vec<SensorSt
             } else {
                 Against::TwoSample(reference_moments[p as usize])
             };
-            param_stats_of(gathered(sensors[i].values(p)), against)
+            param_stats_of(gathered(sensors[i].values(p), sensors[i].measurements()), against)
         })
         .collect();
     let reference_rates = Moments::of(reference.range_rates());
@@ -149,9 +154,10 @@ pub fn pooled_stats(sensors: &[SensorSets<'_>], rates: RateMode) -> Vec<SensorSt
         .collect()
 }
 
-/// The values into a buffer of exactly their number.
-fn gathered(values: impl Iterator<Item = f64> + Clone) -> Vec<f64> {
-    let mut out = Vec::with_capacity(values.clone().count());
+/// The values into one buffer of at most their sets' length (exactly, unless some
+/// are missing): counting them first was a pass of its own.
+fn gathered(values: impl Iterator<Item = f64>, at_most: usize) -> Vec<f64> {
+    let mut out = Vec::with_capacity(at_most);
     out.extend(values);
     out
 }
@@ -162,7 +168,8 @@ fn range_rate_stats(
     reference_rates: Option<Moments>,
     rates: RateMode,
 ) -> Option<ParamStats> {
-    let values = gathered(sets.range_rates());
+    let measured = sets.sets.iter().map(|set| set.range_rate_mps.len()).sum();
+    let values = gathered(sets.range_rates(), measured);
     if values.is_empty() {
         return None;
     }

@@ -192,6 +192,28 @@ pub fn residuals_of(sensor: &str, covered: &[Sample], fit: &WindowFit) -> Sensor
     out
 }
 
+/// Σ ξ² per parameter of [`residuals_of`]'s residuals, from the same values summed in
+/// the same order, without keeping them: the lack-of-fit refit needs only these.
+#[must_use]
+pub fn squared_residual_sums(covered: &[Sample], fit: &WindowFit) -> [f64; 3] {
+    // From −0.0, as `Iterator::sum` starts, so the bits are those of summing the columns.
+    let mut sums = [-0.0; 3];
+    for s in covered {
+        let [range, azimuth, elevation] = fit.values_at(s.time_s);
+        let values = [
+            s.range_m - range,
+            wrap_to_pi(s.azimuth_rad - azimuth).to_degrees(),
+            (s.elevation_rad - elevation).to_degrees(),
+        ];
+        for (sum, v) in sums.iter_mut().zip(values) {
+            if !v.is_nan() {
+                *sum += v * v;
+            }
+        }
+    }
+    sums
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -204,6 +226,42 @@ mod tests {
             azimuth_rad: azimuth_deg.to_radians(),
             elevation_rad: elevation_deg.to_radians(),
             range_rate_mps: f64::NAN,
+        }
+    }
+
+    #[test]
+    fn squared_sums_are_the_columns_sums_bit_for_bit() {
+        let noisy = |i: u32, scale: f64| scale * (f64::from(i) * 0.7).sin();
+        let reference = Series {
+            sensor: "ref".into(),
+            target: "1".into(),
+            samples: (0..200)
+                .map(|i| {
+                    let t = 0.1 * f64::from(i);
+                    sample(
+                        t,
+                        9000.0 + 40.0 * t + noisy(i, 3.0),
+                        (359.5 + 0.01 * t + noisy(i, 0.02)) % 360.0,
+                        2.0 + noisy(i, 0.01),
+                    )
+                })
+                .collect(),
+        };
+        let window = Window {
+            number: 1,
+            target: "1".into(),
+            first: 0,
+            last: 199,
+            t_start: 0.0,
+            t_end: 19.9,
+        };
+        let fit = WindowFit::new(&reference, &window, 3).unwrap();
+        let set = residuals_of("ref", &reference.samples, &fit);
+        let sums = squared_residual_sums(&reference.samples, &fit);
+        for p in Parameter::ALL {
+            let expected: f64 = set.values(p).iter().map(|v| v * v).sum();
+            assert!(expected > 0.0);
+            assert_eq!(sums[p as usize].to_bits(), expected.to_bits(), "{p:?}");
         }
     }
 

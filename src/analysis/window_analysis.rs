@@ -7,7 +7,7 @@ use crate::analysis::error::AnalysisError;
 use crate::analysis::fit::{TimeScale, WindowFit};
 use crate::analysis::geometry::{Completion, CorrectedTrial};
 use crate::analysis::rangerate::{FittedRate, RateMode, range_rate_residuals};
-use crate::analysis::residuals::{SensorResiduals, residuals_in_window, residuals_of};
+use crate::analysis::residuals::{SensorResiduals, residuals_in_window, squared_residual_sums};
 use crate::analysis::trial::Sample;
 use crate::analysis::window::{Window, reference_first};
 
@@ -117,7 +117,7 @@ pub fn analyze_window_keeping(
         .filter(|r| !r.is_empty())
         .collect();
     // SPEC §9 lack of fit: the same points refitted two orders higher.
-    let refit = higher.map(|higher| residuals_of(reference, &points, &higher));
+    let refit_rss = higher.map(|higher| squared_residual_sums(&points, &higher));
     let fitted_rate = match rates {
         RateMode::Absent | RateMode::FromRange => None,
         RateMode::Fitted => Some(FittedRate::of(corrected, reference, &points, &fit).ok_or_else(fit_failed)?),
@@ -140,7 +140,7 @@ pub fn analyze_window_keeping(
             excluded.push(dropped);
         }
     }
-    let calibration = WindowCalibration::new(&fit, &residuals, refit.as_ref());
+    let calibration = WindowCalibration::new(&fit, &residuals, refit_rss);
     Ok(WindowAnalysis {
         window: window.clone(),
         fit,
