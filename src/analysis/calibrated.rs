@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use crate::analysis::distributions::{chi2_sf, normal_cdf, normal_sf, t_quantile, t_two_sided_p};
 use crate::analysis::fit::MAX_TERMS;
-use crate::analysis::fit::WindowFit;
+use crate::analysis::fit::{TimeScale, WindowFit};
 use crate::analysis::quantity::Parameter;
 use crate::analysis::residuals::SensorResiduals;
 use crate::analysis::stats::{Moments, Verdict, mean_and_sd, sorted};
@@ -67,23 +67,22 @@ impl WindowCalibration {
         let rss = residuals.first().map_or([0.0; 3], rss_of);
         let rss_plus = refit_rss.filter(|_| reference_points >= system.order + 4);
         let whitener = system.whitener();
-        let norms_of = |times: &[f64]| -> Vec<f64> { times.iter().map(|&t| whitener.norm2_at(t)).collect() };
-        let leverages = residuals.first().map(|r| norms_of(&r.time_s)).unwrap_or_default();
+        let leverages = residuals
+            .first()
+            .map(|r| whitener.norm2_each(&r.time_s))
+            .unwrap_or_default();
         // `norms` are the sets' ‖G⁻¹φ‖² when already at hand (the reference's leverages).
         let loading_of = |times: &[f64], norms: Option<&[f64]>| {
             let n = times.len();
-            let mut mean_basis = [0.0; MAX_TERMS];
-            let mut t_sum = 0.0;
-            let terms = system.order + 1;
-            for (k, &t) in times.iter().enumerate() {
-                t_sum += norms.map_or_else(|| whitener.norm2_at(t), |norms| norms[k]);
-                let u = system.scale.u(t);
-                let mut power = 1.0;
-                for m in &mut mean_basis[..terms] {
-                    *m += power;
-                    power *= u;
-                }
-            }
+            let own;
+            let norms = if let Some(norms) = norms {
+                norms
+            } else {
+                own = whitener.norm2_each(times);
+                &own
+            };
+            let t_sum = norms.iter().fold(0.0, |sum, norm| sum + norm);
+            let mut mean_basis = power_sums(system.scale, times, system.order + 1);
             for m in &mut mean_basis {
                 *m /= n as f64;
             }
@@ -121,6 +120,33 @@ impl WindowCalibration {
     fn variance(&self, p: Parameter) -> f64 {
         self.rss[p as usize] / self.dof as f64
     }
+}
+
+/// Σ_k u_k^j for j < `terms` over the scaled `times`, the sums taken time after time;
+/// four times' powers are built side by side, as their chains are serial.
+fn power_sums(scale: TimeScale, times: &[f64], terms: usize) -> [f64; MAX_TERMS] {
+    const LANES: usize = 4;
+    let mut sums = [0.0; MAX_TERMS];
+    let mut chunks = times.chunks_exact(LANES);
+    for chunk in &mut chunks {
+        let u: [f64; LANES] = std::array::from_fn(|s| scale.u(chunk[s]));
+        let mut power = [1.0; LANES];
+        for sum in &mut sums[..terms] {
+            for s in 0..LANES {
+                *sum += power[s];
+                power[s] *= u[s];
+            }
+        }
+    }
+    for &t in chunks.remainder() {
+        let u = scale.u(t);
+        let mut power = 1.0;
+        for sum in &mut sums[..terms] {
+            *sum += power;
+            power *= u;
+        }
+    }
+    sums
 }
 
 /// One window as the calibrated statistics see it: its calibration and residual sets.

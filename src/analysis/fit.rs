@@ -341,6 +341,34 @@ impl Whitener {
         norm2
     }
 
+    /// [`Self::norm2_at`] of each time, the same bits: four times at once, their
+    /// Horner chains side by side, so one chain's latency does not stall the next (a
+    /// tenth of a re-analysis took these one by one).
+    #[must_use]
+    pub fn norm2_each(&self, times: &[f64]) -> Vec<f64> {
+        const LANES: usize = 4;
+        let mut out = Vec::with_capacity(times.len());
+        let mut chunks = times.chunks_exact(LANES);
+        for chunk in &mut chunks {
+            let u: [f64; LANES] = std::array::from_fn(|s| self.scale.u(chunk[s]));
+            let mut norm2 = [0.0; LANES];
+            for row in self.rows() {
+                let mut x = [0.0; LANES];
+                for &g in row.iter().rev() {
+                    for s in 0..LANES {
+                        x[s] = x[s] * u[s] + g;
+                    }
+                }
+                for s in 0..LANES {
+                    norm2[s] += x[s] * x[s];
+                }
+            }
+            out.extend_from_slice(&norm2);
+        }
+        out.extend(chunks.remainder().iter().map(|&t| self.norm2_at(t)));
+        out
+    }
+
     /// G⁻¹v for a vector of L + 1 entries (the rest ignored and returned as 0).
     #[must_use]
     pub fn whitened(&self, v: &[f64; MAX_TERMS]) -> [f64; MAX_TERMS] {
@@ -459,6 +487,24 @@ mod tests {
         // Σ h_i over the fitted points is the trace of the hat matrix, L + 1.
         let trace: f64 = times.iter().map(|&t| whitener.norm2_at(t)).sum();
         assert!((trace - 10.0).abs() < 1e-9, "trace {trace}");
+    }
+
+    #[test]
+    fn norms_four_at_a_time_are_the_norms_one_at_a_time() {
+        let times: Vec<f64> = (0..51)
+            .map(|i| 3.0 + 0.13 * f64::from(i) + 0.01 * f64::from(i * i % 7))
+            .collect();
+        for order in [0, 3, 7, 12] {
+            let whitener = NormalSystem::new(&times, order).unwrap().whitener();
+            // 51 times: twelve lanes of four and a remainder of three.
+            let each = whitener.norm2_each(&times);
+            let one_by_one: Vec<u64> = times.iter().map(|&t| whitener.norm2_at(t).to_bits()).collect();
+            assert_eq!(
+                each.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                one_by_one,
+                "order {order}"
+            );
+        }
     }
 
     #[test]
