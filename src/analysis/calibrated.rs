@@ -250,6 +250,27 @@ impl CalibratedSensor {
 /// `sensors`); sensors no window covers are left out.
 #[must_use]
 pub fn calibrated_stats(windows: &[CalibrationInput<'_>], sensors: &[&str]) -> Vec<CalibratedSensor> {
+    calibrated_stats_with(windows, sensors, &[])
+}
+
+/// A sensor's n, mean and standard deviation of each parameter's residuals over the
+/// windows, when already computed (`pooled::pooled_moments`).
+pub type KnownMoments<'a> = (&'a str, [Option<Moments>; 3]);
+
+/// [`calibrated_stats`], taking the moments of the sensors in `known` from there
+/// rather than from another pass over their residuals.
+#[must_use]
+pub fn calibrated_stats_with(
+    windows: &[CalibrationInput<'_>],
+    sensors: &[&str],
+    known: &[KnownMoments<'_>],
+) -> Vec<CalibratedSensor> {
+    let known_of = |sensor: &str, p: Parameter| {
+        known
+            .iter()
+            .find(|(name, _)| *name == sensor)
+            .map(|(_, moments)| moments[p as usize])
+    };
     let Some((&reference, others)) = sensors.split_first() else {
         return Vec::new();
     };
@@ -282,10 +303,11 @@ pub fn calibrated_stats(windows: &[CalibrationInput<'_>], sensors: &[&str]) -> V
         .into_par_iter()
         .map(|task| {
             let (i, p) = (task / 3, Parameter::ALL[task % 3]);
+            let known = known_of(rows[i].0, p);
             if reference_covered && i == 0 {
-                reference_param(windows, p)
+                reference_param(windows, p, known)
             } else {
-                sensor_param(&rows[i].1, p)
+                sensor_param(&rows[i].1, p, known)
             }
         })
         .collect();
@@ -301,7 +323,12 @@ pub fn calibrated_stats(windows: &[CalibrationInput<'_>], sensors: &[&str]) -> V
 /// A window covering a sensor: its calibration, the sensor's residuals and loadings.
 type Covered<'a> = (&'a WindowCalibration, &'a SensorResiduals, &'a [FitLoading; 3]);
 
-fn sensor_param(all_covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
+/// `known`: the moments of the sensor's values of `p`, if already computed.
+fn sensor_param(
+    all_covered: &[Covered<'_>],
+    p: Parameter,
+    known: Option<Option<Moments>>,
+) -> CalibratedParam {
     // SPEC §12: only the windows where the sensor measured p, with that n_w.
     let covered: Vec<(&WindowCalibration, &SensorResiduals, &FitLoading)> = all_covered
         .iter()
@@ -326,10 +353,14 @@ fn sensor_param(all_covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
         return row;
     }
     // Read in place: the same sums in the same order as over a copy of the values.
-    let values = covered
-        .iter()
-        .flat_map(|(_, r, _)| r.column(p).iter().copied().filter(|v| !v.is_nan()));
-    let Some(Moments { mean: bias, sd, .. }) = Moments::of(values) else {
+    let moments = known.unwrap_or_else(|| {
+        Moments::of(
+            covered
+                .iter()
+                .flat_map(|(_, r, _)| r.column(p).iter().copied().filter(|v| !v.is_nan())),
+        )
+    });
+    let Some(Moments { mean: bias, sd, .. }) = moments else {
         return row;
     };
     let big_n = n as f64;
@@ -380,7 +411,11 @@ fn sensor_param(all_covered: &[Covered<'_>], p: Parameter) -> CalibratedParam {
     row
 }
 
-fn reference_param(windows: &[CalibrationInput<'_>], p: Parameter) -> CalibratedParam {
+fn reference_param(
+    windows: &[CalibrationInput<'_>],
+    p: Parameter,
+    known: Option<Option<Moments>>,
+) -> CalibratedParam {
     let n: usize = windows.iter().map(|w| w.calibration.reference_points).sum();
     // The reference is complete (SPEC §12), so its columns are its values; read in
     // place, as the studentised copy is the one the test needs.
@@ -404,7 +439,8 @@ fn reference_param(windows: &[CalibrationInput<'_>], p: Parameter) -> Calibrated
         is_reference: true,
         n,
         windows: windows.len(),
-        bias: Moments::of(values.clone())
+        bias: known
+            .unwrap_or_else(|| Moments::of(values.clone()))
             .map(|m| m.mean)
             .or_else(|| values.clone().next()),
         precision_cal: (dof > 0).then(|| (rss / dof as f64).sqrt()),

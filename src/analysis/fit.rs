@@ -100,6 +100,26 @@ impl WindowFit {
         })
     }
 
+    /// [`Self::values_at`] at four times, the same bits: twelve Horner chains side by
+    /// side, as one time's three alone wait on each other's latency.
+    #[must_use]
+    pub fn values_at4(&self, times_s: [f64; 4]) -> [[f64; 3]; 4] {
+        let u = times_s.map(|t| self.range_m.scale.u(t));
+        let coefficients = self
+            .range_m
+            .coefficients
+            .iter()
+            .zip(&self.azimuth_rad.coefficients)
+            .zip(&self.elevation_rad.coefficients);
+        let mut values = [[0.0; 3]; 4];
+        for ((&cr, &ca), &ce) in coefficients.rev() {
+            for (v, u) in values.iter_mut().zip(u) {
+                *v = [v[0] * u + cr, v[1] * u + ca, v[2] * u + ce];
+            }
+        }
+        values
+    }
+
     /// The fit at `order` and the same points fitted at `order + 2` (SPEC §9's lack of
     /// fit; `None` when there are fewer than L + 4 points or it does not factor). Both
     /// come from one pass over the points: the lower order's sums are the leading block
@@ -132,13 +152,39 @@ impl WindowSums {
         let mut power_sums = [0.0; 2 * MAX_TERMS - 1];
         let mut rhs = [[0.0; MAX_TERMS]; 3];
         let mut azimuths = AzimuthUnwrapper::default();
-        for point in points {
-            let u = scale.u(point.time_s);
-            let values = [
+        let mut values_of = |point: &Sample| {
+            [
                 point.range_m,
                 azimuths.next(point.azimuth_rad),
                 point.elevation_rad,
-            ];
+            ]
+        };
+        // Four points' power chains side by side (each chain is serial), their terms
+        // added point after point: the sums of one point at a time, to the bit.
+        let mut chunks = points.chunks_exact(4);
+        for chunk in &mut chunks {
+            let u: [f64; 4] = std::array::from_fn(|s| scale.u(chunk[s].time_s));
+            let values: [[f64; 3]; 4] = std::array::from_fn(|s| values_of(&chunk[s]));
+            let mut power = [1.0; 4];
+            for k in 0..terms {
+                for s in 0..4 {
+                    power_sums[k] += power[s];
+                    for (sums, value) in rhs.iter_mut().zip(values[s]) {
+                        sums[k] += power[s] * value;
+                    }
+                    power[s] *= u[s];
+                }
+            }
+            for sum in &mut power_sums[terms..2 * terms - 1] {
+                for s in 0..4 {
+                    *sum += power[s];
+                    power[s] *= u[s];
+                }
+            }
+        }
+        for point in chunks.remainder() {
+            let u = scale.u(point.time_s);
+            let values = values_of(point);
             let mut power = 1.0;
             for k in 0..terms {
                 power_sums[k] += power;
@@ -546,13 +592,70 @@ mod tests {
         }
         // Fewer than L + 4 points: no refit.
         assert!(WindowFit::with_refit(&points[..6], scale, 3).unwrap().1.is_none());
-        // The three chains side by side give each polynomial's own value, bit for bit.
-        for t in [9.5, 10.0, 13.37, 22.0, 25.0] {
+        // The three chains side by side give each polynomial's own value, bit for bit,
+        // and so do four times at once.
+        let times = [9.5, 10.0, 13.37, 22.0];
+        let four = refit.values_at4(times);
+        for (t, values) in times
+            .into_iter()
+            .chain([25.0])
+            .zip(four.into_iter().chain([refit.values_at(25.0)]))
+        {
             let [r, a, e] = refit.values_at(t);
             assert_eq!(r.to_bits(), refit.range_m.value(t).to_bits());
             assert_eq!(a.to_bits(), refit.azimuth_rad.value(t).to_bits());
             assert_eq!(e.to_bits(), refit.elevation_rad.value(t).to_bits());
+            assert_eq!(values.map(f64::to_bits), [r, a, e].map(f64::to_bits), "t = {t}");
         }
+    }
+
+    #[test]
+    fn sums_four_points_at_a_time_are_the_sums_point_by_point() {
+        // 31 points: seven groups of four and three left over.
+        let points: Vec<Sample> = (0..31)
+            .map(|i| {
+                let t = 4.0 + 0.29 * f64::from(i);
+                Sample {
+                    time_s: t,
+                    range_m: 5000.0 - 7.0 * t + (t * 2.3).sin(),
+                    azimuth_rad: (6.25 + 0.02 * t) % TAU,
+                    elevation_rad: 0.2 + 0.003 * (t * 1.1).cos(),
+                    range_rate_mps: f64::NAN,
+                }
+            })
+            .collect();
+        let scale = TimeScale::of_window(3.9, 13.0);
+        let terms = 9;
+        let sums = WindowSums::of(&points, scale, terms);
+        let mut power_sums = [0.0; 2 * MAX_TERMS - 1];
+        let mut rhs = [[0.0; MAX_TERMS]; 3];
+        let azimuths = unwrap_azimuths(&points.iter().map(|p| p.azimuth_rad).collect::<Vec<_>>());
+        for (point, azimuth) in points.iter().zip(azimuths) {
+            let u = scale.u(point.time_s);
+            let mut power = 1.0;
+            for k in 0..2 * terms - 1 {
+                power_sums[k] += power;
+                if k < terms {
+                    for (sums, value) in rhs.iter_mut().zip([point.range_m, azimuth, point.elevation_rad]) {
+                        sums[k] += power * value;
+                    }
+                }
+                power *= u;
+            }
+        }
+        for k in 0..terms {
+            for l in 0..=k {
+                assert_eq!(
+                    sums.normal[k][l].to_bits(),
+                    power_sums[k + l].to_bits(),
+                    "({k}, {l})"
+                );
+            }
+        }
+        assert_eq!(
+            sums.rhs.map(|r| r.map(f64::to_bits)),
+            rhs.map(|r| r.map(f64::to_bits))
+        );
     }
 
     #[test]

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use crate::analysis::quantity::{Parameter, RowKind};
 use crate::analysis::rangerate::RateMode;
 use crate::analysis::residuals::SensorResiduals;
-use crate::analysis::stats::{Against, Moments, ParamStats, param_stats_of};
+use crate::analysis::stats::{Against, Moments, ParamStats, param_stats_of, param_stats_with};
 use crate::analysis::window_analysis::WindowAnalysis;
 
 /// SPEC §6 statistics of one sensor, for range, azimuth and elevation.
@@ -119,13 +119,33 @@ pub fn stats_against_reference(residuals: &[SensorResiduals], rates: RateMode) -
     pooled_stats(&sensors, rates)
 }
 
+/// Each sensor's n, mean and standard deviation per parameter, in `sensors`' order:
+/// the paper's statistics and the calibrated ones both start from these.
+#[must_use]
+pub fn pooled_moments(sensors: &[SensorSets<'_>]) -> Vec<[Option<Moments>; 3]> {
+    let moments: Vec<Option<Moments>> = (0..sensors.len() * 3)
+        .into_par_iter()
+        .map(|task| Moments::of(sensors[task / 3].values(Parameter::ALL[task % 3])))
+        .collect();
+    moments.chunks_exact(3).map(|m| [m[0], m[1], m[2]]).collect()
+}
+
 /// SPEC §6 statistics of each sensor over all its sets, reference first.
 #[must_use]
 pub fn pooled_stats(sensors: &[SensorSets<'_>], rates: RateMode) -> Vec<SensorStats> {
+    pooled_stats_with(sensors, rates, &pooled_moments(sensors))
+}
+
+/// [`pooled_stats`] with the sensors' [`pooled_moments`] already at hand.
+#[must_use]
+pub fn pooled_stats_with(
+    sensors: &[SensorSets<'_>],
+    rates: RateMode,
+    moments: &[[Option<Moments>; 3]],
+) -> Vec<SensorStats> {
     let Some(reference) = sensors.first() else {
         return Vec::new();
     };
-    let reference_moments = Parameter::ALL.map(|p| Moments::of(reference.values(p)));
     // One task per (sensor, parameter): the reference's series dominate, so splitting
     // by sensor alone would leave one core with most of the sorting. Each task gathers
     // only its own column.
@@ -136,9 +156,14 @@ pub fn pooled_stats(sensors: &[SensorSets<'_>], rates: RateMode) -> Vec<SensorSt
             let against = if i == 0 {
                 Against::Reference
             } else {
-                Against::TwoSample(reference_moments[p as usize])
+                Against::TwoSample(moments[0][p as usize])
             };
-            param_stats_of(gathered(sensors[i].values(p), sensors[i].measurements()), against)
+            param_stats_with(
+                sensors[i].values(p),
+                sensors[i].measurements(),
+                moments[i][p as usize],
+                against,
+            )
         })
         .collect();
     let reference_rates = Moments::of(reference.range_rates());

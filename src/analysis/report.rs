@@ -2,9 +2,13 @@
 //! into per-sensor statistics by both methods, fit validity, and the notes summaries
 //! print.
 
-use crate::analysis::calibrated::{AD_CRIT_01, CalibratedSensor, CalibrationInput, calibrated_stats};
+use crate::analysis::calibrated::{
+    AD_CRIT_01, CalibratedSensor, CalibrationInput, KnownMoments, calibrated_stats, calibrated_stats_with,
+};
 use crate::analysis::geometry::CorrectedTrial;
-use crate::analysis::pooled::{FitValidity, SensorSets, SensorStats, pooled_stats, sets_by_sensor};
+use crate::analysis::pooled::{
+    FitValidity, SensorSets, SensorStats, pooled_moments, pooled_stats, pooled_stats_with, sets_by_sensor,
+};
 use crate::analysis::quantity::Parameter;
 use crate::analysis::rangerate::RateMode;
 use crate::analysis::residuals::SensorResiduals;
@@ -173,9 +177,16 @@ impl Report {
         let (pooled, uncovered) = sets_by_sensor(&all_windows, &names);
         let inputs: Vec<CalibrationInput<'_>> =
             windows.iter().map(WindowAnalysis::calibration_input).collect();
+        // Both methods start from each sensor's moments: computed once for the two.
+        let moments = pooled_moments(&pooled);
+        let known: Vec<KnownMoments<'_>> = pooled
+            .iter()
+            .map(|sets| sets.sensor.as_str())
+            .zip(moments.iter().copied())
+            .collect();
         let (sensors, calibrated) = rayon::join(
-            || pooled_stats(&pooled, rate_mode),
-            || calibrated_stats(&inputs, &names),
+            || pooled_stats_with(&pooled, rate_mode, &moments),
+            || calibrated_stats_with(&inputs, &names, &known),
         );
         let truth_fit = corrected
             .trial

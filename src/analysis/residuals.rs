@@ -181,15 +181,30 @@ pub fn residuals_of(sensor: &str, covered: &[Sample], fit: &WindowFit) -> Sensor
         elevation_deg: Vec::with_capacity(covered.len()),
         range_rate_mps: Vec::new(),
     };
-    for s in covered {
-        let [range, azimuth, elevation] = fit.values_at(s.time_s);
+    let mut push = |s: &Sample, [range, azimuth, elevation]: [f64; 3]| {
         out.time_s.push(s.time_s);
         out.range_m.push(s.range_m - range);
         out.azimuth_deg
             .push(wrap_to_pi(s.azimuth_rad - azimuth).to_degrees());
         out.elevation_deg.push((s.elevation_rad - elevation).to_degrees());
-    }
+    };
+    each_with_fitted(covered, fit, &mut push);
     out
+}
+
+/// Calls `f` with each sample and the fit's values at its time, in order; four times
+/// are evaluated together ([`WindowFit::values_at4`]).
+fn each_with_fitted(covered: &[Sample], fit: &WindowFit, mut f: impl FnMut(&Sample, [f64; 3])) {
+    let mut chunks = covered.chunks_exact(4);
+    for chunk in &mut chunks {
+        let fitted = fit.values_at4(std::array::from_fn(|k| chunk[k].time_s));
+        for (s, values) in chunk.iter().zip(fitted) {
+            f(s, values);
+        }
+    }
+    for s in chunks.remainder() {
+        f(s, fit.values_at(s.time_s));
+    }
 }
 
 /// Σ ξ² per parameter of [`residuals_of`]'s residuals, from the same values summed in
@@ -198,8 +213,7 @@ pub fn residuals_of(sensor: &str, covered: &[Sample], fit: &WindowFit) -> Sensor
 pub fn squared_residual_sums(covered: &[Sample], fit: &WindowFit) -> [f64; 3] {
     // From −0.0, as `Iterator::sum` starts, so the bits are those of summing the columns.
     let mut sums = [-0.0; 3];
-    for s in covered {
-        let [range, azimuth, elevation] = fit.values_at(s.time_s);
+    each_with_fitted(covered, fit, |s, [range, azimuth, elevation]| {
         let values = [
             s.range_m - range,
             wrap_to_pi(s.azimuth_rad - azimuth).to_degrees(),
@@ -210,7 +224,7 @@ pub fn squared_residual_sums(covered: &[Sample], fit: &WindowFit) -> [f64; 3] {
                 *sum += v * v;
             }
         }
-    }
+    });
     sums
 }
 

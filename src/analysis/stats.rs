@@ -192,17 +192,29 @@ impl Moments {
 /// SPEC §6: bias, precision, standard error and 95 % interval.
 #[must_use]
 pub fn summarize(values: &[f64]) -> Option<Summary> {
-    let (bias, precision) = mean_and_sd(values)?;
-    let n = values.len() as f64;
-    let std_error = precision / n.sqrt();
-    let half_width = t_quantile(0.975, n - 1.0) * std_error;
-    Some(Summary {
-        bias,
-        precision,
-        std_error,
-        ci95_low: bias - half_width,
-        ci95_high: bias + half_width,
-    })
+    Moments::of(values.iter().copied()).map(Summary::of_moments)
+}
+
+impl Summary {
+    /// [`summarize`] of values whose moments are known.
+    #[must_use]
+    pub fn of_moments(moments: Moments) -> Self {
+        let Moments {
+            n,
+            mean: bias,
+            sd: precision,
+        } = moments;
+        let n = n as f64;
+        let std_error = precision / n.sqrt();
+        let half_width = t_quantile(0.975, n - 1.0) * std_error;
+        Summary {
+            bias,
+            precision,
+            std_error,
+            ci95_low: bias - half_width,
+            ci95_high: bias + half_width,
+        }
+    }
 }
 
 /// SPEC §6 (Eq. 14): z = (ξ − ξ̄)/σ sorted ascending.
@@ -501,22 +513,52 @@ pub enum Against {
 #[must_use]
 pub fn param_stats_of(mut values: Vec<f64>, against: Against) -> ParamStats {
     let n = values.len();
-    let summary = summarize(&values);
-    let own = summary.map(|s| Moments {
-        n,
-        mean: s.bias,
-        sd: s.precision,
-    });
-    let (ks, chi2) = match &summary {
+    let own = Moments::of(values.iter().copied());
+    let summary = own.map(Summary::of_moments);
+    let normality = match &summary {
         Some(s) if s.precision > 0.0 => {
             for v in &mut values {
                 *v = (*v - s.bias) / s.precision;
             }
-            let (ks, chi2) = ks_and_chi2(values);
-            (Some(ks), chi2)
+            Some(ks_and_chi2(values))
         }
-        _ => (None, None),
+        _ => None,
     };
+    param_stats_from(n, own, summary, normality, against)
+}
+
+/// [`param_stats_of`] of `values` (at most `at_most` of them) whose moments `own` are
+/// known (shared with the calibrated statistics): they are read once, normalised as
+/// they are gathered for K-S and chi-square.
+#[must_use]
+pub fn param_stats_with(
+    values: impl Iterator<Item = f64>,
+    at_most: usize,
+    own: Option<Moments>,
+    against: Against,
+) -> ParamStats {
+    let summary = own.map(Summary::of_moments);
+    let (n, normality) = match (own, &summary) {
+        // Fewer than two values: no moments, and the count is all there is to say.
+        (None, _) | (_, None) => (values.count(), None),
+        (Some(moments), Some(s)) if s.precision > 0.0 => {
+            let mut z = Vec::with_capacity(at_most);
+            z.extend(values.map(|v| (v - s.bias) / s.precision));
+            (moments.n, Some(ks_and_chi2(z)))
+        }
+        (Some(moments), Some(_)) => (moments.n, None),
+    };
+    param_stats_from(n, own, summary, normality, against)
+}
+
+fn param_stats_from(
+    n: usize,
+    own: Option<Moments>,
+    summary: Option<Summary>,
+    normality: Option<(KsTest, Option<Chi2Test>)>,
+    against: Against,
+) -> ParamStats {
+    let (ks, chi2) = normality.map_or((None, None), |(ks, chi2)| (Some(ks), chi2));
     let test = match against {
         Against::Reference => None,
         Against::TwoSample(reference) => Some(own.zip(reference).and_then(|(o, r)| t_test_of_moments(o, r))),
