@@ -543,7 +543,9 @@ pub fn param_stats_with(
         (None, _) | (_, None) => (values.count(), None),
         (Some(moments), Some(s)) if s.precision > 0.0 => {
             let mut z = Vec::with_capacity(at_most);
-            z.extend(values.map(|v| (v - s.bias) / s.precision));
+            // Internal iteration: values spread over windows are a flattened filter,
+            // which `extend` would step through one `next` at a time.
+            values.for_each(|v| z.push((v - s.bias) / s.precision));
             (moments.n, Some(ks_and_chi2(z)))
         }
         (Some(moments), Some(_)) => (moments.n, None),
