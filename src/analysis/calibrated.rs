@@ -425,16 +425,19 @@ fn reference_param(
         .flat_map(|r| r.column(p).iter().copied());
     let rss: f64 = windows.iter().map(|w| w.calibration.rss[p as usize]).sum();
     let dof: usize = windows.iter().map(|w| w.calibration.dof).sum();
-    let studentized: Vec<f64> = windows
-        .iter()
-        .filter_map(|w| w.residuals.first().map(|r| (r, &w.calibration.leverages)))
-        .flat_map(|(r, leverages)| {
-            r.column(p)
-                .iter()
-                .zip(leverages)
-                .map(|(xi, h)| xi / (1.0 - h).sqrt())
-        })
-        .collect();
+    // Window by window into one buffer of their number (collecting the flattened
+    // windows stepped through them one value at a time).
+    let mut studentized = Vec::with_capacity(n);
+    for w in windows {
+        if let Some(r) = w.residuals.first() {
+            studentized.extend(
+                r.column(p)
+                    .iter()
+                    .zip(&w.calibration.leverages)
+                    .map(|(xi, h)| xi / (1.0 - h).sqrt()),
+            );
+        }
+    }
     CalibratedParam {
         is_reference: true,
         n,
