@@ -74,14 +74,10 @@ impl WindowCalibration {
         // `norms` are the sets' ‖G⁻¹φ‖² when already at hand (the reference's leverages).
         let loading_of = |times: &[f64], norms: Option<&[f64]>| {
             let n = times.len();
-            let own;
-            let norms = if let Some(norms) = norms {
-                norms
-            } else {
-                own = whitener.norm2_each(times);
-                &own
-            };
-            let t_sum = norms.iter().fold(0.0, |sum, norm| sum + norm);
+            let t_sum = norms.map_or_else(
+                || whitener.norm2_sum(times),
+                |norms| norms.iter().fold(0.0, |sum, norm| sum + norm),
+            );
             let mut mean_basis = power_sums(system.scale, times, system.order + 1);
             for m in &mut mean_basis {
                 *m /= n as f64;

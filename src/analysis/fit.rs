@@ -290,10 +290,14 @@ impl NormalSystem {
 
     /// The polynomial whose coefficients solve AᵀA c = `rhs` (its first L + 1 entries).
     fn solve(&self, rhs: &[f64; MAX_TERMS]) -> Polynomial {
-        let rhs = DVector::<f64>::from_column_slice(&rhs[..=self.order]);
+        // In place, and the vector's buffer becomes the coefficients: `solve` copies
+        // its argument first, and collecting copied the solution (three allocations
+        // per parameter and window, where one is kept).
+        let mut solution = DVector::<f64>::from_column_slice(&rhs[..=self.order]);
+        self.cholesky.solve_mut(&mut solution);
         Polynomial {
             scale: self.scale,
-            coefficients: self.cholesky.solve(&rhs).iter().copied().collect(),
+            coefficients: solution.data.into(),
         }
     }
 
@@ -392,27 +396,47 @@ impl Whitener {
     /// tenth of a re-analysis took these one by one).
     #[must_use]
     pub fn norm2_each(&self, times: &[f64]) -> Vec<f64> {
-        const LANES: usize = 4;
         let mut out = Vec::with_capacity(times.len());
-        let mut chunks = times.chunks_exact(LANES);
+        let mut chunks = times.chunks_exact(4);
         for chunk in &mut chunks {
-            let u: [f64; LANES] = std::array::from_fn(|s| self.scale.u(chunk[s]));
-            let mut norm2 = [0.0; LANES];
-            for row in self.rows() {
-                let mut x = [0.0; LANES];
-                for &g in row.iter().rev() {
-                    for s in 0..LANES {
-                        x[s] = x[s] * u[s] + g;
-                    }
-                }
-                for s in 0..LANES {
-                    norm2[s] += x[s] * x[s];
-                }
-            }
-            out.extend_from_slice(&norm2);
+            out.extend_from_slice(&self.norm2_of_four(std::array::from_fn(|s| chunk[s])));
         }
         out.extend(chunks.remainder().iter().map(|&t| self.norm2_at(t)));
         out
+    }
+
+    /// [`Self::norm2_at`] of four times, their Horner chains side by side.
+    fn norm2_of_four(&self, times_s: [f64; 4]) -> [f64; 4] {
+        let u = times_s.map(|t| self.scale.u(t));
+        let mut norm2 = [0.0; 4];
+        for row in self.rows() {
+            let mut x = [0.0; 4];
+            for &g in row.iter().rev() {
+                for s in 0..4 {
+                    x[s] = x[s] * u[s] + g;
+                }
+            }
+            for s in 0..4 {
+                norm2[s] += x[s] * x[s];
+            }
+        }
+        norm2
+    }
+
+    /// Σ of [`Self::norm2_each`], added in order from 0, without keeping the norms.
+    #[must_use]
+    pub fn norm2_sum(&self, times: &[f64]) -> f64 {
+        let mut sum = 0.0;
+        let mut chunks = times.chunks_exact(4);
+        for chunk in &mut chunks {
+            for norm2 in self.norm2_of_four(std::array::from_fn(|s| chunk[s])) {
+                sum += norm2;
+            }
+        }
+        for &t in chunks.remainder() {
+            sum += self.norm2_at(t);
+        }
+        sum
     }
 
     /// G⁻¹v for a vector of L + 1 entries (the rest ignored and returned as 0).
@@ -548,6 +572,12 @@ mod tests {
             assert_eq!(
                 each.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
                 one_by_one,
+                "order {order}"
+            );
+            let summed = each.iter().fold(0.0, |sum, norm| sum + norm);
+            assert_eq!(
+                whitener.norm2_sum(&times).to_bits(),
+                summed.to_bits(),
                 "order {order}"
             );
         }
