@@ -3,9 +3,15 @@
 
 use std::sync::Arc;
 
+use rayon::prelude::*;
+
 use crate::analysis::report::recommended_order;
 use crate::analysis::settings::SWEEP_ORDERS;
 use crate::analysis::{CorrectedTrial, Report, Settings, analyze};
+
+/// Up to this many measurements the sweep analyses its orders side by side: each
+/// analysis then holds at most a few hundred megabytes.
+const OVERLAP_ORDERS_UP_TO: usize = 2_000_000;
 
 /// One order's outcome: its statistics and verdicts. The windows of the orders
 /// analysed for the sweep are dropped once pooled, or a copy of a day's residuals
@@ -47,23 +53,28 @@ pub fn sweep_over(
         orders.push(settings.order);
         orders.sort_unstable();
     }
-    let columns = orders
-        .into_iter()
-        .map(|order| {
-            let mut s = settings.clone();
-            s.order = order;
-            let outcome = match current.filter(|r| r.settings == s) {
-                Some(report) => Ok(Arc::clone(report)),
-                None => analyze(corrected, &s)
-                    .map(|mut report| {
-                        report.windows = Vec::new();
-                        Arc::new(report)
-                    })
-                    .map_err(|e| e.to_string()),
-            };
-            SweepColumn { order, outcome }
-        })
-        .collect::<Vec<_>>();
+    let column = |order: usize| {
+        let mut s = settings.clone();
+        s.order = order;
+        let outcome = match current.filter(|r| r.settings == s) {
+            Some(report) => Ok(Arc::clone(report)),
+            None => analyze(corrected, &s)
+                .map(|mut report| {
+                    report.windows = Vec::new();
+                    Arc::new(report)
+                })
+                .map_err(|e| e.to_string()),
+        };
+        SweepColumn { order, outcome }
+    };
+    // One analysis of a small trial leaves a core idle at times (a few large pooling
+    // tasks end it), so the orders overlap; a large trial keeps both cores busy within
+    // one analysis, and analysing one order at a time holds one order's residuals.
+    let columns: Vec<SweepColumn> = if corrected.measurement_count() <= OVERLAP_ORDERS_UP_TO {
+        orders.into_par_iter().map(column).collect()
+    } else {
+        orders.into_iter().map(column).collect()
+    };
     let recommended = recommended_order(columns.iter().filter_map(|c| {
         let report = c.outcome.as_ref().ok()?;
         SWEEP_ORDERS
