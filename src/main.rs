@@ -4,6 +4,9 @@ use std::process::ExitCode;
 
 use boresight::cli::{EXIT_USAGE, parse_cli, run};
 
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     let cli = match parse_cli() {
         Ok(cli) => cli,
