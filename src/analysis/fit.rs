@@ -466,14 +466,28 @@ impl NormalSystem {
     #[must_use]
     pub fn whitener(&self) -> Whitener {
         let terms = self.order + 1;
+        // G's lower triangle copied out once: indexing the factor per term was most of
+        // forming G⁻¹ for a window of a few hundred points.
+        let factor = self.cholesky.l_dirty();
+        let mut g = [[0.0; MAX_TERMS]; MAX_TERMS];
+        for (i, row) in g.iter_mut().enumerate().take(terms) {
+            for (j, entry) in row.iter_mut().enumerate().take(i + 1) {
+                *entry = factor[(i, j)];
+            }
+        }
         let mut lower = vec![0.0; terms * (terms + 1) / 2];
         for column in 0..terms {
-            let mut unit = [0.0; MAX_TERMS];
-            unit[column] = 1.0;
-            let x = self.whitened_of(&unit);
-            // G⁻¹ is lower triangular: column j has entries in rows j and below.
-            for (row, &value) in x.iter().enumerate().take(terms).skip(column) {
-                lower[row * (row + 1) / 2 + column] = value;
+            // Forward substitution on the unit vector e_column, as `whitened_of` does,
+            // from row `column` on: above it the solution is +0, and a +0 term leaves
+            // each sum below unchanged, so the entries are the same numbers.
+            let mut x = [0.0; MAX_TERMS];
+            for i in column..terms {
+                let mut rest = if i == column { 1.0 } else { 0.0 };
+                for j in column..i {
+                    rest -= g[i][j] * x[j];
+                }
+                x[i] = rest / g[i][i];
+                lower[i * (i + 1) / 2 + column] = x[i];
             }
         }
         Whitener {
@@ -546,6 +560,15 @@ mod tests {
             .collect();
         let system = NormalSystem::new(&times, 9).unwrap();
         let whitener = system.whitener();
+        // Each column of G⁻¹ is forward substitution on a unit vector, to the bit.
+        for column in 0..10 {
+            let mut unit = [0.0; MAX_TERMS];
+            unit[column] = 1.0;
+            let x = system.whitened_of(&unit);
+            for (row, entries) in whitener.rows().enumerate().skip(column) {
+                assert_eq!(entries[column].to_bits(), x[row].to_bits(), "({row}, {column})");
+            }
+        }
         for t in [10.0, 10.37, 14.9, 19.98, 21.5] {
             let by_substitution: f64 = system.whitened_of(&system.basis(t)).iter().map(|x| x * x).sum();
             assert!(
