@@ -395,6 +395,10 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         export(Path::new("-"), |out| write_results(&report, out))?;
     }
     eprint!("{}", summary(&corrected, &report, models.as_deref()));
+    // The process ends next and hands its memory back at once; freeing a day's trial
+    // and report block by block first took 0.18 s of a 10 s run at 17 M rows.
+    std::mem::forget(report);
+    std::mem::forget(corrected);
     Ok(())
 }
 
