@@ -530,3 +530,45 @@ fn robust_statistics_exclude_exactly_the_planted_gross_errors() {
         assert_eq!(excluded, planted, "seed {seed}");
     }
 }
+
+#[test]
+fn window_biases_are_each_windows_own_calibrated_rows() {
+    let simulation = simulate(Scenario::ShipPartial, 2);
+    let corrected = correct_trial(simulation.load().unwrap());
+    let report = analyze(&corrected, &Settings::default()).unwrap();
+    for sensor in corrected.sensors() {
+        let biases = report.window_biases(sensor, None);
+        let covering: Vec<_> = report
+            .windows
+            .iter()
+            .filter(|w| w.residuals_of(sensor).is_some())
+            .collect();
+        assert_eq!(biases.len(), covering.len(), "{sensor}");
+        for (bias, window) in biases.iter().zip(covering) {
+            let rows = window.calibrated_stats();
+            let row = rows.iter().find(|s| s.sensor == sensor).unwrap();
+            let expected = Parameter::ALL.map(|p| {
+                let param = row.param(p);
+                Some((param.bias?, param.test?.ci95_low, param.test?.ci95_high))
+            });
+            let bits =
+                |v: [Option<(f64, f64, f64)>; 3]| v.map(|o| o.map(|(a, b, c)| [a, b, c].map(f64::to_bits)));
+            assert_eq!(
+                bits(bias.per_parameter),
+                bits(expected),
+                "{sensor} window {}",
+                window.window.number
+            );
+            assert_eq!(
+                (bias.t_start, bias.t_end),
+                (window.window.t_start, window.window.t_end)
+            );
+        }
+        if sensor != report.reference {
+            assert!(
+                biases.iter().any(|b| b.per_parameter.iter().any(Option::is_some)),
+                "{sensor}"
+            );
+        }
+    }
+}

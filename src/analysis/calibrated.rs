@@ -319,12 +319,42 @@ pub fn calibrated_stats_with(
 /// A window covering a sensor: its calibration, the sensor's residuals and loadings.
 type Covered<'a> = (&'a WindowCalibration, &'a SensorResiduals, &'a [FitLoading; 3]);
 
+/// What a sensor's calibrated row is computed from (SPEC §9), for one parameter.
+struct SensorEstimate {
+    n: usize,
+    windows: usize,
+    /// `None` when n < 2 (or the values have no moments).
+    sums: Option<EstimateSums>,
+}
+
+struct EstimateSums {
+    bias: f64,
+    s2: f64,
+    v_own: f64,
+    v_fit: f64,
+    dof_denominator: f64,
+    fit_noise: f64,
+    clustered: f64,
+}
+
+impl EstimateSums {
+    /// V_own + V_fit, the bias's variance.
+    fn variance(&self) -> f64 {
+        self.v_own + self.v_fit
+    }
+
+    /// ν_cal (Welch–Satterthwaite) of [`Self::variance`].
+    fn dof(&self) -> f64 {
+        self.variance() * self.variance() / self.dof_denominator
+    }
+}
+
 /// `known`: the moments of the sensor's values of `p`, if already computed.
-fn sensor_param(
+fn sensor_estimate(
     all_covered: &[Covered<'_>],
     p: Parameter,
     known: Option<Option<Moments>>,
-) -> CalibratedParam {
+) -> SensorEstimate {
     // SPEC §12: only the windows where the sensor measured p, with that n_w.
     let covered: Vec<(&WindowCalibration, &SensorResiduals, &FitLoading)> = all_covered
         .iter()
@@ -333,20 +363,13 @@ fn sensor_param(
         .collect();
     let n: usize = covered.iter().map(|(_, _, l)| l.n).sum();
     let windows = covered.len();
-    let mut row = CalibratedParam {
-        is_reference: false,
+    let mut estimate = SensorEstimate {
         n,
         windows,
-        bias: None,
-        precision_cal: None,
-        test: None,
-        verdict: Verdict::Undetermined,
-        se_windows: None,
-        anderson_darling: None,
-        lack_of_fit: None,
+        sums: None,
     };
     if n < 2 {
-        return row;
+        return estimate;
     }
     // Read in place: the same sums in the same order as over a copy of the values.
     let moments = known.unwrap_or_else(|| {
@@ -357,7 +380,7 @@ fn sensor_param(
         )
     });
     let Some(Moments { mean: bias, sd, .. }) = moments else {
-        return row;
+        return estimate;
     };
     let big_n = n as f64;
     let s2 = sd * sd;
@@ -376,15 +399,49 @@ fn sensor_param(
         let window_mean = residuals.values(p).iter().sum::<f64>() / nw;
         clustered += nw * nw * (window_mean - bias).powi(2) / (big_n * big_n);
     }
+    estimate.sums = Some(EstimateSums {
+        bias,
+        s2,
+        v_own,
+        v_fit,
+        dof_denominator,
+        fit_noise,
+        clustered,
+    });
+    estimate
+}
+
+fn sensor_param(
+    all_covered: &[Covered<'_>],
+    p: Parameter,
+    known: Option<Option<Moments>>,
+) -> CalibratedParam {
+    let SensorEstimate { n, windows, sums } = sensor_estimate(all_covered, p, known);
+    let mut row = CalibratedParam {
+        is_reference: false,
+        n,
+        windows,
+        bias: None,
+        precision_cal: None,
+        test: None,
+        verdict: Verdict::Undetermined,
+        se_windows: None,
+        anderson_darling: None,
+        lack_of_fit: None,
+    };
+    let Some(sums) = sums else {
+        return row;
+    };
+    let (bias, big_n) = (sums.bias, n as f64);
     row.bias = Some(bias);
-    row.precision_cal = Some((s2 - fit_noise / (big_n - 1.0)).max(0.0).sqrt());
+    row.precision_cal = Some((sums.s2 - sums.fit_noise / (big_n - 1.0)).max(0.0).sqrt());
     if windows >= 2 {
         let k = windows as f64;
-        row.se_windows = Some((((k / (k - 1.0)) * clustered).sqrt(), windows - 1));
+        row.se_windows = Some((((k / (k - 1.0)) * sums.clustered).sqrt(), windows - 1));
     }
-    let variance = v_own + v_fit;
+    let variance = sums.variance();
     if variance > 0.0 {
-        let dof = variance * variance / dof_denominator;
+        let dof = sums.dof();
         let std_error = variance.sqrt();
         let t = bias / std_error;
         let half_width = t_quantile(0.975, dof) * std_error;
@@ -392,8 +449,8 @@ fn sensor_param(
         let crit_001 = t_quantile(1.0 - 0.0005, dof);
         row.verdict = Verdict::from_t(t, crit_01, crit_001);
         row.test = Some(CalibratedTest {
-            se_own: v_own.sqrt(),
-            se_fit: v_fit.sqrt(),
+            se_own: sums.v_own.sqrt(),
+            se_fit: sums.v_fit.sqrt(),
             std_error,
             ci95_low: bias - half_width,
             ci95_high: bias + half_width,
@@ -405,6 +462,33 @@ fn sensor_param(
         });
     }
     row
+}
+
+/// A sensor's calibrated bias and its 95 % interval per parameter within one window
+/// (SPEC §9 on that window alone): the numbers [`calibrated_stats`] gives the window's
+/// row, without the tests and the reference's Anderson–Darling that a plot of window
+/// biases does not show (they were nearly all of its time). `None` when the window
+/// does not cover `sensor`; the reference's own entries are `None` (it has no test).
+#[must_use]
+pub fn window_interval(input: CalibrationInput<'_>, sensor: &str) -> Option<[Option<(f64, f64, f64)>; 3]> {
+    let index = input.residuals.iter().position(|r| r.sensor == sensor)?;
+    if index == 0 {
+        return Some([None; 3]);
+    }
+    let covered = [(
+        input.calibration,
+        &input.residuals[index],
+        input.calibration.loadings.get(index)?,
+    )];
+    Some(Parameter::ALL.map(|p| {
+        let sums = sensor_estimate(&covered, p, None).sums?;
+        let variance = sums.variance();
+        if !(variance > 0.0) {
+            return None;
+        }
+        let half_width = t_quantile(0.975, sums.dof()) * variance.sqrt();
+        Some((sums.bias, sums.bias - half_width, sums.bias + half_width))
+    }))
 }
 
 fn reference_param(

@@ -146,19 +146,21 @@ pub fn chi2_sf(x: f64, dof: f64) -> f64 {
 /// A few Newton steps on `cdf(x) = p`; keeps the start when a step does not help.
 fn polish(start: f64, p: f64, cdf: impl Fn(f64) -> f64, pdf: impl Fn(f64) -> f64) -> f64 {
     let mut x = start;
-    let mut error = (cdf(x) - p).abs();
+    // cdf(x) − p, kept from the step that reached x: each evaluation is an incomplete
+    // beta function, most of a window's calibrated interval.
+    let mut residual = cdf(x) - p;
     for _ in 0..8 {
         let density = pdf(x);
-        if !(density > 0.0) || error == 0.0 {
+        if !(density > 0.0) || residual == 0.0 {
             break;
         }
-        let next = x - (cdf(x) - p) / density;
-        let next_error = (cdf(next) - p).abs();
-        if !next.is_finite() || next_error >= error {
+        let next = x - residual / density;
+        let next_residual = cdf(next) - p;
+        if !next.is_finite() || next_residual.abs() >= residual.abs() {
             break;
         }
         x = next;
-        error = next_error;
+        residual = next_residual;
     }
     x
 }

@@ -3,7 +3,7 @@
 //! print.
 
 use crate::analysis::calibrated::{
-    AD_CRIT_01, CalibratedSensor, CalibrationInput, KnownMoments, calibrated_stats, calibrated_stats_with,
+    AD_CRIT_01, CalibratedSensor, CalibrationInput, KnownMoments, calibrated_stats_with, window_interval,
 };
 use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::pooled::{
@@ -231,24 +231,14 @@ impl Report {
     #[must_use]
     pub fn window_biases(&self, sensor: &str, target: Option<&str>) -> Vec<WindowBias> {
         use rayon::prelude::*;
-        let names: Vec<&str> = if sensor == self.reference {
-            vec![sensor]
-        } else {
-            vec![self.reference.as_str(), sensor]
-        };
         self.windows
             .par_iter()
-            .filter(|w| target.is_none_or(|t| t == w.window.target) && w.residuals_of(sensor).is_some())
+            .filter(|w| target.is_none_or(|t| t == w.window.target))
             .filter_map(|w| {
-                let stats = calibrated_stats(&[w.calibration_input()], &names);
-                let row = stats.into_iter().find(|s| s.sensor == sensor)?;
                 Some(WindowBias {
                     t_start: w.window.t_start,
                     t_end: w.window.t_end,
-                    per_parameter: Parameter::ALL.map(|p| {
-                        let param = row.param(p);
-                        Some((param.bias?, param.test?.ci95_low, param.test?.ci95_high))
-                    }),
+                    per_parameter: window_interval(w.calibration_input(), sensor)?,
                 })
             })
             .collect()
