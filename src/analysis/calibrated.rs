@@ -265,7 +265,7 @@ pub fn calibrated_stats_with(
         known
             .iter()
             .find(|(name, _)| *name == sensor)
-            .map(|(_, moments)| moments[p as usize])
+            .map_or(Given::No, |(_, moments)| Given::Moments(moments[p as usize]))
     };
     let Some((&reference, others)) = sensors.split_first() else {
         return Vec::new();
@@ -316,6 +316,23 @@ pub fn calibrated_stats_with(
         .collect()
 }
 
+/// A sensor's moments of one parameter's values as the caller has them: computed
+/// already (`None` inside when under two values), or not.
+#[derive(Debug, Clone, Copy)]
+enum Given {
+    Moments(Option<Moments>),
+    No,
+}
+
+impl Given {
+    fn or_compute(self, compute: impl FnOnce() -> Option<Moments>) -> Option<Moments> {
+        match self {
+            Given::Moments(moments) => moments,
+            Given::No => compute(),
+        }
+    }
+}
+
 /// A window covering a sensor: its calibration, the sensor's residuals and loadings.
 type Covered<'a> = (&'a WindowCalibration, &'a SensorResiduals, &'a [FitLoading; 3]);
 
@@ -350,11 +367,7 @@ impl EstimateSums {
 }
 
 /// `known`: the moments of the sensor's values of `p`, if already computed.
-fn sensor_estimate(
-    all_covered: &[Covered<'_>],
-    p: Parameter,
-    known: Option<Option<Moments>>,
-) -> SensorEstimate {
+fn sensor_estimate(all_covered: &[Covered<'_>], p: Parameter, known: Given) -> SensorEstimate {
     // SPEC §12: only the windows where the sensor measured p, with that n_w.
     let covered: Vec<(&WindowCalibration, &SensorResiduals, &FitLoading)> = all_covered
         .iter()
@@ -372,7 +385,7 @@ fn sensor_estimate(
         return estimate;
     }
     // Read in place: the same sums in the same order as over a copy of the values.
-    let moments = known.unwrap_or_else(|| {
+    let moments = known.or_compute(|| {
         Moments::of(
             covered
                 .iter()
@@ -411,11 +424,7 @@ fn sensor_estimate(
     estimate
 }
 
-fn sensor_param(
-    all_covered: &[Covered<'_>],
-    p: Parameter,
-    known: Option<Option<Moments>>,
-) -> CalibratedParam {
+fn sensor_param(all_covered: &[Covered<'_>], p: Parameter, known: Given) -> CalibratedParam {
     let SensorEstimate { n, windows, sums } = sensor_estimate(all_covered, p, known);
     let mut row = CalibratedParam {
         is_reference: false,
@@ -481,7 +490,7 @@ pub fn window_interval(input: CalibrationInput<'_>, sensor: &str) -> Option<[Opt
         input.calibration.loadings.get(index)?,
     )];
     Some(Parameter::ALL.map(|p| {
-        let sums = sensor_estimate(&covered, p, None).sums?;
+        let sums = sensor_estimate(&covered, p, Given::No).sums?;
         let variance = sums.variance();
         if !(variance > 0.0) {
             return None;
@@ -491,11 +500,7 @@ pub fn window_interval(input: CalibrationInput<'_>, sensor: &str) -> Option<[Opt
     }))
 }
 
-fn reference_param(
-    windows: &[CalibrationInput<'_>],
-    p: Parameter,
-    known: Option<Option<Moments>>,
-) -> CalibratedParam {
+fn reference_param(windows: &[CalibrationInput<'_>], p: Parameter, known: Given) -> CalibratedParam {
     let n: usize = windows.iter().map(|w| w.calibration.reference_points).sum();
     // The reference is complete (SPEC §12), so its columns are its values; read in
     // place, as the studentised copy is the one the test needs.
@@ -523,7 +528,7 @@ fn reference_param(
         n,
         windows: windows.len(),
         bias: known
-            .unwrap_or_else(|| Moments::of(values.clone()))
+            .or_compute(|| Moments::of(values.clone()))
             .map(|m| m.mean)
             .or_else(|| values.clone().next()),
         precision_cal: (dof > 0).then(|| (rss / dof as f64).sqrt()),
