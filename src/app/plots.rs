@@ -9,12 +9,14 @@ use egui_plot::{
 };
 
 use super::decimate::Decimated;
+use super::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
 use super::palette;
 use super::settings::{AngleUnit, UiSettings};
 use crate::analysis::distributions::normal_cdf;
 use crate::analysis::geodesy::GeographicPlan;
 use crate::analysis::geometry::{cartesian_from_polar, wrap_to_tau};
 use crate::analysis::report::WindowBias;
+use crate::analysis::residuals::SensorResiduals;
 use crate::analysis::stats::{Histogram, ks_gap, ks_test, normalised_sorted, summarize};
 use crate::analysis::window_analysis::WindowAnalysis;
 use crate::analysis::{CorrectedTrial, ManualSpan, Parameter, Report};
@@ -629,21 +631,85 @@ impl ResidualPoints {
     }
 }
 
+/// Which report (by address) and view settings a residual build is for.
+type ResidualKey = (usize, (String, Option<String>, AngleUnit));
+
+/// The residual view's points, and their build for a new report or sensor while it
+/// runs: pooling, sorting and each window's interval take a tenth of a second at a
+/// million rows and seconds at ten million, which the UI thread must not wait for.
+pub struct ResidualCache {
+    shown: Option<ResidualPoints>,
+    building: Option<Job<ResidualKey, ResidualPoints>>,
+    /// Reports with at most this many residuals are built inline, within the frame.
+    inline_up_to: usize,
+}
+
+impl Default for ResidualCache {
+    fn default() -> Self {
+        ResidualCache {
+            shown: None,
+            building: None,
+            inline_up_to: INLINE_MEASUREMENTS,
+        }
+    }
+}
+
+impl ResidualCache {
+    /// The points for `report` and `key` once built; starts the build when it is not
+    /// under way, inline for a small report.
+    fn points(
+        &mut self,
+        ctx: &egui::Context,
+        report: &std::sync::Arc<Report>,
+        key: &(String, Option<String>, AngleUnit),
+    ) -> Option<&mut ResidualPoints> {
+        if self.shown.as_ref().is_some_and(|c| c.is_for(report, key)) {
+            return self.shown.as_mut();
+        }
+        let job_key: ResidualKey = (std::sync::Arc::as_ptr(report) as usize, key.clone());
+        if !self.building.as_ref().is_some_and(|job| job.is_for(&job_key)) {
+            let residuals: usize = report
+                .windows
+                .iter()
+                .flat_map(|w| &w.residuals)
+                .map(SensorResiduals::len)
+                .sum();
+            let job_report = std::sync::Arc::clone(report);
+            let view_key = job_key.1.clone();
+            self.building = Some(Job::start(
+                job_key,
+                residuals <= self.inline_up_to,
+                Some(ctx),
+                move || ResidualPoints::build(&job_report, view_key),
+            ));
+        }
+        if let Some((_, points)) = Job::take_ended(&mut self.building) {
+            // The old points go with their report, off the UI thread.
+            if let Some(old) = std::mem::replace(&mut self.shown, points) {
+                drop_off_thread(old);
+            }
+        }
+        self.shown.as_mut().filter(|c| c.is_for(report, key))
+    }
+}
+
 /// Residuals against time for one sensor, each parameter: the points, the pooled bias
 /// with its calibrated interval, and each window's own bias and interval over its span.
 pub fn residuals_ui(
     ui: &mut egui::Ui,
     report: &std::sync::Arc<Report>,
     settings: &mut UiSettings,
-    cache: &mut Option<ResidualPoints>,
+    cache: &mut ResidualCache,
 ) {
     let sensor = focus_sensor_ui(ui, report, settings);
     let unit = settings.angle_unit;
     let key = (sensor.clone(), settings.target_filter.clone(), unit);
-    if !cache.as_ref().is_some_and(|c| c.is_for(report, &key)) {
-        *cache = Some(ResidualPoints::build(report, key));
-    }
-    let Some(cached) = cache.as_mut() else {
+    let ctx = ui.ctx().clone();
+    let Some(cached) = cache.points(&ctx, report, &key) else {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label("gathering the residuals…");
+        });
         return;
     };
     let height = (ui.available_height() / 3.0 - 8.0).max(80.0);
@@ -1196,6 +1262,45 @@ pub fn plan_ui(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_large_reports_residuals_are_built_off_the_ui_thread_and_then_shown() {
+        use crate::analysis::simulate::{Scenario, simulate};
+        let corrected = crate::analysis::correct_trial(simulate(Scenario::ShipTrial, 1).load().unwrap());
+        let report = std::sync::Arc::new(
+            crate::analysis::analyze(&corrected, &crate::analysis::Settings::default()).unwrap(),
+        );
+        let ctx = egui::Context::default();
+        let key = ("eo".to_owned(), None, AngleUnit::Degrees);
+        // Every report counts as large here, so the build goes to a thread.
+        let mut cache = ResidualCache {
+            inline_up_to: 0,
+            ..ResidualCache::default()
+        };
+        assert!(cache.points(&ctx, &report, &key).is_none(), "not waited for");
+        let mut shown = None;
+        for _ in 0..2000 {
+            if let Some(points) = cache.points(&ctx, &report, &key) {
+                shown = Some(points.per_parameter.clone());
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        let inline = ResidualPoints::build(&report, key.clone());
+        assert_eq!(shown.expect("built within 10 s"), inline.per_parameter);
+        // Another sensor starts another build, and the eo points are not shown for it.
+        let other = ("srch".to_owned(), None, AngleUnit::Degrees);
+        assert!(cache.points(&ctx, &report, &other).is_none());
+        let mut shown_key = None;
+        for _ in 0..2000 {
+            if let Some(points) = cache.points(&ctx, &report, &other) {
+                shown_key = Some(points.key.clone());
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        assert_eq!(shown_key, Some(other));
+    }
 
     #[test]
     fn hovering_an_excluded_point_names_its_score_and_parameter() {
