@@ -80,6 +80,22 @@ fn main() {
         }
         // Warm the caches (decimated points, fonts) as the first frames on screen would.
         harness.run_steps(5);
+        // A view whose points are gathered on a thread shows a spinner until then:
+        // time its frames once they are drawn, and say how long that took.
+        let shown = Instant::now();
+        while harness.state().preparing_view() {
+            assert!(shown.elapsed() < Duration::from_mins(10), "view never ready");
+            harness.step();
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        harness.run_steps(2);
+        if shown.elapsed() > Duration::from_millis(50) {
+            eprintln!(
+                "{}: points ready {:.2} s after the report",
+                view.label(),
+                shown.elapsed().as_secs_f64()
+            );
+        }
         let points: usize = harness
             .state()
             .session

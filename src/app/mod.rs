@@ -90,6 +90,13 @@ pub struct Workbench {
 }
 
 impl Workbench {
+    /// True while the current view's points are still being gathered off the UI
+    /// thread (it shows a spinner meanwhile).
+    #[must_use]
+    pub fn preparing_view(&self) -> bool {
+        self.settings.view == View::Residuals && self.residual_points.is_building()
+    }
+
     /// The workbench on the built-in simulated ship trial.
     #[must_use]
     pub fn demo() -> Self {

@@ -655,6 +655,12 @@ impl Default for ResidualCache {
 }
 
 impl ResidualCache {
+    /// True while points for a new report or sensor are built on a thread.
+    #[must_use]
+    pub fn is_building(&self) -> bool {
+        self.building.as_ref().is_some_and(Job::is_running)
+    }
+
     /// The points for `report` and `key` once built; starts the build when it is not
     /// under way, inline for a small report.
     fn points(
@@ -674,6 +680,10 @@ impl ResidualCache {
                 .flat_map(|w| &w.residuals)
                 .map(SensorResiduals::len)
                 .sum();
+            // Not shown while the build runs: their memory goes back at once.
+            if let Some(old) = self.shown.take() {
+                drop_off_thread(old);
+            }
             let job_report = std::sync::Arc::clone(report);
             let view_key = job_key.1.clone();
             self.building = Some(Job::start(
@@ -684,10 +694,7 @@ impl ResidualCache {
             ));
         }
         if let Some((_, points)) = Job::take_ended(&mut self.building) {
-            // The old points go with their report, off the UI thread.
-            if let Some(old) = std::mem::replace(&mut self.shown, points) {
-                drop_off_thread(old);
-            }
+            self.shown = points;
         }
         self.shown.as_mut().filter(|c| c.is_for(report, key))
     }
