@@ -409,7 +409,13 @@ fn sensor_estimate(all_covered: &[Covered<'_>], p: Parameter, known: Given) -> S
         v_fit += c;
         dof_denominator += c * c / calibration.dof as f64;
         fit_noise += sigma2 * (loading.t_sum - nw * nw * loading.q / big_n);
-        let window_mean = residuals.values(p).iter().sum::<f64>() / nw;
+        // The measured values summed in place: the sum `values(p)` would give.
+        let window_mean = residuals
+            .column(p)
+            .iter()
+            .filter(|v| !v.is_nan())
+            .fold(-0.0, |sum, v| sum + v)
+            / nw;
         clustered += nw * nw * (window_mean - bias).powi(2) / (big_n * big_n);
     }
     estimate.sums = Some(EstimateSums {

@@ -204,6 +204,10 @@ pub struct CorrectedTrial {
     /// The trial's sensor names in byte-wise order, computed once: every window needs
     /// them, and a day's recording has thousands of series to gather them from.
     sensor_names: Vec<String>,
+    /// Per series (in the trial's order): whether any row lacks a coordinate and so
+    /// needs a window's prediction to be corrected (SPEC §12). Most series have none,
+    /// and every window would otherwise scan its rows for them.
+    incomplete: Vec<bool>,
 }
 
 impl CorrectedTrial {
@@ -223,11 +227,22 @@ impl CorrectedTrial {
     /// are sorted by (sensor, target).
     #[must_use]
     pub fn series_of(&self, sensor: &str, target: &str) -> Option<&Series> {
-        let series = &self.trial.series;
-        series
+        self.series_index(sensor, target).map(|i| &self.trial.series[i])
+    }
+
+    /// The index in [`Self::series`] of one sensor's series for one target.
+    #[must_use]
+    pub fn series_index(&self, sensor: &str, target: &str) -> Option<usize> {
+        self.trial
+            .series
             .binary_search_by(|s| (s.sensor.as_str(), s.target.as_str()).cmp(&(sensor, target)))
             .ok()
-            .map(|i| &series[i])
+    }
+
+    /// Whether series `index` has a row that lacks a coordinate (SPEC §12).
+    #[must_use]
+    pub fn has_incomplete_rows(&self, index: usize) -> bool {
+        self.incomplete.get(index).copied().unwrap_or(true)
     }
 
     /// Sensor names in byte-wise order.
@@ -270,11 +285,17 @@ pub fn correct_trial(mut trial: Trial) -> CorrectedTrial {
         .iter()
         .any(|s| s.samples.iter().any(|m| m.range_rate().is_some()));
     let sensor_names = trial.sensors().into_iter().map(str::to_owned).collect();
+    let incomplete = trial
+        .series
+        .iter()
+        .map(|s| s.samples.iter().any(|m| !m.is_complete()))
+        .collect();
     CorrectedTrial {
         trial,
         outside_attitude,
         has_range_rates,
         sensor_names,
+        incomplete,
     }
 }
 

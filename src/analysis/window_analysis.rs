@@ -105,14 +105,16 @@ pub fn analyze_window_keeping(
     let sensors = corrected.sensors();
     let mut residuals: Vec<SensorResiduals> = reference_first(reference, &sensors)
         .into_iter()
-        .filter_map(|sensor| corrected.series_of(sensor, &window.target))
-        .map(|series| {
-            residuals_in_window(
-                series,
-                window,
-                &fit,
-                Completion::for_sensor(corrected, &series.sensor),
-            )
+        .filter_map(|sensor| corrected.series_index(sensor, &window.target))
+        .map(|index| {
+            let series = &corrected.series()[index];
+            // A series with every coordinate needs no completion: its rows are used
+            // as corrected on load, without a scan for incomplete ones.
+            let completion = corrected
+                .has_incomplete_rows(index)
+                .then(|| Completion::for_sensor(corrected, &series.sensor))
+                .flatten();
+            residuals_in_window(series, window, &fit, completion)
         })
         .filter(|r| !r.is_empty())
         .collect();
