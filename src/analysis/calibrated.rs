@@ -121,26 +121,23 @@ impl WindowCalibration {
 /// Σ_k u_k^j for j < `terms` over the scaled `times`, the sums taken time after time;
 /// four times' powers are built side by side, as their chains are serial.
 fn power_sums(scale: TimeScale, times: &[f64], terms: usize) -> [f64; MAX_TERMS] {
-    const LANES: usize = 4;
-    let mut sums = [0.0; MAX_TERMS];
-    let mut chunks = times.chunks_exact(LANES);
-    for chunk in &mut chunks {
-        let u: [f64; LANES] = std::array::from_fn(|s| scale.u(chunk[s]));
-        let mut power = [1.0; LANES];
-        for sum in &mut sums[..terms] {
-            for s in 0..LANES {
+    fn add<const N: usize>(sums: &mut [f64], scale: TimeScale, times: &[f64]) {
+        let u: [f64; N] = std::array::from_fn(|s| scale.u(times[s]));
+        let mut power = [1.0; N];
+        for sum in sums {
+            for s in 0..N {
                 *sum += power[s];
                 power[s] *= u[s];
             }
         }
     }
-    for &t in chunks.remainder() {
-        let u = scale.u(t);
-        let mut power = 1.0;
-        for sum in &mut sums[..terms] {
-            *sum += power;
-            power *= u;
-        }
+    let mut sums = [0.0; MAX_TERMS];
+    let mut groups = times.chunks_exact(4);
+    for group in &mut groups {
+        add::<4>(&mut sums[..terms], scale, group);
+    }
+    for t in groups.remainder() {
+        add::<1>(&mut sums[..terms], scale, std::slice::from_ref(t));
     }
     sums
 }

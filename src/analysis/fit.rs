@@ -88,22 +88,13 @@ impl WindowFit {
     /// covered measurement need all three).
     #[must_use]
     pub fn values_at(&self, time_s: f64) -> [f64; 3] {
-        let u = self.range_m.scale.u(time_s);
-        let coefficients = self
-            .range_m
-            .coefficients
-            .iter()
-            .zip(&self.azimuth_rad.coefficients)
-            .zip(&self.elevation_rad.coefficients);
-        coefficients.rev().fold([0.0; 3], |[r, a, e], ((&cr, &ca), &ce)| {
-            [r * u + cr, a * u + ca, e * u + ce]
-        })
+        self.values_at_lanes([time_s])[0]
     }
 
-    /// [`Self::values_at`] at four times, the same bits: twelve Horner chains side by
-    /// side, as one time's three alone wait on each other's latency.
+    /// [`Self::values_at`] at `N` times: their Horner chains side by side, as one
+    /// time's three alone wait on each other's latency.
     #[must_use]
-    pub fn values_at4(&self, times_s: [f64; 4]) -> [[f64; 3]; 4] {
+    pub fn values_at_lanes<const N: usize>(&self, times_s: [f64; N]) -> [[f64; 3]; N] {
         let u = times_s.map(|t| self.range_m.scale.u(t));
         let coefficients = self
             .range_m
@@ -111,7 +102,7 @@ impl WindowFit {
             .iter()
             .zip(&self.azimuth_rad.coefficients)
             .zip(&self.elevation_rad.coefficients);
-        let mut values = [[0.0; 3]; 4];
+        let mut values = [[0.0; 3]; N];
         for ((&cr, &ca), &ce) in coefficients.rev() {
             for (v, u) in values.iter_mut().zip(u) {
                 *v = [v[0] * u + cr, v[1] * u + ca, v[2] * u + ce];
@@ -149,55 +140,21 @@ impl WindowSums {
         let terms = terms.min(MAX_TERMS);
         // AᵀA is a Hankel matrix, (AᵀA)_kl = Σ u^(k+l): 2·terms − 1 power sums per
         // point instead of a product per matrix entry.
-        let mut power_sums = [0.0; 2 * MAX_TERMS - 1];
-        let mut rhs = [[0.0; MAX_TERMS]; 3];
-        let mut azimuths = AzimuthUnwrapper::default();
-        let mut values_of = |point: &Sample| {
-            [
-                point.range_m,
-                azimuths.next(point.azimuth_rad),
-                point.elevation_rad,
-            ]
+        let mut sums = PowerSums {
+            scale,
+            terms,
+            power_sums: [0.0; 2 * MAX_TERMS - 1],
+            rhs: [[0.0; MAX_TERMS]; 3],
+            azimuths: AzimuthUnwrapper::default(),
         };
-        // Four points' power chains side by side (each chain is serial), their terms
-        // added point after point: the sums of one point at a time, to the bit.
-        let mut chunks = points.chunks_exact(4);
-        for chunk in &mut chunks {
-            let u: [f64; 4] = std::array::from_fn(|s| scale.u(chunk[s].time_s));
-            let values: [[f64; 3]; 4] = std::array::from_fn(|s| values_of(&chunk[s]));
-            let mut power = [1.0; 4];
-            for k in 0..terms {
-                for s in 0..4 {
-                    power_sums[k] += power[s];
-                    for (sums, value) in rhs.iter_mut().zip(values[s]) {
-                        sums[k] += power[s] * value;
-                    }
-                    power[s] *= u[s];
-                }
-            }
-            for sum in &mut power_sums[terms..2 * terms - 1] {
-                for s in 0..4 {
-                    *sum += power[s];
-                    power[s] *= u[s];
-                }
-            }
+        let mut groups = points.chunks_exact(4);
+        for group in &mut groups {
+            sums.add::<4>(group);
         }
-        for point in chunks.remainder() {
-            let u = scale.u(point.time_s);
-            let values = values_of(point);
-            let mut power = 1.0;
-            for k in 0..terms {
-                power_sums[k] += power;
-                for (sums, value) in rhs.iter_mut().zip(values) {
-                    sums[k] += power * value;
-                }
-                power *= u;
-            }
-            for sum in &mut power_sums[terms..2 * terms - 1] {
-                *sum += power;
-                power *= u;
-            }
+        for point in groups.remainder() {
+            sums.add::<1>(std::slice::from_ref(point));
         }
+        let PowerSums { power_sums, rhs, .. } = sums;
         let mut normal = [[0.0; MAX_TERMS]; MAX_TERMS];
         for (k, row) in normal.iter_mut().enumerate().take(terms) {
             for (l, entry) in row.iter_mut().enumerate().take(k + 1) {
@@ -226,6 +183,47 @@ impl WindowSums {
             azimuth_rad,
             elevation_rad,
         })
+    }
+}
+
+/// The running power sums Σu^k and right-hand sides Σu^k·y of a window's points.
+struct PowerSums {
+    scale: TimeScale,
+    terms: usize,
+    power_sums: [f64; 2 * MAX_TERMS - 1],
+    rhs: [[f64; MAX_TERMS]; 3],
+    azimuths: AzimuthUnwrapper,
+}
+
+impl PowerSums {
+    /// Adds `N` points: their power chains (each serial) side by side, each sum's
+    /// terms added point after point, so the sums are those of one point at a time.
+    fn add<const N: usize>(&mut self, group: &[Sample]) {
+        let u: [f64; N] = std::array::from_fn(|s| self.scale.u(group[s].time_s));
+        let values: [[f64; 3]; N] = std::array::from_fn(|s| {
+            let point = &group[s];
+            [
+                point.range_m,
+                self.azimuths.next(point.azimuth_rad),
+                point.elevation_rad,
+            ]
+        });
+        let mut power = [1.0; N];
+        for k in 0..self.terms {
+            for s in 0..N {
+                self.power_sums[k] += power[s];
+                for (sums, value) in self.rhs.iter_mut().zip(values[s]) {
+                    sums[k] += power[s] * value;
+                }
+                power[s] *= u[s];
+            }
+        }
+        for sum in &mut self.power_sums[self.terms..2 * self.terms - 1] {
+            for s in 0..N {
+                *sum += power[s];
+                power[s] *= u[s];
+            }
+        }
     }
 }
 
@@ -382,13 +380,7 @@ impl Whitener {
     /// rule, so φ is never built.
     #[must_use]
     pub fn norm2_at(&self, time_s: f64) -> f64 {
-        let u = self.scale.u(time_s);
-        let mut norm2 = 0.0;
-        for row in self.rows() {
-            let x = row.iter().rev().fold(0.0, |acc, &g| acc * u + g);
-            norm2 += x * x;
-        }
-        norm2
+        self.norm2_of_lanes([time_s])[0]
     }
 
     /// [`Self::norm2_at`] of each time, the same bits: four times at once, their
@@ -399,24 +391,24 @@ impl Whitener {
         let mut out = Vec::with_capacity(times.len());
         let mut chunks = times.chunks_exact(4);
         for chunk in &mut chunks {
-            out.extend_from_slice(&self.norm2_of_four(std::array::from_fn(|s| chunk[s])));
+            out.extend_from_slice(&self.norm2_of_lanes::<4>(std::array::from_fn(|s| chunk[s])));
         }
         out.extend(chunks.remainder().iter().map(|&t| self.norm2_at(t)));
         out
     }
 
-    /// [`Self::norm2_at`] of four times, their Horner chains side by side.
-    fn norm2_of_four(&self, times_s: [f64; 4]) -> [f64; 4] {
+    /// [`Self::norm2_at`] of `N` times, their Horner chains side by side.
+    fn norm2_of_lanes<const N: usize>(&self, times_s: [f64; N]) -> [f64; N] {
         let u = times_s.map(|t| self.scale.u(t));
-        let mut norm2 = [0.0; 4];
+        let mut norm2 = [0.0; N];
         for row in self.rows() {
-            let mut x = [0.0; 4];
+            let mut x = [0.0; N];
             for &g in row.iter().rev() {
-                for s in 0..4 {
+                for s in 0..N {
                     x[s] = x[s] * u[s] + g;
                 }
             }
-            for s in 0..4 {
+            for s in 0..N {
                 norm2[s] += x[s] * x[s];
             }
         }
@@ -429,7 +421,7 @@ impl Whitener {
         let mut sum = 0.0;
         let mut chunks = times.chunks_exact(4);
         for chunk in &mut chunks {
-            for norm2 in self.norm2_of_four(std::array::from_fn(|s| chunk[s])) {
+            for norm2 in self.norm2_of_lanes::<4>(std::array::from_fn(|s| chunk[s])) {
                 sum += norm2;
             }
         }
@@ -648,7 +640,7 @@ mod tests {
         // The three chains side by side give each polynomial's own value, bit for bit,
         // and so do four times at once.
         let times = [9.5, 10.0, 13.37, 22.0];
-        let four = refit.values_at4(times);
+        let four = refit.values_at_lanes(times);
         for (t, values) in times
             .into_iter()
             .chain([25.0])

@@ -193,11 +193,11 @@ pub fn residuals_of(sensor: &str, covered: &[Sample], fit: &WindowFit) -> Sensor
 }
 
 /// Calls `f` with each sample and the fit's values at its time, in order; four times
-/// are evaluated together ([`WindowFit::values_at4`]).
+/// are evaluated together ([`WindowFit::values_at_lanes`]).
 fn each_with_fitted(covered: &[Sample], fit: &WindowFit, mut f: impl FnMut(&Sample, [f64; 3])) {
     let mut chunks = covered.chunks_exact(4);
     for chunk in &mut chunks {
-        let fitted = fit.values_at4(std::array::from_fn(|k| chunk[k].time_s));
+        let fitted = fit.values_at_lanes::<4>(std::array::from_fn(|k| chunk[k].time_s));
         for (s, values) in chunk.iter().zip(fitted) {
             f(s, values);
         }
