@@ -140,7 +140,7 @@ impl WindowSums {
         let terms = terms.min(MAX_TERMS);
         // AᵀA is a Hankel matrix, (AᵀA)_kl = Σ u^(k+l): 2·terms − 1 power sums per
         // point instead of a product per matrix entry.
-        let mut sums = PowerSums {
+        let mut sums = PointSums {
             scale,
             terms,
             power_sums: [0.0; 2 * MAX_TERMS - 1],
@@ -154,7 +154,7 @@ impl WindowSums {
         for point in groups.remainder() {
             sums.add::<1>(std::slice::from_ref(point));
         }
-        let PowerSums { power_sums, rhs, .. } = sums;
+        let PointSums { power_sums, rhs, .. } = sums;
         let mut normal = [[0.0; MAX_TERMS]; MAX_TERMS];
         for (k, row) in normal.iter_mut().enumerate().take(terms) {
             for (l, entry) in row.iter_mut().enumerate().take(k + 1) {
@@ -187,7 +187,7 @@ impl WindowSums {
 }
 
 /// The running power sums Σu^k and right-hand sides Σu^k·y of a window's points.
-struct PowerSums {
+struct PointSums {
     scale: TimeScale,
     terms: usize,
     power_sums: [f64; 2 * MAX_TERMS - 1],
@@ -195,7 +195,7 @@ struct PowerSums {
     azimuths: AzimuthUnwrapper,
 }
 
-impl PowerSums {
+impl PointSums {
     /// Adds `N` points: their power chains (each serial) side by side, each sum's
     /// terms added point after point, so the sums are those of one point at a time.
     fn add<const N: usize>(&mut self, group: &[Sample]) {

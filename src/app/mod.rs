@@ -69,9 +69,9 @@ pub struct Workbench {
     dialogs: Box<dyn FileDialogs>,
     pending_dialog: Option<PendingDialog>,
     track_points: Option<plots::TrackPoints>,
-    residual_points: plots::ResidualCache,
-    histogram_data: Option<plots::HistogramData>,
-    ks_data: Option<plots::KsData>,
+    residual_points: plots::ViewCache<plots::ViewKey, plots::ResidualPoints>,
+    histogram_data: plots::ViewCache<plots::ViewKey, plots::HistogramData>,
+    ks_data: plots::ViewCache<(String, Option<String>), plots::KsData>,
     plan_points: Option<plots::PlanPoints>,
     /// Open while a file with an unknown header waits for a mapping.
     pub import: Option<import_view::ImportDialog>,
@@ -94,7 +94,12 @@ impl Workbench {
     /// thread (it shows a spinner meanwhile).
     #[must_use]
     pub fn preparing_view(&self) -> bool {
-        self.settings.view == View::Residuals && self.residual_points.is_building()
+        match self.settings.view {
+            View::Residuals => self.residual_points.is_building(),
+            View::Histograms => self.histogram_data.is_building(),
+            View::KsTest => self.ks_data.is_building(),
+            _ => false,
+        }
     }
 
     /// The workbench on the built-in simulated ship trial.
@@ -115,9 +120,9 @@ impl Workbench {
             dialogs,
             pending_dialog: None,
             track_points: None,
-            residual_points: plots::ResidualCache::default(),
-            histogram_data: None,
-            ks_data: None,
+            residual_points: plots::ViewCache::default(),
+            histogram_data: plots::ViewCache::default(),
+            ks_data: plots::ViewCache::default(),
             plan_points: None,
             import: None,
             opening: None,

@@ -559,8 +559,6 @@ pub fn focus_sensor_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSett
 /// once per report, sensor, target filter and unit: pooling and sorting a million
 /// residuals takes longer than a frame.
 pub struct ResidualPoints {
-    report: std::sync::Weak<Report>,
-    key: (String, Option<String>, AngleUnit),
     per_parameter: [Vec<[f64; 2]>; 3],
     /// The sensor's excluded measurements per parameter, with why each was excluded.
     excluded: [std::sync::Arc<ExcludedPoints>; 3],
@@ -571,7 +569,7 @@ pub struct ResidualPoints {
 }
 
 impl ResidualPoints {
-    fn build(report: &std::sync::Arc<Report>, key: (String, Option<String>, AngleUnit)) -> Self {
+    fn build(report: &std::sync::Arc<Report>, key: &ViewKey) -> Self {
         let residuals = report.pooled_residuals(&key.0, key.1.as_deref());
         let per_parameter = Parameter::ALL.map(|p| {
             let scale = key.2.show(p, 1.0);
@@ -617,36 +615,34 @@ impl ResidualPoints {
             .reduce(|(lo, hi), (a, b)| (lo.min(a), hi.max(b)));
         ResidualPoints {
             time_extent,
-            report: std::sync::Arc::downgrade(report),
             excluded,
             window_biases: report.window_biases(&key.0, key.1.as_deref()),
-            key,
             per_parameter,
             decimated: Default::default(),
         }
     }
-
-    fn is_for(&self, report: &std::sync::Arc<Report>, key: &(String, Option<String>, AngleUnit)) -> bool {
-        std::ptr::eq(self.report.as_ptr(), std::sync::Arc::as_ptr(report)) && &self.key == key
-    }
 }
 
-/// Which report (by address) and view settings a residual build is for.
-type ResidualKey = (usize, (String, Option<String>, AngleUnit));
+/// The settings a sensor's residual, histogram views are built for: sensor, target
+/// filter, angle unit.
+pub type ViewKey = (String, Option<String>, AngleUnit);
 
-/// The residual view's points, and their build for a new report or sensor while it
-/// runs: pooling, sorting and each window's interval take a tenth of a second at a
-/// million rows and seconds at ten million, which the UI thread must not wait for.
-pub struct ResidualCache {
-    shown: Option<ResidualPoints>,
-    building: Option<Job<ResidualKey, ResidualPoints>>,
+/// What a report view shows, built once per report and view settings, and its
+/// build for a new report or setting while it runs: pooling, sorting and each
+/// window's interval take a tenth of a second at a million rows and seconds at ten
+/// million, which the UI thread must not wait for.
+pub struct ViewCache<K, T> {
+    /// The report the data is for (held weakly: its address is not reused while this
+    /// lives), the view settings, the data.
+    shown: Option<(std::sync::Weak<Report>, K, T)>,
+    building: Option<Job<(usize, K), T>>,
     /// Reports with at most this many residuals are built inline, within the frame.
     inline_up_to: usize,
 }
 
-impl Default for ResidualCache {
+impl<K, T> Default for ViewCache<K, T> {
     fn default() -> Self {
-        ResidualCache {
+        ViewCache {
             shown: None,
             building: None,
             inline_up_to: INLINE_MEASUREMENTS,
@@ -654,50 +650,64 @@ impl Default for ResidualCache {
     }
 }
 
-impl ResidualCache {
-    /// True while points for a new report or sensor are built on a thread.
+impl<K: PartialEq + Clone + Send + 'static, T: Send + 'static> ViewCache<K, T> {
+    /// True while data for a new report or setting is built on a thread.
     #[must_use]
     pub fn is_building(&self) -> bool {
         self.building.as_ref().is_some_and(Job::is_running)
     }
 
-    /// The points for `report` and `key` once built; starts the build when it is not
-    /// under way, inline for a small report.
-    fn points(
+    /// The data for `report` and `key` once built by `build`; starts the build when it
+    /// is not under way, inline for a small report.
+    fn get(
         &mut self,
         ctx: &egui::Context,
         report: &std::sync::Arc<Report>,
-        key: &(String, Option<String>, AngleUnit),
-    ) -> Option<&mut ResidualPoints> {
-        if self.shown.as_ref().is_some_and(|c| c.is_for(report, key)) {
-            return self.shown.as_mut();
-        }
-        let job_key: ResidualKey = (std::sync::Arc::as_ptr(report) as usize, key.clone());
-        if !self.building.as_ref().is_some_and(|job| job.is_for(&job_key)) {
-            let residuals: usize = report
-                .windows
-                .iter()
-                .flat_map(|w| &w.residuals)
-                .map(SensorResiduals::len)
-                .sum();
-            // Not shown while the build runs: their memory goes back at once.
-            if let Some(old) = self.shown.take() {
-                drop_off_thread(old);
+        key: &K,
+        build: fn(&std::sync::Arc<Report>, &K) -> T,
+    ) -> Option<&mut T> {
+        let is_current = |shown: &(std::sync::Weak<Report>, K, T)| {
+            std::ptr::eq(shown.0.as_ptr(), std::sync::Arc::as_ptr(report)) && shown.1 == *key
+        };
+        if !self.shown.as_ref().is_some_and(is_current) {
+            let job_key = (std::sync::Arc::as_ptr(report) as usize, key.clone());
+            if !self.building.as_ref().is_some_and(|job| job.is_for(&job_key)) {
+                let residuals: usize = report
+                    .windows
+                    .iter()
+                    .flat_map(|w| &w.residuals)
+                    .map(SensorResiduals::len)
+                    .sum();
+                // Not shown while the build runs: its memory goes back at once.
+                if let Some(old) = self.shown.take() {
+                    drop_off_thread(old);
+                }
+                let job_report = std::sync::Arc::clone(report);
+                let view_key = key.clone();
+                self.building = Some(Job::start(
+                    job_key,
+                    residuals <= self.inline_up_to,
+                    Some(ctx),
+                    move || build(&job_report, &view_key),
+                ));
             }
-            let job_report = std::sync::Arc::clone(report);
-            let view_key = job_key.1.clone();
-            self.building = Some(Job::start(
-                job_key,
-                residuals <= self.inline_up_to,
-                Some(ctx),
-                move || ResidualPoints::build(&job_report, view_key),
-            ));
+            if let Some(((_, built_key), Some(data))) = Job::take_ended(&mut self.building) {
+                self.shown = Some((std::sync::Arc::downgrade(report), built_key, data));
+            }
         }
-        if let Some((_, points)) = Job::take_ended(&mut self.building) {
-            self.shown = points;
-        }
-        self.shown.as_mut().filter(|c| c.is_for(report, key))
+        self.shown
+            .as_mut()
+            .filter(|shown| is_current(shown))
+            .map(|(_, _, data)| data)
     }
+}
+
+/// A spinner in place of a view whose data is being gathered.
+fn gathering_ui(ui: &mut egui::Ui, what: &str) {
+    ui.horizontal(|ui| {
+        ui.spinner();
+        ui.label(format!("gathering the {what}…"));
+    });
 }
 
 /// Residuals against time for one sensor, each parameter: the points, the pooled bias
@@ -706,17 +716,14 @@ pub fn residuals_ui(
     ui: &mut egui::Ui,
     report: &std::sync::Arc<Report>,
     settings: &mut UiSettings,
-    cache: &mut ResidualCache,
+    cache: &mut ViewCache<ViewKey, ResidualPoints>,
 ) {
     let sensor = focus_sensor_ui(ui, report, settings);
     let unit = settings.angle_unit;
     let key = (sensor.clone(), settings.target_filter.clone(), unit);
     let ctx = ui.ctx().clone();
-    let Some(cached) = cache.points(&ctx, report, &key) else {
-        ui.horizontal(|ui| {
-            ui.spinner();
-            ui.label("gathering the residuals…");
-        });
+    let Some(cached) = cache.get(&ctx, report, &key, ResidualPoints::build) else {
+        gathering_ui(ui, "residuals");
         return;
     };
     let height = (ui.available_height() / 3.0 - 8.0).max(80.0);
@@ -852,14 +859,12 @@ struct HistogramPlot {
 /// What the histogram view shows per parameter, built once per report, sensor, target
 /// filter and unit: pooling a million residuals takes longer than a frame.
 pub struct HistogramData {
-    report: std::sync::Weak<Report>,
-    key: (String, Option<String>, AngleUnit),
     /// Per parameter: the plot, or the line shown instead of it.
     per_parameter: [Result<HistogramPlot, Option<String>>; 3],
 }
 
 impl HistogramData {
-    fn build(report: &std::sync::Arc<Report>, key: (String, Option<String>, AngleUnit)) -> Self {
+    fn build(report: &std::sync::Arc<Report>, key: &ViewKey) -> Self {
         let residuals = report.pooled_residuals(&key.0, key.1.as_deref());
         let per_parameter = Parameter::ALL.map(|p| {
             if !residuals.is_empty() && residuals.count(p) == 0 {
@@ -882,15 +887,7 @@ impl HistogramData {
                 _ => Err(Some(format!("{}: fewer than 2 residuals", p.name()))),
             }
         });
-        HistogramData {
-            report: std::sync::Arc::downgrade(report),
-            key,
-            per_parameter,
-        }
-    }
-
-    fn is_for(&self, report: &std::sync::Arc<Report>, key: &(String, Option<String>, AngleUnit)) -> bool {
-        std::ptr::eq(self.report.as_ptr(), std::sync::Arc::as_ptr(report)) && &self.key == key
+        HistogramData { per_parameter }
     }
 }
 
@@ -898,15 +895,14 @@ pub fn histograms_ui(
     ui: &mut egui::Ui,
     report: &std::sync::Arc<Report>,
     settings: &mut UiSettings,
-    cache: &mut Option<HistogramData>,
+    cache: &mut ViewCache<ViewKey, HistogramData>,
 ) {
     let sensor = focus_sensor_ui(ui, report, settings);
     let unit = settings.angle_unit;
     let key = (sensor.clone(), settings.target_filter.clone(), unit);
-    if !cache.as_ref().is_some_and(|c| c.is_for(report, &key)) {
-        *cache = Some(HistogramData::build(report, key));
-    }
-    let Some(cached) = cache.as_ref() else {
+    let ctx = ui.ctx().clone();
+    let Some(cached) = cache.get(&ctx, report, &key, HistogramData::build) else {
+        gathering_ui(ui, "residuals");
         return;
     };
     let width = (ui.available_width() / 3.0 - 8.0).max(120.0);
@@ -1000,8 +996,6 @@ struct KsPlot {
 /// What the K-S view shows per parameter, built once per report, sensor and target
 /// filter: normalising and sorting a million residuals takes longer than a frame.
 pub struct KsData {
-    report: std::sync::Weak<Report>,
-    key: (String, Option<String>),
     per_parameter: [Result<KsPlot, String>; 3],
 }
 
@@ -1009,7 +1003,7 @@ pub struct KsData {
 const KS_STEPS: usize = 4000;
 
 impl KsData {
-    fn build(report: &std::sync::Arc<Report>, key: (String, Option<String>)) -> Self {
+    fn build(report: &std::sync::Arc<Report>, key: &(String, Option<String>)) -> Self {
         let residuals = report.pooled_residuals(&key.0, key.1.as_deref());
         let per_parameter = Parameter::ALL.map(|p| {
             if !residuals.is_empty() && residuals.count(p) == 0 {
@@ -1032,15 +1026,7 @@ impl KsData {
             }
             Ok(KsPlot { test, gap, steps })
         });
-        KsData {
-            report: std::sync::Arc::downgrade(report),
-            key,
-            per_parameter,
-        }
-    }
-
-    fn is_for(&self, report: &std::sync::Arc<Report>, key: &(String, Option<String>)) -> bool {
-        std::ptr::eq(self.report.as_ptr(), std::sync::Arc::as_ptr(report)) && &self.key == key
+        KsData { per_parameter }
     }
 }
 
@@ -1049,14 +1035,13 @@ pub fn ks_ui(
     ui: &mut egui::Ui,
     report: &std::sync::Arc<Report>,
     settings: &mut UiSettings,
-    cache: &mut Option<KsData>,
+    cache: &mut ViewCache<(String, Option<String>), KsData>,
 ) {
     let sensor = focus_sensor_ui(ui, report, settings);
     let key = (sensor, settings.target_filter.clone());
-    if !cache.as_ref().is_some_and(|c| c.is_for(report, &key)) {
-        *cache = Some(KsData::build(report, key));
-    }
-    let Some(cached) = cache.as_ref() else {
+    let ctx = ui.ctx().clone();
+    let Some(cached) = cache.get(&ctx, report, &key, KsData::build) else {
+        gathering_ui(ui, "normalised residuals");
         return;
     };
     let width = (ui.available_width() / 3.0 - 8.0).max(120.0);
@@ -1271,42 +1256,41 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_large_reports_residuals_are_built_off_the_ui_thread_and_then_shown() {
+    fn a_large_reports_view_data_is_built_off_the_ui_thread_and_then_shown() {
         use crate::analysis::simulate::{Scenario, simulate};
         let corrected = crate::analysis::correct_trial(simulate(Scenario::ShipTrial, 1).load().unwrap());
         let report = std::sync::Arc::new(
             crate::analysis::analyze(&corrected, &crate::analysis::Settings::default()).unwrap(),
         );
         let ctx = egui::Context::default();
-        let key = ("eo".to_owned(), None, AngleUnit::Degrees);
+        let key: ViewKey = ("eo".to_owned(), None, AngleUnit::Degrees);
         // Every report counts as large here, so the build goes to a thread.
-        let mut cache = ResidualCache {
+        let mut cache: ViewCache<ViewKey, ResidualPoints> = ViewCache {
             inline_up_to: 0,
-            ..ResidualCache::default()
+            ..ViewCache::default()
         };
-        assert!(cache.points(&ctx, &report, &key).is_none(), "not waited for");
-        let mut shown = None;
-        for _ in 0..2000 {
-            if let Some(points) = cache.points(&ctx, &report, &key) {
-                shown = Some(points.per_parameter.clone());
-                break;
+        let wait_for = |cache: &mut ViewCache<ViewKey, ResidualPoints>, key: &ViewKey| {
+            assert!(
+                cache.get(&ctx, &report, key, ResidualPoints::build).is_none(),
+                "not waited for"
+            );
+            assert!(cache.is_building());
+            for _ in 0..2000 {
+                if let Some(points) = cache.get(&ctx, &report, key, ResidualPoints::build) {
+                    return points.per_parameter.clone();
+                }
+                std::thread::sleep(std::time::Duration::from_millis(5));
             }
-            std::thread::sleep(std::time::Duration::from_millis(5));
-        }
-        let inline = ResidualPoints::build(&report, key.clone());
-        assert_eq!(shown.expect("built within 10 s"), inline.per_parameter);
-        // Another sensor starts another build, and the eo points are not shown for it.
-        let other = ("srch".to_owned(), None, AngleUnit::Degrees);
-        assert!(cache.points(&ctx, &report, &other).is_none());
-        let mut shown_key = None;
-        for _ in 0..2000 {
-            if let Some(points) = cache.points(&ctx, &report, &other) {
-                shown_key = Some(points.key.clone());
-                break;
-            }
-            std::thread::sleep(std::time::Duration::from_millis(5));
-        }
-        assert_eq!(shown_key, Some(other));
+            panic!("not built within 10 s");
+        };
+        let shown = wait_for(&mut cache, &key);
+        assert!(!cache.is_building());
+        assert_eq!(shown, ResidualPoints::build(&report, &key).per_parameter);
+        // Another sensor starts another build, and eo's points are not shown for it.
+        let other: ViewKey = ("srch".to_owned(), None, AngleUnit::Degrees);
+        let other_shown = wait_for(&mut cache, &other);
+        assert_eq!(other_shown, ResidualPoints::build(&report, &other).per_parameter);
+        assert_ne!(other_shown, shown);
     }
 
     #[test]
