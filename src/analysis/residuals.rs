@@ -181,29 +181,38 @@ pub fn residuals_of(sensor: &str, covered: &[Sample], fit: &WindowFit) -> Sensor
         elevation_deg: Vec::with_capacity(covered.len()),
         range_rate_mps: Vec::new(),
     };
-    let mut push = |s: &Sample, [range, azimuth, elevation]: [f64; 3]| {
+    each_residual(covered, fit, |s, [range, azimuth, elevation]| {
         out.time_s.push(s.time_s);
-        out.range_m.push(s.range_m - range);
-        out.azimuth_deg
-            .push(wrap_to_pi(s.azimuth_rad - azimuth).to_degrees());
-        out.elevation_deg.push((s.elevation_rad - elevation).to_degrees());
-    };
-    each_with_fitted(covered, fit, &mut push);
+        out.range_m.push(range);
+        out.azimuth_deg.push(azimuth);
+        out.elevation_deg.push(elevation);
+    });
     out
 }
 
-/// Calls `f` with each sample and the fit's values at its time, in order; four times
-/// are evaluated together ([`WindowFit::values_at_lanes`]).
-fn each_with_fitted(covered: &[Sample], fit: &WindowFit, mut f: impl FnMut(&Sample, [f64; 3])) {
+/// Calls `f` with each sample and its residuals ξ = measured − fitted (m, deg, deg;
+/// the azimuth's wrapped to (−180°, 180°]), in order; the fit is evaluated at four
+/// times together ([`WindowFit::values_at_lanes`]).
+fn each_residual(covered: &[Sample], fit: &WindowFit, mut f: impl FnMut(&Sample, [f64; 3])) {
+    let mut residual = |s: &Sample, [range, azimuth, elevation]: [f64; 3]| {
+        f(
+            s,
+            [
+                s.range_m - range,
+                wrap_to_pi(s.azimuth_rad - azimuth).to_degrees(),
+                (s.elevation_rad - elevation).to_degrees(),
+            ],
+        );
+    };
     let mut chunks = covered.chunks_exact(4);
     for chunk in &mut chunks {
         let fitted = fit.values_at_lanes::<4>(std::array::from_fn(|k| chunk[k].time_s));
         for (s, values) in chunk.iter().zip(fitted) {
-            f(s, values);
+            residual(s, values);
         }
     }
     for s in chunks.remainder() {
-        f(s, fit.values_at(s.time_s));
+        residual(s, fit.values_at(s.time_s));
     }
 }
 
@@ -213,12 +222,7 @@ fn each_with_fitted(covered: &[Sample], fit: &WindowFit, mut f: impl FnMut(&Samp
 pub fn squared_residual_sums(covered: &[Sample], fit: &WindowFit) -> [f64; 3] {
     // From −0.0, as `Iterator::sum` starts, so the bits are those of summing the columns.
     let mut sums = [-0.0; 3];
-    each_with_fitted(covered, fit, |s, [range, azimuth, elevation]| {
-        let values = [
-            s.range_m - range,
-            wrap_to_pi(s.azimuth_rad - azimuth).to_degrees(),
-            (s.elevation_rad - elevation).to_degrees(),
-        ];
+    each_residual(covered, fit, |_, values| {
         for (sum, v) in sums.iter_mut().zip(values) {
             if !v.is_nan() {
                 *sum += v * v;
