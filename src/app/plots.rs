@@ -623,7 +623,7 @@ impl ResidualPoints {
     }
 }
 
-/// The settings a sensor's residual, histogram views are built for: sensor, target
+/// The settings the residual and histogram views are built for: sensor, target
 /// filter, angle unit.
 pub type ViewKey = (String, Option<String>, AngleUnit);
 
