@@ -62,6 +62,53 @@ fn in_parts(text: &str) -> Result<Trial, LoadError> {
     loader.finish()
 }
 
+/// `text` written to a file and loaded from its path, `block` bytes read at a time.
+/// Errors come back as text, the file named "big.csv" as the streamed reader names it.
+fn in_blocks(text: &str, block: usize) -> Result<Trial, String> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("big.csv");
+    std::fs::write(&path, text).unwrap();
+    let mut loader = TrialLoader::default();
+    loader.reading_blocks_of(block);
+    let renamed = |e: LoadError| e.to_string().replace(&path.display().to_string(), "big.csv");
+    loader.add_path(&path).map_err(renamed)?;
+    loader.finish().map_err(renamed)
+}
+
+#[test]
+fn a_large_file_read_in_blocks_gives_the_streamed_trial_and_errors() {
+    let text = big_tracks();
+    let streamed_trial = streamed(&text).unwrap();
+    let mut blocked = in_blocks(&text, 1 << 20).unwrap();
+    // The files are named by their paths.
+    blocked.files = streamed_trial.files.clone();
+    assert!(blocked == streamed_trial, "the trials differ");
+    let lines: Vec<&str> = text.split_inclusive('\n').collect();
+    let mut spoiled = String::new();
+    for (i, line) in lines.iter().enumerate() {
+        spoiled.push_str(if i == 70_000 { "fcr,T2,oops,1,2,3,\n" } else { line });
+    }
+    let error = in_blocks(&spoiled, 1 << 20).map(|_| ()).unwrap_err();
+    assert_eq!(error, error_of(streamed(&spoiled)));
+    assert!(error.starts_with("big.csv:70001:"), "{error}");
+    // Blocks shorter than some lines, and a last line without a line end.
+    let small: String = lines[..300].concat().trim_end().to_owned();
+    let mut blocked = in_blocks(&small, 100).unwrap();
+    let streamed_small = streamed(&small).unwrap();
+    blocked.files = streamed_small.files.clone();
+    assert!(blocked == streamed_small, "the small trials differ");
+    let is_row = |l: &&&str| {
+        ["fcr,", "eo,", "srch,"]
+            .iter()
+            .any(|sensor| l.starts_with(sensor))
+    };
+    let rows = lines[..300].iter().filter(is_row).count();
+    assert_eq!(
+        blocked.series.iter().map(|s| s.samples.len()).sum::<usize>(),
+        rows
+    );
+}
+
 #[test]
 fn a_large_file_parsed_in_parts_gives_the_streamed_trial() {
     let text = big_tracks();

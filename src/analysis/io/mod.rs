@@ -34,7 +34,7 @@ use header::{
 };
 use profile::ImportProfile;
 use rename::Renames;
-use rows::{Origin, Place, Rows};
+use rows::{Origin, Place, Rows, Run};
 
 pub use csv_rows::parse_plain_decimal;
 pub use header::ACCEPTED_COLUMNS;
@@ -87,9 +87,11 @@ pub struct TrialLoader {
     /// Sensor and target names changed on load.
     renames: Option<Renames>,
     /// The rows of the (sensor, target) being read, until another's row comes.
-    current_run: Option<(SeriesKey, Vec<(Sample, Origin)>)>,
+    current_run: Option<(SeriesKey, Run)>,
     /// Set by another thread to stop the load.
     cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// Bytes of a large file read at a time; 0 for [`BLOCK_BYTES`].
+    block_bytes: usize,
 }
 
 /// Rows read between two looks at the cancel flag.
@@ -150,6 +152,34 @@ pub fn load_paths_with<P: AsRef<Path>>(paths: &[P], options: LoadOptions) -> Res
 
 /// Files at least this large are parsed in parallel parts (they are in memory anyway).
 const PARALLEL_MIN_BYTES: usize = 4 << 20;
+
+/// Larger files are read and parsed this much at a time, so a file's bytes are never
+/// all held at once (a large trial's reference file is hundreds of megabytes).
+const BLOCK_BYTES: usize = 32 << 20;
+
+/// Appends up to `block` more bytes of `file` to `buffer` (none at its end).
+fn read_block(file: &mut std::fs::File, buffer: &mut Vec<u8>, block: usize) -> std::io::Result<()> {
+    use std::io::Read;
+    file.take(block as u64).read_to_end(buffer).map(|_| ())
+}
+
+/// What every part of one file's data lines is parsed with.
+struct PartsOf<'a> {
+    name: &'a str,
+    stem: &'a str,
+    kind: FileKind,
+    header: &'a [String],
+    delimiter: u8,
+    file_index: usize,
+}
+
+/// Counts of data lines parsed in parts.
+struct Parsed {
+    data_rows: usize,
+    empty_rows: usize,
+    /// Lines the data spanned (its line ends).
+    lines: u64,
+}
 
 /// The header row of a file: lower-cased names, its line and the file kind.
 fn read_header<R: std::io::BufRead>(
@@ -291,7 +321,7 @@ impl TrialLoader {
             self.series
                 .entry((row.sensor, row.target))
                 .or_default()
-                .push((sample, origin));
+                .push(sample, origin);
         }
         self.asterix_counts.push(counts);
         self.file_times.push(FileTimes {
@@ -385,12 +415,115 @@ impl TrialLoader {
         if path.is_dir() {
             return Err(LoadError::file(&name, "is a directory, not a CSV file"));
         }
-        let bytes =
-            std::fs::read(path).map_err(|e| LoadError::file(&name, format!("cannot read file: {e}")))?;
+        let cannot_read = |e: std::io::Error| LoadError::file(&name, format!("cannot read file: {e}"));
         let stem = path
             .file_stem()
             .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
+        let mut file = std::fs::File::open(path).map_err(cannot_read)?;
+        let mut bytes = Vec::new();
+        read_block(&mut file, &mut bytes, self.block_bytes()).map_err(cannot_read)?;
+        let whole = bytes.len() < self.block_bytes();
+        if !whole && rayon::current_num_threads() >= 2 && Self::plain_csv_start(&name, &bytes) {
+            return self.add_file_in_blocks(&name, &stem, bytes, &mut file);
+        }
+        if !whole {
+            std::io::Read::read_to_end(&mut file, &mut bytes).map_err(cannot_read)?;
+        }
         self.add_bytes(&name, &stem, &bytes)
+    }
+
+    /// Whether a file starting with `first` is a text tracks or attitude file that can
+    /// be parsed a block at a time: not ASTERIX, not NMEA, not UTF-16, with line feeds
+    /// (a file of carriage returns alone is converted as a whole).
+    fn plain_csv_start(name: &str, first: &[u8]) -> bool {
+        asterix::recognise_named(name, first).is_none()
+            && !asterix::named_like_asterix(name)
+            && !first.starts_with(&[0xFF, 0xFE])
+            && !first.starts_with(&[0xFE, 0xFF])
+            && first.contains(&b'\n')
+            && !nmea::looks_like_nmea(first)
+    }
+
+    /// A file too large to hold at once, read and parsed a block at a time:
+    /// each block's complete lines in parallel parts, the rows exactly those of
+    /// [`TrialLoader::add_reader`] (the errors too, the first in file order).
+    fn add_file_in_blocks(
+        &mut self,
+        name: &str,
+        stem: &str,
+        mut buffer: Vec<u8>,
+        file: &mut std::fs::File,
+    ) -> Result<(), LoadError> {
+        let file_index = self.files.len();
+        let mut rows = CsvRows::new(name, &buffer[..]).preferring(self.preferred_delimiter());
+        let (header, header_line, kind) = read_header(name, &mut rows, &self.profiles)?;
+        let delimiter = rows.delimiter();
+        let mut empty_rows = rows.empty_rows();
+        if matches!(kind, FileKind::Sensors(_)) {
+            std::io::Read::read_to_end(file, &mut buffer)
+                .map_err(|e| LoadError::file(name, format!("cannot read file: {e}")))?;
+            return self.add_reader(name, stem, &buffer[..]);
+        }
+        let context = PartsOf {
+            name,
+            stem,
+            kind,
+            header: &header,
+            delimiter,
+            file_index,
+        };
+        let data_start = line_start(&buffer, header_line + 1);
+        self.count_progress(data_start);
+        buffer.drain(..data_start);
+        let (mut line, mut data_rows, mut at_end) = (header_line + 1, 0, false);
+        loop {
+            // Whole lines only, but for the file's last line.
+            let complete = if at_end {
+                buffer.len()
+            } else {
+                buffer
+                    .iter()
+                    .rposition(|&b| b == b'\n')
+                    .map_or(0, |last| last + 1)
+            };
+            if complete > 0 {
+                let parsed = self.parse_in_parts(&context, &buffer[..complete], line)?;
+                data_rows += parsed.data_rows;
+                empty_rows += parsed.empty_rows;
+                line += parsed.lines;
+                buffer.drain(..complete);
+            }
+            if at_end {
+                break;
+            }
+            let before = buffer.len();
+            read_block(file, &mut buffer, self.block_bytes())
+                .map_err(|e| LoadError::file(name, format!("cannot read file: {e}")))?;
+            at_end = buffer.len() == before;
+        }
+        self.note_file(name, kind, &header, empty_rows);
+        self.current_kind = Some(kind);
+        self.finish_file(name, header_line, data_rows)
+    }
+
+    /// Reads files larger than `bytes` a block of that size at a time (the default is
+    /// 32 MiB): less memory for smaller blocks, and tests see block ends fall anywhere.
+    pub fn reading_blocks_of(&mut self, bytes: usize) {
+        self.block_bytes = bytes.max(1);
+    }
+
+    fn block_bytes(&self) -> usize {
+        if self.block_bytes == 0 {
+            BLOCK_BYTES
+        } else {
+            self.block_bytes
+        }
+    }
+
+    fn count_progress(&self, bytes: usize) {
+        if let Some(counter) = &self.progress {
+            counter.fetch_add(bytes as u64, std::sync::atomic::Ordering::Relaxed);
+        }
     }
 
     /// Reads one file's contents. `name` is shown in errors; `stem` names the sensor
@@ -482,7 +615,6 @@ impl TrialLoader {
     /// parsed in parallel, then merged in file order, so rows, origins and the first
     /// error are exactly those of [`TrialLoader::add_reader`].
     fn add_bytes_in_parts(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
-        use rayon::prelude::*;
         let file_index = self.files.len();
         let mut rows = CsvRows::new(name, bytes).preferring(self.preferred_delimiter());
         let (header, header_line, kind) = read_header(name, &mut rows, &self.profiles)?;
@@ -490,11 +622,34 @@ impl TrialLoader {
         if matches!(kind, FileKind::Sensors(_)) {
             return self.add_reader(name, stem, bytes);
         }
-        let delimiter = rows.delimiter();
+        let context = PartsOf {
+            name,
+            stem,
+            kind,
+            header: &header,
+            delimiter: rows.delimiter(),
+            file_index,
+        };
         let data_start = line_start(bytes, header_line + 1);
-        let parts = split_at_line_ends(&bytes[data_start..], rayon::current_num_threads() * 4);
+        self.count_progress(data_start);
+        let parsed = self.parse_in_parts(&context, &bytes[data_start..], header_line + 1)?;
+        self.note_file(name, kind, &header, rows.empty_rows() + parsed.empty_rows);
+        self.current_kind = Some(kind);
+        self.finish_file(name, header_line, parsed.data_rows)
+    }
+
+    /// Data lines starting at line `first_line` of a file, cut into parts at line
+    /// ends, parsed in parallel and merged in file order.
+    fn parse_in_parts(
+        &mut self,
+        of: &PartsOf<'_>,
+        data: &[u8],
+        first_line: u64,
+    ) -> Result<Parsed, LoadError> {
+        use rayon::prelude::*;
+        let parts = split_at_line_ends(data, rayon::current_num_threads() * 4);
         let mut first_lines = Vec::with_capacity(parts.len());
-        let mut line = header_line + 1;
+        let mut line = first_line;
         for part in &parts {
             first_lines.push(line);
             // One pass over the bytes, a fraction of parsing them: no crate needed for it.
@@ -502,13 +657,6 @@ impl TrialLoader {
             let newlines = part.iter().filter(|&&b| b == b'\n').count();
             line += newlines as u64;
         }
-        let progress = self.progress.clone();
-        let count = |n: usize| {
-            if let Some(counter) = &progress {
-                counter.fetch_add(n as u64, std::sync::atomic::Ordering::Relaxed);
-            }
-        };
-        count(data_start);
         let loaded: Vec<Result<(TrialLoader, usize, usize), LoadError>> = parts
             .par_iter()
             .zip(&first_lines)
@@ -517,17 +665,22 @@ impl TrialLoader {
                     cancel: self.cancel.clone(),
                     ..TrialLoader::default()
                 };
-                let mut rows = CsvRows::starting_at_line(name, *part, first_line, delimiter);
-                let data_rows = loader.read_rows(&mut rows, name, kind, &header, stem, file_index)?;
-                count(part.len());
+                let mut rows = CsvRows::starting_at_line(of.name, *part, first_line, of.delimiter);
+                let data_rows =
+                    loader.read_rows(&mut rows, of.name, of.kind, of.header, of.stem, of.file_index)?;
+                self.count_progress(part.len());
                 Ok((loader, data_rows, rows.empty_rows()))
             })
             .collect();
-        let (mut data_rows, mut empty_rows) = (0, rows.empty_rows());
+        let mut parsed = Parsed {
+            data_rows: 0,
+            empty_rows: 0,
+            lines: line - first_line,
+        };
         for part in loaded {
             let (loader, rows, empty) = part?;
-            data_rows += rows;
-            empty_rows += empty;
+            parsed.data_rows += rows;
+            parsed.empty_rows += empty;
             for (key, rows) in loader.series {
                 self.series.entry(key).or_default().append(rows);
             }
@@ -535,9 +688,7 @@ impl TrialLoader {
             self.truth.extend(loader.truth);
             self.ownship.extend(loader.ownship);
         }
-        self.note_file(name, kind, &header, empty_rows);
-        self.current_kind = Some(kind);
-        self.finish_file(name, header_line, data_rows)
+        Ok(parsed)
     }
 
     /// Every data row of one file; returns how many there were.
@@ -687,10 +838,13 @@ impl TrialLoader {
         // Rows come in runs of one (sensor, target): the run being read is kept apart,
         // so a row costs no key allocation and no map search.
         match &mut self.current_run {
-            Some(((s, t), samples)) if s == sensor && t == target => samples.push((sample, origin)),
+            Some(((s, t), run)) if s == sensor && t == target => run.push(sample, origin),
             _ => {
                 self.end_run();
-                self.current_run = Some(((sensor.to_owned(), target.to_owned()), vec![(sample, origin)]));
+                self.current_run = Some((
+                    (sensor.to_owned(), target.to_owned()),
+                    Run::starting(sample, origin),
+                ));
             }
         }
         Ok(())
@@ -698,8 +852,8 @@ impl TrialLoader {
 
     /// Moves the run of rows being read into the series.
     fn end_run(&mut self) {
-        if let Some((key, samples)) = self.current_run.take() {
-            self.series.entry(key).or_default().push_run(samples);
+        if let Some((key, run)) = self.current_run.take() {
+            self.series.entry(key).or_default().push_run(run);
         }
     }
 
@@ -847,6 +1001,7 @@ impl TrialLoader {
             renames,
             current_run,
             cancel: _,
+            block_bytes: _,
         } = self;
         debug_assert!(current_run.is_none(), "every read ends its run");
         if let Some(renames) = &renames {
@@ -863,8 +1018,8 @@ impl TrialLoader {
                 Some(TimeFormat::Unix) => *time_s -= epoch as f64,
                 _ => {}
             };
-            for (sample, origin) in raw_series.values_mut().flat_map(Rows::iter_mut) {
-                on_clock(&mut sample.time_s, origin);
+            for rows in raw_series.values_mut() {
+                rows.each_mut(|sample, origin| on_clock(&mut sample.time_s, origin));
             }
             for (sample, origin) in &mut attitude {
                 on_clock(&mut sample.time_s, origin);
@@ -934,7 +1089,7 @@ impl TrialLoader {
                 raw_series
                     .entry((row.sensor, row.target))
                     .or_default()
-                    .push((measured, origin));
+                    .push(measured, origin);
             }
             if outside > 0 {
                 notes.push(LoadNote::TruthOutsideOwnship { rows: outside });
@@ -1026,15 +1181,15 @@ fn coverage_of(files: &[String], series: &BTreeMap<(String, String), Rows>) -> B
                         missing: [0; 3],
                         first_incomplete: String::new(),
                     },
-                    *origin,
+                    origin,
                 )
             });
             for (missing, p) in coverage.missing.iter_mut().zip(Parameter::ALL) {
                 *missing += usize::from(sample.coordinate(p).is_none());
             }
             let place = |o: &Origin| (o.file, o.place);
-            if place(origin) < place(first) {
-                *first = *origin;
+            if place(&origin) < place(first) {
+                *first = origin;
             }
         }
     }
@@ -1063,7 +1218,7 @@ fn check_truth_names(
     let mut first_tracks_row: BTreeMap<&str, Origin> = BTreeMap::new();
     for ((sensor, _), samples) in series {
         if let Some((_, origin)) = samples.first() {
-            first_tracks_row.entry(sensor.as_str()).or_insert(*origin);
+            first_tracks_row.entry(sensor.as_str()).or_insert(origin);
         }
     }
     for (row, origin) in truth {
@@ -1123,7 +1278,7 @@ fn clock_epoch(
     let earliest = series
         .values()
         .flat_map(Rows::iter)
-        .map(|(s, o)| whole_second(s.time_s, o))
+        .map(|(s, o)| whole_second(s.time_s, &o))
         .chain(truth.iter().map(|(r, o)| whole_second(r.time_s, o)))
         .min();
     Ok(Some(earliest.unwrap_or(0)))
