@@ -45,15 +45,11 @@ impl Row {
         }
         self.text.push_str(text);
         let mut start = 0;
-        // Fields are a few bytes long: a plain scan beats a search call per field.
-        let ends = bytes
-            .iter()
-            .enumerate()
-            .filter_map(|(i, &b)| (b == delimiter).then_some(i))
-            .chain(std::iter::once(bytes.len()));
-        for end in ends {
+        let mut fits = true;
+        let mut field_ending_at = |end: usize| {
             if self.ends.len() == max_fields {
-                return Some(false);
+                fits = false;
+                return;
             }
             let (mut first, mut last) = (start, end);
             while first < last && bytes[first].is_ascii_whitespace() {
@@ -65,8 +61,10 @@ impl Row {
             self.starts.push(first);
             self.ends.push(last);
             start = end + 1;
-        }
-        Some(true)
+        };
+        each_position_of(delimiter, bytes, &mut field_ending_at);
+        field_ending_at(bytes.len());
+        Some(fits)
     }
 
     /// Every field empty (a line of only delimiters and spaces).
@@ -78,6 +76,32 @@ impl Row {
     #[must_use]
     pub fn fields(&self) -> Vec<&str> {
         (0..self.len()).map(|i| self.field(i)).collect()
+    }
+}
+
+/// Calls `found` with each position of `byte` in `bytes`, in order. Eight bytes at a
+/// time: fields are a few bytes long, so a search call per field costs more than it
+/// skips, and a byte-by-byte scan was a quarter of a load's instructions.
+fn each_position_of(byte: u8, bytes: &[u8], found: &mut impl FnMut(usize)) {
+    const LOW7: u64 = 0x7F7F_7F7F_7F7F_7F7F;
+    let splat = u64::from_ne_bytes([byte; 8]);
+    let mut words = bytes.chunks_exact(8);
+    let mut offset = 0;
+    for word in &mut words {
+        let x = u64::from_le_bytes(word.try_into().unwrap_or_default()) ^ splat;
+        // The high bit of each byte of `x` that is zero, exactly (no borrow between
+        // bytes, unlike the subtraction trick).
+        let mut zeros = !(((x & LOW7) + LOW7) | x | LOW7);
+        while zeros != 0 {
+            found(offset + (zeros.trailing_zeros() / 8) as usize);
+            zeros &= zeros - 1;
+        }
+        offset += 8;
+    }
+    for (i, &b) in words.remainder().iter().enumerate() {
+        if b == byte {
+            found(offset + i);
+        }
     }
 }
 
@@ -648,6 +672,22 @@ mod tests {
             assert!(rows.next_row().unwrap().is_none(), "the empty row is skipped");
             assert_eq!(rows.empty_rows(), empty_rows);
         }
+    }
+
+    #[test]
+    fn every_position_of_a_byte_is_found_in_order() {
+        let text = b";a;;bc;;;defghijk;lmnopqrstu;;v;;;;;;;;;;w\xFF;;\x3B";
+        for len in 0..=text.len() {
+            let bytes = &text[..len];
+            let mut found = Vec::new();
+            each_position_of(b';', bytes, &mut |i| found.push(i));
+            let expected: Vec<usize> = (0..len).filter(|&i| bytes[i] == b';').collect();
+            assert_eq!(found, expected, "{len}");
+        }
+        // Bytes one above or below the one sought, beside it, are not it.
+        let mut found = Vec::new();
+        each_position_of(b',', b"+,-,+,-,+,-,+,-,", &mut |i| found.push(i));
+        assert_eq!(found, vec![1, 3, 5, 7, 9, 11, 13, 15]);
     }
 
     #[test]
