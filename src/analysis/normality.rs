@@ -19,16 +19,11 @@ const BOUND_MARGIN: f64 = 1e-12;
 /// The grid spans |z| ≤ this; values beyond fall in the end buckets.
 const GRID_HALF_WIDTH: f64 = 6.0;
 
-/// The K-S distance D of the `n` values `z` yields (in any order) and the counts of
-/// `bin_edges`' bins (a value on an edge counted in the upper bin), from two passes
-/// over the values: they need not be held, only yielded twice (a sensor's residuals
-/// normalised as they are read from its windows).
+/// The K-S distance D of `z` (any order) and the counts of `bin_edges`' bins (a value
+/// on an edge counted in the upper bin), from two passes over the values.
 #[must_use]
-pub fn ks_distance_and_bins(
-    z: impl Iterator<Item = f64> + Clone,
-    n: usize,
-    bin_edges: &[f64],
-) -> (f64, Vec<usize>) {
+pub fn ks_distance_and_bins(z: &[f64], bin_edges: &[f64]) -> (f64, Vec<usize>) {
+    let n = z.len();
     // Buckets of equal width in z: within one, Φ rises by at most φ(0)·width, well
     // below the K-S distance of order 1/√n a normal sample shows.
     let buckets = ((64.0 * (n as f64).sqrt()) as usize).max(1024);
@@ -44,9 +39,7 @@ pub fn ks_distance_and_bins(
         .collect();
     let mut bins = vec![0usize; bin_edges.len() + 1];
     let mut spans = vec![Span::EMPTY; buckets];
-    // Internal iteration: values spread over windows are a flattened filter, which a
-    // `for` loop would step through one `next` at a time.
-    z.clone().for_each(|v| {
+    for &v in z {
         let b = grid.bucket_of(v);
         spans[b].add(v);
         let mut bin = first_bin[b];
@@ -54,13 +47,8 @@ pub fn ks_distance_and_bins(
             bin += 1;
         }
         bins[bin] += 1;
-    });
-    debug_assert_eq!(
-        spans.iter().map(|s| s.count).sum::<usize>(),
-        n,
-        "n counts the values"
-    );
-    (ks_of_buckets(z, n, &spans, &grid), bins)
+    }
+    (ks_of_buckets(z, &spans, &grid), bins)
 }
 
 /// Equal-width buckets over [−6, 6] in z.
@@ -120,8 +108,8 @@ fn gap(i: usize, cdf: f64, n: f64) -> f64 {
     (i / n - cdf).max(cdf - (i - 1.0) / n)
 }
 
-fn ks_of_buckets(z: impl Iterator<Item = f64>, n: usize, spans: &[Span], grid: &Grid) -> f64 {
-    let n = n as f64;
+fn ks_of_buckets(z: &[f64], spans: &[Span], grid: &Grid) -> f64 {
+    let n = z.len() as f64;
     let mut first_rank = Vec::with_capacity(spans.len());
     let mut rank = 0;
     for span in spans {
@@ -148,13 +136,13 @@ fn ks_of_buckets(z: impl Iterator<Item = f64>, n: usize, spans: &[Span], grid: &
     }
     let mut gathered = vec![0.0; size];
     let mut filled = offsets.clone();
-    z.for_each(|v| {
+    for &v in z {
         let b = grid.bucket_of(v);
         if offsets[b] != usize::MAX {
             gathered[filled[b]] = v;
             filled[b] += 1;
         }
-    });
+    }
     let mut d = found;
     for b in (0..spans.len()).filter(|&b| offsets[b] != usize::MAX) {
         let bucket = &mut gathered[offsets[b]..offsets[b] + spans[b].count];

@@ -83,6 +83,11 @@ pub struct SensorSets<'a> {
 }
 
 impl SensorSets<'_> {
+    /// The measurements over all sets.
+    fn measurements(&self) -> usize {
+        self.sets.iter().map(|set| set.len()).sum()
+    }
+
     /// The residuals of `parameter` that exist, window after window.
     pub fn values(&self, parameter: Parameter) -> impl Iterator<Item = f64> + Clone + '_ {
         self.sets
@@ -153,7 +158,12 @@ pub fn pooled_stats_with(
             } else {
                 Against::TwoSample(moments[0][p as usize])
             };
-            param_stats_with(sensors[i].values(p), moments[i][p as usize], against)
+            param_stats_with(
+                sensors[i].values(p),
+                sensors[i].measurements(),
+                moments[i][p as usize],
+                against,
+            )
         })
         .collect();
     let reference_rates = Moments::of(reference.range_rates());

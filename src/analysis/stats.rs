@@ -237,23 +237,8 @@ pub fn ks_and_chi2(z: Vec<f64>) -> (KsTest, Option<Chi2Test>) {
         let z = sorted(z);
         return (ks_test(&z), chi2_test(&z));
     }
-    bucketed_ks_and_chi2(z.iter().copied(), n)
-}
-
-/// [`ks_and_chi2`] of the `n` normalised values `z` yields: gathered only when few
-/// (to be sorted), else read twice where they lie.
-fn ks_and_chi2_of(z: impl Iterator<Item = f64> + Clone, n: usize) -> (KsTest, Option<Chi2Test>) {
-    if n < crate::analysis::normality::BUCKETED_FROM {
-        let mut gathered = Vec::with_capacity(n);
-        z.for_each(|v| gathered.push(v));
-        return ks_and_chi2(gathered);
-    }
-    bucketed_ks_and_chi2(z, n)
-}
-
-fn bucketed_ks_and_chi2(z: impl Iterator<Item = f64> + Clone, n: usize) -> (KsTest, Option<Chi2Test>) {
     let edges = equiprobable_edges((n / 5).min(20));
-    let (d, bins) = crate::analysis::normality::ks_distance_and_bins(z, n, &edges);
+    let (d, bins) = crate::analysis::normality::ks_distance_and_bins(&z, &edges);
     (ks_of_distance(d, n), Some(chi2_from_counts(&bins, n)))
 }
 
@@ -542,12 +527,13 @@ pub fn param_stats_of(mut values: Vec<f64>, against: Against) -> ParamStats {
     param_stats_from(n, own, summary, normality, against)
 }
 
-/// [`param_stats_of`] of `values` whose moments `own` are known (shared with the
-/// calibrated statistics): they are normalised as K-S and chi-square read them, not
-/// copied (a large trial's reference has millions).
+/// [`param_stats_of`] of `values` (at most `at_most` of them) whose moments `own` are
+/// known (shared with the calibrated statistics): they are read once, normalised as
+/// they are gathered for K-S and chi-square.
 #[must_use]
 pub fn param_stats_with(
-    values: impl Iterator<Item = f64> + Clone,
+    values: impl Iterator<Item = f64>,
+    at_most: usize,
     own: Option<Moments>,
     against: Against,
 ) -> ParamStats {
@@ -556,9 +542,11 @@ pub fn param_stats_with(
         // Fewer than two values: no moments, and the count is all there is to say.
         (None, _) | (_, None) => (values.count(), None),
         (Some(moments), Some(s)) if s.precision > 0.0 => {
-            let (bias, precision) = (s.bias, s.precision);
-            let z = values.map(move |v| (v - bias) / precision);
-            (moments.n, Some(ks_and_chi2_of(z, moments.n)))
+            let mut z = Vec::with_capacity(at_most);
+            // Internal iteration: values spread over windows are a flattened filter,
+            // which `extend` would step through one `next` at a time.
+            values.for_each(|v| z.push((v - s.bias) / s.precision));
+            (moments.n, Some(ks_and_chi2(z)))
         }
         (Some(moments), Some(_)) => (moments.n, None),
     };
