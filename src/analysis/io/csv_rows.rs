@@ -79,6 +79,11 @@ impl Row {
     }
 }
 
+/// The error of a file that cannot be read (its bytes, not their contents).
+pub(super) fn cannot_read(name: &str, error: &std::io::Error) -> LoadError {
+    LoadError::file(name, format!("cannot read file: {error}"))
+}
+
 /// Calls `found` with each position of `byte` in `bytes`, in order. Eight bytes at a
 /// time: fields are a few bytes long, so a search call per field costs more than it
 /// skips, and a byte-by-byte scan was a quarter of a load's instructions.
@@ -194,10 +199,7 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
     fn read_line(&mut self) -> Result<bool, LoadError> {
         self.line.clear();
         loop {
-            let available = self
-                .input
-                .fill_buf()
-                .map_err(|e| LoadError::file(self.file, format!("cannot read file: {e}")))?;
+            let available = self.input.fill_buf().map_err(|e| cannot_read(self.file, &e))?;
             if available.is_empty() {
                 return Ok(!self.line.is_empty());
             }

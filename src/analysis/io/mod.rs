@@ -27,7 +27,7 @@ use crate::analysis::geometry::attitude_at;
 use crate::analysis::quantity::Parameter;
 use crate::analysis::trial::{AttitudeSample, Coverage, LoadNote, OwnshipSample, Sample, Series, Trial};
 use asterix::AsterixClock;
-use csv_rows::{CsvRows, RowReader, spreadsheet_bytes};
+use csv_rows::{CsvRows, RowReader, cannot_read, spreadsheet_bytes};
 use header::{
     AngleUnit, AttitudeColumns, FileKind, GeodeticColumns, SensorsColumns, TimeColumn, TimeFormat,
     TracksColumns,
@@ -415,7 +415,7 @@ impl TrialLoader {
         if path.is_dir() {
             return Err(LoadError::file(&name, "is a directory, not a CSV file"));
         }
-        let cannot_read = |e: std::io::Error| LoadError::file(&name, format!("cannot read file: {e}"));
+        let cannot_read = |e| cannot_read(&name, &e);
         let stem = path
             .file_stem()
             .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
@@ -460,8 +460,7 @@ impl TrialLoader {
         let delimiter = rows.delimiter();
         let mut empty_rows = rows.empty_rows();
         if matches!(kind, FileKind::Sensors(_)) {
-            std::io::Read::read_to_end(file, &mut buffer)
-                .map_err(|e| LoadError::file(name, format!("cannot read file: {e}")))?;
+            std::io::Read::read_to_end(file, &mut buffer).map_err(|e| cannot_read(name, &e))?;
             return self.add_reader(name, stem, &buffer[..]);
         }
         let context = PartsOf {
@@ -497,8 +496,7 @@ impl TrialLoader {
                 break;
             }
             let before = buffer.len();
-            read_block(file, &mut buffer, self.block_bytes())
-                .map_err(|e| LoadError::file(name, format!("cannot read file: {e}")))?;
+            read_block(file, &mut buffer, self.block_bytes()).map_err(|e| cannot_read(name, &e))?;
             at_end = buffer.len() == before;
         }
         self.note_file(name, kind, &header, empty_rows);
