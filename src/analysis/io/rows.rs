@@ -88,7 +88,12 @@ impl Run {
     }
 
     fn accepts(&self, origin: &Origin) -> bool {
-        self.file == origin.file && self.kind == origin.kind()
+        self.from(origin.file, origin.kind())
+    }
+
+    /// Its rows come from `file` and say where they are the `kind` way.
+    fn from(&self, file: usize, kind: PlaceKind) -> bool {
+        self.file == file && self.kind == kind
     }
 
     /// Another row of the run's file (the caller checks [`Run::accepts`]).
@@ -185,7 +190,7 @@ impl Rows {
     /// A run of rows read one after another.
     pub fn push_run(&mut self, mut run: Run) {
         match self.chunks.last_mut() {
-            Some(last) if run.len() < SMALLEST_CHUNK && last.file == run.file && last.kind == run.kind => {
+            Some(last) if run.len() < SMALLEST_CHUNK && last.from(run.file, run.kind) => {
                 last.append(&mut run);
             }
             _ if run.len() == 0 => {}
