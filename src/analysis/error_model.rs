@@ -109,8 +109,9 @@ impl EquationKind {
 }
 
 /// One equation ξ_i = x_iᵀβ + e_i (SPEC §10.5). x_i is 1 at its kind's offset and
-/// has at most two more entries, kept as these numbers (a trial has millions of
-/// equations, each summed several times).
+/// has at most two more entries, kept as these numbers. Equations are built from
+/// their measurement's [`MeasurementTerms`] each time they are summed, never stored.
+#[derive(Clone, Copy)]
 struct Equation {
     kind: EquationKind,
     /// x_i at the range gain (range equations only) and at the time bias.
@@ -132,6 +133,31 @@ impl Equation {
         x[TAU] = self.x_tau;
         x
     }
+
+    /// x_i's nonzero entries (term index, value) in term order: at most the offset,
+    /// the gain and τ. Sums of products of x's entries skip the zero ones: each sum
+    /// starts at +0 and never becomes −0, so a ±0 term leaves it unchanged, and the
+    /// sums are the ones over every entry.
+    fn nonzero(&self) -> ([(usize, f64); 3], usize) {
+        let mut entries = [(0, 0.0); 3];
+        let mut count = 0;
+        for (j, v) in self.x().into_iter().enumerate() {
+            if v != 0.0 {
+                entries[count] = (j, v);
+                count += 1;
+            }
+        }
+        (entries, count)
+    }
+}
+
+/// Each term's place among `kept` (term indices in order), `None` for the others.
+fn places_of(kept: &[usize]) -> [Option<usize>; TERMS] {
+    let mut places = [None; TERMS];
+    for (a, &j) in kept.iter().enumerate() {
+        places[j] = Some(a);
+    }
+    places
 }
 
 /// g_i of one equation, kept as these few numbers rather than as the vector (a trial
@@ -158,14 +184,25 @@ impl FitDerivative {
         }
     }
 
-    /// The vector (entries past L are 0).
+    /// Whether [`Self::vector`] of both is the same numbers, whatever their quantity.
+    fn same_vector(&self, other: &FitDerivative) -> bool {
+        self.time_s.to_bits() == other.time_s.to_bits()
+            && self.slope == other.slope
+            && self.scale.to_bits() == other.scale.to_bits()
+            && self.divisor.to_bits() == other.divisor.to_bits()
+    }
+
+    /// The vector (entries past L are 0, and only the first L + 1 are scaled).
     fn vector(&self, system: &NormalSystem) -> [f64; MAX_TERMS] {
-        let basis = if self.slope {
+        let mut vector = if self.slope {
             system.basis_slope(self.time_s)
         } else {
             system.basis(self.time_s)
         };
-        basis.map(|f| self.scale * f / self.divisor)
+        for f in vector.iter_mut().take(system.order + 1) {
+            *f = self.scale * *f / self.divisor;
+        }
+        vector
     }
 }
 
@@ -177,14 +214,118 @@ struct WindowFacts<'a> {
     variance: [f64; 4],
 }
 
+/// What one covered measurement's equations are made of (SPEC §10.5). Its up to four
+/// equations share their time, whitened norms and rates: kept once here, they take a
+/// third of the memory the equations took, and the sums read them six times.
+struct MeasurementTerms {
+    time_s: f64,
+    /// ξ of range, azimuth and elevation: NaN where the row did not measure it.
+    xi: [f64; 3],
+    /// r̂, the range gain's regressor (before its 10⁻⁶).
+    range_m: f64,
+    /// x at τ of the range, azimuth and elevation equations: −ρ̂, −θ̂', −φ̂' (deg/s).
+    x_tau: [f64; 3],
+    /// ψ = ‖G⁻¹φ(u)‖² and ‖G⁻¹φ'(u)‖²/h².
+    psi: f64,
+    psi_slope: f64,
+}
+
+/// The range-rate equation's own numbers of one measurement.
+struct RateTerms {
+    /// ξ_ṙ; NaN when the measurement has no range rate.
+    xi: f64,
+    /// u_s·e_r, how the fitted range or range rate enters the residual.
+    along: f64,
+    /// The fitted range rate's slope at the measurement (when the window fits one).
+    slope: f64,
+}
+
 /// One covered window's equations of a sensor, with the facts of its fit.
 struct WindowEquations<'a> {
     facts: WindowFacts<'a>,
     whitener: Whitener,
-    equations: Vec<Equation>,
+    terms: Vec<MeasurementTerms>,
+    /// Aligned with `terms` when the sensor's residuals carry range rates, else empty.
+    rates: Vec<RateTerms>,
+    /// Whether the range-rate equations take part (SPEC §10.5: not with fewer than
+    /// three range rates or no spread in them).
+    with_rates: bool,
+    /// The window fits ρ̂ to the reference's range rates (else ρ̂ = dr̂/dt).
+    window_fits_rates: bool,
+    /// The analysis's rate mode is `Fitted` (the range equations' v_τ then uses ψ).
+    fitted_rates: bool,
     /// Covered measurements, and those with a range rate.
     measurements: usize,
     range_rates: usize,
+}
+
+impl WindowEquations<'_> {
+    /// Each equation in measurement order (range, azimuth, elevation, range rate), as
+    /// they were once stored.
+    fn for_each_equation(&self, mut visit: impl FnMut(&Equation)) {
+        let variance = &self.facts.variance;
+        let h = self.facts.system.scale.half_span_s;
+        for (k, m) in self.terms.iter().enumerate() {
+            let t = m.time_s;
+            if !m.xi[0].is_nan() {
+                visit(&Equation {
+                    kind: EquationKind::Range,
+                    x_gain: 1e-6 * m.range_m,
+                    x_tau: m.x_tau[0],
+                    xi: m.xi[0],
+                    v_gain: 1e-12 * variance[0] * m.psi,
+                    v_tau: if self.fitted_rates {
+                        variance[3] * m.psi
+                    } else {
+                        variance[0] * m.psi_slope
+                    },
+                    g: FitDerivative::basis(EquationKind::Range, t),
+                });
+            }
+            for kind in [EquationKind::Azimuth, EquationKind::Elevation] {
+                let p = kind.index();
+                if m.xi[p].is_nan() {
+                    continue;
+                }
+                visit(&Equation {
+                    kind,
+                    x_gain: 0.0,
+                    x_tau: m.x_tau[p],
+                    xi: m.xi[p],
+                    v_gain: 0.0,
+                    v_tau: variance[p] * m.psi_slope,
+                    g: FitDerivative::basis(kind, t),
+                });
+            }
+            let Some(rate) = self.rates.get(k).filter(|r| self.with_rates && !r.xi.is_nan()) else {
+                continue;
+            };
+            let (x_tau, g, v_tau) = if self.window_fits_rates {
+                let g = FitDerivative {
+                    scale: rate.along,
+                    ..FitDerivative::basis(EquationKind::RangeRate, t)
+                };
+                (-rate.slope, g, variance[3] * m.psi_slope)
+            } else {
+                let g = FitDerivative {
+                    slope: true,
+                    scale: rate.along,
+                    divisor: h,
+                    ..FitDerivative::basis(EquationKind::Range, t)
+                };
+                (0.0, g, 0.0)
+            };
+            visit(&Equation {
+                kind: EquationKind::RangeRate,
+                x_gain: 0.0,
+                x_tau,
+                xi: rate.xi,
+                v_gain: 0.0,
+                v_tau,
+                g,
+            });
+        }
+    }
 }
 
 /// Windows summed per task: each task sums its windows' equations in order, and the
@@ -200,8 +341,8 @@ fn summed<const N: usize>(
         .par_chunks(WINDOWS_PER_TASK)
         .map(|chunk| {
             let mut sums = [0.0; N];
-            for e in chunk.iter().flat_map(|w| &w.equations) {
-                part(&mut sums, e);
+            for w in chunk {
+                w.for_each_equation(|e| part(&mut sums, e));
             }
             sums
         })
@@ -213,10 +354,6 @@ fn summed<const N: usize>(
         }
     }
     total
-}
-
-fn all_equations<'e>(windows: &'e [WindowEquations<'_>]) -> impl Iterator<Item = &'e Equation> {
-    windows.iter().flat_map(|w| &w.equations)
 }
 
 /// One term's estimate (SPEC §10.8).
@@ -404,7 +541,7 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
     let with_rates = n_range_rate >= 3 && rate_precision > 0.0;
     if !with_rates {
         for w in &mut equations {
-            w.equations.retain(|e| e.kind != EquationKind::RangeRate);
+            w.with_rates = false;
         }
     }
     let mut kept = [true; TERMS];
@@ -481,81 +618,44 @@ fn window_equations<'a>(
         w.calibration.rss[2] / dof,
         rate_variance,
     ];
-    let mut equations = Vec::with_capacity(3 * set.len());
+    let mut terms = Vec::with_capacity(set.len());
+    let mut rates = Vec::with_capacity(set.range_rate_mps.len());
     let mut range_rates = 0;
     let h = system.scale.half_span_s;
     let whitener = system.whitener();
     for k in 0..set.len() {
         let t = set.time_s[k];
         let Regressors { state, rho_hat } = Regressors::at(w, t);
-        let psi = whitener.norm2_at(t);
-        let psi_slope = whitener.norm2_of(&system.basis_slope(t)) / (h * h);
-        // SPEC §12: a coordinate the row did not measure has no equation.
-        if !set.range_m[k].is_nan() {
-            equations.push(Equation {
-                kind: EquationKind::Range,
-                x_gain: 1e-6 * state.range_m,
-                x_tau: -rho_hat,
-                xi: set.range_m[k],
-                v_gain: 1e-12 * variance[0] * psi,
-                v_tau: if fitted_rates {
-                    variance[3] * psi
-                } else {
-                    variance[0] * psi_slope
-                },
-                g: FitDerivative::basis(EquationKind::Range, t),
-            });
-        }
-        for (value, rate, kind) in [
-            (set.azimuth_deg[k], state.azimuth_rate, EquationKind::Azimuth),
-            (
-                set.elevation_deg[k],
-                state.elevation_rate,
-                EquationKind::Elevation,
-            ),
-        ] {
-            if value.is_nan() {
-                continue;
-            }
-            equations.push(Equation {
-                kind,
-                x_gain: 0.0,
-                x_tau: -rate.to_degrees(),
-                xi: value,
-                v_gain: 0.0,
-                v_tau: variance[kind.index()] * psi_slope,
-                g: FitDerivative::basis(kind, t),
-            });
-        }
-        let Some(&rate_residual) = set.range_rate_mps.get(k).filter(|v| !v.is_nan()) else {
+        // SPEC §12: a coordinate the row did not measure (NaN) has no equation.
+        terms.push(MeasurementTerms {
+            time_s: t,
+            xi: [set.range_m[k], set.azimuth_deg[k], set.elevation_deg[k]],
+            range_m: state.range_m,
+            x_tau: [
+                -rho_hat,
+                -state.azimuth_rate.to_degrees(),
+                -state.elevation_rate.to_degrees(),
+            ],
+            psi: whitener.norm2_at(t),
+            psi_slope: whitener.norm2_of(&system.basis_slope(t)) / (h * h),
+        });
+        let Some(&xi) = set.range_rate_mps.get(k) else {
             continue;
         };
+        if xi.is_nan() {
+            rates.push(RateTerms {
+                xi,
+                along: 0.0,
+                slope: 0.0,
+            });
+            continue;
+        }
         range_rates += 1;
         let arm = LeverArm::of(corrected, sensor, t);
-        let along = dot(state.line_of_sight_from(arm.offset), state.e_r());
-        let (x_tau, g, v_tau) = if let Some(slope) = w.fitted_rate.as_ref().map(|f| f.polynomial.rate(t)) {
-            let g = FitDerivative {
-                scale: along,
-                ..FitDerivative::basis(EquationKind::RangeRate, t)
-            };
-            (-slope, g, variance[3] * psi_slope)
-        } else {
-            let g = FitDerivative {
-                slope: true,
-                scale: along,
-                divisor: h,
-                ..FitDerivative::basis(EquationKind::Range, t)
-            };
-            (0.0, g, 0.0)
-        };
-        equations.push(Equation {
-            kind: EquationKind::RangeRate,
-            x_gain: 0.0,
-            x_tau,
-            xi: rate_residual,
-            v_gain: 0.0,
-            v_tau,
-            g,
+        rates.push(RateTerms {
+            xi,
+            along: dot(state.line_of_sight_from(arm.offset), state.e_r()),
+            slope: w.fitted_rate.as_ref().map_or(0.0, |f| f.polynomial.rate(t)),
         });
     }
     WindowEquations {
@@ -565,7 +665,11 @@ fn window_equations<'a>(
             variance,
         },
         whitener,
-        equations,
+        terms,
+        rates,
+        with_rates: true,
+        window_fits_rates: w.fitted_rate.is_some(),
+        fitted_rates,
         measurements: set.len(),
         range_rates,
     }
@@ -593,14 +697,12 @@ impl WeightedSums {
         const NOISE: usize = RHS + TERMS;
         let sums = summed::<{ NOISE + 2 }>(equations, |sums, e| {
             let w = weights[e.kind.index()];
-            let x = e.x();
-            for a in 0..TERMS {
-                if x[a] == 0.0 {
-                    continue;
-                }
-                sums[RHS + a] += w * x[a] * e.xi;
-                for b in 0..TERMS {
-                    sums[a * TERMS + b] += w * x[a] * x[b];
+            let (entries, count) = e.nonzero();
+            let entries = &entries[..count];
+            for &(a, xa) in entries {
+                sums[RHS + a] += w * xa * e.xi;
+                for &(b, xb) in entries {
+                    sums[a * TERMS + b] += w * xa * xb;
                 }
             }
             sums[NOISE] += w * e.v_tau;
@@ -715,8 +817,8 @@ fn kind_dof(
         count(&[RATE_OFFSET]) + usize::from(fitted_rates && kept[TAU]),
     ];
     let mut n = [0usize; 4];
-    for e in all_equations(equations) {
-        n[e.kind.index()] += 1;
+    for w in equations {
+        w.for_each_equation(|e| n[e.kind.index()] += 1);
     }
     [0, 1, 2, 3].map(|p| (n[p] > 0).then(|| n[p].saturating_sub(k[p])))
 }
@@ -778,12 +880,18 @@ fn uncertainty(
     };
     // Own noise, per kind: XᵀX of every kind in one pass over the equations, its
     // lower triangle summed (the same sums in the same order) and mirrored.
+    let places = places_of(&indices);
     let xtx_of_kind = summed::<{ 4 * TERMS * TERMS }>(equations, |sums, e| {
         let xtx = &mut sums[e.kind.index() * TERMS * TERMS..][..TERMS * TERMS];
-        let x = e.x();
-        for (a, &ja) in indices.iter().enumerate() {
-            for (b, &jb) in indices.iter().enumerate().take(a + 1) {
-                xtx[a * TERMS + b] += x[ja] * x[jb];
+        let (entries, count) = e.nonzero();
+        let entries = &entries[..count];
+        for (i, &(ja, xa)) in entries.iter().enumerate() {
+            let Some(a) = places[ja] else { continue };
+            // Entries are in term order, so those up to i are the ones at or before a.
+            for &(jb, xb) in &entries[..=i] {
+                if let Some(b) = places[jb] {
+                    xtx[a * TERMS + b] += xa * xb;
+                }
             }
         }
     });
@@ -866,35 +974,42 @@ fn window_fit_parts(
     let k = indices.len();
     let window = &w.facts;
     let terms = window.system.order + 1;
+    // M of every fitted quantity (k rows of L + 1) in one pass over the equations,
+    // each entry summed in equation order as one pass per quantity would.
+    let mut m_of = vec![0.0; EquationKind::ALL.len() * k * terms];
+    let mut any = [false; EquationKind::ALL.len()];
+    let places = places_of(indices);
+    // A measurement's position equations share one g: built once for them.
+    let mut built_for: Option<FitDerivative> = None;
+    let mut g = [0.0; MAX_TERMS];
+    w.for_each_equation(|e| {
+        let quantity = e.g.quantity.index();
+        any[quantity] = true;
+        let m = &mut m_of[quantity * k * terms..][..k * terms];
+        let wi = weights[e.kind.index()];
+        if !built_for.is_some_and(|d| d.same_vector(&e.g)) {
+            g = e.g.vector(window.system);
+            built_for = Some(e.g);
+        }
+        let (entries, count) = e.nonzero();
+        for &(j, xj) in &entries[..count] {
+            let Some(a) = places[j] else { continue };
+            for (entry, &gc) in m[a * terms..][..terms].iter_mut().zip(&g) {
+                *entry += wi * xj * gc;
+            }
+        }
+    });
     let mut parts = Vec::new();
     for quantity in EquationKind::ALL {
         let variance = window.variance[quantity.index()];
-        let mut m = [[0.0; MAX_TERMS]; TERMS];
-        let mut any = false;
-        for e in w.equations.iter().filter(|e| e.g.quantity == quantity) {
-            any = true;
-            let wi = weights[e.kind.index()];
-            let g = e.g.vector(window.system);
-            let x = e.x();
-            for (a, &ja) in indices.iter().enumerate() {
-                if x[ja] == 0.0 {
-                    continue;
-                }
-                for c in 0..terms {
-                    m[a][c] += wi * x[ja] * g[c];
-                }
-            }
-        }
-        if !any || variance == 0.0 {
+        if !any[quantity.index()] || variance == 0.0 {
             continue;
         }
-        let whitened: [[f64; MAX_TERMS]; TERMS] = std::array::from_fn(|a| {
-            if a < k {
-                w.whitener.whitened(&m[a])
-            } else {
-                [0.0; MAX_TERMS]
-            }
-        });
+        let m = &m_of[quantity.index() * k * terms..][..k * terms];
+        let whitened: Vec<[f64; MAX_TERMS]> = m
+            .chunks_exact(terms)
+            .map(|row| w.whitener.whitened(row))
+            .collect();
         parts.push(std::array::from_fn(|a| {
             if a >= k {
                 return 0.0;

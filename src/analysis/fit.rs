@@ -431,9 +431,10 @@ impl Whitener {
         sum
     }
 
-    /// G⁻¹v for a vector of L + 1 entries (the rest ignored and returned as 0).
+    /// G⁻¹v for a vector of at least L + 1 entries (the rest ignored; entries past L
+    /// of the result are 0).
     #[must_use]
-    pub fn whitened(&self, v: &[f64; MAX_TERMS]) -> [f64; MAX_TERMS] {
+    pub fn whitened(&self, v: &[f64]) -> [f64; MAX_TERMS] {
         let mut x = [0.0; MAX_TERMS];
         for (x, row) in x.iter_mut().zip(self.rows()) {
             *x = row.iter().zip(v).map(|(g, v)| g * v).sum();
@@ -458,27 +459,27 @@ impl NormalSystem {
     #[must_use]
     pub fn whitener(&self) -> Whitener {
         let terms = self.order + 1;
-        // G's lower triangle copied out once: indexing the factor per term was most of
-        // forming G⁻¹ for a window of a few hundred points.
+        // G read from the factor's column-major storage: indexing the matrix per term
+        // was most of forming G⁻¹ for a window of a few hundred points, and copying it
+        // into a fixed square first cleared 4.6 kB per window.
         let factor = self.cholesky.l_dirty();
-        let mut g = [[0.0; MAX_TERMS]; MAX_TERMS];
-        for (i, row) in g.iter_mut().enumerate().take(terms) {
-            for (j, entry) in row.iter_mut().enumerate().take(i + 1) {
-                *entry = factor[(i, j)];
-            }
-        }
+        let rows = factor.nrows();
+        let g = factor.as_slice();
+        let at = |i: usize, j: usize| g[j * rows + i];
         let mut lower = vec![0.0; terms * (terms + 1) / 2];
+        // Entries of `x` are written before they are read, column after column, so one
+        // buffer serves every column without clearing.
+        let mut x = [0.0; MAX_TERMS];
         for column in 0..terms {
             // Forward substitution on the unit vector e_column, as `whitened_of` does,
             // from row `column` on: above it the solution is +0, and a +0 term leaves
             // each sum below unchanged, so the entries are the same numbers.
-            let mut x = [0.0; MAX_TERMS];
             for i in column..terms {
                 let mut rest = if i == column { 1.0 } else { 0.0 };
-                for j in column..i {
-                    rest -= g[i][j] * x[j];
+                for (j, &xj) in x.iter().enumerate().take(i).skip(column) {
+                    rest -= at(i, j) * xj;
                 }
-                x[i] = rest / g[i][i];
+                x[i] = rest / at(i, i);
                 lower[i * (i + 1) / 2 + column] = x[i];
             }
         }
