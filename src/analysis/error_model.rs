@@ -625,16 +625,18 @@ fn window_equations<'a>(
     let whitener = system.whitener();
     for k in 0..set.len() {
         let t = set.time_s[k];
-        let Regressors { state, rho_hat } = Regressors::at(w, t);
+        // The fit's values the position equations use, each as `FitState` computes
+        // it; the whole state only for a range rate.
+        let fit = &w.fit;
         // SPEC §12: a coordinate the row did not measure (NaN) has no equation.
         terms.push(MeasurementTerms {
             time_s: t,
             xi: [set.range_m[k], set.azimuth_deg[k], set.elevation_deg[k]],
-            range_m: state.range_m,
+            range_m: fit.range_m.value(t),
             x_tau: [
-                -rho_hat,
-                -state.azimuth_rate.to_degrees(),
-                -state.elevation_rate.to_degrees(),
+                -rho_hat(fit, w.fitted_rate.as_ref(), t),
+                -fit.azimuth_rad.rate(t).to_degrees(),
+                -fit.elevation_rad.rate(t).to_degrees(),
             ],
             psi: whitener.norm2_at(t),
             psi_slope: whitener.norm2_of(&system.basis_slope(t)) / (h * h),
@@ -651,6 +653,7 @@ fn window_equations<'a>(
             continue;
         }
         range_rates += 1;
+        let state = FitState::of(fit, t);
         let arm = LeverArm::of(corrected, sensor, t);
         rates.push(RateTerms {
             xi,
