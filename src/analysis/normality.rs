@@ -27,10 +27,7 @@ pub fn ks_distance_and_bins(z: &[f64], bin_edges: &[f64]) -> (f64, Vec<usize>) {
     // Buckets of equal width in z: within one, Φ rises by at most φ(0)·width, well
     // below the K-S distance of order 1/√n a normal sample shows.
     let buckets = ((64.0 * (n as f64).sqrt()) as usize).max(1024);
-    let grid = Grid {
-        buckets,
-        scale: buckets as f64 / (2.0 * GRID_HALF_WIDTH),
-    };
+    let grid = Grid::new(buckets);
     // A bucket is far narrower than a bin: the edges below a bucket's lowest value are
     // looked up once per bucket, and a value steps over at most the few edges inside
     // its bucket (a binary search per value was a tenth of the pooling).
@@ -53,19 +50,31 @@ pub fn ks_distance_and_bins(z: &[f64], bin_edges: &[f64]) -> (f64, Vec<usize>) {
 
 /// Equal-width buckets over [−6, 6] in z.
 struct Grid {
-    buckets: usize,
     scale: f64,
+    /// buckets − 1, as a float.
+    last_bucket: f64,
 }
 
 impl Grid {
+    /// `buckets` buckets (fewer than 2³²).
+    fn new(buckets: usize) -> Self {
+        Grid {
+            scale: buckets as f64 / (2.0 * GRID_HALF_WIDTH),
+            last_bucket: (buckets - 1) as f64,
+        }
+    }
+
     /// Rises with v (rounding keeps the order), so buckets hold consecutive ranks.
     fn bucket_of(&self, v: f64) -> usize {
         let x = (v + GRID_HALF_WIDTH) * self.scale;
-        if x < 0.0 {
-            0
+        // Truncation is the floor of a value ≥ 0, without a libm call per value.
+        // Clamped as a float first, it converts through u32: a few instructions,
+        // where the saturating conversion to usize took fifteen (callgrind).
+        if x >= 0.0 {
+            x.min(self.last_bucket) as u32 as usize
         } else {
-            // Truncation is the floor of a value ≥ 0, without a libm call per value.
-            (x as usize).min(self.buckets - 1)
+            // Below the grid, or NaN.
+            0
         }
     }
 
@@ -160,10 +169,7 @@ mod tests {
 
     #[test]
     fn buckets_rise_with_the_value_and_clamp_at_the_ends() {
-        let grid = Grid {
-            buckets: 1200,
-            scale: 100.0,
-        };
+        let grid = Grid::new(1200);
         let values = [-1e300, -7.0, -6.0, -0.01, 0.0, 0.004, 5.999, 6.0, 1e300];
         let buckets: Vec<usize> = values.iter().map(|&v| grid.bucket_of(v)).collect();
         assert_eq!(buckets, vec![0, 0, 0, 599, 600, 600, 1199, 1199, 1199]);
