@@ -136,8 +136,8 @@ impl Equation {
 
     /// x_i's nonzero entries (term index, value) in term order: at most the offset,
     /// the gain and τ. Sums of products of x's entries skip the zero ones: each sum
-    /// starts at +0 and never becomes −0, so a ±0 term leaves it unchanged, and the
-    /// sums are the ones over every entry.
+    /// starts at +0 and never becomes −0, so a ±0 term leaves it unchanged, and with
+    /// finite regressors the sums are the ones over every entry.
     fn nonzero(&self) -> ([(usize, f64); 3], usize) {
         let mut entries = [(0, 0.0); 3];
         let mut count = 0;
