@@ -38,6 +38,14 @@ pub struct Polynomial {
 }
 
 impl Polynomial {
+    /// The same polynomial plus `offset`.
+    fn offset_by(mut self, offset: f64) -> Self {
+        if let Some(constant) = self.coefficients.first_mut() {
+            *constant += offset;
+        }
+        self
+    }
+
     #[must_use]
     pub fn value(&self, time_s: f64) -> f64 {
         let u = self.scale.u(time_s);
@@ -132,12 +140,22 @@ struct WindowSums {
     points: usize,
     terms: usize,
     normal: [[f64; MAX_TERMS]; MAX_TERMS],
+    /// Aᵀ(y − y₀), y₀ the first point's values (`offsets`).
     rhs: [[f64; MAX_TERMS]; 3],
+    offsets: [f64; 3],
 }
 
 impl WindowSums {
     fn of(points: &[Sample], scale: TimeScale, terms: usize) -> Self {
         let terms = terms.min(MAX_TERMS);
+        // The fit's rounding error grows with the size of the values fitted: a range of
+        // 17 km fitted as it is came out up to 3e-9 m from the exact least-squares
+        // values, above SPEC §7's tolerance on a residual. Fitted as the change from
+        // the first point it is far smaller; the constant term takes the first point
+        // back. (The first azimuth is the unwrapped series' first, unchanged.)
+        let offsets = points
+            .first()
+            .map_or([0.0; 3], |p| [p.range_m, p.azimuth_rad, p.elevation_rad]);
         // AᵀA is a Hankel matrix, (AᵀA)_kl = Σ u^(k+l): 2·terms − 1 power sums per
         // point instead of a product per matrix entry.
         let mut sums = PointSums {
@@ -145,6 +163,7 @@ impl WindowSums {
             terms,
             power_sums: [0.0; 2 * MAX_TERMS - 1],
             rhs: [[0.0; MAX_TERMS]; 3],
+            offsets,
             azimuths: AzimuthUnwrapper::default(),
         };
         let mut groups = points.chunks_exact(4);
@@ -167,6 +186,7 @@ impl WindowSums {
             terms,
             normal,
             rhs,
+            offsets,
         }
     }
 
@@ -176,7 +196,8 @@ impl WindowSums {
             return None;
         }
         let system = NormalSystem::factor(&self.normal, self.points, order, self.scale)?;
-        let [range_m, azimuth_rad, elevation_rad] = self.rhs.map(|rhs| system.solve(&rhs));
+        let [range_m, azimuth_rad, elevation_rad] =
+            std::array::from_fn(|p| system.solve(&self.rhs[p]).offset_by(self.offsets[p]));
         Some(WindowFit {
             system,
             range_m,
@@ -186,12 +207,13 @@ impl WindowSums {
     }
 }
 
-/// The running power sums Σu^k and right-hand sides Σu^k·y of a window's points.
+/// The running power sums Σu^k and right-hand sides Σu^k·(y − y₀) of a window's points.
 struct PointSums {
     scale: TimeScale,
     terms: usize,
     power_sums: [f64; 2 * MAX_TERMS - 1],
     rhs: [[f64; MAX_TERMS]; 3],
+    offsets: [f64; 3],
     azimuths: AzimuthUnwrapper,
 }
 
@@ -203,9 +225,9 @@ impl PointSums {
         let values: [[f64; 3]; N] = std::array::from_fn(|s| {
             let point = &group[s];
             [
-                point.range_m,
-                self.azimuths.next(point.azimuth_rad),
-                point.elevation_rad,
+                point.range_m - self.offsets[0],
+                self.azimuths.next(point.azimuth_rad) - self.offsets[1],
+                point.elevation_rad - self.offsets[2],
             ]
         });
         let mut power = [1.0; N];
@@ -304,14 +326,16 @@ impl NormalSystem {
     #[must_use]
     pub fn fit(&self, times_s: &[f64], values: &[f64]) -> Polynomial {
         let terms = self.order + 1;
+        // As the change from the first value, as a window's fits are (`WindowSums`).
+        let offset = values.first().copied().unwrap_or(0.0);
         let mut rhs = [0.0; MAX_TERMS];
         for (&t, &y) in times_s.iter().zip(values) {
             let row = design_row(self.scale.u(t), terms);
             for k in 0..terms {
-                rhs[k] += row[k] * y;
+                rhs[k] += row[k] * (y - offset);
             }
         }
-        self.solve(&rhs)
+        self.solve(&rhs).offset_by(offset)
     }
 
     /// φ(u) at the scaled time of `time_s`; entries past L are zero.
@@ -676,14 +700,16 @@ mod tests {
         let mut power_sums = [0.0; 2 * MAX_TERMS - 1];
         let mut rhs = [[0.0; MAX_TERMS]; 3];
         let azimuths = unwrap_azimuths(&points.iter().map(|p| p.azimuth_rad).collect::<Vec<_>>());
+        let first = [points[0].range_m, azimuths[0], points[0].elevation_rad];
         for (point, azimuth) in points.iter().zip(azimuths) {
             let u = scale.u(point.time_s);
             let mut power = 1.0;
             for k in 0..2 * terms - 1 {
                 power_sums[k] += power;
                 if k < terms {
-                    for (sums, value) in rhs.iter_mut().zip([point.range_m, azimuth, point.elevation_rad]) {
-                        sums[k] += power * value;
+                    let values = [point.range_m, azimuth, point.elevation_rad];
+                    for ((sums, value), offset) in rhs.iter_mut().zip(values).zip(first) {
+                        sums[k] += power * (value - offset);
                     }
                 }
                 power *= u;
@@ -702,6 +728,40 @@ mod tests {
             sums.rhs.map(|r| r.map(f64::to_bits)),
             rhs.map(|r| r.map(f64::to_bits))
         );
+        assert_eq!(sums.offsets, first);
+    }
+
+    #[test]
+    fn a_large_constant_in_the_values_does_not_cost_the_fit_its_precision() {
+        // A target 17 km out, moving 300 m in the window: fitted as they were, the
+        // values came out up to 3e-9 m from the exact least-squares fit (SPEC §7 allows
+        // 1e-9 on a residual). Fitted from the first point, the fit of the far track
+        // is the fit of the same track near zero, shifted, to within an ulp or so of
+        // 17 km (fitted as they were: up to 17 ulps apart).
+        let track = |offset: f64| -> Vec<Sample> {
+            (0..40)
+                .map(|i| {
+                    let t = 8300.0 + 0.1 * f64::from(i);
+                    Sample {
+                        time_s: t,
+                        range_m: offset + 75.0 * t - 622_500.0 + 3.0 * (t * 1.7).sin(),
+                        azimuth_rad: 1.0,
+                        elevation_rad: 0.1,
+                        range_rate_mps: f64::NAN,
+                    }
+                })
+                .collect()
+        };
+        let (near, far) = (track(0.0), track(17_000.0));
+        let scale = TimeScale::of_window(near[0].time_s, near[39].time_s);
+        let near_fit = WindowFit::with_refit(&near, scale, 7).unwrap().0;
+        let far_fit = WindowFit::with_refit(&far, scale, 7).unwrap().0;
+        let ulp = 17_000f64.next_up() - 17_000.0;
+        for point in &near {
+            let shifted = far_fit.range_m.value(point.time_s) - 17_000.0;
+            let gap = (shifted - near_fit.range_m.value(point.time_s)).abs();
+            assert!(gap < 4.0 * ulp, "at {}: {gap:e}", point.time_s);
+        }
     }
 
     #[test]
