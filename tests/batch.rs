@@ -187,3 +187,40 @@ fn a_damaged_manifest_names_its_line_and_column() {
         "nothing is written for a damaged manifest"
     );
 }
+
+#[test]
+fn a_batch_never_writes_over_or_empties_away_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    // The trial's recordings sit where its results partition would go.
+    let files = simulate(dir.path(), "paper-set1", "1", "out/results/trial=sea-1");
+    let manifest = format!("trial,files\nsea-1,{}\n", files.join(";"));
+    std::fs::write(dir.path().join("m.csv"), &manifest).unwrap();
+    let before: Vec<Vec<u8>> = files
+        .iter()
+        .map(|f| std::fs::read(dir.path().join(f)).unwrap())
+        .collect();
+    let out = boresight(dir.path(), &["batch", "m.csv", "--out", "out"]);
+    assert_eq!(out.status.code(), Some(5), "the trial fails: {}", stderr(&out));
+    let summary = std::fs::read_to_string(dir.path().join("out/summary.csv")).unwrap();
+    assert!(summary.contains("holds the input"), "{summary}");
+    let after: Vec<Vec<u8>> = files
+        .iter()
+        .map(|f| std::fs::read(dir.path().join(f)).unwrap())
+        .collect();
+    assert_eq!(before, after, "the inputs are where they were, unchanged");
+    // The summary may not replace the manifest.
+    let out = boresight(
+        dir.path(),
+        &["batch", "m.csv", "--out", "out", "--summary", "m.csv"],
+    );
+    assert_eq!(out.status.code(), Some(4), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("would write over the input m.csv"),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("m.csv")).unwrap(),
+        manifest
+    );
+}

@@ -346,3 +346,174 @@ fn a_failed_export_exits_4_and_leaves_existing_files_alone() {
         "no temporary file left"
     );
 }
+
+/// The SHA-256-free fingerprint of every file in a folder: names and bytes.
+fn folder_contents(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut files: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .map(|p| {
+            let bytes = std::fs::read(&p).unwrap();
+            (p, bytes)
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+/// Runs `analyze` on the paper trial with `extra` arguments and expects the one-line
+/// refusal, exit 4, naming the input, with every file of the folder unchanged.
+fn expect_refusal(dir: &Path, files: &[String], extra: &[String], input: &str) {
+    let before = folder_contents(dir);
+    let mut args: Vec<String> = vec!["analyze".into()];
+    args.extend(files.iter().cloned());
+    args.extend(extra.iter().cloned());
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = boresight(&args);
+    let message = stderr(&out);
+    assert_eq!(out.status.code(), Some(4), "{extra:?}: {message}");
+    assert_eq!(message.lines().count(), 1, "one line: {message}");
+    assert!(message.contains("would write over the input"), "{message}");
+    assert!(
+        message.contains(input),
+        "{extra:?} should name {input}: {message}"
+    );
+    assert!(out.stdout.is_empty(), "nothing analysed or printed");
+    assert_eq!(folder_contents(dir), before, "{extra:?}: files unchanged");
+}
+
+#[test]
+fn no_export_of_analyze_may_write_over_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = simulate("paper-set1", dir.path());
+    let tracks = files[0].clone();
+    for flag in [
+        "--results",
+        "--residuals",
+        "--fit",
+        "--window-stats",
+        "--per-target",
+        "--calibrated",
+        "--error-model",
+        "--report",
+        "--save-session",
+    ] {
+        expect_refusal(dir.path(), &files, &[flag.into(), tracks.clone()], &tracks);
+    }
+    // A Parquet export (chosen by its extension) goes through the same check.
+    #[cfg(unix)]
+    {
+        let parquet = dir.path().join("results.parquet");
+        std::os::unix::fs::symlink(&tracks, &parquet).unwrap();
+        expect_refusal(
+            dir.path(),
+            &files,
+            &["--per-target".into(), parquet.display().to_string()],
+            &tracks,
+        );
+    }
+}
+
+#[test]
+fn an_input_reached_through_dot_dot_or_a_symlink_is_refused_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = simulate("paper-set1", dir.path());
+    let first = PathBuf::from(&files[0]);
+    let name = first.file_name().unwrap().to_string_lossy().into_owned();
+    std::fs::create_dir(dir.path().join("sub")).unwrap();
+    let through_dots = dir.path().join("sub").join("..").join(&name);
+    expect_refusal(
+        dir.path(),
+        &files,
+        &["--results".into(), through_dots.display().to_string()],
+        &files[0],
+    );
+    #[cfg(unix)]
+    {
+        let link = dir.path().join("sub").join("link.csv");
+        std::os::unix::fs::symlink(&first, &link).unwrap();
+        expect_refusal(
+            dir.path(),
+            &files,
+            &["--residuals".into(), link.display().to_string()],
+            &files[0],
+        );
+    }
+}
+
+#[test]
+fn profiles_renames_and_the_session_file_are_inputs_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = simulate("paper-set1", dir.path());
+    let profile = write(
+        dir.path(),
+        "profile.json",
+        br#"{"name":"p","columns":{"t":"time_s"}}"#,
+    )
+    .display()
+    .to_string();
+    expect_refusal(
+        dir.path(),
+        &files,
+        &[
+            "--profile".into(),
+            profile.clone(),
+            "--save-session".into(),
+            profile.clone(),
+        ],
+        &profile,
+    );
+    let rename = write(dir.path(), "rename.csv", b"sensor,target,as_sensor,as_target\n")
+        .display()
+        .to_string();
+    expect_refusal(
+        dir.path(),
+        &files,
+        &[
+            "--rename".into(),
+            rename.clone(),
+            "--results".into(),
+            rename.clone(),
+        ],
+        &rename,
+    );
+    // A session saved, then analysed with its own file as an output.
+    let session = dir.path().join("trial.boresight.json").display().to_string();
+    let mut args: Vec<&str> = vec!["analyze"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend(["--save-session", &session, "--results", "-"]);
+    let saved = boresight(&args);
+    assert!(saved.status.success(), "{}", stderr(&saved));
+    let before = folder_contents(dir.path());
+    let out = boresight(&["analyze", "--session", &session, "--save-session", &session]);
+    assert_eq!(out.status.code(), Some(4), "{}", stderr(&out));
+    assert!(stderr(&out).contains("would write over the input"));
+    assert_eq!(folder_contents(dir.path()), before);
+}
+
+#[test]
+fn two_outputs_on_one_path_are_refused_before_anything_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = simulate("paper-set1", dir.path());
+    let out_path = dir.path().join("out.csv").display().to_string();
+    let mut args: Vec<&str> = vec!["analyze"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend(["--results", &out_path, "--fit", &out_path]);
+    let out = boresight(&args);
+    assert_eq!(out.status.code(), Some(4), "{}", stderr(&out));
+    assert!(stderr(&out).contains("name the same file"), "{}", stderr(&out));
+    assert!(!Path::new(&out_path).exists());
+}
+
+#[test]
+fn convert_refuses_to_write_over_its_recording() {
+    let dir = tempfile::tempdir().unwrap();
+    let recording = write(dir.path(), "surv.ast", b"\x30\x00\x03");
+    let before = std::fs::read(&recording).unwrap();
+    let path = recording.display().to_string();
+    let out = boresight(&["convert", &path, "--date", "2026-01-01", "--out", &path]);
+    assert_eq!(out.status.code(), Some(4), "{}", stderr(&out));
+    assert!(stderr(&out).contains("would write over the input"));
+    assert_eq!(std::fs::read(&recording).unwrap(), before);
+}

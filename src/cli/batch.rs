@@ -11,10 +11,11 @@ use std::time::Instant;
 use clap::Args;
 use rayon::prelude::*;
 
-use super::exit::{CliError, EXIT_USAGE};
+use super::exit::{CliError, EXIT_USAGE, EXIT_WRITE_ERROR};
 use super::session::{Plan, with_session};
 use crate::analysis::error_model::error_models;
 use crate::analysis::io::export::write_atomically;
+use crate::analysis::io::input_guard::InputGuard;
 use crate::analysis::io::manifest::{ManifestTrial, read_manifest};
 use crate::analysis::io::parquet_table::{TableTag, write_table_export};
 use crate::analysis::io::report_html::FirstMethod;
@@ -69,6 +70,20 @@ struct Analysed {
 /// written).
 pub fn run_batch(args: &BatchArgs) -> Result<(), CliError> {
     let trials = read_manifest(&args.manifest).map_err(|e| CliError::load(&e))?;
+    let summary_path = args
+        .summary
+        .clone()
+        .unwrap_or_else(|| args.out.join("summary.csv"));
+    let mut guard = InputGuard::of(std::iter::once(&args.manifest));
+    for trial in &trials {
+        for path in trial.files.iter().chain(&trial.session) {
+            guard.add(path);
+        }
+    }
+    guard.check(&summary_path).map_err(|e| CliError {
+        status: EXIT_WRITE_ERROR,
+        message: format!("boresight: {e}"),
+    })?;
     std::fs::create_dir_all(&args.out).map_err(|e| CliError::write(&args.out.display().to_string(), &e))?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
@@ -94,10 +109,6 @@ pub fn run_batch(args: &BatchArgs) -> Result<(), CliError> {
             })
             .collect()
     });
-    let summary_path = args
-        .summary
-        .clone()
-        .unwrap_or_else(|| args.out.join("summary.csv"));
     write_atomically(&summary_path, |out| write_summary(&outcomes, out))
         .map_err(|e| CliError::write(&summary_path.display().to_string(), &e))?;
     let failed = outcomes.iter().filter(|o| o.result.is_err()).count();
@@ -185,6 +196,26 @@ fn run_trial(trial: &ManifestTrial, out: &Path, robust: bool) -> Result<Analysed
                 .join(format!("trial={}", trial.id))
         })
         .collect();
+    let plan = plan_of(trial, robust);
+    // The partitions are emptied first: none may hold a file this trial reads.
+    let mut guard = InputGuard::of(trial.files.iter().chain(&trial.session));
+    if let Ok(plan) = &plan {
+        for path in plan.files.iter().chain(&plan.rename) {
+            guard.add(path);
+        }
+    }
+    for folder in &partitions {
+        if let Some(input) = guard.first_inside(folder) {
+            return Err(CliError {
+                status: EXIT_WRITE_ERROR,
+                message: format!(
+                    "boresight: {} holds the input {}, and a batch empties it; move the input or choose another --out",
+                    folder.display(),
+                    input.display()
+                ),
+            });
+        }
+    }
     // A failed rerun must not leave the last run's tables to be read as this one's.
     for folder in &partitions {
         if folder.exists() {
@@ -192,7 +223,7 @@ fn run_trial(trial: &ManifestTrial, out: &Path, robust: bool) -> Result<Analysed
                 .map_err(|e| CliError::write(&folder.display().to_string(), &e))?;
         }
     }
-    let plan = plan_of(trial, robust)?;
+    let plan = plan?;
     let corrected = plan.load()?;
     let report = analyze(&corrected, &plan.settings).map_err(|e| CliError::analysis(&e))?;
     let models = error_models(&corrected, &report);

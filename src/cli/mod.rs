@@ -26,6 +26,7 @@ use crate::analysis::error_model::error_models;
 use crate::analysis::io::asterix::AsterixClock;
 use crate::analysis::io::export::write_converted;
 use crate::analysis::io::export::{write_atomically, write_results};
+use crate::analysis::io::input_guard::{InputGuard, same_output_twice};
 use crate::analysis::io::parquet_table::{TableTag, trial_name_of, write_table_export};
 use crate::analysis::io::profile::ImportProfile;
 use crate::analysis::io::report_html::FirstMethod;
@@ -220,6 +221,11 @@ impl From<ReportMethod> for FirstMethod {
 
 /// SPEC §13: ASTERIX files to one tracks CSV, rows in file order, duplicates removed.
 fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
+    let mut guard = InputGuard::of(&args.files);
+    if let Some(rename) = &args.rename {
+        guard.add(rename);
+    }
+    refuse_overwrites(&guard, &[args.out.as_path()])?;
     let renames = session::read_renames(args.rename.as_deref())?;
     let mut clock = AsterixClock::new(args.date);
     let mut rows = Vec::new();
@@ -356,6 +362,7 @@ fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
 
 fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     let plan = plan_of(args)?;
+    refuse_overwrites(&analyze_inputs(args, &plan), &analyze_outputs(args))?;
     let corrected = plan.load()?;
     // Shared with the order sweep of `--report`, which reuses it for its order.
     let report =
@@ -400,6 +407,53 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     std::mem::forget(report);
     std::mem::forget(corrected);
     Ok(())
+}
+
+/// Every file `analyze` reads: the trial's files, profiles, renames and the session.
+fn analyze_inputs(args: &AnalyzeArgs, plan: &session::Plan) -> InputGuard {
+    let mut guard = InputGuard::of(plan.files.iter().chain(&args.files).chain(&args.profiles));
+    for path in plan.rename.iter().chain(&args.rename).chain(&args.session) {
+        guard.add(path);
+    }
+    guard
+}
+
+/// Every file `analyze` was asked to write.
+fn analyze_outputs(args: &AnalyzeArgs) -> Vec<&Path> {
+    [
+        &args.save_session,
+        &args.calibrated,
+        &args.per_target,
+        &args.residuals,
+        &args.fit,
+        &args.window_stats,
+        &args.results,
+        &args.error_model,
+        &args.report,
+    ]
+    .into_iter()
+    .filter_map(|p| p.as_deref())
+    .collect()
+}
+
+/// Refuses, before anything is read or written, an output that would replace an input
+/// or that a second output of the same run would replace (exit 4).
+fn refuse_overwrites(guard: &InputGuard, outputs: &[&Path]) -> Result<(), CliError> {
+    let refuse = |message: String| CliError {
+        status: EXIT_WRITE_ERROR,
+        message: format!("boresight: {message}"),
+    };
+    for output in outputs {
+        guard.check(output).map_err(|e| refuse(e.to_string()))?;
+    }
+    match same_output_twice(outputs) {
+        Some((first, second)) => Err(refuse(format!(
+            "{} and {} name the same file; give each output its own path",
+            first.display(),
+            second.display()
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// The trial report of this analysis, with the order sweep and the command line.

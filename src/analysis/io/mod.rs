@@ -6,6 +6,7 @@ mod csv_rows;
 pub mod error_model_table;
 pub mod export;
 mod header;
+pub mod input_guard;
 pub mod manifest;
 pub mod nmea;
 pub mod parquet_table;
