@@ -13,6 +13,7 @@ use boresight::app::Workbench;
 use boresight::app::dialogs::FixedDialogs;
 use boresight::app::settings::{UiSettings, View};
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
 
 const FRAMES: usize = 60;
 
@@ -67,7 +68,9 @@ fn main() {
                 && session.report.is_some()
                 && !session.analysing()
         };
+        let mut load_frames = Vec::new();
         while !ready(harness.state()) {
+            let frame = Instant::now();
             if let Some(notice) = harness.state().notice.as_ref().filter(|n| n.is_error) {
                 panic!("load failed: {}", notice.text);
             }
@@ -76,7 +79,16 @@ fn main() {
                 "trial never finished loading"
             );
             harness.step();
+            load_frames.push(frame.elapsed().as_secs_f64() * 1e3);
             std::thread::sleep(Duration::from_millis(5));
+        }
+        if view == View::Tracks {
+            eprintln!(
+                "load to results on screen: {:.2} s, {} frames meanwhile, slowest {:.1} ms",
+                loaded.elapsed().as_secs_f64(),
+                load_frames.len(),
+                load_frames.iter().copied().fold(0.0, f64::max)
+            );
         }
         // Warm the caches (decimated points, fonts) as the first frames on screen would.
         harness.run_steps(5);
@@ -122,9 +134,59 @@ fn main() {
             1e3 / mean
         );
     }
+    report_export_frames(&paths);
     if let Some(peak) = peak_memory_kb() {
         println!("workbench peak memory,{:.0} MB", peak as f64 / 1024.0);
     }
+}
+
+/// Frames while the trial report is exported (the export runs on a thread), and the
+/// CLI's time for the same analysis, to set beside the workbench's load.
+fn report_export_frames(paths: &[std::path::PathBuf]) {
+    let out = tempfile::tempdir().expect("temporary folder");
+    let report = out.path().join("report.html");
+    let mut app = Workbench::with(
+        UiSettings::default(),
+        Box::new(FixedDialogs {
+            open: None,
+            save: Some(report.clone()),
+        }),
+    );
+    app.open_paths(paths.to_vec());
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    while !(harness.state().idle() && harness.state().session.report.is_some()) {
+        harness.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    harness.get_by_label("report").click();
+    let started = Instant::now();
+    let mut frames = Vec::new();
+    harness.step();
+    harness.step();
+    while harness.state().export.is_some() {
+        let frame = Instant::now();
+        harness.step();
+        frames.push(frame.elapsed().as_secs_f64() * 1e3);
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(report.exists(), "{:?}", harness.state().notice);
+    eprintln!(
+        "report export: {:.2} s, {} frames meanwhile, slowest {:.1} ms",
+        started.elapsed().as_secs_f64(),
+        frames.len(),
+        frames.iter().copied().fold(0.0, f64::max)
+    );
+    let cli = Instant::now();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_boresight"))
+        .arg("analyze")
+        .args(paths)
+        .args(["--results", out.path().join("r.csv").to_str().unwrap_or("r.csv")])
+        .output()
+        .expect("the CLI runs");
+    assert!(status.status.success());
+    eprintln!("CLI analyze, same files: {:.2} s", cli.elapsed().as_secs_f64());
 }
 
 /// The process's peak resident memory (Linux), in KB.

@@ -25,6 +25,42 @@ fn harness(app: Workbench) -> Harness<'static, Workbench> {
     harness
 }
 
+/// Steps frames until every export and job has ended (they run on threads).
+fn finish_jobs(h: &mut Harness<'_, Workbench>) {
+    for _ in 0..2000 {
+        h.step();
+        if h.state().idle() {
+            h.run_steps(3);
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    panic!("jobs still running");
+}
+
+/// The ship-partial demo trial written as files, and their paths.
+fn demo_files(dir: &std::path::Path) -> Vec<PathBuf> {
+    let simulation = boresight::analysis::simulate::simulate(
+        boresight::analysis::simulate::Scenario::ShipPartial,
+        boresight::app::DEMO_SEED,
+    );
+    simulation
+        .write_to(dir)
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect()
+}
+
+/// SHA-256 of each file.
+fn hashes(paths: &[PathBuf]) -> Vec<String> {
+    use sha2::Digest as _;
+    paths
+        .iter()
+        .map(|p| format!("{:x}", sha2::Sha256::digest(std::fs::read(p).unwrap())))
+        .collect()
+}
+
 fn stats(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> boresight::analysis::stats::ParamStats {
     h.state()
         .session
@@ -230,7 +266,7 @@ fn exporting_the_results_writes_the_same_bytes_as_the_cli() {
     let exported = dir.path().join("gui-results.csv");
     let mut h = harness(workbench(None, Some(exported.clone())));
     h.get_by_label("results").click();
-    h.run();
+    finish_jobs(&mut h);
     let gui_bytes = std::fs::read(&exported).unwrap();
 
     let simulation = boresight::analysis::simulate::simulate(
@@ -739,7 +775,7 @@ fn the_workbench_report_is_the_cli_report_of_the_same_settings() {
     h.get_by_label("Open…").click();
     h.run();
     h.get_by_label("report").click();
-    h.run();
+    finish_jobs(&mut h);
     let gui = std::fs::read_to_string(&exported).unwrap();
     assert!(gui.contains("the workbench"));
 
@@ -880,4 +916,278 @@ fn excluded_outliers_show_in_the_track_and_residual_views() {
     h.get_by_label("Tracks").click();
     h.run();
     assert!(h.query_by_label("excluded (outliers)").is_some(), "track view");
+}
+
+#[test]
+fn no_save_button_writes_over_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let inputs = demo_files(dir.path());
+    // Every save dialog answers with the first input recording.
+    let mut h = harness(workbench(Some(inputs.clone()), Some(inputs[0].clone())));
+    h.get_by_label("Open…").click();
+    finish_jobs(&mut h);
+    let before = hashes(&inputs);
+    for button in [
+        "results",
+        "residuals",
+        "fit",
+        "report",
+        "Save session…",
+        "PNG window",
+        "PNG plot",
+    ] {
+        h.get_by_label(button).click();
+        finish_jobs(&mut h);
+        let notice = h.state().notice.clone().unwrap();
+        assert!(notice.is_error, "{button}: {notice:?}");
+        assert!(
+            notice.text.contains("would write over the input"),
+            "{button}: {}",
+            notice.text
+        );
+        assert!(h.get_all_by_label_contains("would write over the input").count() >= 1);
+        h.get_by_label("Cancel").click();
+        h.run();
+        assert!(h.state().save_prompt.is_none());
+        assert_eq!(hashes(&inputs), before, "{button}");
+    }
+    // Typed into the save prompt (no dialog here): refused the same way.
+    let mut h = harness(workbench(Some(inputs.clone()), None));
+    h.get_by_label("Open…").click();
+    finish_jobs(&mut h);
+    h.get_by_label("results").click();
+    h.run();
+    let suggested = PathBuf::from(h.state().save_prompt.as_ref().unwrap().path.clone());
+    assert!(
+        !suggested.exists(),
+        "the suggestion replaces nothing: {}",
+        suggested.display()
+    );
+    assert_eq!(suggested.parent(), inputs[0].parent(), "beside the inputs");
+    let through_dots = inputs[0]
+        .parent()
+        .unwrap()
+        .join(".")
+        .join(inputs[0].file_name().unwrap());
+    h.state_mut().save_prompt.as_mut().unwrap().path = through_dots.display().to_string();
+    h.get_by_label("Save").click();
+    h.run();
+    assert!(
+        h.state()
+            .save_prompt
+            .as_ref()
+            .unwrap()
+            .error
+            .as_ref()
+            .unwrap()
+            .contains("would write over the input"),
+        "{:?}",
+        h.state().save_prompt.as_ref().map(|p| p.error.clone())
+    );
+    assert_eq!(hashes(&inputs), before);
+    // An existing file that is not an input is replaced only when the user says so.
+    let existing = dir.path().join("old-results.csv");
+    std::fs::write(&existing, "keep me").unwrap();
+    h.state_mut().save_prompt.as_mut().unwrap().path = existing.display().to_string();
+    h.get_by_label("Save").click();
+    h.run();
+    assert!(h.query_by_label_contains("already exists").is_some());
+    assert_eq!(std::fs::read_to_string(&existing).unwrap(), "keep me");
+    h.get_by_label("Replace").click();
+    finish_jobs(&mut h);
+    assert!(std::fs::read_to_string(&existing).unwrap().starts_with("sensor,"));
+    // The Open paths field only opens: Enter there opens, and saves never read it.
+    assert_eq!(hashes(&inputs), before);
+}
+
+#[test]
+fn clear_demo_and_a_new_load_start_a_new_trial_clean() {
+    let dir = tempfile::tempdir().unwrap();
+    let inputs = demo_files(dir.path());
+    let mut h = harness(workbench(Some(inputs), None));
+    let leave_state = |h: &mut Harness<'_, Workbench>| {
+        let settings = &mut h.state_mut().settings;
+        settings.manual_windows = true;
+        settings.manual_spans = vec![boresight::analysis::ManualSpan {
+            target: "T3".into(),
+            t0: 20.0,
+            t1: 140.0,
+        }];
+        settings.selected_window = Some(1);
+        settings.target_filter = Some("T3".into());
+        settings.reference = Some("srch".into());
+        h.run();
+    };
+    let assert_clean = |h: &Harness<'_, Workbench>, what: &str| {
+        let settings = &h.state().settings;
+        assert!(settings.manual_spans.is_empty(), "{what}: windows");
+        assert!(!settings.manual_windows, "{what}: tiled again");
+        assert_eq!(settings.selected_window, None, "{what}: selection");
+        assert_eq!(settings.target_filter, None, "{what}: target filter");
+        assert!(!h.state().history.can_undo(), "{what}: history");
+        assert!(
+            h.state().session.analysis_error.is_none(),
+            "{what}: {:?}",
+            h.state().session.analysis_error
+        );
+    };
+    leave_state(&mut h);
+    h.get_by_label("Clear").click();
+    h.run();
+    assert_clean(&h, "Clear");
+    h.get_by_label("Demo").click();
+    finish_jobs(&mut h);
+    leave_state(&mut h);
+    h.get_by_label("Demo").click();
+    finish_jobs(&mut h);
+    assert_clean(&h, "Demo");
+    // The demo has srch: the reference stays.
+    assert_eq!(h.state().settings.reference.as_deref(), Some("srch"));
+    leave_state(&mut h);
+    h.get_by_label("Open…").click();
+    finish_jobs(&mut h);
+    assert_clean(&h, "a new load");
+    assert!(!h.state().session.loaded.as_ref().unwrap().is_demo);
+    assert!(h.state().session.report.is_some());
+}
+
+/// The demo on the track plot, manual windows picked by dragging.
+fn picking_harness() -> Harness<'static, Workbench> {
+    let settings = UiSettings {
+        manual_windows: true,
+        drag_adds_window: true,
+        target_filter: Some("T1".into()),
+        view: boresight::app::settings::View::Tracks,
+        ..UiSettings::default()
+    };
+    harness(Workbench::with(
+        settings,
+        Box::new(FixedDialogs {
+            open: None,
+            save: None,
+        }),
+    ))
+}
+
+/// Presses at `from`, moves to `to` in steps, releases.
+fn drag(h: &mut Harness<'_, Workbench>, from: egui::Pos2, to: egui::Pos2) {
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=10 {
+        h.hover_at(from + (to - from) * (k as f32 / 10.0));
+        h.step();
+    }
+    h.drop_at(to);
+    h.run();
+}
+
+#[test]
+fn a_drag_starts_the_window_at_the_first_reference_point_after_the_press() {
+    let mut h = picking_harness();
+    let (from, to) = (egui::pos2(640.0, 500.0), egui::pos2(860.0, 500.0));
+    let transform = h.state().track_transform.unwrap();
+    let t_press = transform.value_from_position(from).x;
+    let t_release = transform.value_from_position(to).x;
+    drag(&mut h, from, to);
+    let spans = h.state().settings.manual_spans.clone();
+    assert_eq!(spans.len(), 1, "{spans:?}");
+    let loaded = h.state().session.loaded.as_ref().unwrap();
+    let reference = loaded.corrected.trial.default_reference().unwrap().to_owned();
+    let series = loaded.corrected.series_of(&reference, "T1").unwrap();
+    let first_after = series
+        .samples
+        .iter()
+        .find(|s| s.time_s >= t_press)
+        .unwrap()
+        .time_s;
+    let last_before = series
+        .samples
+        .iter()
+        .rev()
+        .find(|s| s.time_s <= t_release)
+        .unwrap()
+        .time_s;
+    assert_eq!(spans[0].target, "T1");
+    assert_eq!(spans[0].t0, first_after, "pressed at {t_press}");
+    assert_eq!(spans[0].t1, last_before, "released at {t_release}");
+    let report = h.state().session.report.clone().unwrap();
+    assert_eq!(report.windows.len(), 1);
+    assert_eq!(report.windows[0].window.t_start, first_after);
+    // The new window is selected, under the number the side panel lists it by.
+    assert_eq!(h.state().settings.selected_window, Some(1));
+    assert!(h.query_by_label_contains("window 1: T1").is_some());
+}
+
+#[test]
+fn undo_and_redo_restore_the_windows() {
+    let mut h = picking_harness();
+    drag(&mut h, egui::pos2(640.0, 500.0), egui::pos2(760.0, 500.0));
+    drag(&mut h, egui::pos2(900.0, 500.0), egui::pos2(1100.0, 500.0));
+    let two = h.state().settings.manual_spans.clone();
+    assert_eq!(two.len(), 2, "{two:?}");
+    h.get_by_label("Undo").click();
+    h.run();
+    assert_eq!(h.state().settings.manual_spans, two[..1].to_vec());
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert!(h.state().settings.manual_spans.is_empty());
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().settings.manual_spans, two[..1].to_vec());
+    h.get_by_label("Redo").click();
+    h.run();
+    assert_eq!(h.state().settings.manual_spans, two);
+    // Delete removes the selected window; undo brings it back.
+    h.state_mut().settings.selected_window = Some(2);
+    h.run();
+    h.key_press(egui::Key::Delete);
+    h.run();
+    assert_eq!(h.state().settings.manual_spans, two[..1].to_vec());
+    h.get_by_label("Undo").click();
+    h.run();
+    assert_eq!(h.state().settings.manual_spans, two);
+}
+
+#[test]
+fn manual_mode_without_a_window_says_how_to_add_one() {
+    let mut h = harness(workbench(None, None));
+    h.get_by_label("Manual").click();
+    h.run();
+    assert!(h.query_by_label_contains("Analysis error").is_none());
+    assert!(
+        h.get_all_by_label_contains("drag on the track plot, or type a span")
+            .count()
+            >= 1
+    );
+}
+
+#[test]
+fn the_report_export_runs_as_a_job_while_the_window_keeps_drawing() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("report.html");
+    let mut h = harness(workbench(None, Some(path.clone())));
+    h.get_by_label("report").click();
+    // A frame for the click, one for the dialog's answer: then the export is running.
+    for _ in 0..3 {
+        if h.state().export.is_some() {
+            break;
+        }
+        h.step();
+    }
+    assert!(h.state().export.is_some(), "the export runs off the UI thread");
+    let mut frames = 0;
+    let mut saw_status = false;
+    while h.state().export.is_some() && frames < 20_000 {
+        saw_status |= h.query_by_label_contains("exporting").is_some();
+        h.step();
+        frames += 1;
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    assert!(h.state().export.is_none(), "the export ended");
+    assert!(frames >= 1, "frames were drawn while it ran");
+    assert!(saw_status || frames == 1, "the status bar said what it was doing");
+    assert!(std::fs::read_to_string(&path).unwrap().contains("the workbench"));
+    assert!(h.state().notice.as_ref().unwrap().text.contains("Wrote"));
 }

@@ -57,13 +57,35 @@ fn check_consistent(app: &Workbench) {
     }
 }
 
+/// SHA-256 of each file.
+fn hashes(paths: &[std::path::PathBuf]) -> Vec<String> {
+    use sha2::Digest as _;
+    paths
+        .iter()
+        .map(|p| format!("{:x}", sha2::Sha256::digest(std::fs::read(p).unwrap())))
+        .collect()
+}
+
 #[test]
 fn thousands_of_random_inputs_never_panic_and_keep_the_state_consistent() {
+    // Every Open… loads these files and every save dialog answers with the first of
+    // them: whatever the monkey clicks, no input may change.
+    let dir = tempfile::tempdir().unwrap();
+    let inputs: Vec<std::path::PathBuf> = boresight::analysis::simulate::simulate(
+        boresight::analysis::simulate::Scenario::ShipPartial,
+        boresight::app::DEMO_SEED,
+    )
+    .write_to(dir.path())
+    .unwrap()
+    .into_iter()
+    .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+    .collect();
+    let before = hashes(&inputs);
     let app = Workbench::with(
         UiSettings::default(),
         Box::new(FixedDialogs {
-            open: None,
-            save: None,
+            open: Some(inputs.clone()),
+            save: Some(inputs[0].clone()),
         }),
     );
     let mut h = Harness::builder()
@@ -124,8 +146,10 @@ fn thousands_of_random_inputs_never_panic_and_keep_the_state_consistent() {
         h.step();
         if step % 50 == 0 {
             check_consistent(h.state());
+            assert_eq!(hashes(&inputs), before, "an input changed by step {step}");
         }
     }
+    assert_eq!(hashes(&inputs), before, "an input changed");
     check_consistent(h.state());
     assert!(events > 3000, "{events} events sent");
     // Still drawing and still answering: reload the demo and see the results again.

@@ -1,9 +1,11 @@
 //! The side panel: the trial, files, analysis settings and manual windows.
 
 use super::error_view::robust_checkbox_ui;
+use super::history::History;
 use super::palette;
 use super::session::Session;
 use super::settings::{AngleUnit, UiSettings};
+use super::window_pick::seconds;
 use crate::analysis::ManualSpan;
 use crate::analysis::settings::SWEEP_ORDERS;
 
@@ -25,6 +27,11 @@ pub enum Action {
     OpenSessionDialog,
     /// Open this entry of the recent sessions.
     OpenRecentSession(usize),
+    /// Go one edit back or forward (windows and analysis settings).
+    Undo,
+    Redo,
+    /// Remove the selected manual window.
+    DeleteSelectedWindow,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -146,17 +153,19 @@ pub fn files_ui(
         }
     });
     ui.horizontal(|ui| {
-        let label = ui.label("Paths");
-        ui.add(
-            egui::TextEdit::singleline(typed_paths)
-                .hint_text("paths, separated by ;")
-                .desired_width(170.0),
-        )
-        .labelled_by(label.id)
-        .on_hover_text(
-            "Type file paths here when no file dialog can open; exports use the first one as the output path",
-        );
-        if ui.button("Open").on_hover_text("Open the typed paths").clicked() {
+        let label = ui.label("Open paths");
+        let field = ui
+            .add(
+                egui::TextEdit::singleline(typed_paths)
+                    .hint_text("paths, separated by ;")
+                    .desired_width(150.0),
+            )
+            .labelled_by(label.id)
+            .on_hover_text(
+                "Type the files to open when no file dialog can open, then press Enter. Only read from: every save asks for its own path",
+            );
+        let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if ui.button("Open").on_hover_text("Open the typed paths").clicked() || entered {
             actions.push(Action::OpenTypedPaths);
         }
     });
@@ -365,8 +374,19 @@ pub fn trial_ui(ui: &mut egui::Ui, session: &Session) {
     }
 }
 
+/// What manual mode says until a window is picked (instead of an analysis error).
+pub const NO_MANUAL_WINDOW_YET: &str =
+    "No window yet: drag on the track plot, or type a span below, to add a window.";
+
 /// Reference, target filter, order, window length, tiled or manual windows.
-pub fn analysis_ui(ui: &mut egui::Ui, session: &Session, settings: &mut UiSettings, form: &mut SpanForm) {
+pub fn analysis_ui(
+    ui: &mut egui::Ui,
+    session: &Session,
+    settings: &mut UiSettings,
+    form: &mut SpanForm,
+    history: &History,
+    actions: &mut Vec<Action>,
+) {
     let Some(loaded) = &session.loaded else {
         return;
     };
@@ -425,6 +445,22 @@ pub fn analysis_ui(ui: &mut egui::Ui, session: &Session, settings: &mut UiSettin
     if settings.manual_windows {
         manual_windows_ui(ui, settings, form, &targets);
     }
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(history.can_undo(), egui::Button::new("Undo"))
+            .on_hover_text("Undo the last change of windows or settings (Ctrl+Z)")
+            .clicked()
+        {
+            actions.push(Action::Undo);
+        }
+        if ui
+            .add_enabled(history.can_redo(), egui::Button::new("Redo"))
+            .on_hover_text("Redo it (Ctrl+Shift+Z)")
+            .clicked()
+        {
+            actions.push(Action::Redo);
+        }
+    });
     robust_checkbox_ui(ui, &mut settings.robust);
     ui.horizontal(|ui| {
         ui.label("Angles:");
@@ -439,9 +475,27 @@ fn manual_windows_ui(ui: &mut egui::Ui, settings: &mut UiSettings, form: &mut Sp
         "Drag on the track plot adds a window",
     );
     let mut remove = None;
+    if settings.manual_spans.is_empty() {
+        ui.label(NO_MANUAL_WINDOW_YET);
+    }
+    let mut select = None;
     egui::Grid::new("manual-windows").striped(true).show(ui, |ui| {
         for (i, span) in settings.manual_spans.iter().enumerate() {
-            ui.label(format!("{}: {:.2} – {:.2} s", span.target, span.t0, span.t1));
+            let number = i + 1;
+            let text = format!(
+                "window {number}: {} {} – {} s",
+                span.target,
+                seconds(span.t0),
+                seconds(span.t1)
+            );
+            let is_selected = settings.selected_window == Some(number);
+            if ui
+                .selectable_label(is_selected, text)
+                .on_hover_text("Select this window (Delete removes it)")
+                .clicked()
+            {
+                select = Some(number);
+            }
             if ui
                 .small_button("remove")
                 .on_hover_text("Remove this window")
@@ -452,8 +506,12 @@ fn manual_windows_ui(ui: &mut egui::Ui, settings: &mut UiSettings, form: &mut Sp
             ui.end_row();
         }
     });
+    if let Some(number) = select {
+        settings.selected_window = Some(number);
+    }
     if let Some(i) = remove {
         settings.manual_spans.remove(i);
+        settings.selected_window = None;
     }
     if form.target.is_empty() {
         form.target = settings

@@ -5,15 +5,19 @@ pub mod controls;
 pub mod decimate;
 pub mod dialogs;
 pub mod error_view;
+pub mod export_job;
+pub mod history;
 pub mod import_view;
 pub mod job;
 pub mod palette;
 pub mod plots;
 pub mod results_view;
+pub mod save_prompt;
 pub mod session;
 pub mod session_dialog;
 pub mod settings;
 pub mod sweep;
+pub mod window_pick;
 
 use std::path::PathBuf;
 use std::sync::mpsc::Receiver;
@@ -26,8 +30,8 @@ use dialogs::{FileDialogs, RfdDialogs};
 use session::{LoadEnd, Session};
 use settings::{PlanView, UiSettings, View};
 
-use crate::analysis::io::export::{write_atomically, write_fit, write_residuals, write_results};
-use crate::analysis::io::parquet_table::write_table_export;
+use crate::analysis::io::export::write_atomically;
+use crate::analysis::io::input_guard::InputGuard;
 
 pub use session::DEMO_SEED;
 
@@ -43,13 +47,41 @@ enum PendingDialog {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum SaveTarget {
+pub enum SaveTarget {
     Csv(ExportKind),
     Png(ShotKind),
     /// An import profile the import dialog made.
     Profile,
     /// A session file of the workbench's state.
     Session,
+}
+
+impl SaveTarget {
+    /// The file name a save suggests, and its extension.
+    fn default_name(self) -> (&'static str, &'static str) {
+        match self {
+            SaveTarget::Profile => ("profile.json", "json"),
+            SaveTarget::Session => ("trial.boresight.json", "json"),
+            SaveTarget::Csv(ExportKind::Report) => (ExportKind::Report.default_name(), "html"),
+            SaveTarget::Csv(kind) => (kind.default_name(), "csv"),
+            SaveTarget::Png(ShotKind::Window) => ("boresight.png", "png"),
+            SaveTarget::Png(ShotKind::Plot) => ("plot.png", "png"),
+        }
+    }
+
+    /// What is saved, for the prompt's title.
+    fn what(self) -> &'static str {
+        match self {
+            SaveTarget::Profile => "the import profile",
+            SaveTarget::Session => "the session",
+            SaveTarget::Csv(ExportKind::Results) => "the results table",
+            SaveTarget::Csv(ExportKind::Residuals) => "the residuals",
+            SaveTarget::Csv(ExportKind::Fit) => "the reference fit",
+            SaveTarget::Csv(ExportKind::Report) => "the trial report",
+            SaveTarget::Png(ShotKind::Window) => "a screenshot of the window",
+            SaveTarget::Png(ShotKind::Plot) => "a screenshot of the view",
+        }
+    }
 }
 
 /// A message at the bottom of the window.
@@ -79,6 +111,18 @@ pub struct Workbench {
     pub session_name: Option<String>,
     /// A session whose inputs moved or changed, waiting in its dialog.
     pub opening: Option<session_dialog::OpeningSession>,
+    /// A session whose files are loading, and the settings to give back if they fail.
+    opening_load: Option<(session_dialog::OpeningSession, UiSettings)>,
+    /// An export being written (a report takes seconds at a million rows).
+    pub export: Option<export_job::ExportJob>,
+    /// Where the track plot was last drawn: screen points to (time, value).
+    pub track_transform: Option<egui_plot::PlotTransform>,
+    /// Undo and redo of window edits and analysis settings.
+    pub history: history::History,
+    /// A save waiting for a typed path or for the word to replace a file.
+    pub save_prompt: Option<save_prompt::SavePrompt<SaveTarget>>,
+    /// The session file last saved or opened (no export may replace it).
+    session_file: Option<PathBuf>,
     /// The profile a save dialog is choosing a path for.
     profile_to_save: Option<crate::analysis::io::profile::ImportProfile>,
     /// Where the current view was drawn, for plot screenshots (points).
@@ -100,6 +144,16 @@ impl Workbench {
             View::KsTest => self.ks_data.is_building(),
             _ => false,
         }
+    }
+
+    /// Nothing is under way: no load, analysis, export, dialog or view data pending.
+    #[must_use]
+    pub fn idle(&self) -> bool {
+        self.export.is_none()
+            && !self.session.busy()
+            && !self.preparing_view()
+            && self.pending_dialog.is_none()
+            && self.shot_in_flight.is_none()
     }
 
     /// The workbench on the built-in simulated ship trial.
@@ -128,6 +182,12 @@ impl Workbench {
             opening: None,
             session_name: None,
             profile_to_save: None,
+            save_prompt: None,
+            session_file: None,
+            opening_load: None,
+            history: history::History::default(),
+            track_transform: None,
+            export: None,
             view_rect: None,
             pending_shot: None,
             shot_in_flight: None,
@@ -147,9 +207,25 @@ impl Workbench {
             ""
         };
         match self.session.take_load_outcome() {
-            Some(LoadEnd::Loaded(files)) => self.notify(format!("Loaded {files} file(s)."), false),
-            Some(LoadEnd::Failed(error)) => self.notify(format!("Load failed: {error}.{kept}"), true),
-            Some(LoadEnd::Cancelled) => self.notify(format!("Loading cancelled.{kept}"), false),
+            Some(LoadEnd::Loaded { files, new_trial }) => {
+                if new_trial {
+                    self.start_new_trial();
+                }
+                if let Some((opening, _)) = self.opening_load.take() {
+                    session_dialog::apply_settings(&opening, &mut self.settings);
+                    self.session_name = Some(crate::analysis::io::session_file::session_name(&opening.path));
+                    self.session_file = Some(opening.path);
+                }
+                self.notify(format!("Loaded {files} file(s)."), false);
+            }
+            Some(LoadEnd::Failed(error)) => {
+                self.restore_before_session();
+                self.notify(format!("Load failed: {error}.{kept}"), true);
+            }
+            Some(LoadEnd::Cancelled) => {
+                self.restore_before_session();
+                self.notify(format!("Loading cancelled.{kept}"), false);
+            }
             None => {}
         }
         if let Some(loaded) = &self.session.loaded {
@@ -173,6 +249,80 @@ impl Workbench {
             }
         }
         self.session.ensure_analysis(&self.settings.analysis());
+    }
+
+    /// The manual span behind the selected window: the report numbers manual windows
+    /// in the side panel's order (target, then start), which the list keeps.
+    fn selected_manual_span(&self) -> Option<usize> {
+        if !self.settings.manual_windows {
+            return None;
+        }
+        let number = self.settings.selected_window?;
+        (1..=self.settings.manual_spans.len())
+            .contains(&number)
+            .then(|| number - 1)
+    }
+
+    /// Manual spans listed as the analysis numbers their windows (target, then time),
+    /// so "window 2" on the plot is the second line in the side panel.
+    fn keep_spans_in_window_order(&mut self) {
+        let spans = &mut self.settings.manual_spans;
+        let in_order = spans
+            .windows(2)
+            .all(|pair| window_pick::span_order(&pair[0], &pair[1]).is_le());
+        if !in_order {
+            spans.sort_by(window_pick::span_order);
+            self.settings.selected_window = None;
+        }
+    }
+
+    /// Keyboard shortcuts, unless a text field has the keyboard (it has its own undo).
+    fn shortcuts(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let redo = KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+        let redo_y = KeyboardShortcut::new(Modifiers::COMMAND, Key::Y);
+        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+        ctx.input_mut(|i| {
+            // The longer shortcut first: Ctrl+Z would also match Ctrl+Shift+Z.
+            if i.consume_shortcut(&redo) || i.consume_shortcut(&redo_y) {
+                actions.push(Action::Redo);
+            } else if i.consume_shortcut(&undo) {
+                actions.push(Action::Undo);
+            }
+            if i.key_pressed(Key::Delete) && self.selected_manual_span().is_some() {
+                actions.push(Action::DeleteSelectedWindow);
+            }
+        });
+    }
+
+    /// Forgets what belonged to the trial before: its manual windows, the selected
+    /// window, the target filter, the edit history and every view's cached points.
+    /// The reference stays only if the new trial has it (see [`Workbench::refresh`]).
+    fn start_new_trial(&mut self) {
+        self.settings.manual_spans.clear();
+        self.settings.manual_windows = false;
+        self.settings.selected_window = None;
+        self.settings.target_filter = None;
+        self.settings.focus_sensor = None;
+        self.span_form = SpanForm::default();
+        self.track_points = None;
+        self.plan_points = None;
+        self.residual_points = plots::ViewCache::default();
+        self.histogram_data = plots::ViewCache::default();
+        self.ks_data = plots::ViewCache::default();
+        self.history = history::History::default();
+        self.session_name = None;
+        self.session_file = None;
+    }
+
+    /// A session whose files failed to load gives back the settings it replaced.
+    fn restore_before_session(&mut self) {
+        if let Some((_, before)) = self.opening_load.take() {
+            self.settings = before;
+        }
     }
 
     fn notify(&mut self, text: impl Into<String>, is_error: bool) {
@@ -221,6 +371,7 @@ impl Workbench {
             Action::LoadDemo => self.session.load_demo(),
             Action::ClearTrial => {
                 self.session.clear();
+                self.start_new_trial();
                 self.notify("Trial cleared.", false);
             }
             Action::Export(kind) => self.start_save(SaveTarget::Csv(kind)),
@@ -235,6 +386,22 @@ impl Workbench {
                     ));
                 }
             },
+            Action::Undo => {
+                if !self.history.undo(&mut self.settings) {
+                    self.notify("Nothing to undo.", false);
+                }
+            }
+            Action::Redo => {
+                if !self.history.redo(&mut self.settings) {
+                    self.notify("Nothing to redo.", false);
+                }
+            }
+            Action::DeleteSelectedWindow => {
+                if let Some(i) = self.selected_manual_span() {
+                    self.settings.manual_spans.remove(i);
+                    self.settings.selected_window = None;
+                }
+            }
             Action::OpenRecentSession(i) => {
                 if let Some(path) = self.settings.recent_sessions.get(i).cloned() {
                     self.open_session(std::path::Path::new(&path));
@@ -260,34 +427,35 @@ impl Workbench {
     }
 
     /// Takes on the session's settings and loads its files in place of the trial's.
+    /// The session's settings are applied when its files have loaded (a new trial
+    /// starts clean, then takes the session's windows and view); a failed load gives
+    /// back the settings as they were.
     fn open_opening(&mut self, opening: &session_dialog::OpeningSession) {
+        let before = self.settings.clone();
         session_dialog::apply_settings(opening, &mut self.settings);
         session_dialog::remember(&mut self.settings.recent_sessions, &opening.path);
-        self.session_name = Some(crate::analysis::io::session_file::session_name(&opening.path));
         self.session.profiles.clone_from(&self.settings.import_profiles);
         if self.apply_load_fields() {
+            let mut kept = before;
+            kept.recent_sessions.clone_from(&self.settings.recent_sessions);
+            self.opening_load = Some((opening.clone(), kept));
             self.session.open_exactly(opening.files());
             self.refresh();
+        } else {
+            self.settings = before;
         }
     }
 
     fn start_save(&mut self, target: SaveTarget) {
+        if self.export.is_some() && matches!(target, SaveTarget::Csv(_)) {
+            self.notify("An export is being written; wait for it to finish.", true);
+            return;
+        }
         if self.session.report.is_none() && matches!(target, SaveTarget::Csv(_) | SaveTarget::Session) {
             self.notify("Nothing to export: no analysis results yet.", true);
             return;
         }
-        if let Some(path) = self.typed_path_list().into_iter().next() {
-            self.save_to(target, path);
-            return;
-        }
-        let (name, extension) = match target {
-            SaveTarget::Profile => ("profile.json", "json"),
-            SaveTarget::Session => ("trial.boresight.json", "json"),
-            SaveTarget::Csv(ExportKind::Report) => (ExportKind::Report.default_name(), "html"),
-            SaveTarget::Csv(kind) => (kind.default_name(), "csv"),
-            SaveTarget::Png(ShotKind::Window) => ("boresight.png", "png"),
-            SaveTarget::Png(ShotKind::Plot) => ("plot.png", "png"),
-        };
+        let (name, extension) = target.default_name();
         self.pending_dialog = Some(PendingDialog::Save(
             self.dialogs.pick_save_path(name, extension),
             Instant::now(),
@@ -295,61 +463,33 @@ impl Workbench {
         ));
     }
 
-    /// The trial report of `report`, as `boresight analyze --report` writes it: with the
-    /// order sweep (computed now if it was not) and the error models when they were.
-    fn trial_report(&self, report: &std::sync::Arc<crate::analysis::Report>) -> String {
-        use crate::analysis::io::report_html::{
-            FirstMethod, InputFile, Provenance, ReportInputs, generated_now, report_html,
-        };
-        let Some(loaded) = &self.session.loaded else {
-            return String::new();
-        };
-        let corrected = &loaded.corrected;
-        let records = |name: &str| {
-            corrected
-                .trial
-                .asterix
-                .iter()
-                .find(|c| c.file == name)
-                .map(|c| c.records as u64)
-        };
-        let inputs = loaded
-            .sources
-            .iter()
-            .filter_map(|source| match source {
-                session::Source::File(path) => InputFile::of(path, records(&path.display().to_string())).ok(),
-                session::Source::Memory { name, bytes } => {
-                    Some(InputFile::of_bytes(name, bytes, records(name)))
-                }
-            })
-            .collect();
-        let computed;
-        let sweep = match &self.session.sweep {
-            Some(sweep) if sweep.settings == report.settings => sweep,
-            _ => {
-                computed = crate::analysis::sweep::compute_sweep(corrected, &report.settings, Some(report));
-                &computed
-            }
-        };
-        let models = self
-            .session
-            .error_models
-            .as_ref()
-            .filter(|m| std::sync::Arc::ptr_eq(&m.report, report))
-            .map(|m| m.models.as_slice());
-        report_html(&ReportInputs {
-            corrected,
-            report,
-            sweep: Some(sweep),
-            error_models: models,
+    /// What the trial report of `report` is made from, gathered on the UI thread (all
+    /// shared, nothing copied) so that the sweep, the drawing and the writing can run
+    /// on a thread: at a million rows they take seconds.
+    fn report_work(
+        &self,
+        report: &std::sync::Arc<crate::analysis::Report>,
+    ) -> Option<export_job::ReportWork> {
+        use crate::analysis::io::report_html::FirstMethod;
+        let loaded = self.session.loaded.as_ref()?;
+        Some(export_job::ReportWork {
+            sources: loaded.sources.clone(),
+            corrected: std::sync::Arc::clone(&loaded.corrected),
+            report: std::sync::Arc::clone(report),
+            sweep: self
+                .session
+                .sweep
+                .clone()
+                .filter(|sweep| sweep.settings == report.settings),
+            error_models: self
+                .session
+                .error_models
+                .as_ref()
+                .filter(|m| std::sync::Arc::ptr_eq(&m.report, report))
+                .map(|m| std::sync::Arc::clone(&m.models)),
             first: match self.settings.method {
                 settings::Method::Paper => FirstMethod::Paper,
                 settings::Method::Calibrated => FirstMethod::Calibrated,
-            },
-            provenance: Provenance {
-                produced_by: "the workbench".to_owned(),
-                generated_utc: generated_now(),
-                inputs,
             },
         })
     }
@@ -412,25 +552,97 @@ impl Workbench {
         true
     }
 
+    /// Every file the loaded trial came from, and the files that describe it (the
+    /// renames, the session opened or saved, a file waiting in the import dialog): no
+    /// save may replace one. A session may be saved over its own file once confirmed.
+    #[must_use]
+    pub fn input_guard(&self, target: SaveTarget) -> InputGuard {
+        let loaded = self.session.loaded.iter().flat_map(|l| &l.sources);
+        let mut guard =
+            InputGuard::of(
+                loaded
+                    .chain(self.session.last_sources())
+                    .filter_map(|source| match source {
+                        session::Source::File(path) => Some(path.as_path()),
+                        session::Source::Memory { .. } => None,
+                    }),
+            );
+        let rename = self.settings.load.rename.trim();
+        if !rename.is_empty() {
+            guard.add(std::path::Path::new(rename));
+        }
+        if let Some(dialog) = &self.import {
+            guard.add(&dialog.path);
+        }
+        if let Some(session) = self
+            .session_file
+            .as_ref()
+            .filter(|_| target != SaveTarget::Session)
+        {
+            guard.add(session);
+        }
+        guard
+    }
+
+    /// Opens the typed-path prompt for a save, on a name in the first input's folder
+    /// that replaces nothing.
+    fn open_save_prompt(&mut self, target: SaveTarget) {
+        let folder = self
+            .input_guard(target)
+            .inputs()
+            .next()
+            .and_then(std::path::Path::parent)
+            .map_or_else(PathBuf::new, std::path::Path::to_path_buf);
+        let suggested = save_prompt::suggested_path(&folder, target.default_name().0);
+        self.save_prompt = Some(save_prompt::SavePrompt::choosing(
+            target,
+            target.what().to_owned(),
+            &suggested,
+        ));
+    }
+
+    /// Saves to `path` unless it is an input (refused, with both named) or an existing
+    /// file the user has not agreed to replace (then the prompt asks).
+    fn choose_save_path(&mut self, target: SaveTarget, path: PathBuf, replace: bool) {
+        if let Err(refused) = self.input_guard(target).check(&path) {
+            let message = format!("Not saved: {refused}.");
+            // The prompt stays open on the refused path, saying why, for another choice.
+            let prompt = self.save_prompt.get_or_insert_with(|| {
+                save_prompt::SavePrompt::choosing(target, target.what().to_owned(), &path)
+            });
+            prompt.stage = save_prompt::Stage::Choosing;
+            prompt.error = Some(message.clone());
+            self.notify(message, true);
+            return;
+        }
+        if !replace && path.exists() {
+            let mut prompt = save_prompt::SavePrompt::choosing(target, target.what().to_owned(), &path);
+            prompt.stage = save_prompt::Stage::ConfirmReplace;
+            self.save_prompt = Some(prompt);
+            return;
+        }
+        self.save_prompt = None;
+        self.save_to(target, path);
+    }
+
     fn save_to(&mut self, target: SaveTarget, path: PathBuf) {
         match target {
             SaveTarget::Csv(kind) => {
                 let Some(report) = self.session.report.clone() else {
                     return;
                 };
-                let html = (kind == ExportKind::Report).then(|| self.trial_report(&report));
-                let tag = self.table_tag();
-                // A table export ending in .parquet is written as Parquet, as on the command line.
-                let result = write_table_export(&path, &tag, |out| match kind {
-                    ExportKind::Results => write_results(&report, out),
-                    ExportKind::Residuals => write_residuals(&report, out),
-                    ExportKind::Fit => write_fit(&report, out),
-                    ExportKind::Report => out.write_all(html.as_deref().unwrap_or_default().as_bytes()),
-                });
-                match result {
-                    Ok(()) => self.notify(format!("Wrote {}", path.display()), false),
-                    Err(e) => self.notify(format!("Could not write {}: {e}", path.display()), true),
-                }
+                let work = match kind {
+                    ExportKind::Report => match self.report_work(&report) {
+                        Some(work) => export_job::Work::Report(Box::new(work)),
+                        None => return,
+                    },
+                    table => export_job::Work::Table {
+                        report,
+                        kind: table,
+                        tag: self.table_tag(),
+                    },
+                };
+                self.export = Some(export_job::ExportJob::start(path, work, self.session.waker()));
             }
             SaveTarget::Png(kind) => self.pending_shot = Some((path, kind)),
             SaveTarget::Session => {
@@ -442,6 +654,7 @@ impl Workbench {
                 match result {
                     Ok(()) => {
                         session_dialog::remember(&mut self.settings.recent_sessions, &path);
+                        self.session_file = Some(path.clone());
                         self.session_name = Some(crate::analysis::io::session_file::session_name(&path));
                         self.notify(format!("Wrote the session {}", path.display()), false);
                     }
@@ -512,8 +725,8 @@ impl Workbench {
                 }
             },
             PendingDialog::Save(receiver, started, target) => match receiver.try_recv() {
-                Ok(Some(path)) => self.save_to(target, path),
-                Ok(None) if started.elapsed() < NO_DIALOG_WITHIN => self.notify(no_dialog, true),
+                Ok(Some(path)) => self.choose_save_path(target, path, false),
+                Ok(None) if started.elapsed() < NO_DIALOG_WITHIN => self.open_save_prompt(target),
                 Ok(None) | Err(std::sync::mpsc::TryRecvError::Disconnected) => {}
                 Err(std::sync::mpsc::TryRecvError::Empty) => {
                     self.pending_dialog = Some(PendingDialog::Save(receiver, started, target));
@@ -569,9 +782,11 @@ impl Workbench {
         let ctx = ui.ctx().clone();
         self.session.set_waker(&ctx);
         self.poll_dialog();
+        self.poll_export();
         self.handle_screenshots(&ctx);
         self.handle_dropped_files(&ctx);
         let mut actions = Vec::new();
+        self.shortcuts(&ctx, &mut actions);
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(330.0)
@@ -596,7 +811,14 @@ impl Workbench {
                     ui.separator();
                     controls::trial_ui(ui, &self.session);
                     ui.separator();
-                    controls::analysis_ui(ui, &self.session, &mut self.settings, &mut self.span_form);
+                    controls::analysis_ui(
+                        ui,
+                        &self.session,
+                        &mut self.settings,
+                        &mut self.span_form,
+                        &self.history,
+                        &mut actions,
+                    );
                 });
             });
         egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
@@ -621,6 +843,16 @@ impl Workbench {
         {
             self.apply_import(action);
         }
+        if let Some(prompt) = &mut self.save_prompt
+            && let Some(answer) = save_prompt::prompt_ui(&ctx, prompt)
+        {
+            let target = prompt.target;
+            match answer {
+                save_prompt::Answer::Save(path) => self.choose_save_path(target, path, false),
+                save_prompt::Answer::Replace(path) => self.choose_save_path(target, path, true),
+                save_prompt::Answer::Cancel => self.save_prompt = None,
+            }
+        }
         if let Some(opening) = &mut self.opening
             && let Some(action) = session_dialog::opening_ui(&ctx, opening)
             && let Some(opening) = self.opening.take()
@@ -628,23 +860,51 @@ impl Workbench {
         {
             self.open_opening(&opening);
         }
+        self.keep_spans_in_window_order();
+        if !ctx.input(|i| i.pointer.any_down()) {
+            self.history.record(&self.settings);
+        }
         self.refresh();
         let elapsed = started.elapsed().as_secs_f64() * 1000.0;
         self.frame_ms = (elapsed, self.frame_ms.1.max(elapsed));
         // Jobs on threads wake the UI when they end; a progress bar or spinner still
         // needs frames to move, and dialogs are polled.
-        if self.session.busy() || self.pending_dialog.is_some() || self.shot_in_flight.is_some() {
+        if self.session.busy()
+            || self.pending_dialog.is_some()
+            || self.shot_in_flight.is_some()
+            || self.export.is_some()
+        {
             ctx.request_repaint_after(Duration::from_millis(50));
+        }
+    }
+
+    /// Collects a finished export and says how it went.
+    fn poll_export(&mut self) {
+        let Some(job) = &mut self.export else {
+            return;
+        };
+        if let Some(outcome) = job.poll() {
+            self.export = None;
+            match outcome {
+                Ok(path) => self.notify(format!("Wrote {}", path.display()), false),
+                Err(message) => self.notify(message, true),
+            }
         }
     }
 
     fn status_ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
+            if let Some(job) = &self.export {
+                ui.spinner();
+                ui.label(job.status());
+            }
             if self.session.analysing() {
                 ui.spinner();
                 ui.label("analysing…");
             }
-            if let Some(error) = &self.session.analysis_error {
+            if self.awaiting_manual_window() {
+                ui.colored_label(palette::WARNING, controls::NO_MANUAL_WINDOW_YET);
+            } else if let Some(error) = &self.session.analysis_error {
                 ui.colored_label(palette::ERROR, format!("Analysis error: {error}"));
             }
             if let Some(notice) = &self.notice {
@@ -665,23 +925,31 @@ impl Workbench {
         });
     }
 
+    /// Manual windows asked for and none picked yet: nothing to analyse, and the last
+    /// report (of other windows) is not shown as if it were this one's.
+    fn awaiting_manual_window(&self) -> bool {
+        self.settings.manual_windows && self.settings.manual_spans.is_empty()
+    }
+
     fn view_ui(&mut self, ui: &mut egui::Ui) {
         let Some(loaded) = &self.session.loaded else {
             ui.label("No trial loaded.");
             return;
         };
         let corrected = std::sync::Arc::clone(&loaded.corrected);
-        let report = self.session.report.clone();
+        let report = if self.awaiting_manual_window() {
+            None
+        } else {
+            self.session.report.clone()
+        };
         if self.settings.view == View::Tracks {
-            if let Some(span) = plots::tracks_ui(
+            self.track_transform = Some(plots::tracks_ui(
                 ui,
                 &corrected,
                 report.as_deref(),
                 &mut self.settings,
                 &mut self.track_points,
-            ) {
-                self.settings.manual_spans.push(span);
-            }
+            ));
             return;
         }
         if self.settings.view == View::Plan {
@@ -707,7 +975,11 @@ impl Workbench {
             return;
         }
         let Some(report) = report else {
-            ui.label("No results: see the message below.");
+            ui.label(if self.awaiting_manual_window() {
+                controls::NO_MANUAL_WINDOW_YET
+            } else {
+                "No results: see the message below."
+            });
             return;
         };
         if let Some(why) = skipped_summary(&corrected.trial, &report) {

@@ -33,8 +33,11 @@ pub const EXCLUDED: Color32 = ORANGE;
 pub const THEORY: Color32 = GREY;
 /// The reference fit drawn over the tracks.
 pub const FIT: Color32 = Color32::WHITE;
-/// The window the user selected.
-pub const SELECTED: Color32 = YELLOW;
+/// The window the user selected and a window being picked: magenta, a hue no
+/// sensor, verdict or estimate has.
+pub const SELECTED: Color32 = Color32::from_rgb(255, 64, 255);
+/// The shading of the reference fit's windows on their track.
+pub const WINDOW: Color32 = Color32::from_rgb(170, 190, 230);
 
 /// The 95 % interval of an estimate: a lighter shade of the estimate's hue.
 #[must_use]

@@ -5,13 +5,14 @@
 use egui::Color32;
 use egui_plot::{
     Bar, BarChart, GridInput, GridMark, HLine, Legend, Line, Plot, PlotPoint, PlotPoints, Points, Polygon,
-    Span, Text, VLine,
+    Text, VLine,
 };
 
 use super::decimate::Decimated;
 use super::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
 use super::palette;
 use super::settings::{AngleUnit, UiSettings};
+use super::window_pick;
 use crate::analysis::distributions::normal_cdf;
 use crate::analysis::geodesy::GeographicPlan;
 use crate::analysis::geometry::{cartesian_from_polar, wrap_to_tau};
@@ -19,7 +20,7 @@ use crate::analysis::report::WindowBias;
 use crate::analysis::residuals::SensorResiduals;
 use crate::analysis::stats::{Histogram, ks_gap, ks_test, normalised_sorted, summarize};
 use crate::analysis::window_analysis::WindowAnalysis;
-use crate::analysis::{CorrectedTrial, ManualSpan, Parameter, Report};
+use crate::analysis::{CorrectedTrial, Parameter, Report};
 
 /// Grid lines at 1-2-5 steps, the labelled ones at least 62 points apart (egui_plot
 /// hides x labels closer than 60), so that a narrow plot still gets several readable
@@ -301,26 +302,32 @@ fn markers_at_most(points: &[[f64; 2]], x_lo: f64, x_hi: f64, columns: usize) ->
     (end - start).min(by_columns) + 2
 }
 
-/// Track view. Returns a manual window the user dragged out, if any.
+/// Track view: the tracks, the reference fit and its windows; in manual mode a drag
+/// adds a window or moves a window's edge (see `window_pick`). Returns the plot's
+/// transform, so a caller (or a test) can tell which time a screen point shows.
 pub fn tracks_ui(
     ui: &mut egui::Ui,
     corrected: &std::sync::Arc<CorrectedTrial>,
     report: Option<&Report>,
     settings: &mut UiSettings,
     cache: &mut Option<TrackPoints>,
-) -> Option<ManualSpan> {
+) -> egui_plot::PlotTransform {
+    let drag_adds = settings.drag_adds_window && settings.manual_windows;
     ui.horizontal(|ui| {
         for (i, p) in Parameter::ALL.iter().enumerate() {
             ui.radio_value(&mut settings.track_parameter, i, p.name());
         }
         ui.separator();
-        ui.label("Click a window to select it; click a legend entry to hide a sensor; double-click resets the view.");
+        ui.label(if drag_adds {
+            "Drag along a target's track to add a window; drag a window's edge to move it; click a window to select it, Delete removes it."
+        } else {
+            "Click a window to select it; click a legend entry to hide a sensor; drag to pan, scroll to zoom, double-click resets the view."
+        });
     });
     let p = parameter_of(settings.track_parameter);
     let unit = settings.angle_unit;
     let filter = settings.target_filter.clone();
     let keep = |target: &str| filter.as_deref().is_none_or(|f| f == target);
-    let drag_adds = settings.drag_adds_window && settings.manual_windows;
     let selected = settings.selected_window;
     let y_name = axis_label(p, unit);
     if cache.as_ref().is_none_or(|c| !c.is_for(corrected, p, unit)) {
@@ -330,8 +337,22 @@ pub fn tracks_ui(
     let lookup = std::sync::Arc::clone(corrected);
     let excluded = std::sync::Arc::new(excluded_track_points(corrected, report, settings, p, unit));
     let excluded_hover = std::sync::Arc::clone(&excluded);
+    let reference = report
+        .map(|r| r.reference.clone())
+        .or_else(|| corrected.trial.default_reference().map(str::to_owned))
+        .unwrap_or_default();
+    let pick_id = egui::Id::unique("tracks-window-pick");
+    let mut pick: Option<window_pick::Pick> = ui.data(|d| d.get_temp(pick_id));
+    let pointer_screen = ui.input(|i| i.pointer.interact_pos());
+    let press_screen = ui.input(|i| i.pointer.press_origin());
+    let needed = settings.order + 2;
+    let spans = settings.manual_spans.clone();
     let plot = Plot::new("tracks-plot")
-        .legend(Legend::default())
+        .legend(
+            Legend::default()
+                .position(egui_plot::Corner::LeftTop)
+                .background_alpha(0.85),
+        )
         .x_axis_label("time (s)")
         .y_axis_label(y_name.clone())
         .allow_drag(!drag_adds)
@@ -373,14 +394,22 @@ pub fn tracks_ui(
         let steps = ((2.0 * columns) as usize / visible_windows.max(1)).clamp(2, 60);
         if let Some(report) = report.filter(|_| shade) {
             for w in report.windows.iter().filter(in_view) {
-                let fill = if selected == Some(w.window.number) {
-                    palette::SELECTED.gamma_multiply(0.2)
-                } else if w.window.number % 2 == 0 {
-                    Color32::from_rgba_unmultiplied(120, 150, 200, 40)
-                } else {
-                    Color32::from_rgba_unmultiplied(120, 150, 200, 22)
+                let Some(series) = corrected.series_of(&report.reference, &w.window.target) else {
+                    continue;
                 };
-                plot_ui.add(Span::new("", w.window.t_start..=w.window.t_end).fill(fill));
+                let value = |s: &crate::analysis::trial::Sample| track_value(p, s, unit);
+                let Some(y_box) = window_pick::track_box(series, w.window.first, w.window.last, value) else {
+                    continue;
+                };
+                let (fill, stroke) = if selected == Some(w.window.number) {
+                    (palette::SELECTED.gamma_multiply(0.25), palette::SELECTED)
+                } else {
+                    (
+                        palette::WINDOW.gamma_multiply(0.18),
+                        palette::WINDOW.gamma_multiply(0.7),
+                    )
+                };
+                window_pick::shade_box(plot_ui, (w.window.t_start, w.window.t_end), y_box, fill, stroke);
             }
         }
         // Points first, fits on top, so the fitted line stays visible through dense tracks.
@@ -457,40 +486,78 @@ pub fn tracks_ui(
                     .iter()
                     .map(|s| [s.time_s, track_value(p, s, unit)])
                     .collect();
+                let top = pts.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max);
                 plot_ui.points(
-                    Points::new(format!("window {number}"), pts)
+                    Points::new("selected window", pts)
                         .color(palette::SELECTED)
-                        .radius(3.5),
+                        .radius(3.0),
+                );
+                plot_ui.text(
+                    Text::new(
+                        "",
+                        PlotPoint::new(w.window.t_start, top),
+                        egui::RichText::new(format!("window {number}")).strong(),
+                    )
+                    .color(palette::SELECTED)
+                    .anchor(egui::Align2::LEFT_BOTTOM),
                 );
             }
         }
-        plot_ui.pointer_coordinate()
-    });
-    let pointer = response.inner;
-    let plot_response = &response.response;
-    let drag_key = egui::Id::unique("tracks-drag-start");
-    if drag_adds {
-        if plot_response.drag_started()
-            && let Some(start) = pointer
-        {
-            ui.data_mut(|d| d.insert_temp(drag_key, [start.x, start.y]));
-        }
-        if plot_response.drag_stopped() {
-            let start: Option<[f64; 2]> = ui.data_mut(|d| d.remove_temp(drag_key));
-            if let (Some([start, start_y]), Some(end)) = (start, pointer.map(|p| p.x)) {
-                let (t0, t1) = if start <= end { (start, end) } else { (end, start) };
-                let target = settings
-                    .target_filter
-                    .clone()
-                    .or_else(|| nearest_target(corrected, report, start, start_y, p, unit));
-                if let Some(target) = target {
-                    return Some(ManualSpan { target, t0, t1 });
-                }
+        // The rubber band of a drag under way, snapped to its target's reference points.
+        if let Some(pick) = &mut pick {
+            if let Some(at) = pointer_screen {
+                pick.follow(plot_ui.plot_from_screen(at).x);
+            }
+            if let Some(span) = pick.span(&spans)
+                && let Some(series) = corrected.series_of(&reference, &span.target)
+                && let Some(snapped) = window_pick::snap(series, &span)
+            {
+                window_pick::draw_band(plot_ui, series, &snapped, needed, |s| track_value(p, s, unit));
             }
         }
+        press_screen.map(|at| plot_ui.plot_from_screen(at))
+    });
+    let press_at = response.inner;
+    let plot_response = &response.response;
+    let transform = response.transform;
+    if drag_adds {
+        if plot_response.drag_started()
+            && let (Some(press), Some(press_at)) = (press_screen, press_at)
+        {
+            let edge = window_pick::edge_under(&spans, keep, press.x, |t| transform.position_from_point_x(t));
+            pick = match edge {
+                Some((index, moving_start)) => Some(window_pick::Pick::Edge {
+                    index,
+                    moving_start,
+                    t_now: press_at.x,
+                }),
+                None => settings
+                    .target_filter
+                    .clone()
+                    .or_else(|| nearest_target(corrected, report, press_at.x, press_at.y, p, unit))
+                    .map(|target| window_pick::Pick::New {
+                        target,
+                        t_press: press_at.x,
+                        t_now: press_at.x,
+                    }),
+            };
+        }
+        if plot_response.drag_stopped()
+            && let Some(done) = pick.take()
+        {
+            finish_pick(corrected, &reference, &done, settings);
+        }
+    } else {
+        pick = None;
     }
+    ui.data_mut(|d| match &pick {
+        Some(pick) => {
+            d.insert_temp(pick_id, pick.clone());
+        }
+        None => d.remove::<window_pick::Pick>(pick_id),
+    });
     if plot_response.clicked()
-        && let (Some(report), Some(at)) = (report, pointer)
+        && let (Some(report), Some(at)) = (report, press_at)
     {
         settings.selected_window = report
             .windows
@@ -499,7 +566,41 @@ pub fn tracks_ui(
             .find(|w| w.window.t_start <= at.x && at.x <= w.window.t_end)
             .map(|w| w.window.number);
     }
-    None
+    transform
+}
+
+/// Adds the window a drag picked, or moves the edge it dragged, snapped to the
+/// reference points; a drag that holds no reference point changes nothing.
+fn finish_pick(
+    corrected: &CorrectedTrial,
+    reference: &str,
+    pick: &window_pick::Pick,
+    settings: &mut UiSettings,
+) {
+    let Some(span) = pick.span(&settings.manual_spans) else {
+        return;
+    };
+    let Some(snapped) = corrected
+        .series_of(reference, &span.target)
+        .and_then(|series| window_pick::snap(series, &span))
+    else {
+        return;
+    };
+    match pick {
+        window_pick::Pick::New { .. } => settings.manual_spans.push(snapped.span.clone()),
+        window_pick::Pick::Edge { index, .. } => {
+            if let Some(edited) = settings.manual_spans.get_mut(*index) {
+                *edited = snapped.span.clone();
+            }
+        }
+    }
+    // The window just picked is the selected one, numbered as the side panel lists it.
+    settings.manual_spans.sort_by(window_pick::span_order);
+    settings.selected_window = settings
+        .manual_spans
+        .iter()
+        .position(|s| *s == snapped.span)
+        .map(|i| i + 1);
 }
 
 /// The target whose reference track passes nearest to where the drag started.

@@ -105,8 +105,12 @@ pub struct LoadProgress {
 /// How the last load ended, for a message in the UI.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum LoadEnd {
-    /// This many files loaded.
-    Loaded(usize),
+    /// This many files loaded; `new_trial` when they replaced another trial (not when
+    /// they extend or repeat it: files added, the same files reloaded).
+    Loaded {
+        files: usize,
+        new_trial: bool,
+    },
     Failed(String),
     /// The user stopped it.
     Cancelled,
@@ -184,7 +188,7 @@ impl LoadedParts {
 /// The error models of one report (SPEC §10), keyed by the report they belong to.
 pub struct ErrorModels {
     pub report: Arc<Report>,
-    pub models: Vec<SensorErrorModel>,
+    pub models: Arc<Vec<SensorErrorModel>>,
 }
 
 /// The trial, every result derived from it, and the jobs computing them.
@@ -199,7 +203,7 @@ pub struct Session {
     /// What the loaded trial must warn about (it loaded, but an answer could be wrong).
     pub load_warnings: Vec<String>,
     /// The order sweep of the current trial and settings, once computed.
-    pub sweep: Option<Sweep>,
+    pub sweep: Option<Arc<Sweep>>,
     /// The error models of `report`, once computed.
     pub error_models: Option<ErrorModels>,
     /// The trial on the map, when it has an ownship series.
@@ -238,6 +242,12 @@ impl Session {
         let mut session = Session::default();
         session.load_demo();
         session
+    }
+
+    /// The UI repainted when background work ends (once the window has drawn).
+    #[must_use]
+    pub fn waker(&self) -> Option<&egui::Context> {
+        self.waker.as_ref()
     }
 
     /// The UI to repaint when background work ends.
@@ -349,7 +359,20 @@ impl Session {
                 plan,
                 data_rates,
             }) => {
-                self.load_outcome = Some(LoadEnd::Loaded(sources.len()));
+                // The first trial (at start, or after Clear, which starts clean itself)
+                // keeps the settings it was given.
+                let new_trial = self.loaded.as_ref().is_some_and(|old| {
+                    old.is_demo
+                        || is_demo
+                        || !old
+                            .sources
+                            .iter()
+                            .all(|o| sources.iter().any(|s| s.name() == o.name()))
+                });
+                self.load_outcome = Some(LoadEnd::Loaded {
+                    files: sources.len(),
+                    new_trial,
+                });
                 self.load_warnings = warnings;
                 self.geographic_plan = plan.map(Arc::new);
                 let replaced = self.loaded.replace(Loaded {
@@ -377,6 +400,12 @@ impl Session {
     /// How the last load ended, once: for a message in the UI.
     pub fn take_load_outcome(&mut self) -> Option<LoadEnd> {
         self.load_outcome.take()
+    }
+
+    /// The files of the last load asked for, loaded or not.
+    #[must_use]
+    pub fn last_sources(&self) -> &[Source] {
+        &self.last_sources
     }
 
     /// Stops the load under way; what was loaded before stays.
@@ -444,14 +473,14 @@ impl Session {
             self.finish_analysis(outcome, settings);
         }
         if let Some((_, Some(sweep))) = Job::take_ended(&mut self.sweeping) {
-            self.sweep = Some(sweep);
+            self.sweep = Some(Arc::new(sweep));
         }
         if let Some((key, Some(models))) = Job::take_ended(&mut self.modelling)
             && let Some(report) = self.report.as_ref().filter(|r| report_key(r) == key)
         {
             self.error_models = Some(ErrorModels {
                 report: Arc::clone(report),
-                models,
+                models: Arc::new(models),
             });
         }
     }

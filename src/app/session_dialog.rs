@@ -79,6 +79,7 @@ pub fn session_of(settings: &UiSettings, session: &Session, path: &Path) -> Resu
 
 /// One input of a session being opened: where it is now, what became of it, and the
 /// path typed to re-point it.
+#[derive(Debug, Clone)]
 pub struct PendingInput {
     pub saved_as: String,
     pub state: InputState,
@@ -86,6 +87,7 @@ pub struct PendingInput {
 }
 
 /// A session read but not opened yet, because an input moved or changed.
+#[derive(Debug, Clone)]
 pub struct OpeningSession {
     pub path: PathBuf,
     pub file: SessionFile,

@@ -1,0 +1,171 @@
+//! Exports written off the UI thread: a trial report runs the order sweep, draws its
+//! plots and hashes every input (seconds at a million rows), and a residuals table of
+//! a million rows takes longer than a frame to format. The window keeps drawing, and
+//! the status bar says what the export is doing.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU8, Ordering};
+use std::time::Instant;
+
+use super::controls::ExportKind;
+use super::job::Job;
+use super::session::Source;
+use crate::analysis::error_model::SensorErrorModel;
+use crate::analysis::io::export::{write_fit, write_residuals, write_results};
+use crate::analysis::io::parquet_table::{TableTag, write_table_export};
+use crate::analysis::io::report_html::FirstMethod;
+use crate::analysis::sweep::Sweep;
+use crate::analysis::{CorrectedTrial, Report};
+
+/// Everything a trial report is made from, shared with the workbench.
+pub struct ReportWork {
+    pub sources: Vec<Source>,
+    pub corrected: Arc<CorrectedTrial>,
+    pub report: Arc<Report>,
+    /// The order sweep when the workbench has it for these settings; else the job runs it.
+    pub sweep: Option<Arc<Sweep>>,
+    pub error_models: Option<Arc<Vec<SensorErrorModel>>>,
+    pub first: FirstMethod,
+}
+
+/// What one export writes.
+pub enum Work {
+    Report(Box<ReportWork>),
+    Table {
+        report: Arc<Report>,
+        kind: ExportKind,
+        tag: TableTag,
+    },
+}
+
+/// The steps of an export, for the status bar.
+const STAGES: [&str; 4] = [
+    "running the order sweep",
+    "hashing the inputs",
+    "drawing the report",
+    "writing",
+];
+const SWEEPING: u8 = 0;
+const HASHING: u8 = 1;
+const DRAWING: u8 = 2;
+const WRITING: u8 = 3;
+
+/// One export under way.
+pub struct ExportJob {
+    path: PathBuf,
+    stage: Arc<AtomicU8>,
+    started: Instant,
+    job: Job<PathBuf, Result<PathBuf, String>>,
+}
+
+impl ExportJob {
+    /// Starts writing `work` to `path` on a thread that repaints `waker` when done.
+    #[must_use]
+    pub fn start(path: PathBuf, work: Work, waker: Option<&egui::Context>) -> Self {
+        let stage = Arc::new(AtomicU8::new(WRITING));
+        let job_stage = Arc::clone(&stage);
+        let job_path = path.clone();
+        let job = Job::start(path.clone(), false, waker, move || {
+            write(&job_path, work, &job_stage)
+                .map(|()| job_path.clone())
+                .map_err(|e| format!("Could not write {}: {e}", job_path.display()))
+        });
+        ExportJob {
+            path,
+            stage,
+            started: Instant::now(),
+            job,
+        }
+    }
+
+    /// What the export is doing, for the status bar.
+    #[must_use]
+    pub fn status(&self) -> String {
+        let stage = STAGES
+            .get(usize::from(self.stage.load(Ordering::Relaxed)))
+            .copied()
+            .unwrap_or("writing");
+        format!(
+            "exporting {}: {stage} ({:.0} s)…",
+            self.path.display(),
+            self.started.elapsed().as_secs_f64()
+        )
+    }
+
+    /// The written path, or the message why not, once the export has ended.
+    pub fn poll(&mut self) -> Option<Result<PathBuf, String>> {
+        match self.job.poll() {
+            super::job::Poll::Running => None,
+            super::job::Poll::Done(outcome) => Some(outcome),
+            super::job::Poll::Lost => Some(Err(format!(
+                "Could not write {}: the export stopped unexpectedly",
+                self.path.display()
+            ))),
+        }
+    }
+}
+
+fn write(path: &std::path::Path, work: Work, stage: &AtomicU8) -> std::io::Result<()> {
+    match work {
+        Work::Table { report, kind, tag } => write_table_export(path, &tag, |out| match kind {
+            ExportKind::Residuals => write_residuals(&report, out),
+            ExportKind::Fit => write_fit(&report, out),
+            ExportKind::Results | ExportKind::Report => write_results(&report, out),
+        }),
+        Work::Report(work) => {
+            let html = report_html(&work, stage)?;
+            stage.store(WRITING, Ordering::Relaxed);
+            crate::analysis::io::export::write_atomically(path, |out| out.write_all(html.as_bytes()))
+        }
+    }
+}
+
+/// The trial report as `boresight analyze --report` writes it: with the order sweep
+/// (run now if the workbench had none) and the error models when they were computed.
+fn report_html(work: &ReportWork, stage: &AtomicU8) -> std::io::Result<String> {
+    use crate::analysis::io::report_html::{InputFile, Provenance, ReportInputs, generated_now, report_html};
+    let corrected = &work.corrected;
+    let sweep = if let Some(sweep) = &work.sweep {
+        Arc::clone(sweep)
+    } else {
+        stage.store(SWEEPING, Ordering::Relaxed);
+        Arc::new(crate::analysis::sweep::compute_sweep(
+            corrected,
+            &work.report.settings,
+            Some(&work.report),
+        ))
+    };
+    stage.store(HASHING, Ordering::Relaxed);
+    let records = |name: &str| {
+        corrected
+            .trial
+            .asterix
+            .iter()
+            .find(|c| c.file == name)
+            .map(|c| c.records as u64)
+    };
+    // A report names every input with its hash: one that cannot be read now fails the
+    // export, as on the command line, rather than leaving the input out.
+    let inputs = work
+        .sources
+        .iter()
+        .map(|source| match source {
+            Source::File(path) => InputFile::of(path, records(&path.display().to_string())),
+            Source::Memory { name, bytes } => Ok(InputFile::of_bytes(name, bytes, records(name))),
+        })
+        .collect::<std::io::Result<Vec<_>>>()?;
+    stage.store(DRAWING, Ordering::Relaxed);
+    Ok(report_html(&ReportInputs {
+        corrected,
+        report: &work.report,
+        sweep: Some(&sweep),
+        error_models: work.error_models.as_deref().map(Vec::as_slice),
+        first: work.first,
+        provenance: Provenance {
+            produced_by: "the workbench".to_owned(),
+            generated_utc: generated_now(),
+            inputs,
+        },
+    }))
+}
