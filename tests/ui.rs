@@ -335,17 +335,8 @@ fn dragging_across_the_track_plot_adds_a_manual_window() {
             save: None,
         }),
     ));
-    let (from, to) = (egui::pos2(650.0, 500.0), egui::pos2(850.0, 500.0));
-    h.hover_at(from);
-    h.step();
-    h.drag_at(from);
-    h.step();
-    for k in 1..=10 {
-        h.hover_at(from + (to - from) * (k as f32 / 10.0));
-        h.step();
-    }
-    h.drop_at(to);
-    h.run();
+    // No target filter: the window goes to the track under the press.
+    drag(&mut h, egui::pos2(650.0, 500.0), egui::pos2(850.0, 500.0));
     let spans = h.state().settings.manual_spans.clone();
     assert_eq!(spans.len(), 1, "{spans:?}");
     assert!(spans[0].t0 < spans[0].t1);
