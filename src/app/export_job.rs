@@ -137,14 +137,7 @@ fn report_html(work: &ReportWork, stage: &AtomicU8) -> std::io::Result<String> {
         ))
     };
     stage.store(HASHING, Ordering::Relaxed);
-    let records = |name: &str| {
-        corrected
-            .trial
-            .asterix
-            .iter()
-            .find(|c| c.file == name)
-            .map(|c| c.records as u64)
-    };
+    let records = |name: &str| InputFile::asterix_records(corrected, name);
     // A report names every input with its hash: one that cannot be read now fails the
     // export, as on the command line, rather than leaving the input out.
     let inputs = work

@@ -596,7 +596,7 @@ impl Workbench {
         let suggested = save_prompt::suggested_path(&folder, target.default_name().0);
         self.save_prompt = Some(save_prompt::SavePrompt::choosing(
             target,
-            target.what().to_owned(),
+            target.what(),
             &suggested,
         ));
     }
@@ -607,16 +607,16 @@ impl Workbench {
         if let Err(refused) = self.input_guard(target).check(&path) {
             let message = format!("Not saved: {refused}.");
             // The prompt stays open on the refused path, saying why, for another choice.
-            let prompt = self.save_prompt.get_or_insert_with(|| {
-                save_prompt::SavePrompt::choosing(target, target.what().to_owned(), &path)
-            });
+            let prompt = self
+                .save_prompt
+                .get_or_insert_with(|| save_prompt::SavePrompt::choosing(target, target.what(), &path));
             prompt.stage = save_prompt::Stage::Choosing;
             prompt.error = Some(message.clone());
             self.notify(message, true);
             return;
         }
         if !replace && path.exists() {
-            let mut prompt = save_prompt::SavePrompt::choosing(target, target.what().to_owned(), &path);
+            let mut prompt = save_prompt::SavePrompt::choosing(target, target.what(), &path);
             prompt.stage = save_prompt::Stage::ConfirmReplace;
             self.save_prompt = Some(prompt);
             return;

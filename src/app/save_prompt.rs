@@ -20,8 +20,8 @@ pub enum Stage {
 pub struct SavePrompt<T> {
     /// What is being saved.
     pub target: T,
-    /// What the title says is being saved ("the results CSV").
-    pub what: String,
+    /// What the title says is being saved ("the results table").
+    pub what: &'static str,
     pub path: String,
     pub stage: Stage,
     /// Why the last path was refused.
@@ -40,7 +40,7 @@ pub enum Answer {
 
 impl<T> SavePrompt<T> {
     #[must_use]
-    pub fn choosing(target: T, what: String, path: &Path) -> Self {
+    pub fn choosing(target: T, what: &'static str, path: &Path) -> Self {
         SavePrompt {
             target,
             what,

@@ -468,9 +468,10 @@ fn trial_report(
         .files
         .iter()
         .map(|path| {
-            let name = path.display().to_string();
-            let records = corrected.trial.asterix.iter().find(|c| c.file == name);
-            InputFile::of(path, records.map(|c| c.records as u64))
+            InputFile::of(
+                path,
+                InputFile::asterix_records(corrected, &path.display().to_string()),
+            )
         })
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| CliError::write("the report's input files", &e))?;

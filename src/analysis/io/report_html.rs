@@ -53,6 +53,17 @@ pub struct InputFile {
 }
 
 impl InputFile {
+    /// The records an ASTERIX input held (the report counts records, not lines).
+    #[must_use]
+    pub fn asterix_records(corrected: &CorrectedTrial, file: &str) -> Option<u64> {
+        corrected
+            .trial
+            .asterix
+            .iter()
+            .find(|c| c.file == file)
+            .map(|c| c.records as u64)
+    }
+
     /// Reads the file again for its size, rows and hash.
     ///
     /// # Errors
