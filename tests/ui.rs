@@ -888,7 +888,7 @@ fn excluded_outliers_show_in_the_track_and_residual_views() {
     h.get_by_label("Residuals").click();
     h.run();
     assert!(
-        h.query_by_label("excluded (outliers)").is_none(),
+        h.query_by_label_contains("excluded outliers").is_none(),
         "robust statistics are off"
     );
     h.get_by_label("Exclude outliers").click();
@@ -899,10 +899,10 @@ fn excluded_outliers_show_in_the_track_and_residual_views() {
         9,
         "the nine planted errors"
     );
-    assert_eq!(
-        h.query_all_by_label("excluded (outliers)").count(),
-        3,
-        "residual view: each parameter"
+    // The residual view's colour key (above its three plots) names the crosses.
+    assert!(
+        h.query_by_label("excluded outliers (crosses)").is_some(),
+        "residual view"
     );
     h.get_by_label("Tracks").click();
     h.run();

@@ -63,7 +63,7 @@ impl fmt::Display for TrialWarning {
                 dt_s,
             } => write!(
                 f,
-                "sensor `{sensor}` target `{target}` jumps {step_m:.0} m in {dt_s} s at t = {time_s} s ({jumps} jump{} of more than {JUMP_MIN_M} m at over {JUMP_SPEED_MPS} m/s between consecutive rows): two tracks merged into one? Give each track its own `target` id",
+                "sensor `{sensor}` target `{target}` jumps {step_m:.0} m in {dt_s:.3} s at t = {time_s:.3} s ({jumps} jump{} of more than {JUMP_MIN_M} m at over {JUMP_SPEED_MPS} m/s between consecutive rows): two tracks merged into one? Give each track its own `target` id",
                 if *jumps == 1 { "" } else { "s" }
             ),
         }

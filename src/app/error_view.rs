@@ -120,7 +120,8 @@ fn regressor_plot_ui(
                 plot_ui.points(
                     Points::new("excluded (outliers)", excluded)
                         .color(palette::EXCLUDED)
-                        .radius(2.5),
+                        .shape(egui_plot::MarkerShape::Cross)
+                        .radius(4.0),
                 );
             }
             if let Some((name, [intercept, slope])) = plot.line

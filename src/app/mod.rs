@@ -3,6 +3,7 @@
 
 pub mod controls;
 pub mod decimate;
+pub mod density;
 pub mod dialogs;
 pub mod error_view;
 pub mod export_job;

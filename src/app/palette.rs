@@ -27,8 +27,12 @@ pub const ERROR: Color32 = VERMILLION;
 pub const DATA: Color32 = SKY_BLUE;
 /// An estimate drawn over the data: a bias line, a fitted density, a model line.
 pub const ESTIMATE: Color32 = REDDISH_PURPLE;
-/// Points left out by robust statistics.
-pub const EXCLUDED: Color32 = ORANGE;
+/// Points left out by robust statistics, drawn as crosses: a red no sensor has.
+pub const EXCLUDED: Color32 = Color32::from_rgb(255, 40, 40);
+/// Each window's own bias and interval in the residual view.
+pub const WINDOW_BIAS: Color32 = BLUISH_GREEN;
+/// Values beyond a plot's axis, drawn on its edge.
+pub const OUTLIER: Color32 = GREY;
 /// A theoretical curve or zero line the data is compared with.
 pub const THEORY: Color32 = GREY;
 /// The reference fit drawn over the tracks.
@@ -39,17 +43,11 @@ pub const SELECTED: Color32 = Color32::from_rgb(255, 64, 255);
 /// The shading of the reference fit's windows on their track.
 pub const WINDOW: Color32 = Color32::from_rgb(170, 190, 230);
 
-/// The 95 % interval of an estimate: a lighter shade of the estimate's hue.
+/// The 95 % interval of an estimate, dashed: a hue apart from the estimate's, so the
+/// bias line and its bounds are not taken for one another.
 #[must_use]
 pub fn interval() -> Color32 {
-    lighter(ESTIMATE)
-}
-
-/// `colour` mixed halfway towards white.
-#[must_use]
-pub fn lighter(colour: Color32) -> Color32 {
-    let mix = |c: u8| u8::try_from(u16::midpoint(u16::from(c), 255)).unwrap_or(u8::MAX);
-    Color32::from_rgb(mix(colour.r()), mix(colour.g()), mix(colour.b()))
+    YELLOW
 }
 
 /// One colour per sensor, in the trial's name order.

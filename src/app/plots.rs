@@ -2,6 +2,8 @@
 //! They draw what the analysis returns (pooled residuals, the K-S gap, histograms,
 //! window biases) and compute no statistic of their own.
 
+use std::fmt::Write as _;
+
 use egui::Color32;
 use egui_plot::{
     Bar, BarChart, GridInput, GridMark, HLine, Legend, Line, Plot, PlotPoint, PlotPoints, Points, Polygon,
@@ -9,6 +11,7 @@ use egui_plot::{
 };
 
 use super::decimate::Decimated;
+use super::density;
 use super::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
 use super::palette;
 use super::settings::{AngleUnit, UiSettings};
@@ -143,12 +146,6 @@ fn view_of(plot_ui: &egui_plot::PlotUi<'_>, points: &[[f64; 2]]) -> (f64, f64, u
             columns,
         )
     }
-}
-
-/// Decimates to the plot's current pixel columns, redoing it only when the view moved.
-fn visible(plot_ui: &egui_plot::PlotUi<'_>, points: &[[f64; 2]], kept: &mut Decimated) -> Vec<[f64; 2]> {
-    let (lo, hi, columns) = view_of(plot_ui, points);
-    kept.of(points, lo, hi, columns).to_vec()
 }
 
 fn track_value(p: Parameter, s: &crate::analysis::trial::Sample, unit: AngleUnit) -> f64 {
@@ -446,7 +443,8 @@ pub fn tracks_ui(
             plot_ui.points(
                 Points::new(EXCLUDED_POINTS, points)
                     .color(palette::EXCLUDED)
-                    .radius(3.5),
+                    .shape(egui_plot::MarkerShape::Cross)
+                    .radius(5.0),
             );
         }
         if let Some(report) = report.filter(|_| shade) {
@@ -663,7 +661,11 @@ pub struct ResidualPoints {
     per_parameter: [Vec<[f64; 2]>; 3],
     /// The sensor's excluded measurements per parameter, with why each was excluded.
     excluded: [std::sync::Arc<ExcludedPoints>; 3],
-    decimated: [Decimated; 3],
+    /// Each parameter's axis span (the central 99.8 % of its residuals, zero and the
+    /// bias), and the residuals beyond it.
+    y_range: [Option<(f64, f64)>; 3],
+    outliers: [Vec<[f64; 2]>; 3],
+    density: [density::DensityView; 3],
     window_biases: Vec<WindowBias>,
     /// The first and last time over all three parameters.
     time_extent: Option<(f64, f64)>,
@@ -714,12 +716,31 @@ impl ResidualPoints {
             .iter()
             .filter_map(|points| Some((points.first()?[0], points.last()?[0])))
             .reduce(|(lo, hi), (a, b)| (lo.min(a), hi.max(b)));
+        let y_range = Parameter::ALL.map(|p| {
+            let scale = key.2.show(p, 1.0);
+            let bias = report
+                .stats(&key.0, p)
+                .and_then(|s| s.summary)
+                .map_or(0.0, |s| s.bias * scale);
+            let values: Vec<f64> = per_parameter[p as usize].iter().map(|q| q[1]).collect();
+            crate::analysis::stats::plot_range(&values, &[0.0, bias])
+        });
+        let outliers = Parameter::ALL.map(|p| match y_range[p as usize] {
+            Some((lo, hi)) => per_parameter[p as usize]
+                .iter()
+                .filter(|q| q[1] < lo || q[1] > hi)
+                .copied()
+                .collect(),
+            None => Vec::new(),
+        });
         ResidualPoints {
             time_extent,
             excluded,
             window_biases: report.window_biases(&key.0, key.1.as_deref()),
             per_parameter,
-            decimated: Default::default(),
+            y_range,
+            outliers,
+            density: Default::default(),
         }
     }
 }
@@ -827,7 +848,10 @@ pub fn residuals_ui(
         gathering_ui(ui, "residuals");
         return;
     };
-    let height = (ui.available_height() / 3.0 - 8.0).max(80.0);
+    residual_key(ui, cached.excluded.iter().any(|e| !e.is_empty()));
+    // Each plot has a heading line above it; the rest is split between the plots.
+    let height =
+        (ui.available_height() / 3.0 - 8.0 - 2.0 * ui.text_style_height(&egui::TextStyle::Body)).max(80.0);
     // The three plots share their x axis, and each would fit the points it is given:
     // a decimation keeps each pixel column's extremes, whose times differ by
     // parameter, so the shared range alternated between two plots' fits and every
@@ -841,13 +865,19 @@ pub fn residuals_ui(
         let excluded = std::sync::Arc::clone(&cached.excluded[p as usize]);
         let excluded_hover = std::sync::Arc::clone(&excluded);
         let y_name = name.clone();
-        Plot::new(("residual-plot", p.name()))
-            .height(height)
-            .legend(Legend::default())
+        let y_range = cached.y_range[p as usize];
+        residual_heading(ui, report, &sensor, p, unit, cached.outliers[p as usize].len());
+        let mut plot = Plot::new(("residual-plot", p.name()));
+        if let Some((lo, hi)) = y_range {
+            plot = plot.include_y(lo).include_y(hi);
+        }
+        plot.height(height)
             .x_axis_label("time (s)")
             .y_axis_label(name.clone())
             .x_grid_spacer(nice_grid)
             .x_axis_formatter(tick_label)
+            .y_grid_spacer(nice_grid)
+            .y_axis_formatter(tick_label)
             .link_axis(egui::Id::unique("residual-x"), [true, false])
             .include_x(t_first)
             .include_x(t_last)
@@ -866,18 +896,37 @@ pub fn residuals_ui(
                 egui_plot::HoverPosition::Elsewhere { position } => Some(format!("t = {:.2} s", position.x)),
             })
             .show(ui, |plot_ui| {
-                let shown_points = visible(plot_ui, points, &mut cached.decimated[p as usize]);
-                plot_ui.points(
-                    Points::new(format!("{sensor} · residuals"), shown_points)
-                        .color(palette::DATA)
-                        .radius(1.8),
-                );
+                let name = format!("{sensor} · residuals");
+                let (lo, hi) = y_range.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+                let (x_lo, x_hi, columns) = view_of(plot_ui, points);
+                if density::too_many(points, (x_lo, x_hi), columns) {
+                    cached.density[p as usize].draw(
+                        plot_ui,
+                        &name,
+                        points,
+                        [(t_first, t_last), (lo, hi)],
+                        palette::DATA,
+                    );
+                } else {
+                    let start = points.partition_point(|q| q[0] < x_lo);
+                    let end = points.partition_point(|q| q[0] <= x_hi);
+                    let inside: Vec<[f64; 2]> = points[start..end]
+                        .iter()
+                        .filter(|q| q[1] >= lo && q[1] <= hi)
+                        .copied()
+                        .collect();
+                    plot_ui.points(Points::new(name, inside).color(palette::DATA).radius(1.8));
+                }
+                if let Some(range) = y_range {
+                    density::edge_outliers(plot_ui, &cached.outliers[p as usize], range, palette::OUTLIER);
+                }
                 if !excluded.is_empty() {
                     let points: Vec<[f64; 2]> = excluded.iter().map(|(point, _)| *point).collect();
                     plot_ui.points(
                         Points::new(EXCLUDED_POINTS, points)
                             .color(palette::EXCLUDED)
-                            .radius(3.5),
+                            .shape(egui_plot::MarkerShape::Cross)
+                            .radius(5.0),
                     );
                 }
                 plot_ui.hline(HLine::new("", 0.0).color(palette::THEORY));
@@ -901,6 +950,54 @@ pub fn residuals_ui(
                 }
             });
     }
+}
+
+/// What the residual plots' colours mean, once above them: the plots' own legends
+/// covered the points.
+fn residual_key(ui: &mut egui::Ui, with_excluded: bool) {
+    ui.horizontal_wrapped(|ui| {
+        ui.colored_label(
+            palette::DATA,
+            "residuals (shaded by how many fall in a pixel where they crowd)",
+        );
+        ui.colored_label(palette::ESTIMATE, "pooled bias");
+        ui.colored_label(palette::interval(), "its 95 % interval, calibrated (dashed)");
+        ui.colored_label(palette::WINDOW_BIAS, "each window's bias and 95 % interval");
+        ui.colored_label(palette::OUTLIER, "beyond the axis (triangles at its edge)");
+        if with_excluded {
+            ui.colored_label(palette::EXCLUDED, "excluded outliers (crosses)");
+        }
+    });
+}
+
+/// One residual plot's numbers above it: the pooled bias, its interval, what the axis
+/// leaves out.
+fn residual_heading(
+    ui: &mut egui::Ui,
+    report: &Report,
+    sensor: &str,
+    p: Parameter,
+    unit: AngleUnit,
+    beyond: usize,
+) {
+    let scale = unit.show(p, 1.0);
+    let unit_label = unit.unit_of(p);
+    let mut text = format!("{}:", p.name());
+    if let Some(summary) = report.stats(sensor, p).and_then(|s| s.summary) {
+        let _ = write!(text, " bias {:.4} {unit_label}", summary.bias * scale);
+    }
+    if let Some((low, high)) = calibrated_interval(report, sensor, p) {
+        let _ = write!(
+            text,
+            ", 95 % interval [{:.4}, {:.4}] {unit_label}",
+            low * scale,
+            high * scale
+        );
+    }
+    if beyond > 0 {
+        let _ = write!(text, ", {beyond} residuals beyond the axis");
+    }
+    ui.label(text);
 }
 
 /// Each window's bias as a bar over its span and its interval as a translucent band of
@@ -927,12 +1024,12 @@ fn window_bias_bars(plot_ui: &mut egui_plot::PlotUi<'_>, biases: &[WindowBias], 
                 WINDOW_INTERVAL,
                 vec![[t0, low], [t1, low], [t1, high], [t0, high]],
             )
-            .fill_color(palette::ESTIMATE.gamma_multiply(0.18))
+            .fill_color(palette::WINDOW_BIAS.gamma_multiply(0.18))
             .stroke(egui::Stroke::NONE),
         );
         plot_ui.line(
             Line::new(WINDOW_BIAS, vec![[t0, mean * scale], [t1, mean * scale]])
-                .color(palette::ESTIMATE)
+                .color(palette::WINDOW_BIAS)
                 .width(2.0),
         );
     }
@@ -955,6 +1052,8 @@ struct HistogramPlot {
     mean: f64,
     sd: f64,
     n: usize,
+    /// Values beyond the bins (the axis leaves the outermost 0.1 % at each end out).
+    outside: usize,
 }
 
 /// What the histogram view shows per parameter, built once per report, sensor, target
@@ -978,12 +1077,17 @@ impl HistogramData {
             let scale = key.2.show(p, 1.0);
             let values: Vec<f64> = residuals.values(p).iter().map(|v| v * scale).collect();
             let bins = ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 40);
-            match (summarize(&values), Histogram::of(&values, bins)) {
-                (Some(summary), Some(histogram)) => Ok(HistogramPlot {
+            // Bins over the same span as the residual view's axis: a few wild values
+            // no longer put the bulk into one bar.
+            let binned = crate::analysis::stats::plot_range(&values, &[0.0])
+                .and_then(|range| Histogram::over(&values, bins, range));
+            match (summarize(&values), binned) {
+                (Some(summary), Some((histogram, outside))) => Ok(HistogramPlot {
                     histogram,
                     mean: summary.bias,
                     sd: summary.precision,
                     n: values.len(),
+                    outside,
                 }),
                 _ => Err(Some(format!("{}: fewer than 2 residuals", p.name()))),
             }
@@ -1048,14 +1152,20 @@ pub fn histograms_ui(
                     p.name(),
                     plot.n
                 ));
+                if plot.outside > 0 {
+                    ui.weak(format!("{} beyond the axis, not drawn", plot.outside))
+                        .on_hover_text("The axis spans the central 99.8 % of the residuals; the statistics include every one");
+                }
                 Plot::new(("histogram", p.name()))
                     .width(width)
                     .height(height)
-                    .legend(Legend::default())
+                    .legend(Legend::default().position(egui_plot::Corner::LeftTop))
                     .x_axis_label(format!("residual ({unit_label})"))
                     .y_axis_label("count")
                     .x_grid_spacer(nice_grid)
                     .x_axis_formatter(tick_label)
+                    .y_grid_spacer(nice_grid)
+                    .y_axis_formatter(tick_label)
                     .show(ui, |plot_ui| {
                         plot_ui.bar_chart(BarChart::new("residuals", bars).color(palette::DATA));
                         plot_ui.line(
@@ -1147,12 +1257,6 @@ pub fn ks_ui(
     };
     let width = (ui.available_width() / 3.0 - 8.0).max(120.0);
     let height = (ui.available_height() - 30.0).max(150.0);
-    let theory: Vec<[f64; 2]> = (0..=120)
-        .map(|k| {
-            let x = -4.0 + 8.0 * f64::from(k) / 120.0;
-            [x, normal_cdf(x)]
-        })
-        .collect();
     ui.horizontal(|ui| {
         for p in Parameter::ALL {
             let plot = match &cached.per_parameter[p as usize] {
@@ -1163,6 +1267,21 @@ pub fn ks_ui(
                 }
             };
             let (test, gap) = (plot.test, plot.gap);
+            // The axis spans ±4 σ and the central 99.8 % of the residuals (a few at
+            // 200 σ would squeeze the curve into a step), and always D.
+            let (z_lo, z_hi) = ks_axis(&plot.steps, gap.z);
+            let theory: Vec<[f64; 2]> = (0..=240)
+                .map(|k| {
+                    let z = z_lo + (z_hi - z_lo) * f64::from(k) / 240.0;
+                    [z, normal_cdf(z)]
+                })
+                .collect();
+            let steps: Vec<[f64; 2]> = plot
+                .steps
+                .iter()
+                .filter(|q| q[0] >= z_lo && q[0] <= z_hi)
+                .copied()
+                .collect();
             ui.vertical(|ui| {
                 let verdict = if test.pass { "pass" } else { "FAIL" };
                 ui.label(format!(
@@ -1174,26 +1293,61 @@ pub fn ks_ui(
                 Plot::new(("ks", p.name()))
                     .width(width)
                     .height(height)
-                    .legend(Legend::default())
                     .x_axis_label("normalised residual z (σ)")
                     .y_axis_label("cumulative probability")
                     .x_grid_spacer(nice_grid)
                     .x_axis_formatter(tick_label)
+                    .legend(Legend::default().position(egui_plot::Corner::LeftTop))
                     .show(ui, |plot_ui| {
-                        plot_ui.line(Line::new("empirical CDF", plot.steps.clone()).color(palette::DATA));
-                        plot_ui.line(Line::new("Φ(z)", theory.clone()).color(palette::THEORY));
-                        plot_ui.line(
-                            Line::new(
-                                format!("D = {:.4}", gap.d),
-                                vec![[gap.z, gap.edf], [gap.z, gap.cdf]],
+                        // The band the empirical CDF must stay inside to pass: Φ ± threshold.
+                        let zs: Vec<f64> = theory.iter().map(|q| q[0]).collect();
+                        let upper: Vec<f64> =
+                            theory.iter().map(|q| (q[1] + test.threshold).min(1.0)).collect();
+                        let lower: Vec<f64> =
+                            theory.iter().map(|q| (q[1] - test.threshold).max(0.0)).collect();
+                        plot_ui.add(
+                            egui_plot::FilledArea::new(
+                                format!("Φ ± threshold {:.4}", test.threshold),
+                                &zs,
+                                &lower,
+                                &upper,
                             )
-                            .color(palette::ESTIMATE)
-                            .width(3.0),
+                            .fill_color(palette::THEORY.gamma_multiply(0.35))
+                            .allow_hover(false),
+                        );
+                        plot_ui.line(Line::new("Φ(z)", theory.clone()).color(palette::THEORY));
+                        plot_ui.line(Line::new("empirical CDF", steps).color(palette::DATA));
+                        let d_colour = if test.pass {
+                            palette::ESTIMATE
+                        } else {
+                            palette::ERROR
+                        };
+                        let ends = vec![[gap.z, gap.edf], [gap.z, gap.cdf]];
+                        let d_name = format!("D = {:.4}", gap.d);
+                        plot_ui.line(Line::new(d_name.clone(), ends.clone()).color(d_colour).width(4.0));
+                        plot_ui.points(Points::new(d_name, ends).color(d_colour).radius(5.0).filled(true));
+                        plot_ui.text(
+                            Text::new(
+                                "",
+                                PlotPoint::new(gap.z, gap.edf.max(gap.cdf)),
+                                egui::RichText::new(format!("  D = {:.4}", gap.d)).strong(),
+                            )
+                            .color(d_colour)
+                            .anchor(egui::Align2::LEFT_BOTTOM),
                         );
                     });
             });
         }
     });
+}
+
+/// The z span of the K-S plot: ±4 σ widened to the 0.1 % and 99.9 % points of the
+/// empirical CDF `steps` ([z, F] in z order) and to where D lies.
+fn ks_axis(steps: &[[f64; 2]], d_at: f64) -> (f64, f64) {
+    let at = |f: f64| steps.iter().find(|q| q[1] >= f).map(|q| q[0]);
+    let lo = at(0.001).unwrap_or(-4.0).min(-4.0).min(d_at);
+    let hi = at(0.999).unwrap_or(4.0).max(4.0).max(d_at);
+    (lo, hi)
 }
 
 /// Points drawn in the plan view, over all series.
