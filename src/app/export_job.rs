@@ -67,9 +67,17 @@ impl ExportJob {
         let job_stage = Arc::clone(&stage);
         let job_path = path.clone();
         let job = Job::start(path.clone(), false, waker, move || {
-            write(&job_path, work, &job_stage)
-                .map(|()| job_path.clone())
-                .map_err(|e| format!("Could not write {}: {e}", job_path.display()))
+            let export = || {
+                write(&job_path, work, &job_stage)
+                    .map(|()| job_path.clone())
+                    .map_err(|e| format!("Could not write {}: {e}", job_path.display()))
+            };
+            // An export is background work: it leaves a core to the window, whose
+            // frames waited behind the sweep's threads on a two-core machine.
+            match background_pool() {
+                Some(pool) => pool.install(export),
+                None => export(),
+            }
         });
         ExportJob {
             path,
@@ -104,6 +112,15 @@ impl ExportJob {
             ))),
         }
     }
+}
+
+/// A thread pool one thread smaller than the machine (at least one thread).
+fn background_pool() -> Option<rayon::ThreadPool> {
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(cores.saturating_sub(1).max(1))
+        .build()
+        .ok()
 }
 
 fn write(path: &std::path::Path, work: Work, stage: &AtomicU8) -> std::io::Result<()> {

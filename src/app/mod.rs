@@ -101,7 +101,7 @@ pub struct Workbench {
     span_form: SpanForm,
     dialogs: Box<dyn FileDialogs>,
     pending_dialog: Option<PendingDialog>,
-    track_points: Option<plots::TrackPoints>,
+    track_points: plots::TrackCache,
     residual_points: plots::ViewCache<plots::ViewKey, plots::ResidualPoints>,
     histogram_data: plots::ViewCache<plots::ViewKey, plots::HistogramData>,
     ks_data: plots::ViewCache<(String, Option<String>), plots::KsData>,
@@ -143,6 +143,7 @@ impl Workbench {
             View::Residuals => self.residual_points.is_building(),
             View::Histograms => self.histogram_data.is_building(),
             View::KsTest => self.ks_data.is_building(),
+            View::Tracks => self.track_points.is_building(),
             _ => false,
         }
     }
@@ -174,7 +175,7 @@ impl Workbench {
             span_form: SpanForm::default(),
             dialogs,
             pending_dialog: None,
-            track_points: None,
+            track_points: plots::TrackCache::default(),
             residual_points: plots::ViewCache::default(),
             histogram_data: plots::ViewCache::default(),
             ks_data: plots::ViewCache::default(),
@@ -309,7 +310,7 @@ impl Workbench {
         self.settings.target_filter = None;
         self.settings.focus_sensor = None;
         self.span_form = SpanForm::default();
-        self.track_points = None;
+        self.track_points = plots::TrackCache::default();
         self.plan_points = None;
         self.residual_points = plots::ViewCache::default();
         self.histogram_data = plots::ViewCache::default();
@@ -944,13 +945,14 @@ impl Workbench {
             self.session.report.clone()
         };
         if self.settings.view == View::Tracks {
-            self.track_transform = Some(plots::tracks_ui(
+            self.track_transform = plots::tracks_ui(
                 ui,
                 &corrected,
                 report.as_deref(),
                 &mut self.settings,
                 &mut self.track_points,
-            ));
+            )
+            .or(self.track_transform);
             return;
         }
         if self.settings.view == View::Plan {

@@ -277,6 +277,53 @@ impl TrackPoints {
     }
 }
 
+/// The track view's points for the trial, parameter and unit shown, gathered on a
+/// thread for a large trial (1.1 M points took 76 ms, a frame and a half).
+#[derive(Default)]
+pub struct TrackCache {
+    shown: Option<TrackPoints>,
+    building: Option<Job<(usize, Parameter, AngleUnit), TrackPoints>>,
+}
+
+impl TrackCache {
+    /// True while the points are gathered on a thread.
+    #[must_use]
+    pub fn is_building(&self) -> bool {
+        self.building.as_ref().is_some_and(Job::is_running)
+    }
+
+    fn get(
+        &mut self,
+        ctx: &egui::Context,
+        corrected: &std::sync::Arc<CorrectedTrial>,
+        parameter: Parameter,
+        unit: AngleUnit,
+    ) -> Option<&mut TrackPoints> {
+        if !self
+            .shown
+            .as_ref()
+            .is_some_and(|t| t.is_for(corrected, parameter, unit))
+        {
+            let key = (std::sync::Arc::as_ptr(corrected) as usize, parameter, unit);
+            if !self.building.as_ref().is_some_and(|job| job.is_for(&key)) {
+                let trial = std::sync::Arc::clone(corrected);
+                self.building = Some(Job::start(
+                    key,
+                    corrected.measurement_count() <= INLINE_MEASUREMENTS,
+                    Some(ctx),
+                    move || TrackPoints::for_trial(&trial, parameter, unit),
+                ));
+            }
+            if let Some((_, Some(points))) = Job::take_ended(&mut self.building) {
+                self.shown = Some(points);
+            }
+        }
+        self.shown
+            .as_mut()
+            .filter(|t| t.is_for(corrected, parameter, unit))
+    }
+}
+
 /// Markers the track view draws per pixel column at most, over all tracks.
 const TRACK_MARKERS_PER_COLUMN: usize = 16;
 /// The coarsest decimation the budget may impose, in columns across the plot.
@@ -307,8 +354,8 @@ pub fn tracks_ui(
     corrected: &std::sync::Arc<CorrectedTrial>,
     report: Option<&Report>,
     settings: &mut UiSettings,
-    cache: &mut Option<TrackPoints>,
-) -> egui_plot::PlotTransform {
+    cache: &mut TrackCache,
+) -> Option<egui_plot::PlotTransform> {
     let drag_adds = settings.drag_adds_window && settings.manual_windows;
     ui.horizontal(|ui| {
         for (i, p) in Parameter::ALL.iter().enumerate() {
@@ -327,10 +374,11 @@ pub fn tracks_ui(
     let keep = |target: &str| filter.as_deref().is_none_or(|f| f == target);
     let selected = settings.selected_window;
     let y_name = axis_label(p, unit);
-    if cache.as_ref().is_none_or(|c| !c.is_for(corrected, p, unit)) {
-        *cache = Some(TrackPoints::for_trial(corrected, p, unit));
-    }
-    let track_points = cache.as_mut().map_or(&mut [][..], |c| c.series.as_mut_slice());
+    let Some(track_points) = cache.get(ui.ctx(), corrected, p, unit) else {
+        gathering_ui(ui, "tracks");
+        return None;
+    };
+    let track_points = track_points.series.as_mut_slice();
     let lookup = std::sync::Arc::clone(corrected);
     let excluded = std::sync::Arc::new(excluded_track_points(corrected, report, settings, p, unit));
     let excluded_hover = std::sync::Arc::clone(&excluded);
@@ -564,7 +612,7 @@ pub fn tracks_ui(
             .find(|w| w.window.t_start <= at.x && at.x <= w.window.t_end)
             .map(|w| w.window.number);
     }
-    transform
+    Some(transform)
 }
 
 /// Adds the window a drag picked, or moves the edge it dragged, snapped to the
