@@ -1182,3 +1182,51 @@ fn the_report_export_runs_as_a_job_while_the_window_keeps_drawing() {
     assert!(std::fs::read_to_string(&path).unwrap().contains("the workbench"));
     assert!(h.state().notice.as_ref().unwrap().text.contains("Wrote"));
 }
+
+#[test]
+fn the_import_dialog_loads_the_other_files_of_the_same_open_and_says_what_is_missing() {
+    use std::fmt::Write as _;
+    let dir = tempfile::tempdir().unwrap();
+    let foreign = dir.path().join("radar-export.csv");
+    let plain = dir.path().join("laser.csv");
+    let mut foreign_text = String::from("Zeit;Entfernung;Peilung;Hoehe\n");
+    let mut plain_text = String::from("time_s,range_m,azimuth_deg,elevation_deg\n");
+    for i in 0..60 {
+        let t = f64::from(i);
+        foreign_text
+            .push_str(&format!("{t};{};{};2,5\n", 10_000.0 + 50.0 * t, 30.0 + 0.1 * t).replace('.', ","));
+        let _ = writeln!(plain_text, "{t},{},{},2.5", 10_010.0 + 50.0 * t, 30.05 + 0.1 * t);
+    }
+    std::fs::write(&foreign, foreign_text).unwrap();
+    std::fs::write(&plain, plain_text).unwrap();
+    let mut h = open_trial(vec![foreign, plain]);
+    assert!(h.state().import.is_some());
+    // Only a time given: the missing measurement is said in words, not as a|b|c.
+    h.state_mut().import.as_mut().unwrap().roles = ["time_s", "", "", ""].map(str::to_owned).to_vec();
+    h.run();
+    assert!(
+        h.query_by_label_contains("a range column (range_m, range_km, range_nmi or range_ft)")
+            .is_some()
+    );
+    h.state_mut().import.as_mut().unwrap().roles = ["time_s", "range_m", "azimuth_deg", "elevation_deg"]
+        .map(str::to_owned)
+        .to_vec();
+    h.run();
+    h.get_by_label("Open with this mapping").click();
+    finish_jobs(&mut h);
+    assert!(h.state().import.is_none());
+    let sensors = h
+        .state()
+        .session
+        .loaded
+        .as_ref()
+        .unwrap()
+        .corrected
+        .trial
+        .sensors();
+    assert_eq!(
+        sensors,
+        vec!["laser", "radar-export"],
+        "both files of the Open loaded"
+    );
+}

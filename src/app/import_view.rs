@@ -13,6 +13,113 @@ use crate::analysis::io::profile::{ImportProfile, Preview};
 /// Rows of the file shown.
 const PREVIEW_ROWS: usize = 5;
 
+/// Width of one column of the preview grid (points): names longer than this are cut,
+/// with the whole name on hover.
+const COLUMN_WIDTH: f32 = 130.0;
+
+/// The roles a column can take, grouped as a user looks for them.
+const ROLE_GROUPS: [(&str, &[&str]); 5] = [
+    ("time", &["time_s", "time_utc", "time_unix_s"]),
+    ("identity", &["sensor", "target"]),
+    (
+        "measurement",
+        &[
+            "range_m",
+            "range_km",
+            "range_nmi",
+            "range_ft",
+            "azimuth_deg",
+            "azimuth_rad",
+            "azimuth_mil",
+            "elevation_deg",
+            "elevation_rad",
+            "elevation_mil",
+            "range_rate_mps",
+        ],
+    ),
+    (
+        "position",
+        &[
+            "x_m",
+            "y_m",
+            "z_m",
+            "lat_deg",
+            "lon_deg",
+            "alt_m",
+            "alt_ft",
+            "ship_lat_deg",
+            "ship_lon_deg",
+            "ship_alt_m",
+            "ship_alt_ft",
+        ],
+    ),
+    (
+        "attitude",
+        &[
+            "heading_deg",
+            "heading_rad",
+            "heading_mil",
+            "pitch_deg",
+            "pitch_rad",
+            "pitch_mil",
+            "roll_deg",
+            "roll_rad",
+            "roll_mil",
+        ],
+    ),
+];
+
+/// The loader's "a|b|c" lists said in words: "a time column (time_s, time_utc or
+/// time_unix_s)" when the names are one group's, else "one of a, b or c".
+#[must_use]
+pub fn in_words(message: &str) -> String {
+    message
+        .split(' ')
+        .map(|word| {
+            let trimmed = word.trim_matches(|c: char| c == '`' || c == ',' || c == ';' || c == ':');
+            if !trimmed.contains('|') {
+                return word.to_owned();
+            }
+            let names: Vec<&str> = trimmed.split('|').collect();
+            let listed = match names.split_last() {
+                Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+                _ => trimmed.to_owned(),
+            };
+            // The quantity the names share (range_m, range_km: range), else their group.
+            let quantity = names
+                .iter()
+                .map(|n| n.rsplit_once('_').map_or(*n, |(q, _)| q))
+                .try_fold(None, |shared: Option<&str>, q| match shared {
+                    Some(s) if s != q => Err(()),
+                    _ => Ok(Some(q)),
+                })
+                .ok()
+                .flatten()
+                .map(|q| q.replace("alt", "height").replace('_', " "));
+            let group = quantity.or_else(|| {
+                ROLE_GROUPS
+                    .iter()
+                    .find(|(_, members)| names.iter().all(|n| members.contains(n)))
+                    .map(|(group, _)| (*group).to_owned())
+            });
+            let said = match group {
+                Some(group) => {
+                    let article = if group.starts_with(['a', 'e', 'i', 'o', 'u']) {
+                        "an"
+                    } else {
+                        "a"
+                    };
+                    format!("{article} {group} column ({listed})")
+                }
+                None => format!("one of {listed}"),
+            };
+            word.replace(&format!("`{trimmed}`"), &said)
+                .replace(trimmed, &said)
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// The dialog's state for one file.
 pub struct ImportDialog {
     pub path: PathBuf,
@@ -23,6 +130,8 @@ pub struct ImportDialog {
     preview: Result<Preview, String>,
     /// The role (a column name Boresight reads, or empty to ignore) of each column.
     pub roles: Vec<String>,
+    /// What the role lists are narrowed to (typed in any of them).
+    pub search: String,
 }
 
 /// What the user asked the dialog for.
@@ -50,6 +159,7 @@ impl ImportDialog {
             name,
             preview: Err(String::new()),
             roles: Vec::new(),
+            search: String::new(),
         };
         dialog.read();
         Some(dialog)
@@ -102,13 +212,43 @@ impl ImportDialog {
     }
 }
 
+/// One column's role: a list grouped by kind, narrowed by what is typed at its top.
+fn role_ui(ui: &mut egui::Ui, column: usize, role: &mut String, search: &mut String) -> egui::Response {
+    let shown = if role.is_empty() { "ignore" } else { role.as_str() }.to_owned();
+    egui::ComboBox::from_id_salt(("import-role", column))
+        .width(COLUMN_WIDTH - 10.0)
+        .selected_text(shown)
+        .height(360.0)
+        .show_ui(ui, |ui| {
+            ui.add(egui::TextEdit::singleline(search).hint_text("search roles"));
+            ui.selectable_value(role, String::new(), "ignore");
+            let needle = search.trim().to_ascii_lowercase();
+            for (group, members) in ROLE_GROUPS {
+                let matching: Vec<&str> = members
+                    .iter()
+                    .copied()
+                    .filter(|m| needle.is_empty() || m.contains(&needle) || group.contains(&needle))
+                    .collect();
+                if matching.is_empty() {
+                    continue;
+                }
+                ui.weak(group);
+                for member in matching {
+                    ui.selectable_value(role, member.to_owned(), member);
+                }
+            }
+        })
+        .response
+}
+
 /// Draws the dialog; returns what the user asked for.
 pub fn import_ui(ctx: &egui::Context, dialog: &mut ImportDialog) -> Option<ImportAction> {
     let mut action = None;
     let mut reread = false;
     egui::Window::new("Import a file Boresight does not recognise")
         .collapsible(false)
-        .default_width(760.0)
+        .resizable(true)
+        .default_width(900.0)
         .show(ctx, |ui| {
             ui.label(format!(
                 "{}: its header fits no file kind. Give each column its role and unit; columns left at \"ignore\" are not read.",
@@ -133,37 +273,43 @@ pub fn import_ui(ctx: &egui::Context, dialog: &mut ImportDialog) -> Option<Impor
                         ui.label("Numbers may use a decimal comma in this file (it is not comma-separated).");
                     }
                     egui::ScrollArea::horizontal().show(ui, |ui| {
-                        egui::Grid::new("import-preview").striped(true).show(ui, |ui| {
-                            for (i, name) in preview.header.iter().enumerate() {
-                                ui.vertical(|ui| {
-                                    let role = &mut dialog.roles[i];
-                                    let shown = if role.is_empty() { "ignore" } else { role.as_str() };
-                                    // The column's own name labels its choice of role.
-                                    egui::ComboBox::new(("import-role", i), egui::RichText::new(name).strong())
-                                        .selected_text(shown.to_owned())
-                                        .show_ui(ui, |ui| {
-                                            ui.selectable_value(role, String::new(), "ignore");
-                                            for column in ACCEPTED_COLUMNS {
-                                                ui.selectable_value(role, column.to_owned(), column);
-                                            }
-                                        });
-                                });
-                            }
-                            ui.end_row();
-                            for row in &preview.rows {
-                                for field in row {
-                                    ui.label(field);
+                        egui::Grid::new("import-preview")
+                            .striped(true)
+                            .min_col_width(COLUMN_WIDTH)
+                            .max_col_width(COLUMN_WIDTH)
+                            .show(ui, |ui| {
+                                // Each column's name labels its role (for screen readers too).
+                                let names: Vec<egui::Id> = preview
+                                    .header
+                                    .iter()
+                                    .map(|name| {
+                                        ui.add(egui::Label::new(egui::RichText::new(name).strong()).truncate())
+                                            .on_hover_text(name)
+                                            .id
+                                    })
+                                    .collect();
+                                ui.end_row();
+                                for (i, role) in dialog.roles.iter_mut().enumerate() {
+                                    let combo = role_ui(ui, i, role, &mut dialog.search);
+                                    if let Some(name) = names.get(i) {
+                                        combo.labelled_by(*name);
+                                    }
                                 }
                                 ui.end_row();
-                            }
-                        });
+                                for row in &preview.rows {
+                                    for field in row {
+                                        ui.add(egui::Label::new(field).truncate()).on_hover_text(field);
+                                    }
+                                    ui.end_row();
+                                }
+                            });
                     });
                 }
             }
             let status = dialog.status();
             match &status {
                 Ok(kind) => ui.colored_label(palette::UNBIASED, format!("Reads as a {kind} file.")),
-                Err(why) => ui.colored_label(palette::WARNING, format!("Not yet: {why}")),
+                Err(why) => ui.colored_label(palette::WARNING, format!("Not yet: {}", in_words(why))),
             };
             ui.horizontal(|ui| {
                 if ui
@@ -189,4 +335,35 @@ pub fn import_ui(ctx: &egui::Context, dialog: &mut ImportDialog) -> Option<Impor
         dialog.read();
     }
     action
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_groups_hold_every_column_the_loader_reads_once() {
+        let mut grouped: Vec<&str> = ROLE_GROUPS.iter().flat_map(|(_, m)| m.iter().copied()).collect();
+        grouped.sort_unstable();
+        let mut accepted = ACCEPTED_COLUMNS.to_vec();
+        accepted.sort_unstable();
+        assert_eq!(grouped, accepted);
+    }
+
+    #[test]
+    fn name_lists_are_said_in_words() {
+        assert_eq!(
+            in_words("needs time_s|time_utc|time_unix_s and sensor"),
+            "needs a time column (time_s, time_utc or time_unix_s) and sensor"
+        );
+        assert_eq!(
+            in_words("missing `range_m|lat_deg`, then"),
+            "missing one of range_m or lat_deg, then"
+        );
+        assert_eq!(
+            in_words("needs one of range_m|range_km, azimuth_deg|azimuth_mil and ship_alt_m|ship_alt_ft"),
+            "needs one of a range column (range_m or range_km), an azimuth column (azimuth_deg or azimuth_mil) and a ship height column (ship_alt_m or ship_alt_ft)"
+        );
+        assert_eq!(in_words("header fits no file kind"), "header fits no file kind");
+    }
 }

@@ -694,7 +694,19 @@ impl Workbench {
                 // A profile of the same name is replaced: the newest mapping wins.
                 self.settings.import_profiles.retain(|p| p.name != profile.name);
                 self.settings.import_profiles.push(profile);
-                self.open_paths(vec![dialog.path]);
+                // The files opened with it load too: the whole Open asked for them.
+                let asked = self
+                    .session
+                    .last_sources()
+                    .iter()
+                    .any(|s| matches!(s, session::Source::File(p) if *p == dialog.path));
+                self.session.profiles.clone_from(&self.settings.import_profiles);
+                if !asked {
+                    self.open_paths(vec![dialog.path]);
+                } else if self.apply_load_fields() {
+                    self.session.reload();
+                    self.refresh();
+                }
             }
         }
     }
