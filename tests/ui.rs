@@ -376,6 +376,10 @@ fn the_order_sweep_shows_each_order_with_its_validity() {
     let verdicts = h.get_all_by_label("valid").count() + h.get_all_by_label("NOT valid").count();
     assert_eq!(verdicts, 24, "fit validity per order and method");
     assert!(h.query_by_label_contains("Recommended order: L = ").is_some());
+    // Each other order can be taken from its column: the analysis moves to it.
+    h.get_all_by_label("use").next().unwrap().click();
+    h.run_steps(3);
+    assert_eq!(h.state().settings.order, 1, "the first column's order");
 }
 
 #[test]

@@ -1026,8 +1026,10 @@ impl Workbench {
                         ui.label("computing the order sweep…");
                     });
                 }
-                if let Some(sweep) = &self.session.sweep {
-                    sweep::sweep_ui(ui, sweep, self.settings.angle_unit);
+                if let Some(sweep) = &self.session.sweep
+                    && let Some(order) = sweep::sweep_ui(ui, sweep, self.settings.angle_unit)
+                {
+                    self.settings.order = order;
                 }
             }
             View::ErrorModel => {

@@ -30,25 +30,37 @@ fn validity_row(ui: &mut egui::Ui, sweep: &Sweep, label: &str, of: impl Fn(&Repo
     ui.end_row();
 }
 
-/// The sweep table.
-pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) {
-    ui.label("Bias / precision per order (residuals against each order's reference fit).");
+/// The sweep: the recommended order, a plot of each sensor's bias and precision
+/// against L per parameter, and the table. Returns the order the user chose to use.
+pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) -> Option<usize> {
+    let mut chosen = None;
+    ui.label("Bias and precision per order (residuals against each order's reference fit).");
     match sweep.recommended {
-        Some(order) => ui.label(format!(
-            "Recommended order: L = {order}, the smallest of {}..={} whose calibrated fit is valid (Anderson-Darling) and passes lack of fit for range, azimuth and elevation (if none does: the one whose smallest lack-of-fit p is largest).",
-            SWEEP_ORDERS.start(),
-            SWEEP_ORDERS.end()
-        )),
-        None => ui.label(format!(
-            "No order could be recommended: no order of {}..={} could be analysed.",
-            SWEEP_ORDERS.start(),
-            SWEEP_ORDERS.end()
-        )),
-    };
+        Some(order) => {
+            ui.horizontal_wrapped(|ui| {
+                ui.label(format!(
+                    "Recommended order: L = {order}, the smallest of {} to {} whose calibrated fit is valid (Anderson–Darling) and passes lack of fit for range, azimuth and elevation (if none does: the one whose smallest lack-of-fit p is largest).",
+                    SWEEP_ORDERS.start(),
+                    SWEEP_ORDERS.end()
+                ));
+                if order != sweep.settings.order && ui.button(format!("Use L = {order}")).clicked() {
+                    chosen = Some(order);
+                }
+            });
+        }
+        None => {
+            ui.label(format!(
+                "No order could be recommended: no order of {} to {} could be analysed.",
+                SWEEP_ORDERS.start(),
+                SWEEP_ORDERS.end()
+            ));
+        }
+    }
     let Some(first) = sweep.columns.iter().find_map(|c| c.outcome.as_ref().ok()) else {
         ui.label("No order could be analysed.");
-        return;
+        return chosen;
     };
+    sweep_plots(ui, sweep, first, unit);
     egui::ScrollArea::both().id_salt("sweep-scroll").show(ui, |ui| {
         egui::Grid::new("sweep-grid").striped(true).show(ui, |ui| {
             ui.strong("sensor");
@@ -66,7 +78,18 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) {
                 } else {
                     format!("L = {} ({})", column.order, marks.join(", "))
                 };
-                ui.strong(title);
+                ui.horizontal(|ui| {
+                    ui.strong(title);
+                    if column.order != sweep.settings.order
+                        && column.outcome.is_ok()
+                        && ui
+                            .small_button("use")
+                            .on_hover_text(format!("Analyse with order L = {}", column.order))
+                            .clicked()
+                    {
+                        chosen = Some(column.order);
+                    }
+                });
             }
             ui.end_row();
             validity_row(ui, sweep, "fit validity, paper", |r| {
@@ -118,5 +141,69 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) {
                 }
             }
         });
+    });
+    chosen
+}
+
+/// Per parameter, each sensor's precision (solid) and bias (dashed) against L, the
+/// current and recommended orders marked.
+fn sweep_plots(ui: &mut egui::Ui, sweep: &Sweep, first: &Report, unit: AngleUnit) {
+    use egui_plot::{Legend, Line, LineStyle, Plot, VLine};
+    let width = (ui.available_width() / 3.0 - 8.0).max(160.0);
+    ui.horizontal(|ui| {
+        for p in crate::analysis::Parameter::ALL {
+            Plot::new(("sweep-plot", p.name()))
+                .width(width)
+                .height(220.0)
+                .legend(Legend::default().position(egui_plot::Corner::LeftTop))
+                .x_axis_label("order L")
+                .y_axis_label(format!("{} ({})", p.name(), unit.unit_of(p)))
+                .x_grid_spacer(super::plots::nice_grid)
+                .x_axis_formatter(super::plots::tick_label)
+                .y_axis_formatter(super::plots::tick_label)
+                .show(ui, |plot_ui| {
+                    let mut names: Vec<&str> = first.sensors.iter().map(|s| s.sensor.as_str()).collect();
+                    names.sort_unstable();
+                    let colours = super::plots::SensorColours::for_names(names);
+                    for sensor in first
+                        .sensors
+                        .iter()
+                        .filter(|s| s.sensor != first.reference && s.parameters().contains(&p))
+                    {
+                        let colour = colours.colour(&sensor.sensor);
+                        let of = |pick: fn(&crate::analysis::stats::Summary) -> f64| -> Vec<[f64; 2]> {
+                            sweep
+                                .columns
+                                .iter()
+                                .filter_map(|c| {
+                                    let report = c.outcome.as_ref().ok()?;
+                                    let summary = report.stats(&sensor.sensor, p)?.summary?;
+                                    Some([c.order as f64, unit.show(p, pick(&summary))])
+                                })
+                                .collect()
+                        };
+                        plot_ui.line(
+                            Line::new(format!("{} precision", sensor.sensor), of(|s| s.precision))
+                                .color(colour)
+                                .width(2.0),
+                        );
+                        plot_ui.line(
+                            Line::new(format!("{} bias", sensor.sensor), of(|s| s.bias))
+                                .color(colour)
+                                .style(LineStyle::dashed_loose()),
+                        );
+                    }
+                    plot_ui.vline(
+                        VLine::new("current L", sweep.settings.order as f64).color(super::palette::THEORY),
+                    );
+                    if let Some(order) = sweep.recommended {
+                        plot_ui.vline(
+                            VLine::new("recommended L", order as f64)
+                                .color(super::palette::UNBIASED)
+                                .style(LineStyle::dashed_loose()),
+                        );
+                    }
+                });
+        }
     });
 }
