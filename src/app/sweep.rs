@@ -8,6 +8,16 @@ use crate::analysis::Report;
 use crate::analysis::settings::SWEEP_ORDERS;
 use crate::analysis::sweep::Sweep;
 
+/// `value`, but 0 where it would print as "-0.0000" at `decimals` (a reference's own
+/// bias is zero up to rounding).
+fn without_minus_zero(value: f64, decimals: i32) -> f64 {
+    if value.abs() < 0.5 * 10f64.powi(-decimals) {
+        0.0
+    } else {
+        value
+    }
+}
+
 /// One row of pass/fail per order, with the reasons on hover.
 fn validity_row(ui: &mut egui::Ui, sweep: &Sweep, label: &str, of: impl Fn(&Report) -> (bool, String)) {
     ui.label(label);
@@ -133,7 +143,11 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) -> Option<usi
                             .and_then(|r| r.stats(&sensor.sensor, p))
                             .and_then(|s| s.summary)
                             .map_or_else(String::new, |s| {
-                                format!("{:.4} / {:.4}", unit.show(p, s.bias), unit.show(p, s.precision))
+                                format!(
+                                    "{:.4} / {:.4}",
+                                    without_minus_zero(unit.show(p, s.bias), 4),
+                                    unit.show(p, s.precision)
+                                )
                             });
                         ui.label(cell);
                     }
@@ -148,23 +162,31 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) -> Option<usi
 /// Per parameter, each sensor's precision (solid) and bias (dashed) against L, the
 /// current and recommended orders marked.
 fn sweep_plots(ui: &mut egui::Ui, sweep: &Sweep, first: &Report, unit: AngleUnit) {
-    use egui_plot::{Legend, Line, LineStyle, Plot, VLine};
+    use egui_plot::{Line, LineStyle, Plot, VLine};
     let width = (ui.available_width() / 3.0 - 8.0).max(160.0);
+    let mut names: Vec<&str> = first.sensors.iter().map(|s| s.sensor.as_str()).collect();
+    names.sort_unstable();
+    let colours = super::plots::SensorColours::for_names(names);
+    // The key once above the plots: their own legends covered the lines.
+    ui.horizontal_wrapped(|ui| {
+        for sensor in first.sensors.iter().filter(|s| s.sensor != first.reference) {
+            ui.colored_label(colours.colour(&sensor.sensor), &sensor.sensor);
+        }
+        ui.label("— precision solid, bias dashed;");
+        ui.colored_label(super::palette::THEORY, "current L");
+        ui.colored_label(super::palette::UNBIASED, "recommended L (dashed)");
+    });
     ui.horizontal(|ui| {
         for p in crate::analysis::Parameter::ALL {
             Plot::new(("sweep-plot", p.name()))
                 .width(width)
                 .height(220.0)
-                .legend(Legend::default().position(egui_plot::Corner::LeftTop))
                 .x_axis_label("order L")
                 .y_axis_label(format!("{} ({})", p.name(), unit.unit_of(p)))
                 .x_grid_spacer(super::plots::nice_grid)
                 .x_axis_formatter(super::plots::tick_label)
                 .y_axis_formatter(super::plots::tick_label)
                 .show(ui, |plot_ui| {
-                    let mut names: Vec<&str> = first.sensors.iter().map(|s| s.sensor.as_str()).collect();
-                    names.sort_unstable();
-                    let colours = super::plots::SensorColours::for_names(names);
                     for sensor in first
                         .sensors
                         .iter()
