@@ -429,7 +429,7 @@ pub fn tracks_ui(
         ui.label(if drag_adds {
             "Drag along a target's track to add a window; drag a window's edge to move it; click a window to select it, Delete removes it."
         } else {
-            "Click a window to select it; click a legend entry to hide a sensor; drag to pan, scroll to zoom, double-click resets the view."
+            "Click: select a window · legend: hide a sensor · drag, scroll: pan · Ctrl+scroll: zoom · right-drag: zoom to a box · double-click: reset"
         });
     });
     let p = parameter_of(settings.track_parameter);

@@ -5,7 +5,7 @@ use egui::{Color32, RichText};
 
 use super::palette::{self, BIASED, UNBIASED, UNDETERMINED};
 use super::settings::{AngleUnit, Method, UiSettings};
-use crate::analysis::calibrated::CalibratedParam;
+use crate::analysis::calibrated::{AD_CRIT_01, CalibratedParam};
 use crate::analysis::io::calibrated_table::{CALIBRATED_COLUMNS, calibrated_cells};
 use crate::analysis::io::export::{RESULTS_COLUMNS, results_cells};
 use crate::analysis::io::table::{Cell, Column};
@@ -20,6 +20,27 @@ fn short(value: f64) -> String {
         format!("{value:.digits$}")
     } else {
         format!("{value:.4e}")
+    }
+}
+
+/// Decimals a measured value is shown with: a millimetre, a mm/s, a hundredth of a
+/// milliradian, or 1e-5 degrees (about 0.2 µrad): finer than any sensor resolves, so a
+/// reference's own bias of -6.9e-14 m reads as the zero it is.
+fn measure_decimals(kind: RowKind, unit: AngleUnit) -> usize {
+    match (kind.is_angle(), unit) {
+        (true, AngleUnit::Degrees) => 5,
+        (false, _) | (true, AngleUnit::Milliradians) => 3,
+    }
+}
+
+/// A measured value (a bias, a precision, an interval end) to fixed decimals, with no
+/// "-0.000".
+fn measure(value: f64, decimals: usize) -> String {
+    let text = format!("{value:.decimals$}");
+    if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        text.trim_start_matches('-').to_owned()
+    } else {
+        text
     }
 }
 
@@ -47,8 +68,9 @@ impl ShownCell {
         };
         match cell {
             Cell::Unit(_) if angle => plain(unit.label().to_owned()),
-            Cell::Measure(v) if angle => plain(short(unit.from_degrees(v))),
-            Cell::Measure(v) | Cell::Number(v) => plain(short(v)),
+            Cell::Measure(v) if angle => plain(measure(unit.from_degrees(v), measure_decimals(kind, unit))),
+            Cell::Measure(v) => plain(measure(v, measure_decimals(kind, unit))),
+            Cell::Number(v) => plain(short(v)),
             Cell::Pass(pass) => ShownCell {
                 text: if pass { "pass" } else { "FAIL" }.to_owned(),
                 kind: ShownKind::Pass(pass),
@@ -215,7 +237,7 @@ pub fn validity_banner_ui(ui: &mut egui::Ui, report: &Report, method: Method) {
                     ui,
                     UNBIASED,
                     format!(
-                        "Reference fit valid (calibrated): `{}` studentized residuals pass Anderson-Darling (A*2 <= 1.035) for range, azimuth and elevation (order {order}).",
+                        "Reference fit valid (calibrated): `{}` studentized residuals pass the Anderson-Darling normality test at the 1 % level (statistic at most {AD_CRIT_01}) for range, azimuth and elevation (order {order}).",
                         report.reference
                     ),
                 );
@@ -286,7 +308,12 @@ pub fn row_note(paper: Verdict, calibrated: Option<&CalibratedParam>) -> String 
 }
 
 fn interval(low: f64, high: f64, p: Parameter, unit: AngleUnit) -> String {
-    format!("[{}, {}]", short(unit.show(p, low)), short(unit.show(p, high)))
+    let decimals = measure_decimals(RowKind::Position(p), unit);
+    format!(
+        "[{}, {}]",
+        measure(unit.show(p, low), decimals),
+        measure(unit.show(p, high), decimals)
+    )
 }
 
 fn method_name(method: Method) -> &'static str {
@@ -338,7 +365,8 @@ fn verdicts_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: AngleUn
                         }
                         ui.label(if leading { rich.strong() } else { rich });
                     }
-                    let shown = |v: f64| short(unit.show(p, v));
+                    let decimals = measure_decimals(RowKind::Position(p), unit);
+                    let shown = |v: f64| measure(unit.show(p, v), decimals);
                     ui.label(paper.summary.map_or(String::new(), |s| shown(s.bias)));
                     ui.label(
                         paper
@@ -494,6 +522,22 @@ mod tests {
             anderson_darling: None,
             lack_of_fit: None,
         }
+    }
+
+    #[test]
+    fn measured_values_read_to_fixed_decimals_and_never_as_minus_zero() {
+        let range = RowKind::Position(Parameter::Range);
+        let azimuth = RowKind::Position(Parameter::Azimuth);
+        let cell = |v: f64, kind: RowKind, unit: AngleUnit| ShownCell::of(Cell::Measure(v), kind, unit).text;
+        assert_eq!(cell(-6.9031e-14, range, AngleUnit::Degrees), "0.000");
+        assert_eq!(cell(6.1734, range, AngleUnit::Degrees), "6.173");
+        assert_eq!(cell(-0.047_123_4, azimuth, AngleUnit::Degrees), "-0.04712");
+        assert_eq!(cell(1.0, azimuth, AngleUnit::Milliradians), "17.453");
+        assert_eq!(cell(-1e-9, azimuth, AngleUnit::Milliradians), "0.000");
+        assert_eq!(
+            interval(-0.0004, 12.25, Parameter::Range, AngleUnit::Degrees),
+            "[0.000, 12.250]"
+        );
     }
 
     #[test]
