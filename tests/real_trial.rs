@@ -438,19 +438,48 @@ fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
         "NMEA against CSV",
     );
     assert!(
-        stderr(&out).contains("nav.nmea: skipped 1 NMEA sentences with a bad checksum and 1 of other kinds"),
+        stderr(&out).contains("nav.nmea: skipped 1 NMEA sentences with a bad checksum, 1 of other kinds"),
         "{}",
         stderr(&out)
     );
-    // A line that is not NMEA at all is a load error with its line.
-    std::fs::write(&with_nmea[with_nmea.len() - 1], format!("{log}not a sentence\n")).unwrap();
+    // A logger's banner first and a status line last are skipped and counted, naming
+    // the first.
+    std::fs::write(
+        &with_nmea[with_nmea.len() - 1],
+        format!("NAVLOG 2.1 recording started, port COM4\n{log}-- stopped --\n"),
+    )
+    .unwrap();
     let out = analyze(&with_nmea, &[]);
-    assert_eq!(out.status.code(), Some(2));
+    assert!(out.status.success(), "{}", stderr(&out));
+    common::assert_tables_agree(
+        &String::from_utf8_lossy(&out.stdout),
+        &String::from_utf8_lossy(&csv.stdout),
+        "NMEA with a banner against CSV",
+    );
     assert!(
-        stderr(&out).contains("nav.nmea:527:1: not an NMEA sentence"),
+        stderr(&out).contains("2 lines that are not NMEA sentences (the first on line 1)"),
         "{}",
         stderr(&out)
     );
+    // The log's RMC dates win over --date: the same table with the right date and with
+    // a wrong one, which is named beside the log's own.
+    for date in ["2026-05-01", "2026-06-12"] {
+        let out = analyze(&with_nmea, &["--date", date]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        assert_eq!(
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&analyze(&with_nmea, &[]).stdout),
+            "--date {date}"
+        );
+        let warned = stderr(&out).contains(
+            "nav.nmea: --date 2026-06-12 differs from the log's own date 2026-05-01 (line 2); the log's dates were used",
+        );
+        assert_eq!(warned, date == "2026-06-12", "{}", stderr(&out));
+    }
+    // A file with no sentence at all is still a load error with its line.
+    std::fs::write(&with_nmea[with_nmea.len() - 1], "$ not a log\nhello\n").unwrap();
+    let out = analyze(&with_nmea, &[]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
 }
 
 #[test]

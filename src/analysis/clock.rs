@@ -105,6 +105,12 @@ pub fn utc_text(utc_ns: i64) -> String {
         .map_or_else(|_| format!("{utc_ns} ns after 1970"), |t| t.to_string())
 }
 
+/// A day (days since 1970) as `YYYY-MM-DD`.
+#[must_use]
+pub fn date_text(days: i64) -> String {
+    epoch_text(days * 86_400).get(..10).unwrap_or_default().to_owned()
+}
+
 /// The epoch as the summary and the workbench show it: `2026-05-01T10:00:00Z`.
 #[must_use]
 pub fn epoch_text(epoch_unix_s: i64) -> String {
@@ -178,6 +184,7 @@ mod tests {
         assert_eq!(days_from_civil(2026, 2, 29), None);
         assert_eq!(days_from_civil(2026, 13, 1), None);
         assert_eq!(parse_date_days("2026-05-01"), Ok(20_574));
+        assert_eq!(date_text(20_574), "2026-05-01");
         assert!(parse_date_days("2026-5").is_err());
     }
 }

@@ -195,11 +195,24 @@ pub enum LoadNote {
     /// Truth without a `gnss` row in the sensors file: the antenna is taken at the
     /// ship's reference point.
     NoGnssMount,
-    /// NMEA sentences left out: a bad checksum, or a kind (or a fix) Boresight does not use.
+    /// NMEA lines left out: a bad checksum, a kind (or a fix) Boresight does not use,
+    /// a line that is no sentence, an untimed sentence with no time around it.
     NmeaSkipped {
         file: String,
         bad_checksums: usize,
         other: usize,
+        not_nmea: usize,
+        first_not_nmea: Option<u64>,
+        untimed: usize,
+    },
+    /// NMEA sentences without a time, timed between their timed neighbours.
+    NmeaInterpolated { file: String, sentences: usize },
+    /// `--date` said another day than the log's own ZDA / RMC, which was used.
+    NmeaDateIgnored {
+        file: String,
+        given: String,
+        own: String,
+        line: u64,
     },
     /// An NMEA log with headings but no roll or pitch: the ship is taken as level.
     NmeaLevel { file: String },
@@ -229,9 +242,41 @@ impl std::fmt::Display for LoadNote {
                 file,
                 bad_checksums,
                 other,
+                not_nmea,
+                first_not_nmea,
+                untimed,
+            } => {
+                let mut parts = Vec::new();
+                if *bad_checksums > 0 {
+                    parts.push(format!("{bad_checksums} NMEA sentences with a bad checksum"));
+                }
+                if *other > 0 {
+                    parts.push(format!("{other} of other kinds (or without a fix)"));
+                }
+                if *untimed > 0 {
+                    parts.push(format!(
+                        "{untimed} without a time before the log's first time or after its last"
+                    ));
+                }
+                if let Some(line) = first_not_nmea {
+                    parts.push(format!(
+                        "{not_nmea} lines that are not NMEA sentences (the first on line {line})"
+                    ));
+                }
+                write!(f, "{file}: skipped {}", parts.join(", "))
+            }
+            LoadNote::NmeaInterpolated { file, sentences } => write!(
+                f,
+                "{file}: {sentences} sentences without a time (HDT, THS, PHTRO) timed between the timed sentences around them"
+            ),
+            LoadNote::NmeaDateIgnored {
+                file,
+                given,
+                own,
+                line,
             } => write!(
                 f,
-                "{file}: skipped {bad_checksums} NMEA sentences with a bad checksum and {other} of other kinds (or without a fix)"
+                "{file}: --date {given} differs from the log's own date {own} (line {line}); the log's dates were used"
             ),
             LoadNote::NmeaLevel { file } => write!(
                 f,

@@ -122,7 +122,7 @@ pub struct AnalyzeArgs {
     #[arg(long = "profile")]
     pub profiles: Vec<PathBuf>,
     /// The UTC date (YYYY-MM-DD) of times of day: ASTERIX recordings, and NMEA
-    /// sentences when the log has no ZDA or RMC sentence.
+    /// sentences when the log has no ZDA or RMC sentence (a log's own dates win).
     #[arg(long, value_parser = crate::analysis::clock::parse_date_days)]
     pub date: Option<i64>,
     /// A CSV of renames `sensor,target,as_sensor,as_target` (target `*`: any), applied

@@ -370,11 +370,28 @@ impl TrialLoader {
                 origin(line, utc_ns),
             ));
         }
-        if log.bad_checksums + log.skipped > 0 {
+        if log.bad_checksums + log.skipped + log.not_nmea + log.untimed_skipped > 0 {
             self.notes.push(LoadNote::NmeaSkipped {
                 file: name.to_owned(),
                 bad_checksums: log.bad_checksums,
                 other: log.skipped,
+                not_nmea: log.not_nmea,
+                first_not_nmea: log.first_not_nmea,
+                untimed: log.untimed_skipped,
+            });
+        }
+        if log.interpolated > 0 {
+            self.notes.push(LoadNote::NmeaInterpolated {
+                file: name.to_owned(),
+                sentences: log.interpolated,
+            });
+        }
+        if let Some((given, own, line)) = log.date_conflict {
+            self.notes.push(LoadNote::NmeaDateIgnored {
+                file: name.to_owned(),
+                given: crate::analysis::clock::date_text(given),
+                own: crate::analysis::clock::date_text(own),
+                line,
             });
         }
         if log.level_assumed {

@@ -15,13 +15,20 @@
 //! - `RMC`, `ZDA`: the date.
 //!
 //! Time comes from an RFC 3339 logger prefix on the line (`2026-05-01T10:00:00.25Z
-//! $HEHDT,…`) when there is one. Otherwise it is the sentence's own time of day (the
-//! last one seen, for sentences without one), dated by the last `ZDA` or `RMC` (or the
-//! first one to come, for sentences before it), or by `--date`. A time of day more than
+//! $HEHDT,…`) when there is one. Otherwise it is the sentence's own time of day, dated
+//! by the log's own `ZDA` or `RMC` sentences (the last one before it; the first one for
+//! sentences before any), and by `--date` only in a log with none. A `--date` that
+//! differs from the log's first date is reported, not used. A time of day more than
 //! 12 h before the previous one is on the next day (midnight).
 //!
-//! A sentence with a bad checksum, and a sentence of another kind, are skipped and
-//! counted; a line that is not NMEA at all is a load error.
+//! Sentences without a time (`HDT`, `THS`, `PHTRO`, a `PASHR` or `GGA` with an empty
+//! time field) are timed by interpolation between the timed sentences around them, in
+//! output cycles: see [`interpolate_untimed`]. Those before the first timed sentence or
+//! after the last are skipped and counted.
+//!
+//! A sentence with a bad checksum, a sentence of another kind and a line that is not a
+//! sentence (a logger's banner, a comment) are skipped and counted; a file with no
+//! sentence at all is a load error.
 
 use crate::analysis::clock::{days_from_civil, parse_rfc3339_ns};
 use crate::analysis::error::LoadError;
@@ -29,24 +36,31 @@ use crate::analysis::trial::GeodeticPosition;
 
 const NS_PER_DAY: i64 = 86_400_000_000_000;
 
-/// Whether `bytes` are an NMEA log: the first line that is not blank starts with `$`
-/// or `!`, after an optional logger time stamp.
+/// Lines looked at for a first sentence: a logger may write a banner or comments first.
+const LINES_BEFORE_A_SENTENCE: usize = 16;
+
+/// Whether `bytes` are an NMEA log: one of its first non-blank lines is a sentence
+/// (`$` or `!`, an address and a comma), after an optional logger time stamp.
 #[must_use]
 pub fn looks_like_nmea(bytes: &[u8]) -> bool {
-    let Some(line) = bytes
+    bytes
         .split(|&b| b == b'\n')
         .map(<[u8]>::trim_ascii)
-        .find(|l| !l.is_empty())
-    else {
-        return false;
-    };
-    let sentence = match line.iter().position(|&b| b == b' ') {
-        Some(space) if !line.starts_with(b"$") && !line.starts_with(b"!") => {
-            line[space + 1..].trim_ascii_start()
-        }
-        _ => line,
-    };
-    sentence.starts_with(b"$") || sentence.starts_with(b"!")
+        .filter(|l| !l.is_empty())
+        .take(LINES_BEFORE_A_SENTENCE)
+        .any(|line| {
+            let sentence = match line.iter().position(|&b| b == b' ') {
+                Some(space) if !line.starts_with(b"$") && !line.starts_with(b"!") => {
+                    line[space + 1..].trim_ascii_start()
+                }
+                _ => line,
+            };
+            let address = sentence.get(1..).unwrap_or_default();
+            let letters = address.iter().take_while(|b| b.is_ascii_alphanumeric()).count();
+            (sentence.starts_with(b"$") || sentence.starts_with(b"!"))
+                && (2..=8).contains(&letters)
+                && address.get(letters) == Some(&b',')
+        })
 }
 
 /// What a log gives: attitude (heading, pitch, roll in degrees) and antenna positions,
@@ -58,6 +72,18 @@ pub struct NmeaLog {
     pub bad_checksums: usize,
     /// Sentences of other kinds, and ones without a fix or a valid mode.
     pub skipped: usize,
+    /// Lines that are not NMEA sentences (a logger's banner, comments), skipped.
+    pub not_nmea: usize,
+    /// The first of them, to show the user.
+    pub first_not_nmea: Option<u64>,
+    /// Untimed sentences before the log's first time, or after its last, skipped: no
+    /// time to interpolate from.
+    pub untimed_skipped: usize,
+    /// Untimed sentences given a time between their timed neighbours.
+    pub interpolated: usize,
+    /// `--date` said another day than the log's own first date: (the given date, the
+    /// log's, the line of the log's dating sentence), days since 1970.
+    pub date_conflict: Option<(i64, i64, u64)>,
     /// No roll or pitch sentence: the ship was taken as level.
     pub level_assumed: bool,
 }
@@ -70,35 +96,67 @@ enum Reading {
     Position(GeodeticPosition),
 }
 
-/// One sentence's reading, waiting for its date when it has only a time of day.
+/// One sentence as read, before its time is known.
+struct Entry<'a> {
+    line: u64,
+    kind: &'a str,
+    /// The logger's stamp, nanoseconds since 1970.
+    stamp: Option<i64>,
+    /// The sentence's own time of day, nanoseconds since midnight.
+    time_of_day: Option<i64>,
+    /// ZDA / RMC: the day, days since 1970.
+    date: Option<i64>,
+    reading: Option<Reading>,
+    /// Nanoseconds since 1970, once known.
+    time_ns: Option<i64>,
+}
+
+/// One sentence's reading at its time.
 struct Timed {
     line: u64,
-    /// Nanoseconds since 1970, or since midnight when `dated` is false.
     time_ns: i64,
-    dated: bool,
     reading: Reading,
 }
 
-/// Reads an NMEA log. `date_days` (days since 1970) dates sentences the log itself
-/// does not date.
+/// Reads an NMEA log. `date_days` (days since 1970) dates the times of day of a log
+/// with no ZDA or RMC sentence; a log's own dates always win.
 ///
 /// # Errors
-/// A line that is not NMEA, a field that does not parse, or a time of day that nothing
-/// dates.
+/// A field that does not parse, a logger stamp that is not RFC 3339, a time of day that
+/// nothing dates, or a file with no NMEA sentence at all.
 pub fn read_nmea(file: &str, text: &str, date_days: Option<i64>) -> Result<NmeaLog, LoadError> {
     let mut log = NmeaLog::default();
-    let mut readings: Vec<Timed> = Vec::new();
-    // The time of day of the last timed sentence, for sentences without one.
-    let mut last_time_of_day: Option<i64> = None;
-    let mut last_date: Option<i64> = date_days;
-    let mut pending_from: Option<usize> = None;
+    let mut entries = read_entries(file, text, &mut log)?;
+    if entries.is_empty()
+        && let Some(line) = log.first_not_nmea
+    {
+        return Err(LoadError::at(
+            file,
+            line,
+            1,
+            "not an NMEA sentence (no `$` or `!`), and the file has none",
+        ));
+    }
+    date_times_of_day(file, &mut entries, date_days, &mut log)?;
+    let timed = interpolate_untimed(&entries, &mut log);
+    assemble(&mut log, &timed);
+    Ok(log)
+}
+
+/// Every sentence with a good checksum, in log order; other lines are counted.
+fn read_entries<'a>(file: &str, text: &'a str, log: &mut NmeaLog) -> Result<Vec<Entry<'a>>, LoadError> {
+    let mut entries = Vec::new();
     for (index, raw) in text.split('\n').enumerate() {
         let line = index as u64 + 1;
         let raw = raw.trim_matches(|c: char| c.is_ascii_whitespace());
         if raw.is_empty() {
             continue;
         }
-        let (prefix_ns, sentence) = split_prefix(file, line, raw)?;
+        let Some((stamp, sentence)) = split_prefix(file, line, raw)? else {
+            log.not_nmea += 1;
+            log.first_not_nmea.get_or_insert(line);
+            continue;
+        };
         let Some(fields) = checked_fields(sentence) else {
             log.bad_checksums += 1;
             continue;
@@ -107,28 +165,21 @@ pub fn read_nmea(file: &str, text: &str, date_days: Option<i64>) -> Result<NmeaL
             LoadError::at(file, line, field + 1, format!("NMEA `{}`: {what}", fields[0]))
         };
         let kind = sentence_kind(fields[0]);
-        let own_time = match kind {
-            "GGA" | "RMC" | "ZDA" | "PASHR" => time_of_day_ns(fields.get(1).copied().unwrap_or(""))
-                .ok_or_else(|| at(1, "the time of day is not hhmmss[.ss]"))
-                .map(Some)?,
+        let time_field = fields.get(1).copied().unwrap_or("");
+        let time_of_day = match kind {
+            // A GGA without a fix and a PASHR of some devices leave the time empty:
+            // they are timed like the sentences that never have one.
+            "GGA" | "PASHR" if time_field.is_empty() => None,
+            "GGA" | "RMC" | "ZDA" | "PASHR" => {
+                Some(time_of_day_ns(time_field).ok_or_else(|| at(1, "the time of day is not hhmmss[.ss]"))?)
+            }
             _ => None,
         };
-        if let Some(tod) = own_time {
-            last_time_of_day = Some(tod);
-        }
         let date = match kind {
             "ZDA" => Some(zda_date(&fields).ok_or_else(|| at(2, "the date is not day, month, year"))?),
             "RMC" => Some(rmc_date(&fields).ok_or_else(|| at(9, "the date is not ddmmyy"))?),
             _ => None,
         };
-        if let Some(days) = date {
-            if last_date.is_none() || date_days.is_none() {
-                last_date = Some(days);
-            }
-            if let Some(first) = pending_from.take() {
-                date_pending(&mut readings[first..], days);
-            }
-        }
         let reading = match kind {
             "HDT" => Some(Reading::Heading(
                 number(&fields, 1).ok_or_else(|| at(1, "no heading"))?,
@@ -168,85 +219,178 @@ pub fn read_nmea(file: &str, text: &str, date_days: Option<i64>) -> Result<NmeaL
             "GGA" => gga_position(&fields)
                 .map_err(|field| at(field, "the position does not parse"))?
                 .map(Reading::Position),
-            "RMC" | "ZDA" => None,
-            _ => {
-                log.skipped += 1;
-                continue;
-            }
+            _ => None,
         };
-        let Some(reading) = reading else {
-            if !matches!(kind, "RMC" | "ZDA") {
-                log.skipped += 1;
-            }
-            continue;
-        };
-        let timed = match (prefix_ns, own_time.or(last_time_of_day), last_date) {
-            (Some(ns), _, _) => Timed {
-                line,
-                time_ns: ns,
-                dated: true,
-                reading,
-            },
-            (None, Some(tod), Some(days)) => Timed {
-                line,
-                time_ns: days * NS_PER_DAY + tod,
-                dated: true,
-                reading,
-            },
-            (None, Some(tod), None) => {
-                pending_from.get_or_insert(readings.len());
-                Timed {
-                    line,
-                    time_ns: tod,
-                    dated: false,
-                    reading,
-                }
-            }
-            (None, None, _) => {
-                return Err(LoadError::at(
-                    file,
-                    line,
-                    1,
-                    "NMEA sentence without a time: no logger time stamp and no earlier sentence with a time of day",
-                ));
-            }
-        };
-        readings.push(timed);
+        if reading.is_none() && !matches!(kind, "RMC" | "ZDA") {
+            log.skipped += 1;
+        }
+        entries.push(Entry {
+            line,
+            kind,
+            stamp,
+            time_of_day,
+            date,
+            reading,
+            time_ns: stamp,
+        });
     }
-    if let Some(undated) = readings.iter().find(|r| !r.dated) {
-        return Err(LoadError::at(
-            file,
-            undated.line,
-            2,
-            "NMEA time of day without a date: the log has no ZDA or RMC sentence; give the date with --date",
-        ));
-    }
-    roll_over_midnight(&mut readings);
-    assemble(&mut log, &readings);
-    Ok(log)
+    Ok(entries)
 }
 
-/// The logger's RFC 3339 stamp before the sentence, if any.
-fn split_prefix<'a>(file: &str, line: u64, raw: &'a str) -> Result<(Option<i64>, &'a str), LoadError> {
+/// Dates every time of day. From the first ZDA or RMC on, each is dated by the last
+/// date seen, a day later when it falls more than 12 h before the time before it
+/// (midnight); before the first, by the first, a day earlier when more than 12 h after
+/// the time after it. A log with no date sentence is dated by `date_days`.
+fn date_times_of_day(
+    file: &str,
+    entries: &mut [Entry<'_>],
+    date_days: Option<i64>,
+    log: &mut NmeaLog,
+) -> Result<(), LoadError> {
+    const HALF_DAY: i64 = NS_PER_DAY / 2;
+    let first_dated = entries.iter().position(|e| e.date.is_some());
+    let (start, mut day, mut previous) = if let Some(first) = first_dated {
+        let days = entries[first].date.unwrap_or_default();
+        let time_of_day = entries[first].time_of_day.unwrap_or_default();
+        if let Some(given) = date_days
+            && given != days
+        {
+            log.date_conflict = Some((given, days, entries[first].line));
+        }
+        // Backwards from the first date.
+        let (mut back_day, mut next) = (days, time_of_day);
+        for entry in entries[..first].iter_mut().rev().filter(|e| e.stamp.is_none()) {
+            if let Some(tod) = entry.time_of_day {
+                if tod - next > HALF_DAY {
+                    back_day -= 1;
+                }
+                next = tod;
+                entry.time_ns = Some(back_day * NS_PER_DAY + tod);
+            }
+        }
+        (first, days, time_of_day)
+    } else {
+        let first_undated = entries
+            .iter()
+            .find(|e| e.stamp.is_none() && e.time_of_day.is_some());
+        let Some(first_undated) = first_undated else {
+            return Ok(());
+        };
+        let Some(days) = date_days else {
+            return Err(LoadError::at(
+                file,
+                first_undated.line,
+                2,
+                "NMEA time of day without a date: the log has no ZDA or RMC sentence; give the date with --date",
+            ));
+        };
+        (0, days, first_undated.time_of_day.unwrap_or_default())
+    };
+    for entry in &mut entries[start..] {
+        if entry.stamp.is_some() {
+            continue;
+        }
+        let Some(tod) = entry.time_of_day else {
+            continue;
+        };
+        if let Some(days) = entry.date {
+            day = days;
+        } else if previous - tod > HALF_DAY {
+            day += 1;
+        }
+        previous = tod;
+        entry.time_ns = Some(day * NS_PER_DAY + tod);
+    }
+    Ok(())
+}
+
+/// Times the sentences that carry none (HDT, THS, PHTRO, PASHR without a time) from
+/// their timed neighbours. Between two timed sentences at t₀ < t₁, the untimed ones
+/// form k output cycles (a cycle ends where a sentence kind comes again), and cycle j
+/// (from 0) is at t₀ + j (t₁ − t₀)/k: the first cycle is taken to be written with the
+/// timed sentence before it. Untimed sentences before the first time or after the last
+/// are skipped and counted.
+fn interpolate_untimed(entries: &[Entry<'_>], log: &mut NmeaLog) -> Vec<Timed> {
+    let mut timed = Vec::with_capacity(entries.len());
+    let mut before: Option<i64> = None;
+    let mut index = 0;
+    while index < entries.len() {
+        let entry = &entries[index];
+        if let Some(time_ns) = entry.time_ns {
+            before = Some(time_ns);
+            if let Some(reading) = entry.reading {
+                timed.push(Timed {
+                    line: entry.line,
+                    time_ns,
+                    reading,
+                });
+            }
+            index += 1;
+            continue;
+        }
+        let end = entries[index..]
+            .iter()
+            .position(|e| e.time_ns.is_some())
+            .map_or(entries.len(), |offset| index + offset);
+        let run = &entries[index..end];
+        let after = entries.get(end).and_then(|e| e.time_ns);
+        match (before, after) {
+            (Some(t0), Some(t1)) => {
+                let cycles = cycles_of(run);
+                let count = cycles.last().map_or(1, |&c| c + 1) as i64;
+                let step = (t1 - t0).max(0);
+                for (entry, cycle) in run.iter().zip(cycles) {
+                    if let Some(reading) = entry.reading {
+                        log.interpolated += 1;
+                        timed.push(Timed {
+                            line: entry.line,
+                            // In i128: a day in nanoseconds times a long run would overflow i64.
+                            time_ns: t0 + (i128::from(step) * cycle as i128 / i128::from(count)) as i64,
+                            reading,
+                        });
+                    }
+                }
+            }
+            _ => log.untimed_skipped += run.iter().filter(|e| e.reading.is_some()).count(),
+        }
+        index = end;
+    }
+    timed
+}
+
+/// The output cycle of each sentence of an untimed run: a new one starts where a
+/// sentence kind already in the current cycle comes again.
+fn cycles_of(run: &[Entry<'_>]) -> Vec<usize> {
+    let mut cycle = 0;
+    let mut kinds: Vec<&str> = Vec::new();
+    run.iter()
+        .map(|entry| {
+            if kinds.contains(&entry.kind) {
+                cycle += 1;
+                kinds.clear();
+            }
+            kinds.push(entry.kind);
+            cycle
+        })
+        .collect()
+}
+
+/// The logger's RFC 3339 stamp before the sentence, if any; `None` for a line that
+/// holds no sentence (a banner, a comment).
+fn split_prefix<'a>(
+    file: &str,
+    line: u64,
+    raw: &'a str,
+) -> Result<Option<(Option<i64>, &'a str)>, LoadError> {
     if raw.starts_with('$') || raw.starts_with('!') {
-        return Ok((None, raw));
+        return Ok(Some((None, raw)));
     }
     let Some((stamp, rest)) = raw.split_once(char::is_whitespace) else {
-        return Err(LoadError::at(
-            file,
-            line,
-            1,
-            "not an NMEA sentence (no `$` or `!`)",
-        ));
+        return Ok(None);
     };
     let rest = rest.trim_start();
     if !(rest.starts_with('$') || rest.starts_with('!')) {
-        return Err(LoadError::at(
-            file,
-            line,
-            1,
-            "not an NMEA sentence (no `$` or `!`)",
-        ));
+        return Ok(None);
     }
     let ns = parse_rfc3339_ns(stamp).map_err(|why| {
         LoadError::at(
@@ -256,7 +400,7 @@ fn split_prefix<'a>(file: &str, line: u64, raw: &'a str) -> Result<(Option<i64>,
             format!("the logger time `{stamp}` is not an RFC 3339 time: {why}"),
         )
     })?;
-    Ok((Some(ns), rest))
+    Ok(Some((Some(ns), rest)))
 }
 
 /// The NMEA checksum: the XOR of every byte between `$` and `*`.
@@ -388,29 +532,6 @@ fn gga_position(fields: &[&str]) -> Result<Option<GeodeticPosition>, usize> {
     }))
 }
 
-fn date_pending(readings: &mut [Timed], days: i64) {
-    for r in readings.iter_mut().filter(|r| !r.dated) {
-        r.time_ns += days * NS_PER_DAY;
-        r.dated = true;
-    }
-}
-
-/// A time more than 12 h before the previous one is past midnight: the next day.
-fn roll_over_midnight(readings: &mut [Timed]) {
-    let mut shift = 0;
-    let mut previous: Option<i64> = None;
-    for r in readings.iter_mut() {
-        r.time_ns += shift;
-        if let Some(p) = previous
-            && p - r.time_ns > NS_PER_DAY / 2
-        {
-            shift += NS_PER_DAY;
-            r.time_ns += NS_PER_DAY;
-        }
-        previous = Some(r.time_ns);
-    }
-}
-
 /// Attitude rows at the roll/pitch times with the heading interpolated between heading
 /// readings (the shorter way round); positions as they are.
 fn assemble(log: &mut NmeaLog, readings: &[Timed]) {
@@ -534,18 +655,139 @@ mod tests {
     #[test]
     fn faults_name_the_line() {
         let gga = sentence("GPGGA,120000,4300.0,N,00554.0,E,1,8,1,1,M,1,M,,");
-        let not_nmea = read_nmea("x.log", &format!("{gga}\nhello world\n"), Some(0)).unwrap_err();
-        assert!(not_nmea.to_string().starts_with("x.log:2:1: "), "{not_nmea}");
-        let undated = read_nmea(
-            "x.log",
-            &sentence("GPGGA,120000,4300.0,N,00554.0,E,1,8,1,1,M,1,M,,"),
-            None,
-        )
-        .unwrap_err();
+        let not_nmea = read_nmea("x.log", "hello world\n\nno sentence here\n", Some(0)).unwrap_err();
+        assert!(not_nmea.to_string().starts_with("x.log:1:1: "), "{not_nmea}");
+        let undated = read_nmea("x.log", &gga, None).unwrap_err();
         assert!(undated.to_string().contains("--date"), "{undated}");
         let bad_field = read_nmea("x.log", &sentence("PHTRO,1.0,X,2.0,T"), Some(0)).unwrap_err();
         assert!(bad_field.to_string().starts_with("x.log:1:3: "), "{bad_field}");
+        let bad_stamp = read_nmea("x.log", &format!("2026-05-01T10:00Z {gga}"), Some(0)).unwrap_err();
+        assert!(
+            bad_stamp.to_string().starts_with("x.log:1:1: the logger time"),
+            "{bad_stamp}"
+        );
         assert!(looks_like_nmea(b"\n2026-05-01T10:00:00Z $HEHDT,1,T*00\n"));
+        assert!(looks_like_nmea(
+            b"PHINS logger 3.2 started\n# port COM3\n$GPZDA,1,2*00\n"
+        ));
         assert!(!looks_like_nmea(b"time_s,range_m\n"));
+        assert!(!looks_like_nmea(b"sensor,cost\nfcr,$5\n"));
+    }
+
+    #[test]
+    fn banner_and_comment_lines_are_skipped_and_counted() {
+        let text = [
+            "PHINS data logger v3.2 - session started".to_owned(),
+            "# port /dev/ttyS1 115200 8N1".to_owned(),
+            sentence("GPZDA,100000.00,01,05,2026,00,00"),
+            sentence("GPGGA,100000.00,4300.000,N,00554.000,E,1,08,0.9,10.0,M,50.0,M,,"),
+            "-- logger paused --".to_owned(),
+            sentence("GPGGA,100001.00,4300.001,N,00554.000,E,1,08,0.9,10.0,M,50.0,M,,"),
+        ]
+        .join("\n");
+        let log = read_nmea("nav.log", &text, None).unwrap();
+        assert_eq!((log.not_nmea, log.first_not_nmea), (3, Some(1)));
+        assert_eq!(log.positions.len(), 2);
+        assert_eq!(log.positions[1].0, ns("2026-05-01T10:00:01Z"));
+    }
+
+    /// A PHINS writes pitch/roll and heading at 20 Hz without a time, between 1 Hz
+    /// ZDA and GGA. The same motion as time-stamped PASHR gives the same attitude.
+    #[test]
+    fn untimed_phtro_and_hdt_at_20_hz_match_the_same_attitude_as_pashr() {
+        let motion = |k: i64| {
+            let t = k as f64 / 20.0;
+            (
+                (350.0 + 2.0 * t).rem_euclid(360.0),
+                3.0 * (t / 1.7).sin(),
+                -6.0 * (t / 2.3).cos(),
+            )
+        };
+        let (mut phins, mut pashr) = (Vec::new(), Vec::new());
+        for second in 0..6 {
+            let zda = sentence(&format!("GPZDA,1000{second:02}.00,01,05,2026,00,00"));
+            let gga = sentence(&format!(
+                "GPGGA,1000{second:02}.00,4300.000,N,00554.000,E,1,08,0.9,10.0,M,50.0,M,,"
+            ));
+            phins.extend([zda.clone(), gga.clone()]);
+            pashr.extend([zda, gga]);
+            for tick in 0..20 {
+                let k = second * 20 + tick;
+                let (heading, pitch, roll) = motion(k);
+                let (pitch_letter, roll_letter) = (
+                    if pitch >= 0.0 { 'M' } else { 'P' },
+                    if roll >= 0.0 { 'T' } else { 'B' },
+                );
+                phins.push(sentence(&format!(
+                    "PHTRO,{:.3},{pitch_letter},{:.3},{roll_letter}",
+                    pitch.abs(),
+                    roll.abs()
+                )));
+                phins.push(sentence(&format!("HEHDT,{heading:.3},T")));
+                let centis = tick * 5;
+                pashr.push(sentence(&format!(
+                    "PASHR,1000{second:02}.{centis:02},{heading:.3},T,{roll:.3},{pitch:.3},0.00,0.01,0.01,0.02,1,1"
+                )));
+            }
+        }
+        let from_phins = read_nmea("phins.log", &phins.join("\r\n"), None).unwrap();
+        let from_pashr = read_nmea("pashr.log", &pashr.join("\r\n"), None).unwrap();
+        // The last second's 20 cycles have no timed sentence after them.
+        assert_eq!(from_phins.untimed_skipped, 40);
+        assert_eq!(from_phins.interpolated, 5 * 40);
+        let pashr_first_five: Vec<(i64, [f64; 3])> =
+            from_pashr.attitude.iter().take(100).map(|a| (a.0, a.1)).collect();
+        let phins_rows: Vec<(i64, [f64; 3])> = from_phins.attitude.iter().map(|a| (a.0, a.1)).collect();
+        assert_eq!(phins_rows.len(), 100);
+        for (phins, pashr) in phins_rows.iter().zip(&pashr_first_five) {
+            assert_eq!(phins.0, pashr.0, "the same time");
+            for (a, b) in phins.1.iter().zip(pashr.1) {
+                assert!((a - b).abs() < 1e-9, "{phins:?} against {pashr:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn untimed_sentences_before_the_first_time_are_skipped_and_counted() {
+        let text = [
+            sentence("PHTRO,1.0,M,2.0,T"),
+            sentence("HEHDT,10.0,T"),
+            sentence("GPZDA,100000.00,01,05,2026,00,00"),
+            sentence("PHTRO,1.5,M,2.5,T"),
+            sentence("GPZDA,100001.00,01,05,2026,00,00"),
+        ]
+        .join("\n");
+        let log = read_nmea("ins.log", &text, None).unwrap();
+        assert_eq!(log.untimed_skipped, 2);
+        assert_eq!(log.attitude.len(), 1);
+        assert_eq!(log.attitude[0].0, ns("2026-05-01T10:00:00Z"));
+        assert_eq!(log.attitude[0].1[1], 1.5);
+    }
+
+    #[test]
+    fn the_logs_own_dates_win_over_a_contradicting_date_option() {
+        let text = [
+            sentence("GPGGA,235959.00,4300.000,N,00554.000,E,1,08,0.9,10.0,M,50.0,M,,"),
+            sentence("GPZDA,000000.50,01,05,2026,00,00"),
+            sentence("GPGGA,000001.00,4300.001,N,00554.000,E,1,08,0.9,10.0,M,50.0,M,,"),
+        ]
+        .join("\n");
+        let own = read_nmea("nav.log", &text, None).unwrap();
+        let times: Vec<i64> = own.positions.iter().map(|p| p.0).collect();
+        // The fix before the first date is on the day before it (midnight).
+        assert_eq!(
+            times,
+            vec![ns("2026-04-30T23:59:59Z"), ns("2026-05-01T00:00:01Z")]
+        );
+        assert_eq!(own.date_conflict, None);
+        let right = read_nmea("nav.log", &text, days_from_civil(2026, 5, 1)).unwrap();
+        assert_eq!(right, own);
+        let wrong_date = days_from_civil(2026, 6, 12).unwrap();
+        let wrong = read_nmea("nav.log", &text, Some(wrong_date)).unwrap();
+        assert_eq!(wrong.positions, own.positions);
+        assert_eq!(
+            wrong.date_conflict,
+            Some((wrong_date, days_from_civil(2026, 5, 1).unwrap(), 2))
+        );
     }
 }
