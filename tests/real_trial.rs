@@ -185,6 +185,33 @@ fn truth_outside_the_ownship_span_is_left_out_and_counted() {
     );
 }
 
+#[test]
+fn truth_on_another_clock_stops_the_load_naming_both_spans() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = truth_trial(dir.path());
+    // A pod logging local time (UTC+2) as UTC: every truth row is 2 h late.
+    let truth = std::fs::read_to_string(&files[0]).unwrap();
+    std::fs::write(&files[0], truth.replace("2026-05-01T10:", "2026-05-01T12:")).unwrap();
+    let out = analyze(&files, &[]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let text = stderr(&out);
+    assert_eq!(text.lines().count(), 1, "{text}");
+    // The first truth row (line 2) is already outside; the radar's epoch is 10:00:05.
+    assert!(
+        text.contains("truth.csv:2:1: truth `truth`: 241 of 241 rows lie outside"),
+        "{text}"
+    );
+    assert!(
+        text.contains(
+            "(truth 12:00:05Z–12:02:05Z, ownship 10:00:00Z–10:02:10Z: 2 h 00 m apart — local time?)"
+        ),
+        "{text}"
+    );
+    // Naming the truth as the reference does not get round it.
+    let out = analyze(&files, &["--reference", "truth"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+}
+
 /// Each SPEC §11 fault: a load error at FILE:LINE:COLUMN, exit 2.
 fn expect_fault(files: &[PathBuf], at: &str, fragment: &str) {
     let out = analyze(files, &[]);

@@ -18,6 +18,7 @@ mod rows;
 pub mod session_file;
 pub mod table;
 pub mod table_kind;
+mod truth_span;
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -1087,6 +1088,7 @@ impl TrialLoader {
             if antenna_mount.is_none() {
                 notes.push(LoadNote::NoGnssMount);
             }
+            check_truth_on_the_ship_clock(&files, &truth, &ownship, epoch)?;
             let mut outside = 0;
             for (row, origin) in truth {
                 let (attitude_now, _) = attitude_at(&attitude, row.time_s);
@@ -1140,6 +1142,47 @@ impl TrialLoader {
             asterix: asterix_counts,
         })
     }
+}
+
+/// A truth sensor with more than half its rows outside the ownship span is on another
+/// clock: a load error naming both spans, at its first row outside.
+fn check_truth_on_the_ship_clock(
+    files: &[String],
+    truth: &[(TruthRow, Origin)],
+    ownship: &[OwnshipSample],
+    epoch: Option<i64>,
+) -> Result<(), LoadError> {
+    let (Some(first), Some(last)) = (ownship.first(), ownship.last()) else {
+        return Ok(());
+    };
+    let ownship_span = (first.time_s, last.time_s);
+    let mut sensors: Vec<&str> = truth.iter().map(|(row, _)| row.sensor.as_str()).collect();
+    sensors.sort_unstable();
+    sensors.dedup();
+    for sensor in sensors {
+        let rows: Vec<&(TruthRow, Origin)> = truth.iter().filter(|(row, _)| row.sensor == sensor).collect();
+        let is_outside = |t: f64| t < ownship_span.0 || t > ownship_span.1;
+        let outside: Vec<&&(TruthRow, Origin)> =
+            rows.iter().filter(|(row, _)| is_outside(row.time_s)).collect();
+        let times = rows.iter().map(|(row, _)| row.time_s);
+        let truth_span = (
+            times.clone().fold(f64::INFINITY, f64::min),
+            times.fold(f64::NEG_INFINITY, f64::max),
+        );
+        let off = truth_span::TruthOffClock {
+            sensor,
+            outside: outside.len(),
+            rows: rows.len(),
+            truth_span,
+            ownship_span,
+        };
+        if off.loses_most()
+            && let Some((_, origin)) = outside.first()
+        {
+            return Err(error_at(files, *origin, off.message(epoch)));
+        }
+    }
+    Ok(())
 }
 
 /// The values alone, in a buffer of their own size (collecting in place would keep the
