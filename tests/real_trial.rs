@@ -572,3 +572,85 @@ fn a_truth_sensor_named_like_a_tracks_sensor_is_an_error_at_the_later_file() {
         "is both a truth sensor and a tracks sensor",
     );
 }
+
+/// The geo trial written to a folder, with its analyse command's files and flags.
+fn geo_trial_in(dir: &Path) -> (Vec<PathBuf>, Vec<String>) {
+    use boresight::analysis::simulate::{Scenario, simulate};
+    let simulation = simulate(Scenario::GeoTrial, 3);
+    simulation.write_to(dir).unwrap();
+    let files: Vec<PathBuf> = [
+        "fcr.csv",
+        "nav.nmea",
+        "sensors.csv",
+        "srch-export.csv",
+        "truth.csv",
+    ]
+    .iter()
+    .map(|name| dir.join(name))
+    .collect();
+    let profile = dir.join("srch-profile.json").display().to_string();
+    (files, vec!["--profile".into(), profile])
+}
+
+#[test]
+fn a_mounting_position_under_another_name_is_refused_naming_both() {
+    let dir = tempfile::tempdir().unwrap();
+    let (files, flags) = geo_trial_in(dir.path());
+    let flags: Vec<&str> = flags.iter().map(String::as_str).collect();
+    let right = analyze(&files, &flags);
+    assert!(right.status.success(), "{}", stderr(&right));
+    let sensors = dir.path().join("sensors.csv");
+    let text = std::fs::read_to_string(&sensors).unwrap();
+    std::fs::write(&sensors, text.replace("\nfcr,", "\nFCR-1,")).unwrap();
+    let out = analyze(&files, &flags);
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let message = stderr(&out);
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(
+        message.contains("mounting position for `FCR-1` matches no sensor; `fcr` has none — a rename?"),
+        "{message}"
+    );
+    assert!(message.contains("--allow-unmounted"), "{message}");
+    // Allowed, it analyses fcr uncorrected, and says so in the summary.
+    let allowed = analyze(&files, &[flags.as_slice(), &["--allow-unmounted"]].concat());
+    assert!(allowed.status.success(), "{}", stderr(&allowed));
+    assert!(
+        stderr(&allowed).contains("warning: mounting position for `FCR-1` matches no sensor"),
+        "{}",
+        stderr(&allowed)
+    );
+    assert_ne!(allowed.stdout, right.stdout, "fcr is not corrected");
+    // A rename of the tracks' sensor to the sensors file's name mends it: every other
+    // sensor gives the table it gave.
+    let rename = write(
+        dir.path(),
+        "rename.csv",
+        "sensor,target,as_sensor,as_target\nfcr,*,FCR-1,*\n",
+    );
+    let renamed = analyze(
+        &files,
+        &[flags.as_slice(), &["--rename", rename.to_str().unwrap()]].concat(),
+    );
+    assert!(renamed.status.success(), "{}", stderr(&renamed));
+    assert_eq!(
+        String::from_utf8_lossy(&renamed.stdout).replace("FCR-1,", "fcr,"),
+        String::from_utf8_lossy(&right.stdout)
+    );
+}
+
+#[test]
+fn attitude_covering_none_of_the_tracks_is_refused_naming_both_spans() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = truth_trial(dir.path());
+    // The attitude file written a day late.
+    let attitude = std::fs::read_to_string(&files[3]).unwrap();
+    std::fs::write(&files[3], attitude.replace("2026-05-01T", "2026-05-02T")).unwrap();
+    let out = analyze(&files, &[]);
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("the attitude series (2026-05-02 10:00:00Z–10:02:10Z) covers none of the tracks' times (10:00:05Z–10:02:04Z): another clock or another day?"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(analyze(&files, &["--allow-unmounted"]).status.success());
+}

@@ -584,6 +584,31 @@ fn the_side_panel_warns_about_lever_arms_without_attitude() {
 }
 
 #[test]
+fn a_mounting_position_under_another_name_shows_in_red_above_the_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let paths: Vec<PathBuf> =
+        boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::ShipTrial, 1)
+            .write_to(dir.path())
+            .unwrap()
+            .into_iter()
+            .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+            .collect();
+    let sensors = dir.path().join("sensors.csv");
+    let text = std::fs::read_to_string(&sensors).unwrap();
+    std::fs::write(&sensors, text.replace("\nfcr,", "\nFCR-1,")).unwrap();
+    let h = open_trial(paths);
+    let label = "Inputs do not fit together: mounting position for `FCR-1` matches no sensor; `fcr` has none";
+    assert!(h.query_by_label_contains(label).is_some());
+    assert!(h.state().session.report.is_some(), "the results are still shown");
+    // The demo's names match: no such line.
+    let demo = harness(workbench(None, None));
+    assert!(
+        demo.query_by_label_contains("Inputs do not fit together")
+            .is_none()
+    );
+}
+
+#[test]
 fn a_trial_with_ownship_shows_its_epoch_truth_and_the_map() {
     let dir = tempfile::tempdir().unwrap();
     let simulation =

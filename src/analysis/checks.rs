@@ -6,6 +6,7 @@
 use std::fmt;
 
 use crate::analysis::geometry::{CorrectedTrial, cartesian_from_polar};
+use crate::analysis::input_match::{InputMismatch, input_mismatches};
 use crate::analysis::report::Report;
 use crate::analysis::trial::{LoadNote, Sample, Series, Trial};
 
@@ -20,6 +21,9 @@ pub const JUMP_SPEED_MPS: f64 = 3000.0;
 #[derive(Debug, Clone, PartialEq)]
 pub enum TrialWarning {
     Load(LoadNote),
+    /// Inputs that do not fit together (names, clocks): refused by the CLI unless
+    /// allowed, shown in red by the workbench.
+    Mismatch(InputMismatch),
     /// No attitude file but mounting positions: the ship is taken level, heading 0.
     LeverArmsWithoutAttitude {
         sensors: usize,
@@ -44,6 +48,7 @@ impl fmt::Display for TrialWarning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             TrialWarning::Load(note) => write!(f, "{note}"),
+            TrialWarning::Mismatch(mismatch) => write!(f, "{mismatch}"),
             TrialWarning::LeverArmsWithoutAttitude { sensors } => write!(
                 f,
                 "no attitude: level ship, heading 0; {sensors} sensor{} {} lever arms (load the ship's attitude file to correct for roll, pitch and heading)",
@@ -70,12 +75,16 @@ impl fmt::Display for TrialWarning {
     }
 }
 
-/// Every warning about a corrected trial, in a stable order: load notes, attitude,
-/// merged tracks.
+/// Every warning about a corrected trial, in a stable order: mismatched inputs, load
+/// notes, attitude, merged tracks.
 #[must_use]
 pub fn trial_warnings(corrected: &CorrectedTrial) -> Vec<TrialWarning> {
     let trial = &corrected.trial;
-    let mut out: Vec<TrialWarning> = trial.notes.iter().cloned().map(TrialWarning::Load).collect();
+    let mut out: Vec<TrialWarning> = input_mismatches(trial)
+        .into_iter()
+        .map(TrialWarning::Mismatch)
+        .collect();
+    out.extend(trial.notes.iter().cloned().map(TrialWarning::Load));
     if corrected.outside_attitude > 0 {
         out.push(TrialWarning::OutsideAttitude {
             measurements: corrected.outside_attitude,

@@ -118,6 +118,52 @@ pub fn epoch_text(epoch_unix_s: i64) -> String {
         .map_or_else(|_| format!("{epoch_unix_s} s after 1970"), |t| t.to_string())
 }
 
+/// `12:00:00Z`: the time of day of a time on the trial's clock (seconds rounded down).
+#[must_use]
+pub fn clock_of_day(epoch_unix_s: i64, time_s: f64) -> String {
+    let of_day = (epoch_unix_s + time_s.floor() as i64).rem_euclid(86_400);
+    format!(
+        "{:02}:{:02}:{:02}Z",
+        of_day / 3600,
+        of_day % 3600 / 60,
+        of_day % 60
+    )
+}
+
+/// A span of the trial's clock as a user reads it: `12:00:00Z–12:06:10Z`, with the
+/// date where it leaves the epoch's day (`2026-05-02 10:00:00Z–10:02:10Z`), or
+/// `0.0–420.0 s` on a relative clock.
+#[must_use]
+pub fn span_text(epoch_unix_s: Option<i64>, (first, last): (f64, f64)) -> String {
+    let Some(epoch) = epoch_unix_s else {
+        return format!("{first:.1}–{last:.1} s");
+    };
+    let day_of = |time_s: f64| (epoch + time_s.floor() as i64).div_euclid(86_400);
+    let dated = |time_s: f64, day_before: i64| {
+        let day = day_of(time_s);
+        if day == day_before {
+            clock_of_day(epoch, time_s)
+        } else {
+            format!("{} {}", date_text(day), clock_of_day(epoch, time_s))
+        }
+    };
+    let epoch_day = epoch.div_euclid(86_400);
+    format!("{}–{}", dated(first, epoch_day), dated(last, day_of(first)))
+}
+
+/// A length of time to the unit a reader needs: `2 h 00 m`, `3 m 20 s`, `12.5 s`.
+#[must_use]
+pub fn duration_text(seconds: f64) -> String {
+    let whole = seconds.round() as i64;
+    if whole >= 3600 {
+        format!("{} h {:02} m", whole / 3600, whole % 3600 / 60)
+    } else if whole >= 60 {
+        format!("{} m {:02} s", whole / 60, whole % 60)
+    } else {
+        format!("{seconds:.1} s")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -185,6 +231,17 @@ mod tests {
         assert_eq!(days_from_civil(2026, 13, 1), None);
         assert_eq!(parse_date_days("2026-05-01"), Ok(20_574));
         assert_eq!(date_text(20_574), "2026-05-01");
+        let epoch = 20_574 * 86_400 + 36_000;
+        assert_eq!(span_text(Some(epoch), (0.0, 130.0)), "10:00:00Z–10:02:10Z");
+        assert_eq!(
+            span_text(Some(epoch), (86_400.0, 86_530.5)),
+            "2026-05-02 10:00:00Z–10:02:10Z"
+        );
+        assert_eq!(
+            span_text(Some(epoch), (50_399.0, 50_401.0)),
+            "23:59:59Z–2026-05-02 00:00:01Z"
+        );
+        assert_eq!(span_text(None, (0.0, 420.0)), "0.0–420.0 s");
         assert!(parse_date_days("2026-5").is_err());
     }
 }

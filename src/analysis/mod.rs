@@ -12,6 +12,7 @@ pub mod error_model;
 pub mod fit;
 pub mod geodesy;
 pub mod geometry;
+pub mod input_match;
 pub mod io;
 pub mod motion;
 pub mod normality;

@@ -997,6 +997,9 @@ impl Workbench {
             });
             return;
         };
+        for mismatch in &self.session.mismatches {
+            ui.colored_label(palette::BIASED, format!("Inputs do not fit together: {mismatch}"));
+        }
         if let Some(why) = skipped_summary(&corrected.trial, &report) {
             ui.colored_label(palette::WARNING, why);
         }

@@ -6,9 +6,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use super::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
-use crate::analysis::checks::trial_warnings;
+use crate::analysis::checks::{TrialWarning, trial_warnings};
 use crate::analysis::error_model::{SensorErrorModel, error_models};
 use crate::analysis::geodesy::GeographicPlan;
+use crate::analysis::input_match::input_mismatches;
 use crate::analysis::io::profile::ImportProfile;
 use crate::analysis::io::rename::Renames;
 use crate::analysis::io::{LoadOptions, TrialLoader};
@@ -161,6 +162,7 @@ struct LoadedParts {
     sources: Vec<Source>,
     corrected: CorrectedTrial,
     warnings: Vec<String>,
+    mismatches: Vec<String>,
     plan: Option<GeographicPlan>,
     data_rates: Vec<(String, Option<f64>)>,
 }
@@ -169,6 +171,11 @@ impl LoadedParts {
     fn of(sources: Vec<Source>, corrected: CorrectedTrial) -> Self {
         LoadedParts {
             warnings: trial_warnings(&corrected)
+                .iter()
+                .filter(|w| !matches!(w, TrialWarning::Mismatch(_)))
+                .map(ToString::to_string)
+                .collect(),
+            mismatches: input_mismatches(&corrected.trial)
                 .iter()
                 .map(ToString::to_string)
                 .collect(),
@@ -202,6 +209,9 @@ pub struct Session {
     pub analysis_error: Option<String>,
     /// What the loaded trial must warn about (it loaded, but an answer could be wrong).
     pub load_warnings: Vec<String>,
+    /// Inputs of the loaded trial that do not fit together (a mounting position under
+    /// another name, navigation on another clock): shown in red above every view.
+    pub mismatches: Vec<String>,
     /// The order sweep of the current trial and settings, once computed.
     pub sweep: Option<Arc<Sweep>>,
     /// The error models of `report`, once computed.
@@ -356,6 +366,7 @@ impl Session {
                 sources,
                 corrected,
                 warnings,
+                mismatches,
                 plan,
                 data_rates,
             }) => {
@@ -374,6 +385,7 @@ impl Session {
                     new_trial,
                 });
                 self.load_warnings = warnings;
+                self.mismatches = mismatches;
                 self.geographic_plan = plan.map(Arc::new);
                 let replaced = self.loaded.replace(Loaded {
                     sources,

@@ -46,6 +46,10 @@ pub struct BatchArgs {
     /// Exclude outliers in every trial, as `analyze --robust`.
     #[arg(long)]
     pub robust: bool,
+    /// Analyse trials whose inputs do not fit together, as `analyze --allow-unmounted`
+    /// (otherwise such a trial fails).
+    #[arg(long = "allow-unmounted")]
+    pub allow_unmounted: bool,
 }
 
 /// How one trial went, for the summary.
@@ -98,7 +102,7 @@ pub fn run_batch(args: &BatchArgs) -> Result<(), CliError> {
             .par_iter()
             .map(|trial| {
                 let started = Instant::now();
-                let result = run_trial(trial, &args.out, args.robust);
+                let result = run_trial(trial, &args.out, args.robust, args.allow_unmounted);
                 let outcome = TrialOutcome {
                     id: trial.id.clone(),
                     seconds: started.elapsed().as_secs_f64(),
@@ -188,7 +192,12 @@ fn plan_of(trial: &ManifestTrial, robust: bool) -> Result<Plan, CliError> {
 }
 
 /// Analyses one trial and writes its partitions (replacing those of an earlier run).
-fn run_trial(trial: &ManifestTrial, out: &Path, robust: bool) -> Result<Analysed, CliError> {
+fn run_trial(
+    trial: &ManifestTrial,
+    out: &Path,
+    robust: bool,
+    allow_unmounted: bool,
+) -> Result<Analysed, CliError> {
     let partitions: Vec<PathBuf> = TableKind::ALL
         .iter()
         .map(|table| {
@@ -225,6 +234,7 @@ fn run_trial(trial: &ManifestTrial, out: &Path, robust: bool) -> Result<Analysed
     }
     let plan = plan?;
     let corrected = plan.load()?;
+    CliError::refuse_mismatched(&corrected.trial, allow_unmounted)?;
     let report = analyze(&corrected, &plan.settings).map_err(|e| CliError::analysis(&e))?;
     let models = error_models(&corrected, &report);
     let tag = TableTag {

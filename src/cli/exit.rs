@@ -1,6 +1,8 @@
 //! How a command fails: one message and the exit status it carries. Every failure is
 //! a [`CliError`], printed once by `cli::run`.
 
+use crate::analysis::input_match::{InputMismatch, input_mismatches};
+use crate::analysis::trial::Trial;
 use crate::analysis::{AnalysisError, LoadError};
 
 /// Exit status for bad command-line arguments (sysexits' EX_USAGE).
@@ -33,6 +35,33 @@ impl CliError {
         CliError {
             status: EXIT_ANALYSIS_ERROR,
             message: format!("boresight: analysis error: {error}"),
+        }
+    }
+
+    /// Inputs that do not fit together, refused: every mismatch on the one line, and
+    /// the flag that accepts them.
+    #[must_use]
+    pub fn mismatched(mismatches: &[InputMismatch]) -> Self {
+        let all: Vec<String> = mismatches.iter().map(ToString::to_string).collect();
+        CliError {
+            status: EXIT_ANALYSIS_ERROR,
+            message: format!(
+                "boresight: analysis error: {}. Give --allow-unmounted to analyse anyway",
+                all.join("; ")
+            ),
+        }
+    }
+
+    /// [`CliError::mismatched`] unless there are none or they are allowed.
+    ///
+    /// # Errors
+    /// The trial's inputs do not fit together and `allowed` is false.
+    pub fn refuse_mismatched(trial: &Trial, allowed: bool) -> Result<(), Self> {
+        let mismatches = input_mismatches(trial);
+        if allowed || mismatches.is_empty() {
+            Ok(())
+        } else {
+            Err(Self::mismatched(&mismatches))
         }
     }
 

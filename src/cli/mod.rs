@@ -83,6 +83,11 @@ pub struct AnalyzeArgs {
     /// folder of the first input file).
     #[arg(long)]
     pub trial: Option<String>,
+    /// Analyse although the inputs do not fit together: a mounting position under a
+    /// name no sensor has while a sensor has none, or attitude or ownship covering
+    /// none of the tracks' times (otherwise exit 3). They stay warnings in the summary.
+    #[arg(long = "allow-unmounted")]
+    pub allow_unmounted: bool,
     /// The session flags the user typed (filled in by [`parse_cli`]).
     #[arg(skip)]
     pub typed: Vec<String>,
@@ -364,6 +369,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     let plan = plan_of(args)?;
     refuse_overwrites(&analyze_inputs(args, &plan), &analyze_outputs(args))?;
     let corrected = plan.load()?;
+    CliError::refuse_mismatched(&corrected.trial, args.allow_unmounted)?;
     // Shared with the order sweep of `--report`, which reuses it for its order.
     let report =
         std::sync::Arc::new(analyze(&corrected, &plan.settings).map_err(|e| CliError::analysis(&e))?);

@@ -3,6 +3,8 @@
 //! dropped, and the analysis would quietly lose its reference. This names both spans in
 //! clock time and how far apart they are, so the load stops with the cause in view.
 
+use crate::analysis::clock::{duration_text, span_text};
+
 /// A truth sensor whose rows lie mostly (more than half) outside the ownship span.
 pub struct TruthOffClock<'a> {
     pub sensor: &'a str,
@@ -26,10 +28,7 @@ impl TruthOffClock<'_> {
     /// The message: both spans (in clock time when the trial has one) and their offset.
     #[must_use]
     pub fn message(&self, epoch_unix_s: Option<i64>) -> String {
-        let span = |(first, last): (f64, f64)| match epoch_unix_s {
-            Some(epoch) => format!("{}–{}", clock_of_day(epoch, first), clock_of_day(epoch, last)),
-            None => format!("{first:.1}–{last:.1} s"),
-        };
+        let span = |span| span_text(epoch_unix_s, span);
         let offset_s = self.truth_span.0 - self.ownship_span.0;
         let half_hours = (offset_s.abs() / 1800.0).round();
         let zone = if half_hours >= 1.0 && (offset_s.abs() - half_hours * 1800.0).abs() <= ZONE_SLACK_S {
@@ -46,30 +45,6 @@ impl TruthOffClock<'_> {
             span(self.ownship_span),
             duration_text(offset_s.abs()),
         )
-    }
-}
-
-/// `12:00:00Z` from the epoch and a time on its clock (seconds rounded down).
-fn clock_of_day(epoch_unix_s: i64, time_s: f64) -> String {
-    let seconds = epoch_unix_s + time_s.floor() as i64;
-    let of_day = seconds.rem_euclid(86_400);
-    format!(
-        "{:02}:{:02}:{:02}Z",
-        of_day / 3600,
-        of_day % 3600 / 60,
-        of_day % 60
-    )
-}
-
-/// `2 h 00 m`, `3 m 20 s`, `12.5 s`.
-fn duration_text(seconds: f64) -> String {
-    let whole = seconds.round() as i64;
-    if whole >= 3600 {
-        format!("{} h {:02} m", whole / 3600, whole % 3600 / 60)
-    } else if whole >= 60 {
-        format!("{} m {:02} s", whole / 60, whole % 60)
-    } else {
-        format!("{seconds:.1} s")
     }
 }
 
