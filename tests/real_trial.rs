@@ -654,3 +654,128 @@ fn attitude_covering_none_of_the_tracks_is_refused_naming_both_spans() {
     );
     assert!(analyze(&files, &["--allow-unmounted"]).status.success());
 }
+
+/// `2026-05-01T10:mm:ss.fffZ` written as local time (UTC+2) in another layout.
+fn as_local(text: &str, layout: &dyn Fn(&str, &str) -> String) -> String {
+    text.lines()
+        .enumerate()
+        .map(|(i, line)| {
+            if i == 0 {
+                return line.to_owned();
+            }
+            let (time, rest) = line.split_once(',').unwrap();
+            let clock = time.trim_start_matches("2026-05-01T10").trim_end_matches('Z');
+            format!("{},{rest}", layout("12", clock))
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
+#[test]
+fn a_profile_names_the_sensor_and_the_utc_offset_a_file_does_not_give() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = truth_trial(dir.path());
+    let expected = analyze(&files, &[]);
+    assert!(expected.status.success(), "{}", stderr(&expected));
+    // The radar's export: another file name, no sensor column, local times without an
+    // offset; the pod's truth in day.month.year, local time too.
+    let radar = std::fs::read_to_string(&files[2]).unwrap();
+    let radar = as_local(&radar, &|hour, clock| format!("2026-05-01T{hour}{clock}")).replacen(
+        "time_utc,",
+        "Zeit,",
+        1,
+    );
+    let truth = std::fs::read_to_string(&files[0]).unwrap();
+    let truth = as_local(&truth, &|hour, clock| format!("01.05.2026 {hour}{clock}")).replacen(
+        "time_utc,",
+        "Datum Zeit,",
+        1,
+    );
+    let export = write(dir.path(), "export-0427.csv", &radar);
+    let pod = write(dir.path(), "pod-log.csv", &truth);
+    let radar_profile = write(
+        dir.path(),
+        "radar.json",
+        r#"{"name": "radar export", "columns": {"Zeit": "time_utc"}, "sensor": "radar", "utc_offset": "+02:00"}"#,
+    );
+    let pod_profile = write(
+        dir.path(),
+        "pod.json",
+        r#"{"name": "pod", "columns": {"Datum Zeit": "time_utc"}, "sensor": "truth", "utc_offset": "+02:00", "time_format": "%d.%m.%Y %H:%M:%S"}"#,
+    );
+    let foreign = vec![pod, files[1].clone(), export.clone(), files[3].clone()];
+    let profiles = [
+        "--profile",
+        radar_profile.to_str().unwrap(),
+        "--profile",
+        pod_profile.to_str().unwrap(),
+    ];
+    let out = analyze(&foreign, &profiles);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&expected.stdout),
+        "the same table"
+    );
+    // Without a profile, times with no offset are an error that says how to give one.
+    let unprofiled = write(
+        dir.path(),
+        "export-0428.csv",
+        &radar.replacen("Zeit,", "time_utc,", 1),
+    );
+    let out = analyze(
+        &[files[0].clone(), files[1].clone(), unprofiled, files[3].clone()],
+        &[],
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("export-0428.csv:2:1:"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("give their UTC offset in a profile (`boresight profile FILE`"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn boresight_profile_writes_a_skeleton_that_loads_once_filled_in() {
+    let dir = tempfile::tempdir().unwrap();
+    let export = write(
+        dir.path(),
+        "acme.csv",
+        "Zeit;Entf_NM;Peilung;target\n2026-05-01T10:00:00Z;5,1;12,5;A\n",
+    );
+    let out = boresight(&["profile".into(), export.display().to_string()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let skeleton = String::from_utf8(out.stdout).unwrap();
+    assert!(skeleton.contains("\"delimiter\": \";\""), "{skeleton}");
+    assert!(skeleton.contains("\"Zeit\": \"\""), "{skeleton}");
+    assert!(
+        skeleton.contains("\"target\": \"target\""),
+        "an own name is kept: {skeleton}"
+    );
+    // Written to a file, never over one.
+    let path = dir.path().join("acme.json");
+    let args = |out: &Path| {
+        vec![
+            "profile".into(),
+            export.display().to_string(),
+            "--out".into(),
+            out.display().to_string(),
+        ]
+    };
+    assert!(boresight(&args(&path)).status.success());
+    assert_eq!(boresight(&args(&path)).status.code(), Some(4), "it exists");
+    assert_eq!(boresight(&args(&export)).status.code(), Some(4), "the input");
+    // An unfilled skeleton says what to do; filled in, the file loads.
+    let unfilled = analyze(
+        std::slice::from_ref(&export),
+        &["--profile", path.to_str().unwrap()],
+    );
+    assert_eq!(unfilled.status.code(), Some(2));
+    assert!(
+        stderr(&unfilled).contains("is not mapped yet"),
+        "{}",
+        stderr(&unfilled)
+    );
+}

@@ -159,7 +159,7 @@ pub fn coverage_warning(trial: &Trial, report: &Report) -> Option<String> {
         .map(|s| format!("`{s}` (targets {})", targets_of(s)))
         .collect();
     Some(format!(
-        "no window covers any measurement of {}; the reference `{}` has targets {}. A sensor is compared only on targets whose id matches a reference target and only inside the reference's windows",
+        "no window covers any measurement of {}; the reference `{}` has targets {}. A sensor is compared only on targets whose id matches a reference target and only inside the reference's windows; to join ids that name the same target, rename them on load (--rename, or Rename… in the workbench)",
         sensors.join(", "),
         report.reference,
         targets_of(&report.reference)

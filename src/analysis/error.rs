@@ -82,7 +82,9 @@ impl LoadError {
 pub enum AnalysisError {
     #[error("the trial has no measurements")]
     EmptyTrial,
-    #[error("unknown reference sensor `{name}` (sensors: {known})")]
+    #[error(
+        "unknown reference sensor `{name}` (sensors: {known}); a sensor under another name can be renamed on load (--rename)"
+    )]
     UnknownReference { name: String, known: String },
     /// SPEC §12: the reference must measure range, azimuth and elevation in every row.
     #[error(
@@ -93,7 +95,9 @@ pub enum AnalysisError {
         "no sensor measures range, azimuth and elevation in every row, so none can be the reference (partial sensors: {partial})"
     )]
     NoCompleteSensor { partial: String },
-    #[error("reference sensor `{reference}` has no measurements of target `{target}`")]
+    #[error(
+        "reference sensor `{reference}` has no measurements of target `{target}`; a target under another id can be renamed on load (--rename)"
+    )]
     UnknownTarget { reference: String, target: String },
     #[error(
         "manual window {target}:{t0}:{t1} holds {points} reference points; order {order} needs at least {needed}"

@@ -202,6 +202,7 @@ impl ImportDialog {
             name: self.name.clone(),
             delimiter: (!self.delimiter.is_empty()).then(|| self.delimiter.clone()),
             columns,
+            ..ImportProfile::default()
         }
     }
 

@@ -64,6 +64,19 @@ pub enum Command {
     /// Simulate many seeded trials with and without bias; report how often each mode's
     /// verdicts are wrong and its intervals cover the set bias.
     Validate(validate::ValidateArgs),
+    /// Write an import profile to fill in for a file whose columns Boresight does not
+    /// know: its header's columns, its delimiter, and the sensor, target and time
+    /// fields a file cannot say. Then load the file with `analyze --profile`.
+    Profile(ProfileArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ProfileArgs {
+    /// The file to describe (its header is read).
+    pub file: PathBuf,
+    /// Write the profile here (default: stdout). An existing file is never replaced.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -198,6 +211,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Bench(args) => bench::run_bench(&args),
         Command::Batch(args) => batch::run_batch(&args),
         Command::Validate(args) => validate::run_validate(&args),
+        Command::Profile(args) => run_profile(&args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -264,6 +278,49 @@ fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
         eprintln!("{counts}");
     }
     eprintln!("boresight: wrote {} rows to {}", rows.len(), args.out.display());
+    Ok(())
+}
+
+/// A skeleton import profile for one file, to stdout or a new file.
+fn run_profile(args: &ProfileArgs) -> Result<(), CliError> {
+    use crate::analysis::error::LoadError;
+    use crate::analysis::io::profile::{Preview, skeleton_profile};
+    let name = args.file.display().to_string();
+    let bytes = std::fs::read(&args.file)
+        .map_err(|e| CliError::load(&LoadError::file(&name, format!("cannot read file: {e}"))))?;
+    let preview = Preview::of(&name, &bytes, None, 0).map_err(|e| CliError::load(&e))?;
+    if preview.header.is_empty() {
+        return Err(CliError::load(&LoadError::at(
+            &name,
+            1,
+            1,
+            "file is empty (no header row)",
+        )));
+    }
+    let stem = args
+        .file
+        .file_stem()
+        .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
+    let text = skeleton_profile(&stem, &preview);
+    let Some(out) = &args.out else {
+        return export(Path::new("-"), |out| out.write_all(text.as_bytes()));
+    };
+    refuse_overwrites(&InputGuard::of([&args.file]), &[out.as_path()])?;
+    if out.exists() {
+        return Err(CliError {
+            status: EXIT_WRITE_ERROR,
+            message: format!(
+                "boresight: {} exists and is not replaced; choose another path, or delete it first",
+                out.display()
+            ),
+        });
+    }
+    export(out, |w| w.write_all(text.as_bytes()))?;
+    eprintln!(
+        "boresight: wrote {}; fill in its columns, then: boresight analyze … --profile {}",
+        out.display(),
+        out.display()
+    );
     Ok(())
 }
 

@@ -1,5 +1,6 @@
 //! Physical-line-aware CSV rows on top of the `csv` crate (SPEC §1 syntax rules).
 
+use super::time_style::TimeStyle;
 use crate::analysis::error::LoadError;
 
 /// One non-comment, non-blank record with its 1-based physical line. The fields
@@ -546,18 +547,25 @@ impl RowReader<'_> {
         Ok(Some(parsed))
     }
 
-    /// A required RFC 3339 time (SPEC §11.1), in nanoseconds since 1970-01-01T00:00:00Z.
-    pub fn utc_nanoseconds(&self, index: usize) -> Result<i64, LoadError> {
+    /// A required clock time in nanoseconds since 1970-01-01T00:00:00Z: RFC 3339 with
+    /// its offset, or as an import profile's `style` says.
+    pub fn utc_nanoseconds(&self, index: usize, style: TimeStyle) -> Result<i64, LoadError> {
         let value = self.row.field(index);
         if value.is_empty() {
             return Err(self.error(index, format!("column `{}` is empty", self.header[index])));
         }
-        crate::analysis::clock::parse_rfc3339_ns(value).map_err(|why| {
+        style.parse_ns(value).map_err(|why| {
+            let hint = if style.is_plain() && why.contains("offset") {
+                "; for times written without one, give their UTC offset in a profile (`boresight profile FILE`, then `--profile`)"
+            } else {
+                ""
+            };
             self.error(
                 index,
                 format!(
-                    "column `{}`: `{value}` is not an RFC 3339 time: {why}",
-                    self.header[index]
+                    "column `{}`: `{value}` is not {}: {why}{hint}",
+                    self.header[index],
+                    if style.is_plain() { "an RFC 3339 time" } else { "a time as the profile says" }
                 ),
             )
         })

@@ -1,6 +1,7 @@
 //! File-kind detection from the header row (SPEC §1, §10.1, §11.1 time formats, §11.2
 //! geodetic kinds, §11.4 units and delimiters).
 
+use super::time_style::TimeStyle;
 use crate::analysis::error::LoadError;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -66,6 +67,8 @@ impl TimeFormat {
 pub struct TimeColumn {
     pub index: usize,
     pub format: TimeFormat,
+    /// How a `time_utc` column is written (an import profile may say).
+    pub style: TimeStyle,
 }
 
 /// Every column name the loader knows (lower case); the docs list exactly these.
@@ -274,6 +277,18 @@ impl FileKind {
             FileKind::Sensors(_) => None,
         }
     }
+
+    /// The same kind with its clock times read in `style`.
+    #[must_use]
+    pub fn with_time_style(mut self, style: TimeStyle) -> Self {
+        match &mut self {
+            FileKind::Tracks(c) => c.time.style = style,
+            FileKind::Attitude(c) => c.time.style = style,
+            FileKind::Truth(c) | FileKind::Ownship(c) => c.time.style = style,
+            FileKind::Sensors(_) => {}
+        }
+        self
+    }
 }
 
 struct Found {
@@ -305,7 +320,11 @@ pub fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind,
             Quantity::Time(format) => Some(format),
             _ => None,
         })
-        .map(|(index, format)| TimeColumn { index, format });
+        .map(|(index, format)| TimeColumn {
+            index,
+            format,
+            style: TimeStyle::default(),
+        });
     let range = found.pick(|q| match q {
         Quantity::Range(u) => Some(u),
         _ => None,
@@ -500,7 +519,7 @@ pub fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind,
                 column: 1,
             },
             message: format!(
-                "header fits no file kind (tracks, truth, ownship, attitude, sensors); closest is {}, missing: {}",
+                "header fits no file kind (tracks, truth, ownship, attitude, sensors); closest is {}, missing: {}. Map its columns with a profile (`boresight profile FILE`, then `--profile`)",
                 best.0,
                 missing.join(", ")
             ),

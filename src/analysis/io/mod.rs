@@ -18,6 +18,7 @@ mod rows;
 pub mod session_file;
 pub mod table;
 pub mod table_kind;
+mod time_style;
 mod truth_span;
 
 use std::collections::BTreeMap;
@@ -168,7 +169,7 @@ fn read_block(file: &mut std::fs::File, buffer: &mut Vec<u8>, block: usize) -> s
 /// What every part of one file's data lines is parsed with.
 struct PartsOf<'a> {
     name: &'a str,
-    stem: &'a str,
+    names: &'a RowNames,
     kind: FileKind,
     header: &'a [String],
     delimiter: u8,
@@ -183,12 +184,37 @@ struct Parsed {
     lines: u64,
 }
 
-/// The header row of a file: lower-cased names, its line and the file kind.
+/// The names a file's rows take where it has no `sensor` or `target` column: the
+/// import profile's constants, else the file's stem (tracks), `truth` (truth) and `1`.
+#[derive(Debug, Clone)]
+struct RowNames {
+    stem: String,
+    sensor: Option<String>,
+    target: Option<String>,
+}
+
+impl RowNames {
+    fn tracks_sensor(&self) -> &str {
+        self.sensor.as_deref().unwrap_or(&self.stem)
+    }
+
+    fn truth_sensor(&self) -> &str {
+        self.sensor.as_deref().unwrap_or("truth")
+    }
+
+    fn target(&self) -> &str {
+        self.target.as_deref().unwrap_or("1")
+    }
+}
+
+/// The header row of a file: lower-cased names, its line, the file kind (with the
+/// profile's time style) and the names of rows without a sensor or target column.
 fn read_header<R: std::io::BufRead>(
     name: &str,
+    stem: &str,
     rows: &mut CsvRows<'_, R>,
     profiles: &[ImportProfile],
-) -> Result<(Vec<String>, u64, FileKind), LoadError> {
+) -> Result<(Vec<String>, u64, FileKind, RowNames), LoadError> {
     let Some(header_row) = rows.next_row()? else {
         return Err(LoadError::at(name, 1, 1, "file is empty (no header row)"));
     };
@@ -198,9 +224,19 @@ fn read_header<R: std::io::BufRead>(
         .map(|f| f.to_ascii_lowercase())
         .collect();
     let header_line = header_row.line;
-    ImportProfile::apply(profiles, name, header_line, &mut header)?;
-    let kind = header::detect_kind(name, header_line, &header)?;
-    Ok((header, header_line, kind))
+    let profile = ImportProfile::apply(profiles, name, header_line, &mut header)?;
+    let mut kind = header::detect_kind(name, header_line, &header)?;
+    let mut names = RowNames {
+        stem: stem.to_owned(),
+        sensor: None,
+        target: None,
+    };
+    if let Some(profile) = profile {
+        kind = profile.shape(name, header_line, kind)?;
+        names.sensor.clone_from(&profile.sensor);
+        names.target.clone_from(&profile.target);
+    }
+    Ok((header, header_line, kind, names))
 }
 
 /// The byte offset where 1-based line `line` starts (the file's length past the end).
@@ -475,7 +511,7 @@ impl TrialLoader {
     ) -> Result<(), LoadError> {
         let file_index = self.files.len();
         let mut rows = CsvRows::new(name, &buffer[..]).preferring(self.preferred_delimiter());
-        let (header, header_line, kind) = read_header(name, &mut rows, &self.profiles)?;
+        let (header, header_line, kind, names) = read_header(name, stem, &mut rows, &self.profiles)?;
         let delimiter = rows.delimiter();
         let mut empty_rows = rows.empty_rows();
         if matches!(kind, FileKind::Sensors(_)) {
@@ -484,7 +520,7 @@ impl TrialLoader {
         }
         let context = PartsOf {
             name,
-            stem,
+            names: &names,
             kind,
             header: &header,
             delimiter,
@@ -518,7 +554,7 @@ impl TrialLoader {
             read_block(file, &mut buffer, self.block_bytes()).map_err(|e| cannot_read(name, &e))?;
             at_end = buffer.len() == before;
         }
-        self.note_file(name, kind, &header, empty_rows);
+        self.note_file(name, kind, &header, &names, empty_rows);
         self.current_kind = Some(kind);
         self.finish_file(name, header_line, data_rows)
     }
@@ -587,9 +623,9 @@ impl TrialLoader {
             counter: self.progress.clone(),
         };
         let mut rows = CsvRows::new(name, input).preferring(self.preferred_delimiter());
-        let (header, header_line, kind) = read_header(name, &mut rows, &self.profiles)?;
-        let data_rows = self.read_rows(&mut rows, name, kind, &header, stem, file_index)?;
-        self.note_file(name, kind, &header, rows.empty_rows());
+        let (header, header_line, kind, names) = read_header(name, stem, &mut rows, &self.profiles)?;
+        let data_rows = self.read_rows(&mut rows, name, kind, &header, &names, file_index)?;
+        self.note_file(name, kind, &header, &names, rows.empty_rows());
         self.current_kind = Some(kind);
         self.finish_file(name, header_line, data_rows)
     }
@@ -597,9 +633,17 @@ impl TrialLoader {
     /// What the summary must say about a file that loaded: a tracks file without a
     /// `target` column (every row is target 1) and the columns it ignored; lines of only
     /// empty fields skipped.
-    fn note_file(&mut self, name: &str, kind: FileKind, header: &[String], empty_rows: usize) {
+    fn note_file(
+        &mut self,
+        name: &str,
+        kind: FileKind,
+        header: &[String],
+        names: &RowNames,
+        empty_rows: usize,
+    ) {
         if let FileKind::Tracks(cols) = kind
             && cols.target.is_none()
+            && names.target.is_none()
         {
             let used = [
                 Some(cols.time.index),
@@ -634,14 +678,14 @@ impl TrialLoader {
     fn add_bytes_in_parts(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
         let file_index = self.files.len();
         let mut rows = CsvRows::new(name, bytes).preferring(self.preferred_delimiter());
-        let (header, header_line, kind) = read_header(name, &mut rows, &self.profiles)?;
+        let (header, header_line, kind, names) = read_header(name, stem, &mut rows, &self.profiles)?;
         // Sensors files are small and check duplicates against earlier rows as they go.
         if matches!(kind, FileKind::Sensors(_)) {
             return self.add_reader(name, stem, bytes);
         }
         let context = PartsOf {
             name,
-            stem,
+            names: &names,
             kind,
             header: &header,
             delimiter: rows.delimiter(),
@@ -650,7 +694,7 @@ impl TrialLoader {
         let data_start = line_start(bytes, header_line + 1);
         self.count_progress(data_start);
         let parsed = self.parse_in_parts(&context, &bytes[data_start..], header_line + 1)?;
-        self.note_file(name, kind, &header, rows.empty_rows() + parsed.empty_rows);
+        self.note_file(name, kind, &header, &names, rows.empty_rows() + parsed.empty_rows);
         self.current_kind = Some(kind);
         self.finish_file(name, header_line, parsed.data_rows)
     }
@@ -682,7 +726,7 @@ impl TrialLoader {
                 };
                 let mut rows = CsvRows::starting_at_line(of.name, *part, first_line, of.delimiter);
                 let data_rows =
-                    loader.read_rows(&mut rows, of.name, of.kind, of.header, of.stem, of.file_index)?;
+                    loader.read_rows(&mut rows, of.name, of.kind, of.header, of.names, of.file_index)?;
                 self.count_progress(part.len());
                 Ok((loader, data_rows, rows.empty_rows()))
             })
@@ -713,7 +757,7 @@ impl TrialLoader {
         name: &str,
         kind: FileKind,
         header: &[String],
-        stem: &str,
+        names: &RowNames,
         file_index: usize,
     ) -> Result<usize, LoadError> {
         let mut data_rows = 0usize;
@@ -729,10 +773,10 @@ impl TrialLoader {
             };
             reader.check_width()?;
             match kind {
-                FileKind::Tracks(cols) => self.add_track_row(&reader, cols, stem, file_index)?,
+                FileKind::Tracks(cols) => self.add_track_row(&reader, cols, names, file_index)?,
                 FileKind::Sensors(cols) => self.add_sensor_row(&reader, cols, file_index)?,
                 FileKind::Attitude(cols) => self.add_attitude_row(&reader, cols, file_index)?,
-                FileKind::Truth(cols) => self.add_truth_row(&reader, cols, file_index)?,
+                FileKind::Truth(cols) => self.add_truth_row(&reader, cols, names, file_index)?,
                 FileKind::Ownship(cols) => self.add_ownship_row(&reader, cols, file_index)?,
             }
         }
@@ -769,7 +813,7 @@ impl TrialLoader {
     fn time_of(reader: &RowReader<'_>, time: TimeColumn) -> Result<(f64, i64), LoadError> {
         match time.format {
             TimeFormat::Relative | TimeFormat::Unix => Ok((reader.number(time.index)?, 0)),
-            TimeFormat::Utc => Ok((0.0, reader.utc_nanoseconds(time.index)?)),
+            TimeFormat::Utc => Ok((0.0, reader.utc_nanoseconds(time.index, time.style)?)),
         }
     }
 
@@ -777,16 +821,16 @@ impl TrialLoader {
         &mut self,
         reader: &RowReader<'_>,
         cols: TracksColumns,
-        stem: &str,
+        names: &RowNames,
         file: usize,
     ) -> Result<(), LoadError> {
         let sensor = match cols.sensor {
             Some(i) => reader.text(i)?,
-            None => stem,
+            None => names.tracks_sensor(),
         };
         let target = match cols.target {
             Some(i) => reader.text(i)?,
-            None => "1",
+            None => names.target(),
         };
         let (time_s, utc_ns) = Self::time_of(reader, cols.time)?;
         // SPEC §12: an absent column or an empty field is "not measured" (NaN).
@@ -951,15 +995,16 @@ impl TrialLoader {
         &mut self,
         reader: &RowReader<'_>,
         cols: GeodeticColumns,
+        names: &RowNames,
         file: usize,
     ) -> Result<(), LoadError> {
         let sensor = match cols.sensor {
             Some(i) => reader.text(i)?.to_owned(),
-            None => "truth".to_owned(),
+            None => names.truth_sensor().to_owned(),
         };
         let target = match cols.target {
             Some(i) => reader.text(i)?.to_owned(),
-            None => "1".to_owned(),
+            None => names.target().to_owned(),
         };
         let (time_s, utc_ns) = Self::time_of(reader, cols.time)?;
         let position = Self::position_of(reader, cols)?;

@@ -13,15 +13,21 @@
 //!
 //! A profile applies to a file whose header has at least one of its source columns;
 //! then it must have all of them.
+//!
+//! It may also say what the file does not: the sensor and target of a file without
+//! those columns (`"sensor": "fcr"`), and how its clock times are written
+//! (`"time_format": "%d.%m.%Y %H:%M:%S"`, `"utc_offset": "+02:00"`, and `"date"` for
+//! seconds of the day): see [`TimeStyle`].
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::csv_rows::{CsvRows, spreadsheet_bytes};
-use super::header::{ACCEPTED_COLUMNS, detect_kind};
+use super::header::{ACCEPTED_COLUMNS, FileKind, TimeFormat, detect_kind};
+use super::time_style::TimeStyle;
 use crate::analysis::error::LoadError;
 
-#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ImportProfile {
     /// Shown in messages.
@@ -32,6 +38,29 @@ pub struct ImportProfile {
     pub delimiter: Option<String>,
     /// The file's own column name → Boresight's column name (`time_utc`, `range_nmi`, …).
     pub columns: BTreeMap<String, String>,
+    /// The sensor of every row of a file without a `sensor` column (else the file's
+    /// name, or `truth` for a truth file).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor: Option<String>,
+    /// The target of every row of a file without a `target` column (else `1`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    /// How `time_utc` is written: `rfc3339` (the default), `%d.%m.%Y %H:%M:%S`,
+    /// `%m/%d/%Y %H:%M:%S` or `seconds_of_day`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_format: Option<String>,
+    /// The UTC offset of times written without one: `UTC`, `+02:00`, ….
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub utc_offset: Option<String>,
+    /// The day of `seconds_of_day` times, YYYY-MM-DD.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub date: Option<String>,
+    /// Words for whoever fills the profile in; the loader does not read them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+    /// `time_format`, `utc_offset` and `date`, checked.
+    #[serde(skip)]
+    pub time_style: TimeStyle,
 }
 
 impl ImportProfile {
@@ -66,6 +95,16 @@ impl ImportProfile {
                 .map_or(1, |i| i as u64 + 1)
         };
         for (source, target) in &profile.columns {
+            if target.trim().is_empty() {
+                return Err(LoadError::at(
+                    name,
+                    line_of(source),
+                    1,
+                    format!(
+                        "`{source}` is not mapped yet: map it to one of Boresight's column names (docs/inputs.md), or delete its line"
+                    ),
+                ));
+            }
             if !ACCEPTED_COLUMNS.contains(&target.to_ascii_lowercase().as_str()) {
                 return Err(LoadError::at(
                     name,
@@ -85,6 +124,22 @@ impl ImportProfile {
                 format!("the delimiter must be one character, not `{d}`"),
             ));
         }
+        profile.time_style = TimeStyle::of_profile(
+            profile.time_format.as_deref(),
+            profile.utc_offset.as_deref(),
+            profile.date.as_deref(),
+        )
+        .map_err(|(field, why)| LoadError::at(name, line_of(field), 1, format!("`{field}`: {why}")))?;
+        for (field, value) in [("sensor", &profile.sensor), ("target", &profile.target)] {
+            if value.as_deref().is_some_and(|v| v.trim().is_empty()) {
+                return Err(LoadError::at(
+                    name,
+                    line_of(field),
+                    1,
+                    format!("`{field}` is empty: give a name, or leave the field out"),
+                ));
+            }
+        }
         // Header names are matched without regard to case or surrounding space.
         profile.columns = profile
             .columns
@@ -100,21 +155,22 @@ impl ImportProfile {
         self.delimiter.as_ref().and_then(|d| d.bytes().next())
     }
 
-    /// Renames a (lower-cased) header through the first profile that applies to it.
+    /// Renames a (lower-cased) header through the first profile that applies to it,
+    /// and returns that profile.
     ///
     /// # Errors
     /// A profile applies (the header has one of its columns) but lacks another.
-    pub fn apply(
-        profiles: &[ImportProfile],
+    pub fn apply<'p>(
+        profiles: &'p [ImportProfile],
         file: &str,
         line: u64,
         header: &mut [String],
-    ) -> Result<(), LoadError> {
+    ) -> Result<Option<&'p ImportProfile>, LoadError> {
         let Some(profile) = profiles
             .iter()
             .find(|p| header.iter().any(|h| p.columns.contains_key(h)))
         else {
-            return Ok(());
+            return Ok(None);
         };
         if let Some(missing) = profile.columns.keys().find(|k| !header.contains(k)) {
             return Err(LoadError::at(
@@ -132,7 +188,49 @@ impl ImportProfile {
                 column.clone_from(target);
             }
         }
-        Ok(())
+        Ok(Some(profile))
+    }
+
+    /// The file kind as this profile reads it: its clock times in the profile's style.
+    ///
+    /// # Errors
+    /// A time style for a file whose time is not `time_utc`, or a constant sensor or
+    /// target for a file that has the column.
+    pub fn shape(&self, file: &str, line: u64, kind: FileKind) -> Result<FileKind, LoadError> {
+        let fault = |message: String| {
+            LoadError::at(
+                file,
+                line,
+                1,
+                format!("import profile `{}`: {message}", self.name),
+            )
+        };
+        if let Some(time) = kind.time()
+            && !self.time_style.is_plain()
+            && time.format != TimeFormat::Utc
+        {
+            return Err(fault(format!(
+                "`time_format` and `utc_offset` are for a `time_utc` column, and this file's time is column {} read as seconds; map the time column to `time_utc`",
+                time.index + 1
+            )));
+        }
+        let (sensor_column, target_column) = match kind {
+            FileKind::Tracks(c) => (c.sensor, c.target),
+            FileKind::Truth(c) => (c.sensor, c.target),
+            _ => (None, None),
+        };
+        for (field, constant, column) in [
+            ("sensor", &self.sensor, sensor_column),
+            ("target", &self.target, target_column),
+        ] {
+            if let (Some(constant), Some(column)) = (constant, column) {
+                return Err(fault(format!(
+                    "it names every row's {field} `{constant}`, but the file has a {field} column (column {}); leave one out",
+                    column + 1
+                )));
+            }
+        }
+        Ok(kind.with_time_style(self.time_style))
     }
 }
 
@@ -189,9 +287,92 @@ impl ImportProfile {
     }
 }
 
+/// What a skeleton profile tells whoever fills it in.
+const SKELETON_NOTE: &str = "Map each of the file's columns to one of Boresight's column names (docs/inputs.md lists them: time_utc, range_m, range_nmi, azimuth_deg, azimuth_mil, ...) or delete its line; columns already named Boresight's way are filled in. Give sensor and target only for a file without those columns, utc_offset (UTC, +02:00, ...) for times written without an offset, time_format for times not in RFC 3339 (rfc3339, %d.%m.%Y %H:%M:%S, %m/%d/%Y %H:%M:%S, seconds_of_day with date), or delete those lines. This note is not read.";
+
+/// A profile to fill in for the file whose first rows are `preview`: every header
+/// column, mapped to itself where it already has a Boresight name and to nothing
+/// otherwise, the delimiter when it is not a comma, and the fields a file cannot say,
+/// as JSON.
+#[must_use]
+pub fn skeleton_profile(name: &str, preview: &Preview) -> String {
+    // Written by hand to keep the header's column order (a JSON map would sort it).
+    let quoted = |text: &str| serde_json::to_string(text).unwrap_or_default();
+    let columns: Vec<String> = preview
+        .header
+        .iter()
+        .map(|column| {
+            let known = column.trim().to_ascii_lowercase();
+            let mapped = if ACCEPTED_COLUMNS.contains(&known.as_str()) {
+                known.as_str()
+            } else {
+                ""
+            };
+            format!("    {}: {}", quoted(column.trim()), quoted(mapped))
+        })
+        .collect();
+    let mut fields = vec![format!("  \"name\": {}", quoted(name))];
+    if preview.delimiter != b',' {
+        fields.push(format!(
+            "  \"delimiter\": {}",
+            quoted(&char::from(preview.delimiter).to_string())
+        ));
+    }
+    fields.push(format!("  \"columns\": {{\n{}\n  }}", columns.join(",\n")));
+    for (field, value) in [
+        ("sensor", name),
+        ("target", "1"),
+        ("utc_offset", ""),
+        ("time_format", "rfc3339"),
+        ("note", SKELETON_NOTE),
+    ] {
+        fields.push(format!("  {}: {}", quoted(field), quoted(value)));
+    }
+    format!("{{\n{}\n}}\n", fields.join(",\n"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_skeleton_names_every_column_and_loads_once_filled_in() {
+        let preview = Preview::of(
+            "pod.csv",
+            b"Zeit;Breite;Laenge;alt_m\n01.05.2026 12:00:00;43,1;5,9;30\n",
+            None,
+            1,
+        )
+        .unwrap();
+        let skeleton = skeleton_profile("pod", &preview);
+        let unfilled = ImportProfile::from_text("pod.json", &skeleton).unwrap_err();
+        assert!(
+            unfilled.to_string().contains("`Breite` is not mapped yet"),
+            "{unfilled}"
+        );
+        let filled = skeleton
+            .replace("\"Zeit\": \"\"", "\"Zeit\": \"time_utc\"")
+            .replace("\"Breite\": \"\"", "\"Breite\": \"lat_deg\"")
+            .replace("\"Laenge\": \"\"", "\"Laenge\": \"lon_deg\"")
+            .replace("\"utc_offset\": \"\"", "\"utc_offset\": \"+02:00\"")
+            .replace("\"rfc3339\"", "\"%d.%m.%Y %H:%M:%S\"");
+        let profile = ImportProfile::from_text("pod.json", &filled).unwrap();
+        assert_eq!(profile.delimiter_byte(), Some(b';'));
+        assert_eq!(profile.columns.get("alt_m").map(String::as_str), Some("alt_m"));
+        assert_eq!(profile.sensor.as_deref(), Some("pod"));
+        assert_eq!(profile.time_style.offset_s, Some(7200));
+        let bad_offset = ImportProfile::from_text(
+            "p.json",
+            "{\n\"columns\": {\"a\": \"time_utc\"},\n\"utc_offset\": \"CEST\"\n}",
+        )
+        .unwrap_err();
+        assert!(
+            bad_offset
+                .to_string()
+                .starts_with("p.json:3:1: `utc_offset`: `CEST` is not an offset"),
+            "{bad_offset}"
+        );
+    }
 
     #[test]
     fn profiles_are_checked_and_rename_the_header() {
@@ -216,8 +397,8 @@ mod tests {
         let broken = ImportProfile::from_text("p.json", "{\"columns\": [}").unwrap_err();
         let partial = ImportProfile {
             name: "draft".into(),
-            delimiter: None,
             columns: [("zeit".to_owned(), "time_utc".to_owned())].into_iter().collect(),
+            ..ImportProfile::default()
         };
         let header = [
             "Zeit".to_owned(),
