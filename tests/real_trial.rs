@@ -119,7 +119,17 @@ fn a_truth_trial_on_the_clock_needs_no_flag_and_measures_the_radar_against_the_t
     let out = analyze(&files, &[]);
     let text = stderr(&out);
     assert!(out.status.success(), "{text}");
-    assert!(text.starts_with("epoch 2026-05-01T10:00:05Z\n"), "{text}");
+    let folder = dir.path().file_name().unwrap().to_string_lossy();
+    assert!(text.starts_with(&format!("trial: {folder}\n")), "{text}");
+    assert!(
+        text.contains("\ndate of times of day: none given\nimport profiles: none\nrenames: none\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("\nmounting positions: GNSS antenna (0, 0, 0) m, none for radar (used as loaded)\n"),
+        "{text}"
+    );
+    assert!(text.contains("\nepoch 2026-05-01T10:00:05Z\n"), "{text}");
     assert!(text.contains("reference `truth` (truth)"), "{text}");
     assert!(text.contains("reference fit (truth): adequate"), "{text}");
     assert!(!text.contains("NOT valid"), "{text}");

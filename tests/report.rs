@@ -166,3 +166,63 @@ fn an_unwritable_report_exits_4_and_leaves_no_file() {
     );
     assert!(!target.exists());
 }
+
+#[test]
+fn the_report_names_the_trial_and_what_the_load_was_told() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = trial(dir.path());
+    let rename = dir.path().join("names.csv");
+    std::fs::write(&rename, "sensor,target,as_sensor,as_target\nfcr,*,fcr,*\n").unwrap();
+    let profile = dir.path().join("p.json");
+    std::fs::write(
+        &profile,
+        r#"{"name": "acme export", "columns": {"Zeit": "time_utc"}}"#,
+    )
+    .unwrap();
+    let (html, _, _) = run(
+        dir.path(),
+        &files,
+        &[
+            "--trial",
+            "sea trial 12",
+            "--date",
+            "2026-05-01",
+            "--rename",
+            rename.to_str().unwrap(),
+            "--profile",
+            profile.to_str().unwrap(),
+        ],
+    );
+    assert!(
+        html.contains("<h1>Boresight trial report: sea trial 12 (reference "),
+        "title"
+    );
+    let row =
+        |label: &str, value: &str| format!("<th class=\"text\">{label}</th><td class=\"text\">{value}</td>");
+    for (label, value) in [
+        ("trial", "sea trial 12".to_owned()),
+        ("date of times of day", "2026-05-01".to_owned()),
+        ("import profiles", "`acme export`".to_owned()),
+        ("renames", rename.display().to_string()),
+    ] {
+        assert!(html.contains(&row(label, &value)), "{label}");
+    }
+    let mounts = html
+        .split("<th class=\"text\">mounting positions</th><td class=\"text\">")
+        .nth(1)
+        .unwrap();
+    let mounts = &mounts[..mounts.find("</td>").unwrap()];
+    // Every row of the sensors file, as it was written.
+    let sensors = std::fs::read_to_string(dir.path().join("sensors.csv")).unwrap();
+    let mut expected: Vec<String> = sensors
+        .lines()
+        .skip(1)
+        .map(|line| {
+            let f: Vec<&str> = line.split(',').collect();
+            let n = |i: usize| f[i].parse::<f64>().unwrap();
+            format!("{} ({}, {}, {}) m", f[0], n(1), n(2), n(3))
+        })
+        .collect();
+    expected.sort();
+    assert_eq!(mounts, expected.join(", "));
+}

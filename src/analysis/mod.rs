@@ -14,6 +14,7 @@ pub mod geodesy;
 pub mod geometry;
 pub mod input_match;
 pub mod io;
+pub mod load_context;
 pub mod motion;
 pub mod normality;
 pub mod pooled;

@@ -15,6 +15,7 @@ use crate::analysis::error_model::SensorErrorModel;
 use crate::analysis::io::export::{write_fit, write_residuals, write_results};
 use crate::analysis::io::parquet_table::{TableTag, write_table_export};
 use crate::analysis::io::report_html::FirstMethod;
+use crate::analysis::load_context::LoadContext;
 use crate::analysis::sweep::Sweep;
 use crate::analysis::{CorrectedTrial, Report};
 
@@ -27,6 +28,7 @@ pub struct ReportWork {
     pub sweep: Option<Arc<Sweep>>,
     pub error_models: Option<Arc<Vec<SensorErrorModel>>>,
     pub first: FirstMethod,
+    pub context: LoadContext,
 }
 
 /// What one export writes.
@@ -174,6 +176,7 @@ fn report_html(work: &ReportWork, stage: &AtomicU8) -> std::io::Result<String> {
         first: work.first,
         provenance: Provenance {
             produced_by: "the workbench".to_owned(),
+            context: work.context.clone(),
             generated_utc: generated_now(),
             inputs,
         },

@@ -493,6 +493,17 @@ impl Workbench {
                 settings::Method::Paper => FirstMethod::Paper,
                 settings::Method::Calibrated => FirstMethod::Calibrated,
             },
+            context: crate::analysis::load_context::LoadContext {
+                trial: self.table_tag().trial,
+                date_days: self.session.date,
+                profiles: self
+                    .session
+                    .profiles
+                    .iter()
+                    .map(crate::analysis::io::profile::ImportProfile::shown_name)
+                    .collect(),
+                rename_file: self.session.renames.as_ref().map(|r| r.file().to_owned()),
+            },
         })
     }
 

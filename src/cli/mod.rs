@@ -92,7 +92,7 @@ pub struct AnalyzeArgs {
     /// Save this analysis as a session file, its inputs relative to it.
     #[arg(long = "save-session")]
     pub save_session: Option<PathBuf>,
-    /// The trial's name in Parquet exports (default: the session's name, else the
+    /// The trial's name in the summary, the report's title and Parquet exports (default: the session's name, else the
     /// folder of the first input file).
     #[arg(long)]
     pub trial: Option<String>,
@@ -464,7 +464,10 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     if args.results.is_none() {
         export(Path::new("-"), |out| write_results(&report, out))?;
     }
-    eprint!("{}", summary(&corrected, &report, models.as_deref()));
+    eprint!(
+        "{}",
+        summary(&corrected, &report, &plan.context(), models.as_deref())
+    );
     // The process ends next and hands its memory back at once; freeing a day's trial
     // and report block by block first took 0.18 s of a 10 s run at 17 M rows.
     std::mem::forget(report);
@@ -551,6 +554,7 @@ fn trial_report(
         first: plan.method,
         provenance: Provenance {
             produced_by,
+            context: plan.context(),
             generated_utc: generated_now(),
             inputs,
         },

@@ -13,6 +13,7 @@ use crate::analysis::io::session_file::{
     InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder,
 };
 use crate::analysis::io::{LoadOptions, load_paths_with};
+use crate::analysis::load_context::LoadContext;
 use crate::analysis::{CorrectedTrial, Settings, correct_trial};
 
 /// Everything one analysis runs on.
@@ -29,6 +30,17 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// What this plan tells the load beside its files, for the summary and the report.
+    #[must_use]
+    pub fn context(&self) -> LoadContext {
+        LoadContext {
+            trial: self.trial.clone(),
+            date_days: self.date,
+            profiles: self.profiles.iter().map(ImportProfile::shown_name).collect(),
+            rename_file: self.rename.as_ref().map(|p| p.display().to_string()),
+        }
+    }
+
     /// Loads the renames, then loads and corrects the input files (SPEC §1–§2, §11–§13).
     ///
     /// # Errors

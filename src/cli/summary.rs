@@ -4,6 +4,7 @@
 use crate::analysis::checks::{coverage_warning, trial_warnings};
 use crate::analysis::clock::epoch_text;
 use crate::analysis::error_model::{SensorErrorModel, Term};
+use crate::analysis::load_context::LoadContext;
 use crate::analysis::{CorrectedTrial, Report, WindowMode};
 
 /// `value` with `digits` significant digits in plain notation (no exponent above 1e-4).
@@ -33,10 +34,18 @@ fn bias_and_interval(bias: f64, half_widths: &[(&str, f64)], unit: &str) -> Stri
 /// The short human summary the CLI prints to stderr; `models` when the error model was
 /// asked for.
 #[must_use]
-pub fn summary(corrected: &CorrectedTrial, report: &Report, models: Option<&[SensorErrorModel]>) -> String {
+pub fn summary(
+    corrected: &CorrectedTrial,
+    report: &Report,
+    context: &LoadContext,
+    models: Option<&[SensorErrorModel]>,
+) -> String {
     use std::fmt::Write as _;
     let trial = &corrected.trial;
     let mut s = String::new();
+    for (label, value) in context.rows(trial) {
+        let _ = writeln!(s, "{label}: {value}");
+    }
     let mode = match &report.settings.windows {
         WindowMode::Tiled => format!("tiled, W = {}", report.settings.window_len),
         WindowMode::Manual(spans) => format!("{} manual", spans.len()),

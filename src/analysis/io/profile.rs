@@ -149,6 +149,16 @@ impl ImportProfile {
         Ok(profile)
     }
 
+    /// The name messages and reports show.
+    #[must_use]
+    pub fn shown_name(&self) -> String {
+        if self.name.trim().is_empty() {
+            "unnamed".to_owned()
+        } else {
+            self.name.clone()
+        }
+    }
+
     /// The delimiter byte, when the profile sets one.
     #[must_use]
     pub fn delimiter_byte(&self) -> Option<u8> {

@@ -17,6 +17,7 @@ use crate::analysis::io::calibrated_table::{CALIBRATED_COLUMNS, calibrated_rows}
 use crate::analysis::io::export::{RESULTS_COLUMNS, results_rows};
 use crate::analysis::io::report_svg::{Mark, Series, colours, plot, thinned};
 use crate::analysis::io::table::{column_names, format_number};
+use crate::analysis::load_context::LoadContext;
 use crate::analysis::quantity::Parameter;
 use crate::analysis::report::Report;
 use crate::analysis::settings::WindowMode;
@@ -37,6 +38,8 @@ pub enum FirstMethod {
 pub struct Provenance {
     /// "boresight analyze …" or "the workbench".
     pub produced_by: String,
+    /// The trial's name, date, profiles and renames.
+    pub context: LoadContext,
     /// When, as an RFC 3339 UTC time.
     pub generated_utc: String,
     pub inputs: Vec<InputFile>,
@@ -172,7 +175,10 @@ pub fn report_html(inputs: &ReportInputs<'_>) -> String {
         first,
         provenance,
     } = inputs;
-    let title = format!("Boresight trial report: reference {}", report.reference);
+    let title = format!(
+        "Boresight trial report: {} (reference {})",
+        provenance.context.trial, report.reference
+    );
     let page = html! {
         (DOCTYPE)
         html lang="en" {
@@ -187,7 +193,7 @@ pub fn report_html(inputs: &ReportInputs<'_>) -> String {
                 section.first { (verdicts_section(report)) (warnings_list(corrected, report)) }
                 section { (tables_section(report, *first)) }
                 section { (plots_section(corrected, report, *sweep, *error_models)) }
-                section { (settings_section(corrected, report, *first)) }
+                section { (settings_section(corrected, report, *first, &provenance.context)) }
                 section { (provenance_section(corrected, provenance)) }
             }
         }
@@ -579,7 +585,12 @@ fn error_model_table(models: &[SensorErrorModel]) -> Markup {
     }
 }
 
-fn settings_section(corrected: &CorrectedTrial, report: &Report, first: FirstMethod) -> Markup {
+fn settings_section(
+    corrected: &CorrectedTrial,
+    report: &Report,
+    first: FirstMethod,
+    context: &LoadContext,
+) -> Markup {
     let settings = &report.settings;
     let windows = match &settings.windows {
         WindowMode::Tiled => format!("tiled, W = {} reference points", settings.window_len),
@@ -595,6 +606,9 @@ fn settings_section(corrected: &CorrectedTrial, report: &Report, first: FirstMet
             tr { th.text { "robust statistics" } td.text { (if settings.robust { "on" } else { "off" }) } }
             tr { th.text { "angle unit" } td.text { "degrees" } }
             tr { th.text { "measurements" } td.text { (corrected.measurement_count()) } }
+            @for (label, value) in context.rows(&corrected.trial) {
+                tr { th.text { (label) } td.text { (value) } }
+            }
         }
         @if let WindowMode::Manual(spans) = &settings.windows {
             table {
