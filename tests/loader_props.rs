@@ -120,14 +120,61 @@ fn missing_sensor_and_target_columns_take_the_file_stem_and_target_1() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 
-    /// The NMEA reader never panics, and its errors point inside the input.
+    /// The NMEA reader never panics, its errors point inside the input, and a log that
+    /// reads without a date reads the same with one.
     #[test]
-    fn arbitrary_nmea_never_panics(text in "(\\$[A-Z]{2,5}(,[0-9A-Z.\\-]{0,12}){0,12}(\\*[0-9A-F]{2})?\r?\n){0,8}") {
-        for date in [None, Some(20_574)] {
-            if let Err(e) = boresight::analysis::io::nmea::read_nmea("fuzz.nmea", &text, date) {
-                let lines = text.split('\n').count() as u64;
+    fn arbitrary_nmea_never_panics(text in "((\\$[A-Z]{2,5}(,[0-9A-Z.\\-]{0,12}){0,12}(\\*[0-9A-F]{2})?|[a-z #]{0,12})\r?\n){0,8}") {
+        let lines = text.split('\n').count() as u64;
+        let read = |date| boresight::analysis::io::nmea::read_nmea("fuzz.nmea", &text, date);
+        let (without, with) = (read(None), read(Some(20_574)));
+        for result in [&without, &with] {
+            if let Err(e) = result {
                 prop_assert!(e.line().is_some_and(|l| l >= 1 && l <= lines), "{}", e);
             }
+        }
+        if let Ok(own) = &without {
+            let dated = with.as_ref().map_err(ToString::to_string);
+            prop_assert!(dated.is_ok(), "{:?}", dated);
+            let dated = dated.unwrap();
+            prop_assert_eq!(&own.attitude, &dated.attitude);
+            prop_assert_eq!(&own.positions, &dated.positions);
+        }
+    }
+
+    /// Logs of timed GGA/ZDA and untimed HDT/PHTRO, with banner lines anywhere: every
+    /// untimed sentence is timed inside its neighbours' span or counted as skipped.
+    #[test]
+    fn untimed_sentences_land_between_their_timed_neighbours(
+        kinds in proptest::collection::vec(0usize..5, 1..60),
+    ) {
+        use boresight::analysis::io::nmea::{read_nmea, sentence};
+        let mut second = 0;
+        let mut text = String::new();
+        for kind in &kinds {
+            let line = match kind {
+                0 => {
+                    second += 1;
+                    sentence(&format!("GPZDA,10{:02}{:02}.00,01,05,2026,00,00", second / 60, second % 60))
+                }
+                1 => sentence("HEHDT,12.5,T"),
+                2 => sentence("PHTRO,1.0,M,2.0,T"),
+                3 => "a banner line".to_owned(),
+                _ => sentence("GPGSV,3,1,11,03,03,111,00"),
+            };
+            text.push_str(&line);
+            text.push('\n');
+        }
+        let untimed = kinds.iter().filter(|k| **k == 1 || **k == 2).count();
+        match read_nmea("log.nmea", &text, None) {
+            Ok(log) => {
+                prop_assert_eq!(log.interpolated + log.untimed_skipped, untimed);
+                let first = boresight::analysis::clock::parse_rfc3339_ns("2026-05-01T10:00:01Z").unwrap();
+                let last = first + (second - 1) * 1_000_000_000;
+                for (t, _, _) in &log.attitude {
+                    prop_assert!(*t >= first && *t < last.max(first + 1), "{} outside {}..{}", t, first, last);
+                }
+            }
+            Err(e) => prop_assert!(kinds.iter().all(|k| *k == 3), "{}", e),
         }
     }
 

@@ -2,6 +2,7 @@
 #![cfg(feature = "gui")]
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use boresight::analysis::Parameter;
@@ -683,6 +684,56 @@ fn a_file_with_foreign_column_names_opens_through_the_import_dialog() {
         "decimal commas read"
     );
     assert_eq!(h.state().settings.import_profiles.len(), 1, "kept for next time");
+}
+
+#[test]
+fn the_import_dialog_names_the_sensor_and_the_utc_offset_a_file_does_not_give() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("export-0427.csv");
+    let mut text = String::from("Zeit;Entfernung;Peilung;Hoehe\n");
+    for i in 0..60 {
+        writeln!(text, "01.05.2026 12:00:{i:02};{};30,5;2,5", 10_000 + 50 * i).unwrap();
+    }
+    std::fs::write(&path, text).unwrap();
+    let mut h = open_trial(vec![path.clone()]);
+    h.state_mut().import.as_mut().unwrap().roles = ["time_utc", "range_m", "azimuth_deg", "elevation_deg"]
+        .map(str::to_owned)
+        .to_vec();
+    h.state_mut().import.as_mut().unwrap().time_format = 1;
+    h.run();
+    assert!(
+        h.query_by_label_contains("Not yet: utc offset: these times carry no offset")
+            .is_some(),
+        "the offset is asked for, never assumed"
+    );
+    for (field, value) in [
+        ("Sensor (no sensor column)", "fcr"),
+        ("UTC offset of times without one", "+02:00"),
+    ] {
+        h.get_by_role_and_label(Role::TextInput, field).focus();
+        h.run();
+        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
+        h.run();
+    }
+    assert!(h.query_by_label("Reads as a tracks file.").is_some());
+    h.get_by_label("Open with this mapping").click();
+    h.run();
+    let loaded = h
+        .state()
+        .session
+        .loaded
+        .as_ref()
+        .expect("loaded through the profile");
+    assert_eq!(loaded.corrected.trial.sensors(), vec!["fcr"]);
+    assert_eq!(
+        loaded.corrected.trial.epoch_unix_s,
+        Some(boresight::analysis::clock::parse_rfc3339_ns("2026-05-01T10:00:00Z").unwrap() / 1_000_000_000),
+        "12:00 at +02:00 is 10:00 UTC"
+    );
+    assert_eq!(
+        h.state().settings.import_profiles[0].sensor.as_deref(),
+        Some("fcr")
+    );
 }
 
 /// SPEC §13 in the workbench: a CAT048 recording fails to load without a date (the

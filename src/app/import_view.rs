@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use super::palette;
 use crate::analysis::io::ACCEPTED_COLUMNS;
 use crate::analysis::io::profile::{ImportProfile, Preview};
+use crate::analysis::io::time_style::{TIME_FORMATS, TimeStyle};
 
 /// Rows of the file shown.
 const PREVIEW_ROWS: usize = 5;
@@ -132,6 +133,15 @@ pub struct ImportDialog {
     pub roles: Vec<String>,
     /// What the role lists are narrowed to (typed in any of them).
     pub search: String,
+    /// The sensor and target of rows without those columns (empty: the file's name, `1`).
+    pub sensor: String,
+    pub target: String,
+    /// The UTC offset of times written without one (empty: such times are an error).
+    pub utc_offset: String,
+    /// Index into [`TIME_FORMATS`].
+    pub time_format: usize,
+    /// The day of seconds-of-day times.
+    pub date: String,
 }
 
 /// What the user asked the dialog for.
@@ -160,6 +170,11 @@ impl ImportDialog {
             preview: Err(String::new()),
             roles: Vec::new(),
             search: String::new(),
+            sensor: String::new(),
+            target: String::new(),
+            utc_offset: String::new(),
+            time_format: 0,
+            date: String::new(),
         };
         dialog.read();
         Some(dialog)
@@ -188,9 +203,8 @@ impl ImportDialog {
         }
     }
 
-    /// The profile the current choices make.
-    #[must_use]
-    pub fn profile(&self) -> ImportProfile {
+    /// The profile the current choices make, or what is wrong with its time fields.
+    pub fn profile(&self) -> Result<ImportProfile, String> {
         let header = self.preview.as_ref().map_or(&[][..], |p| p.header.as_slice());
         let columns: BTreeMap<String, String> = header
             .iter()
@@ -198,18 +212,30 @@ impl ImportDialog {
             .filter(|(_, role)| !role.is_empty())
             .map(|(h, role)| (h.trim().to_ascii_lowercase(), role.clone()))
             .collect();
-        ImportProfile {
+        let given = |text: &str| (!text.trim().is_empty()).then(|| text.trim().to_owned());
+        let time_format = (self.time_format > 0).then(|| TIME_FORMATS[self.time_format].to_owned());
+        let (utc_offset, date) = (given(&self.utc_offset), given(&self.date));
+        let time_style =
+            TimeStyle::of_profile(time_format.as_deref(), utc_offset.as_deref(), date.as_deref())
+                .map_err(|(field, why)| format!("{}: {why}", field.replace('_', " ")))?;
+        Ok(ImportProfile {
             name: self.name.clone(),
             delimiter: (!self.delimiter.is_empty()).then(|| self.delimiter.clone()),
             columns,
-            ..ImportProfile::default()
-        }
+            sensor: given(&self.sensor),
+            target: given(&self.target),
+            time_format,
+            utc_offset,
+            date,
+            note: None,
+            time_style,
+        })
     }
 
     /// What the file reads as with the current choices, or what is still missing.
     pub fn status(&self) -> Result<&'static str, String> {
         let preview = self.preview.as_ref().map_err(Clone::clone)?;
-        self.profile().reads_header_as(&preview.header)
+        self.profile()?.reads_header_as(&preview.header)
     }
 }
 
@@ -243,6 +269,51 @@ fn role_ui(ui: &mut egui::Ui, column: usize, role: &mut String, search: &mut Str
 }
 
 /// Draws the dialog; returns what the user asked for.
+/// What the file does not say: the sensor and target of rows without those columns,
+/// and how its clock times are written.
+fn file_facts_ui(ui: &mut egui::Ui, dialog: &mut ImportDialog) {
+    ui.horizontal(|ui| {
+        let field = |ui: &mut egui::Ui, text: &str, value: &mut String, hint: &str, width: f32| {
+            let label = ui.label(text);
+            ui.add(
+                egui::TextEdit::singleline(value)
+                    .hint_text(hint)
+                    .desired_width(width),
+            )
+            .labelled_by(label.id);
+        };
+        field(
+            ui,
+            "Sensor (no sensor column)",
+            &mut dialog.sensor,
+            "the file's name",
+            110.0,
+        );
+        field(ui, "Target (no target column)", &mut dialog.target, "1", 60.0);
+        ui.separator();
+        field(
+            ui,
+            "UTC offset of times without one",
+            &mut dialog.utc_offset,
+            "+02:00",
+            60.0,
+        );
+        let label = ui.label("Time format");
+        egui::ComboBox::from_id_salt("import-time-format")
+            .selected_text(TIME_FORMATS[dialog.time_format])
+            .show_ui(ui, |ui| {
+                for (i, format) in TIME_FORMATS.iter().enumerate() {
+                    ui.selectable_value(&mut dialog.time_format, i, *format);
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        if TIME_FORMATS[dialog.time_format] == "seconds_of_day" {
+            field(ui, "Date", &mut dialog.date, "YYYY-MM-DD", 90.0);
+        }
+    });
+}
+
 pub fn import_ui(ctx: &egui::Context, dialog: &mut ImportDialog) -> Option<ImportAction> {
     let mut action = None;
     let mut reread = false;
@@ -265,6 +336,7 @@ pub fn import_ui(ctx: &egui::Context, dialog: &mut ImportDialog) -> Option<Impor
                 ui.add(egui::TextEdit::singleline(&mut dialog.name).desired_width(160.0))
                     .labelled_by(label.id);
             });
+            file_facts_ui(ui, dialog);
             match &dialog.preview {
                 Err(e) => {
                     ui.colored_label(palette::ERROR, e);
@@ -317,14 +389,14 @@ pub fn import_ui(ctx: &egui::Context, dialog: &mut ImportDialog) -> Option<Impor
                     .add_enabled(status.is_ok(), egui::Button::new("Open with this mapping"))
                     .clicked()
                 {
-                    action = Some(ImportAction::Apply(dialog.profile()));
+                    action = dialog.profile().ok().map(ImportAction::Apply);
                 }
                 if ui
                     .add_enabled(status.is_ok(), egui::Button::new("Save profile…"))
                     .on_hover_text("Write the mapping as a JSON import profile, for boresight analyze --profile FILE")
                     .clicked()
                 {
-                    action = Some(ImportAction::Save(dialog.profile()));
+                    action = dialog.profile().ok().map(ImportAction::Save);
                 }
                 if ui.button("Cancel").clicked() {
                     action = Some(ImportAction::Cancel);

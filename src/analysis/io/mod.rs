@@ -18,7 +18,7 @@ mod rows;
 pub mod session_file;
 pub mod table;
 pub mod table_kind;
-mod time_style;
+pub mod time_style;
 mod truth_span;
 
 use std::collections::BTreeMap;

@@ -290,10 +290,9 @@ impl ImportProfile {
     pub fn reads_header_as(&self, header: &[String]) -> Result<&'static str, String> {
         let mut names: Vec<String> = header.iter().map(|h| h.trim().to_ascii_lowercase()).collect();
         ImportProfile::apply(std::slice::from_ref(self), "file", 1, &mut names).map_err(|e| e.to_string())?;
-        match detect_kind("file", 1, &names) {
-            Ok(kind) => Ok(kind.name()),
-            Err(e) => Err(e.to_string().trim_start_matches("file:1:1: ").to_owned()),
-        }
+        let place = |e: LoadError| e.to_string().trim_start_matches("file:1:1: ").to_owned();
+        let kind = detect_kind("file", 1, &names).map_err(place)?;
+        Ok(self.shape("file", 1, kind).map_err(place)?.name())
     }
 }
 
