@@ -2,6 +2,7 @@
 //! statistics, reports, exports and simulation. Nothing here knows about the GUI.
 //! `ARCHITECTURE.md` maps each SPEC section to its file.
 
+pub mod acceptance;
 pub mod analyze;
 pub mod calibrated;
 pub mod checks;

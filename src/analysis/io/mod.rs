@@ -7,6 +7,7 @@ pub mod error_model_table;
 pub mod export;
 mod header;
 pub mod input_guard;
+pub mod limits;
 pub mod manifest;
 pub mod nmea;
 pub mod parquet_table;
