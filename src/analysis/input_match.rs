@@ -46,7 +46,7 @@ impl fmt::Display for InputMismatch {
                 let has = if unmounted.len() == 1 { "has" } else { "have" };
                 write!(
                     f,
-                    "{position} for {} {matches} no sensor; {} {has} none — a rename? (correct the sensors file's names, or rename the tracks' sensors with --rename; uncorrected, their biases are wrong)",
+                    "{position} for {} {matches} no sensor; {} {has} none — a rename? (correct the sensors file's names, or rename the tracks' sensors on load: --rename, or Rename… in the workbench; uncorrected, their biases are wrong)",
                     names(unmatched),
                     names(unmounted)
                 )

@@ -290,7 +290,12 @@ impl ImportProfile {
     pub fn reads_header_as(&self, header: &[String]) -> Result<&'static str, String> {
         let mut names: Vec<String> = header.iter().map(|h| h.trim().to_ascii_lowercase()).collect();
         ImportProfile::apply(std::slice::from_ref(self), "file", 1, &mut names).map_err(|e| e.to_string())?;
-        let place = |e: LoadError| e.to_string().trim_start_matches("file:1:1: ").to_owned();
+        // The dialog is the mapping: its message needs no pointer to a profile.
+        let place = |e: LoadError| {
+            let text = e.to_string();
+            let text = text.trim_start_matches("file:1:1: ");
+            text.split(". Map its columns with a profile").next().unwrap_or(text).to_owned()
+        };
         let kind = detect_kind("file", 1, &names).map_err(place)?;
         Ok(self.shape("file", 1, kind).map_err(place)?.name())
     }
