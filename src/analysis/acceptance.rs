@@ -42,6 +42,10 @@ pub struct Limit {
     pub kind: RowKind,
     pub bias: Option<f64>,
     pub precision: Option<f64>,
+    /// The unit the limits were written in, and how many results units one of it is
+    /// (for showing them as written: ±0.5 mrad, not ±0.0286 deg).
+    pub unit: String,
+    pub scale: f64,
     /// Where it was written, for messages.
     pub line: u64,
 }
@@ -99,6 +103,11 @@ pub struct AcceptanceRow {
     /// The 95 % chi-square interval of the precision.
     pub precision_95: Option<(f64, f64)>,
     pub precision_verdict: Option<Tolerance>,
+    /// The errors look correlated: the precision verdict assumes they are not.
+    pub correlated: bool,
+    /// The limits' own unit and its size in results units.
+    pub limit_unit: String,
+    pub limit_scale: f64,
 }
 
 /// The bias's 90 % interval and verdict against δ.
@@ -163,6 +172,9 @@ fn row_of(sensor: &str, kind: RowKind, calibrated: Option<&CalibratedParam>, lim
         precision_limit: limit.precision,
         precision_95,
         precision_verdict,
+        correlated: calibrated.is_some_and(CalibratedParam::looks_correlated),
+        limit_unit: limit.unit.clone(),
+        limit_scale: limit.scale,
     }
 }
 

@@ -14,6 +14,11 @@ use crate::analysis::stats::{Moments, Verdict, mean_and_sd, sorted};
 /// Anderson–Darling critical values of A*² (SPEC §9): 5 % and 1 %.
 pub const AD_CRIT_05: f64 = 0.752;
 pub const AD_CRIT_01: f64 = 1.035;
+
+/// se_windows this many times SE_cal suggests correlated errors (a filtered track, a
+/// time bias): the residuals are not independent, so intervals built on them are too
+/// narrow.
+pub const CORRELATED_RATIO: f64 = 1.5;
 /// From this many values Anderson–Darling sorts and evaluates on every core.
 const AD_PARALLEL_FROM: usize = 200_000;
 /// Terms computed in parallel before they are summed in order: a few hundred
@@ -221,6 +226,14 @@ pub struct CalibratedParam {
 pub struct CalibratedSensor {
     pub sensor: String,
     pub params: [CalibratedParam; 3],
+}
+
+impl CalibratedParam {
+    /// Whether the window-clustered standard error says the errors are correlated.
+    #[must_use]
+    pub fn looks_correlated(&self) -> bool {
+        matches!((self.se_windows, self.test), (Some((windows_se, _)), Some(test)) if windows_se > CORRELATED_RATIO * test.std_error)
+    }
 }
 
 impl CalibratedSensor {

@@ -5,7 +5,7 @@ use egui::{Color32, RichText};
 
 use super::palette::{self, BIASED, UNBIASED, UNDETERMINED};
 use super::settings::{AngleUnit, Method, UiSettings};
-use crate::analysis::calibrated::{AD_CRIT_01, CalibratedParam};
+use crate::analysis::calibrated::{AD_CRIT_01, CORRELATED_RATIO, CalibratedParam};
 use crate::analysis::io::calibrated_table::{CALIBRATED_COLUMNS, calibrated_cells};
 use crate::analysis::io::export::{RESULTS_COLUMNS, results_cells};
 use crate::analysis::io::table::{Cell, Column};
@@ -278,9 +278,6 @@ pub fn method_switch_ui(ui: &mut egui::Ui, method: &mut Method) {
     });
     ui.label(RichText::new(METHOD_HELP).small());
 }
-
-/// se_windows this many times SE_cal suggests correlated errors.
-pub const CORRELATED_RATIO: f64 = 1.5;
 
 /// What a side-by-side row says beyond the verdicts.
 #[must_use]

@@ -128,6 +128,15 @@ pub struct AnalyzeArgs {
     /// Write the error-model table (offsets, range gain, range-rate offset, time bias) here.
     #[arg(long = "error-model")]
     pub error_model: Option<PathBuf>,
+    /// Limits for acceptance against tolerances: a CSV
+    /// `sensor,parameter,unit,bias_limit,precision_limit` (`*` for every sensor but the
+    /// reference). The summary then says, per sensor, whether each bias and precision
+    /// is within its limit, exceeds it, or the trial cannot show either.
+    #[arg(long)]
+    pub limits: Option<PathBuf>,
+    /// Write the acceptance table here (it needs --limits).
+    #[arg(long, requires = "limits")]
+    pub acceptance: Option<PathBuf>,
     /// Write the trial report here: one self-contained HTML file (verdicts, both
     /// methods' tables, plots, settings, warnings, provenance). It runs the order sweep.
     #[arg(long)]
@@ -425,6 +434,12 @@ fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
 fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     let plan = plan_of(args)?;
     refuse_overwrites(&analyze_inputs(args, &plan), &analyze_outputs(args))?;
+    let limits = args
+        .limits
+        .as_deref()
+        .map(crate::analysis::io::limits::read_limits)
+        .transpose()
+        .map_err(|e| CliError::load(&e))?;
     let corrected = plan.load()?;
     CliError::refuse_mismatched(&corrected.trial, args.allow_unmounted)?;
     // Shared with the order sweep of `--report`, which reuses it for its order.
@@ -457,6 +472,14 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
             export_table(path, &tag, |out| table.write(&report, models, out))?;
         }
     }
+    let acceptance = limits
+        .as_ref()
+        .map(|limits| crate::analysis::acceptance::acceptance(&report, limits));
+    if let (Some(path), Some(rows)) = (&args.acceptance, &acceptance) {
+        export_table(path, &tag, |out| {
+            crate::analysis::io::acceptance_table::write_acceptance(rows, out)
+        })?;
+    }
     if let Some(path) = &args.report {
         let html = trial_report(&plan, &corrected, &report, models.as_deref())?;
         export(path, |out| out.write_all(html.as_bytes()))?;
@@ -468,6 +491,9 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         "{}",
         summary(&corrected, &report, &plan.context(), models.as_deref())
     );
+    if let (Some(limits), Some(rows)) = (&limits, &acceptance) {
+        eprint!("{}", acceptance_summary(limits, rows, &corrected.trial));
+    }
     // The process ends next and hands its memory back at once; freeing a day's trial
     // and report block by block first took 0.18 s of a 10 s run at 17 M rows.
     std::mem::forget(report);
@@ -475,10 +501,48 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Every file `analyze` reads: the trial's files, profiles, renames and the session.
+/// The summary's acceptance lines: limits for sensors the trial lacks, then a line per
+/// sensor.
+fn acceptance_summary(
+    limits: &crate::analysis::acceptance::Limits,
+    rows: &[crate::analysis::acceptance::AcceptanceRow],
+    trial: &crate::analysis::trial::Trial,
+) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "acceptance against {} (bias: 90 % interval inside ± the limit; precision: 95 % interval below it):",
+        limits.file
+    );
+    let missing = limits.sensors_not_in(&trial.sensors());
+    if !missing.is_empty() {
+        let _ = writeln!(
+            s,
+            "warning: limits for sensors not in the trial: {}",
+            missing.join(", ")
+        );
+    }
+    if rows.is_empty() {
+        let _ = writeln!(s, "  no sensor of the trial has a limit");
+    }
+    for line in summary::acceptance_lines(rows) {
+        let _ = writeln!(s, "  {line}");
+    }
+    s
+}
+
+/// Every file `analyze` reads: the trial's files, profiles, renames, limits and the
+/// session.
 fn analyze_inputs(args: &AnalyzeArgs, plan: &session::Plan) -> InputGuard {
     let mut guard = InputGuard::of(plan.files.iter().chain(&args.files).chain(&args.profiles));
-    for path in plan.rename.iter().chain(&args.rename).chain(&args.session) {
+    for path in plan
+        .rename
+        .iter()
+        .chain(&args.rename)
+        .chain(&args.session)
+        .chain(&args.limits)
+    {
         guard.add(path);
     }
     guard
@@ -495,6 +559,7 @@ fn analyze_outputs(args: &AnalyzeArgs) -> Vec<&Path> {
         &args.window_stats,
         &args.results,
         &args.error_model,
+        &args.acceptance,
         &args.report,
     ]
     .into_iter()

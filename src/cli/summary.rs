@@ -1,6 +1,7 @@
 //! The short human summary `analyze` prints to stderr: settings, windows, warnings,
 //! fit validity by both methods, the verdicts side by side, and the error model.
 
+use crate::analysis::acceptance::{AcceptanceRow, Tolerance};
 use crate::analysis::checks::{coverage_warning, trial_warnings};
 use crate::analysis::clock::epoch_text;
 use crate::analysis::error_model::{SensorErrorModel, Term};
@@ -29,6 +30,74 @@ fn bias_and_interval(bias: f64, half_widths: &[(&str, f64)], unit: &str) -> Stri
         "bias {bias:.decimals$} {unit}, 95 % interval {}",
         intervals.join(", ")
     )
+}
+
+/// `value` to six significant digits at most, without trailing zeros: a limit as the
+/// user would write it.
+fn plain(value: f64) -> String {
+    let (text, decimals) = significant(value, 6);
+    if decimals == 0 {
+        return text;
+    }
+    text.trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
+/// One line per sensor with limits: each parameter's bias and precision verdict with
+/// the interval behind it.
+#[must_use]
+pub fn acceptance_lines(rows: &[AcceptanceRow]) -> Vec<String> {
+    let mut lines: Vec<(String, Vec<String>)> = Vec::new();
+    for row in rows {
+        let unit = row.kind.unit();
+        let interval = |(low, high): (f64, f64)| {
+            let decimals = significant((high - low) / 2.0, 2).1;
+            format!("{low:.decimals$} … {high:.decimals$} {unit}")
+        };
+        let mut parts = Vec::new();
+        // A limit as it was written: ±0.5 mrad, not ±0.0286 deg.
+        let written = |limit: f64| format!("{} {}", plain(limit / row.limit_scale), row.limit_unit);
+        let against = |verdict: Tolerance| match verdict {
+            Tolerance::NotShown => "not shown against",
+            Tolerance::Within => "within",
+            Tolerance::Exceeds => "exceeds",
+        };
+        match (row.bias_verdict, row.bias_90, row.bias_limit) {
+            (Some(verdict), Some(ci), Some(limit)) => parts.push(format!(
+                "bias {} ±{} (90 % interval {})",
+                against(verdict),
+                written(limit),
+                interval(ci)
+            )),
+            (_, _, Some(limit)) => parts.push(format!("bias: no calibrated row (limit ±{})", written(limit))),
+            _ => {}
+        }
+        match (row.precision_verdict, row.precision_95, row.precision_limit) {
+            (Some(verdict), Some(ci), Some(limit)) => parts.push(format!(
+                "precision {} {} (95 % interval {}{})",
+                against(verdict),
+                written(limit),
+                interval(ci),
+                if row.correlated {
+                    "; the errors look correlated, so this may be optimistic"
+                } else {
+                    ""
+                }
+            )),
+            (_, _, Some(limit)) => {
+                parts.push(format!("precision: no calibrated row (limit {})", written(limit)));
+            }
+            _ => {}
+        }
+        let text = format!("{} {}", row.kind.name(), parts.join(", "));
+        match lines.iter_mut().find(|(sensor, _)| *sensor == row.sensor) {
+            Some((_, texts)) => texts.push(text),
+            None => lines.push((row.sensor.clone(), vec![text])),
+        }
+    }
+    lines
+        .into_iter()
+        .map(|(sensor, texts)| format!("{sensor}: {}", texts.join("; ")))
+        .collect()
 }
 
 /// The short human summary the CLI prints to stderr; `models` when the error model was

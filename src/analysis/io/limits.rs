@@ -157,6 +157,8 @@ pub fn limits_from_bytes(name: &str, bytes: &[u8]) -> Result<Limits, LoadError> 
             kind,
             bias: bias_limit,
             precision: precision_limit,
+            unit: unit_text.to_owned(),
+            scale,
             line: row.line,
         });
     }

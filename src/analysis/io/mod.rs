@@ -1,5 +1,6 @@
 //! Reading input files (SPEC §1) and writing exports (SPEC §7).
 
+pub mod acceptance_table;
 pub mod asterix;
 pub mod calibrated_table;
 mod csv_rows;

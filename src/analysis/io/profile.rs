@@ -294,7 +294,10 @@ impl ImportProfile {
         let place = |e: LoadError| {
             let text = e.to_string();
             let text = text.trim_start_matches("file:1:1: ");
-            text.split(". Map its columns with a profile").next().unwrap_or(text).to_owned()
+            text.split(". Map its columns with a profile")
+                .next()
+                .unwrap_or(text)
+                .to_owned()
         };
         let kind = detect_kind("file", 1, &names).map_err(place)?;
         Ok(self.shape("file", 1, kind).map_err(place)?.name())

@@ -1,0 +1,196 @@
+//! Acceptance against tolerances on the command line: `--limits` and `--acceptance`,
+//! the verdicts recomputed here from the calibrated table with statrs' quantiles.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use statrs::distribution::{ChiSquared, ContinuousCDF, StudentsT};
+
+fn boresight(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_boresight"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn trial(dir: &Path) -> Vec<String> {
+    boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::ShipTrial, 3)
+        .write_to(dir)
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .map(|p| p.display().to_string())
+        .collect()
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Rows of a CSV as maps from column name to field.
+fn records(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
+    let (header, rows) = common::parse_table(&std::fs::read_to_string(path).unwrap());
+    rows.into_iter()
+        .map(|row| header.iter().cloned().zip(row).collect())
+        .collect()
+}
+
+#[test]
+fn every_verdict_follows_from_the_calibrated_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = trial(dir.path());
+    let (calibrated, accepted) = (dir.path().join("cal.csv"), dir.path().join("acc.csv"));
+    // A limit at srch's own range bias cannot be shown either way.
+    let mut first: Vec<&str> = vec!["analyze"];
+    first.extend(files.iter().map(String::as_str));
+    first.extend([
+        "--calibrated",
+        calibrated.to_str().unwrap(),
+        "--results",
+        "/dev/null",
+    ]);
+    assert!(boresight(&first).status.success());
+    let srch_range = records(&calibrated)
+        .into_iter()
+        .find(|r| r["sensor"] == "srch" && r["parameter"] == "range")
+        .unwrap()["bias"]
+        .parse::<f64>()
+        .unwrap();
+    let limits = write(
+        dir.path(),
+        "limits.csv",
+        &format!(
+            "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,15,20\n*,azimuth,mrad,2,1\n*,elevation,deg,0.1,\neo,range,km,0.001,0.02\nsrch,range,m,{},\n",
+            srch_range.abs()
+        ),
+    );
+    let mut args: Vec<&str> = vec!["analyze"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend([
+        "--limits",
+        limits.to_str().unwrap(),
+        "--acceptance",
+        accepted.to_str().unwrap(),
+    ]);
+    args.extend([
+        "--calibrated",
+        calibrated.to_str().unwrap(),
+        "--results",
+        "/dev/null",
+    ]);
+    let out = boresight(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let cal = records(&calibrated);
+    let acc = records(&accepted);
+    let sensors: Vec<&str> = cal.iter().skip(3).map(|r| r["sensor"].as_str()).collect();
+    assert_eq!(
+        acc.len(),
+        sensors.len(),
+        "a row per non-reference (sensor, parameter)"
+    );
+    let mut seen = std::collections::HashSet::new();
+    for row in &acc {
+        let c = cal
+            .iter()
+            .find(|c| c["sensor"] == row["sensor"] && c["parameter"] == row["parameter"])
+            .unwrap();
+        let number = |r: &std::collections::HashMap<String, String>, k: &str| r[k].parse::<f64>().unwrap();
+        let (b, se, dof) = (
+            number(c, "bias"),
+            number(c, "std_error_cal"),
+            number(c, "t_cal_dof"),
+        );
+        let t = StudentsT::new(0.0, 1.0, dof).unwrap();
+        let (t95, t975) = (t.inverse_cdf(0.95), t.inverse_cdf(0.975));
+        let delta = number(row, "bias_limit");
+        let (low, high) = (b - t95 * se, b + t95 * se);
+        let tolerance = 1e-9 * (1.0 + b.abs());
+        assert!((number(row, "bias_low_90") - low).abs() < tolerance, "{row:?}");
+        assert!((number(row, "bias_high_90") - high).abs() < tolerance, "{row:?}");
+        let expected = if -delta < low && high < delta {
+            "within"
+        } else if b.abs() - t975 * se > delta {
+            "exceeds"
+        } else {
+            "not shown"
+        };
+        assert_eq!(row["bias_verdict"], expected, "{row:?}");
+        seen.insert(expected);
+        if row["precision_limit"].is_empty() {
+            assert_eq!(row["precision_verdict"], "");
+            continue;
+        }
+        let (sigma, n) = (number(c, "precision_cal"), number(c, "n"));
+        let chi = ChiSquared::new(n - 1.0).unwrap();
+        let upper = sigma * ((n - 1.0) / chi.inverse_cdf(0.05)).sqrt();
+        let lower = sigma * ((n - 1.0) / chi.inverse_cdf(0.95)).sqrt();
+        assert!(
+            (number(row, "precision_high_95") - upper).abs() < 1e-9 * upper,
+            "{row:?}"
+        );
+        let pi = number(row, "precision_limit");
+        let expected = if upper <= pi {
+            "within"
+        } else if lower > pi {
+            "exceeds"
+        } else {
+            "not shown"
+        };
+        assert_eq!(row["precision_verdict"], expected, "{row:?}");
+    }
+    assert_eq!(seen.len(), 3, "every bias verdict occurs: {seen:?}");
+    // eo's own range row wins over `*`, in metres.
+    let eo_range = acc
+        .iter()
+        .find(|r| r["sensor"] == "eo" && r["parameter"] == "range")
+        .unwrap();
+    assert_eq!(eo_range["bias_limit"], "1.0");
+    let summary = String::from_utf8_lossy(&out.stderr);
+    assert!(summary.contains("\n  eo: range bias "), "{summary}");
+    assert!(
+        summary.contains("±0.001 km (90 % interval"),
+        "limits as written: {summary}"
+    );
+}
+
+#[test]
+fn acceptance_needs_limits_and_a_damaged_limits_file_names_its_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = trial(dir.path());
+    let mut args: Vec<&str> = vec!["analyze"];
+    args.extend(files.iter().map(String::as_str));
+    let mut without = args.clone();
+    without.extend(["--acceptance", "/tmp/never.csv"]);
+    assert_eq!(boresight(&without).status.code(), Some(64));
+    let damaged = write(
+        dir.path(),
+        "limits.csv",
+        "sensor,parameter,unit,bias_limit,precision_limit\n*,range,deg,15,20\n",
+    );
+    let mut with = args.clone();
+    with.extend(["--limits", damaged.to_str().unwrap()]);
+    let out = boresight(&with);
+    assert_eq!(out.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(message.contains("limits.csv:2:3: "), "{message}");
+    // The limits file is an input: nothing may write over it.
+    let mut over = args.clone();
+    let fine = write(
+        dir.path(),
+        "ok.csv",
+        "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,15,\n",
+    );
+    over.extend([
+        "--limits",
+        fine.to_str().unwrap(),
+        "--acceptance",
+        fine.to_str().unwrap(),
+    ]);
+    assert_eq!(boresight(&over).status.code(), Some(4));
+}
