@@ -610,6 +610,53 @@ fn a_mounting_position_under_another_name_shows_in_red_above_the_results() {
 }
 
 #[test]
+fn limits_put_a_tolerance_verdict_beside_each_row_and_a_damaged_file_keeps_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let limits = dir.path().join("limits.csv");
+    std::fs::write(
+        &limits,
+        "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,1000,1000\n*,azimuth,mrad,0.001,\n",
+    )
+    .unwrap();
+    // The demo trial, and the open dialog answering with the limits file.
+    let mut h = harness(workbench(Some(vec![limits.clone()]), None));
+    assert!(h.query_by_label("tolerance").is_some(), "the column is there");
+    assert!(h.query_by_label_contains("bias within").is_none());
+    h.get_by_label("Limits…").click();
+    h.run();
+    h.run();
+    let shown = h.state().session.limits.clone().expect("the limits were read");
+    assert_eq!(shown.rows.len(), 2);
+    assert!(h.query_all_by_label_contains("Tolerances from").count() >= 1);
+    // Every sensor's range is within a kilometre; no azimuth is within a microradian.
+    let report = h.state().session.report.clone().unwrap();
+    let rows = boresight::analysis::acceptance::acceptance(&report, &shown);
+    assert!(
+        rows.iter()
+            .any(|r| r.bias_verdict == Some(boresight::analysis::acceptance::Tolerance::Within))
+    );
+    assert!(h.query_all_by_label("bias within").count() >= 1);
+    assert!(h.query_all_by_label("bias exceeds").count() >= 1);
+    assert!(h.query_all_by_label("precision within").count() >= 1);
+    assert!(
+        h.query_all_by_label("no limit").count() >= 1,
+        "elevation has none"
+    );
+    // A damaged file is reported; the limits in use stay.
+    std::fs::write(
+        &limits,
+        "sensor,parameter,unit,bias_limit,precision_limit\n*,range,deg,1,\n",
+    )
+    .unwrap();
+    h.get_by_label("Limits…").click();
+    h.run();
+    h.run();
+    assert!(h.query_by_label_contains("Limits not read:").is_some());
+    assert!(h.query_by_label_contains("limits.csv:2:3").is_some());
+    assert_eq!(h.state().session.limits.as_ref().map(|l| l.rows.len()), Some(2));
+}
+
+#[test]
 fn a_trial_with_ownship_shows_its_epoch_truth_and_the_map() {
     let dir = tempfile::tempdir().unwrap();
     let simulation =

@@ -16,6 +16,8 @@ pub enum Action {
     OpenTypedPaths,
     /// Pick the rename file with the file dialog.
     PickRenames,
+    /// Pick the limits file of acceptance against tolerances.
+    PickLimits,
     /// Load the last files again with the date and renames now given.
     Reload,
     LoadDemo,

@@ -43,6 +43,8 @@ enum PendingDialog {
     Open(Receiver<Option<Vec<PathBuf>>>, Instant),
     /// The rename file (the first path picked).
     Renames(Receiver<Option<Vec<PathBuf>>>, Instant),
+    /// The limits file (the first path picked).
+    Limits(Receiver<Option<Vec<PathBuf>>>, Instant),
     Save(Receiver<Option<PathBuf>>, Instant, SaveTarget),
     Session(Receiver<Option<PathBuf>>, Instant),
 }
@@ -364,6 +366,12 @@ impl Workbench {
                     Instant::now(),
                 ));
             }
+            Action::PickLimits => {
+                self.pending_dialog = Some(PendingDialog::Limits(
+                    self.dialogs.pick_csv_files(),
+                    Instant::now(),
+                ));
+            }
             Action::Reload => {
                 if self.apply_load_fields() {
                     self.session.reload();
@@ -526,6 +534,18 @@ impl Workbench {
         }
     }
 
+    /// Reads a limits file; a damaged one is reported and the limits in use stay.
+    pub fn use_limits(&mut self, path: &std::path::Path) {
+        match crate::analysis::io::limits::read_limits(path) {
+            Ok(limits) => {
+                let message = format!("Tolerances from {}.", limits.file);
+                self.session.limits = Some(std::sync::Arc::new(limits));
+                self.notify(message, false);
+            }
+            Err(e) => self.notify(format!("Limits not read: {e}"), true),
+        }
+    }
+
     /// Opens paths the same way the dialog's answer does.
     pub fn open_paths(&mut self, paths: Vec<PathBuf>) {
         self.session.profiles.clone_from(&self.settings.import_profiles);
@@ -586,6 +606,9 @@ impl Workbench {
         }
         if let Some(dialog) = &self.import {
             guard.add(&dialog.path);
+        }
+        if let Some(limits) = &self.session.limits {
+            guard.add(std::path::Path::new(&limits.file));
         }
         if let Some(session) = self
             .session_file
@@ -747,6 +770,18 @@ impl Workbench {
                 Ok(None) | Err(std::sync::mpsc::TryRecvError::Disconnected) => {}
                 Err(std::sync::mpsc::TryRecvError::Empty) => {
                     self.pending_dialog = Some(PendingDialog::Renames(receiver, started));
+                }
+            },
+            PendingDialog::Limits(receiver, started) => match receiver.try_recv() {
+                Ok(Some(paths)) => {
+                    if let Some(path) = paths.into_iter().next() {
+                        self.use_limits(&path);
+                    }
+                }
+                Ok(None) if started.elapsed() < NO_DIALOG_WITHIN => self.notify(no_dialog, true),
+                Ok(None) | Err(std::sync::mpsc::TryRecvError::Disconnected) => {}
+                Err(std::sync::mpsc::TryRecvError::Empty) => {
+                    self.pending_dialog = Some(PendingDialog::Limits(receiver, started));
                 }
             },
             PendingDialog::Save(receiver, started, target) => match receiver.try_recv() {
@@ -1016,13 +1051,18 @@ impl Workbench {
         }
         match self.settings.view {
             View::Results => {
-                if results_view::results_ui(ui, &report, &mut self.settings) {
+                let limits = self.session.limits.clone();
+                let asked = results_view::results_ui(ui, &report, &mut self.settings, limits.as_deref());
+                if asked.copy_table {
                     ui.ctx().copy_text(results_view::table_as_tsv(
                         &report,
                         self.settings.method,
                         self.settings.angle_unit,
                     ));
                     self.notify("Results table copied as tab-separated text.", false);
+                }
+                if asked.pick_limits {
+                    self.apply(&Action::PickLimits);
                 }
             }
             View::Residuals => {

@@ -5,6 +5,7 @@ use egui::{Color32, RichText};
 
 use super::palette::{self, BIASED, UNBIASED, UNDETERMINED};
 use super::settings::{AngleUnit, Method, UiSettings};
+use crate::analysis::acceptance::{AcceptanceRow, Limits, Tolerance, acceptance};
 use crate::analysis::calibrated::{AD_CRIT_01, CORRELATED_RATIO, CalibratedParam};
 use crate::analysis::io::calibrated_table::{CALIBRATED_COLUMNS, calibrated_cells};
 use crate::analysis::io::export::{RESULTS_COLUMNS, results_cells};
@@ -269,14 +270,32 @@ pub fn validity_banner_ui(ui: &mut egui::Ui, report: &Report, method: Method) {
 pub const METHOD_HELP: &str = "Paper: the paper's t-test of each sensor's mean residual against the reference's. It ignores that all residuals of a window share the reference fit's error, so it says \"biased\" too often and its interval is too narrow. Calibrated: that error is propagated into each bias (se_fit), so the 95 % interval covers the true bias 95 % of the time and false \"biased\" stays below 1 % per trial (boresight validate).";
 
 /// Paper / Calibrated: which verdict leads.
-pub fn method_switch_ui(ui: &mut egui::Ui, method: &mut Method) {
+/// Returns true when the user asked to pick a limits file.
+pub fn method_switch_ui(ui: &mut egui::Ui, method: &mut Method, limits: Option<&Limits>) -> bool {
+    let mut pick_limits = false;
     ui.horizontal(|ui| {
         ui.label("Verdicts first:");
         for m in [Method::Paper, Method::Calibrated] {
             ui.selectable_value(method, m, m.label());
         }
+        ui.separator();
+        pick_limits = ui
+            .button("Limits…")
+            .on_hover_text("Pick a limits CSV (sensor,parameter,unit,bias_limit,precision_limit): each sensor's bias and precision are then judged within, exceeds or not shown against its tolerance")
+            .clicked();
+        if let Some(limits) = limits {
+            ui.label(format!("Tolerances from {}", limits.file));
+        }
     });
     ui.label(RichText::new(METHOD_HELP).small());
+    pick_limits
+}
+
+/// What the user asked of the results view.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ResultsAsk {
+    pub copy_table: bool,
+    pub pick_limits: bool,
 }
 
 /// What a side-by-side row says beyond the verdicts.
@@ -320,10 +339,51 @@ fn method_name(method: Method) -> &'static str {
     }
 }
 
+fn tolerance_colour(verdict: Tolerance) -> Color32 {
+    match verdict {
+        Tolerance::Within => UNBIASED,
+        Tolerance::Exceeds => BIASED,
+        Tolerance::NotShown => palette::OUTLIER,
+    }
+}
+
+/// The tolerance verdicts of one row, coloured, with its limits and intervals on hover.
+fn tolerance_ui(ui: &mut egui::Ui, row: Option<&AcceptanceRow>, has_limits: bool) {
+    let Some(row) = row else {
+        ui.label(if has_limits { "no limit" } else { "" });
+        return;
+    };
+    let unit = row.kind.unit();
+    let mut hover = Vec::new();
+    ui.horizontal(|ui| {
+        for (what, verdict, limit, interval, level, sign) in [
+            ("bias", row.bias_verdict, row.bias_limit, row.bias_90, "90", "±"),
+            ("precision", row.precision_verdict, row.precision_limit, row.precision_95, "95", ""),
+        ] {
+            let Some(limit) = limit else { continue };
+            let Some(verdict) = verdict else {
+                ui.label(format!("{what}: no calibrated row"));
+                continue;
+            };
+            ui.label(RichText::new(format!("{what} {}", verdict.as_str())).color(tolerance_colour(verdict)));
+            if let Some((low, high)) = interval {
+                hover.push(format!(
+                    "{what}: limit {sign}{} {} ({limit} {unit}); {level} % interval {low:.6} to {high:.6} {unit}",
+                    limit / row.limit_scale,
+                    row.limit_unit
+                ));
+            }
+        }
+    })
+    .response
+    .on_hover_text(hover.join("\n"));
+}
+
 /// Both methods' verdicts side by side for every sensor other than the reference,
 /// the chosen method's first.
-fn verdicts_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: AngleUnit) {
+fn verdicts_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: AngleUnit, limits: Option<&Limits>) {
     let (first, second) = (method, method.other());
+    let accepted = limits.map(|l| acceptance(report, l)).unwrap_or_default();
     egui::Grid::new("verdicts-side-by-side")
         .striped(true)
         .show(ui, |ui| {
@@ -336,6 +396,7 @@ fn verdicts_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: AngleUn
                 "95 % interval, paper".to_owned(),
                 "95 % interval, calibrated".to_owned(),
                 "precision / precision_cal".to_owned(),
+                "tolerance".to_owned(),
                 "note".to_owned(),
             ];
             for header in headers {
@@ -379,6 +440,13 @@ fn verdicts_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: AngleUn
                         paper.summary.map_or(String::new(), |s| shown(s.precision)),
                         cal.and_then(|c| c.precision_cal).map_or(String::new(), shown)
                     ));
+                    tolerance_ui(
+                        ui,
+                        accepted
+                            .iter()
+                            .find(|r| r.sensor == sensor.sensor && r.kind == RowKind::Position(p)),
+                        limits.is_some(),
+                    );
                     ui.label(row_note(paper.verdict, cal));
                     ui.end_row();
                 }
@@ -446,10 +514,15 @@ fn full_table_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: Angle
         });
 }
 
-/// The results view. Returns true when the user asked to copy the table.
-pub fn results_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) -> bool {
+/// The results view, judged against `limits` when a limits file is loaded.
+pub fn results_ui(
+    ui: &mut egui::Ui,
+    report: &Report,
+    settings: &mut UiSettings,
+    limits: Option<&Limits>,
+) -> ResultsAsk {
     let unit = settings.angle_unit;
-    method_switch_ui(ui, &mut settings.method);
+    let pick_limits = method_switch_ui(ui, &mut settings.method, limits);
     let method = settings.method;
     validity_banner_ui(ui, report, method);
     for note in [report.range_rate_note(), report.robust_note()]
@@ -476,7 +549,7 @@ pub fn results_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings)
                     report.settings.order
                 ));
             });
-            verdicts_ui(ui, report, method, unit);
+            verdicts_ui(ui, report, method, unit, limits);
             if let Some(number) = settings.selected_window {
                 selected_window_ui(ui, report, number);
             }
@@ -487,7 +560,10 @@ pub fn results_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings)
                 .default_open(false)
                 .show(ui, |ui| full_table_ui(ui, report, method.other(), unit));
         });
-    copy
+    ResultsAsk {
+        copy_table: copy,
+        pick_limits,
+    }
 }
 
 #[cfg(test)]

@@ -209,6 +209,9 @@ pub struct Session {
     pub analysis_error: Option<String>,
     /// What the loaded trial must warn about (it loaded, but an answer could be wrong).
     pub load_warnings: Vec<String>,
+    /// Tolerances to judge each sensor against (kept from trial to trial, like a
+    /// tolerance sheet).
+    pub limits: Option<Arc<crate::analysis::acceptance::Limits>>,
     /// Inputs of the loaded trial that do not fit together (a mounting position under
     /// another name, navigation on another clock): shown in red above every view.
     pub mismatches: Vec<String>,

@@ -477,9 +477,9 @@ fn rmc_date(fields: &[&str]) -> Option<i64> {
     if text.len() != 6 {
         return None;
     }
-    let day = text[0..2].parse().ok()?;
-    let month = text[2..4].parse().ok()?;
-    let yy: i64 = text[4..6].parse().ok()?;
+    let day = text.get(0..2)?.parse().ok()?;
+    let month = text.get(2..4)?.parse().ok()?;
+    let yy: i64 = text.get(4..6)?.parse().ok()?;
     days_from_civil(if yy < 80 { 2000 + yy } else { 1900 + yy }, month, day)
 }
 
@@ -494,8 +494,9 @@ fn degrees_minutes(
     if text.len() < degree_digits + 2 {
         return None;
     }
-    let degrees: f64 = super::csv_rows::parse_plain_decimal(&text[..degree_digits])?;
-    let minutes: f64 = super::csv_rows::parse_plain_decimal(&text[degree_digits..])?;
+    // `get`: a byte that is not ASCII must not split a character (found by fuzzing).
+    let degrees: f64 = super::csv_rows::parse_plain_decimal(text.get(..degree_digits)?)?;
+    let minutes: f64 = super::csv_rows::parse_plain_decimal(text.get(degree_digits..)?)?;
     if minutes >= 60.0 {
         return None;
     }
@@ -672,6 +673,16 @@ mod tests {
         ));
         assert!(!looks_like_nmea(b"time_s,range_m\n"));
         assert!(!looks_like_nmea(b"sensor,cost\nfcr,$5\n"));
+    }
+
+    #[test]
+    fn a_character_beyond_ascii_in_a_field_is_a_fault_not_a_panic() {
+        // Found by fuzzing: a no-break space inside a longitude, and inside a date.
+        let gga = sentence("GPGGA,100002.00,4300.000,N,0\u{a0}0554.000,E,1,08,0.9,10.0,M,50.0,M,,");
+        let err = read_nmea("x.log", &gga, Some(0)).unwrap_err();
+        assert!(err.to_string().starts_with("x.log:1:5: "), "{err}");
+        let rmc = sentence("GPRMC,100000.00,A,4300.000,N,00554.000,E,12.0,45.0,0\u{a0}426,,,A");
+        assert!(read_nmea("x.log", &rmc, None).is_err());
     }
 
     #[test]
