@@ -194,3 +194,63 @@ fn acceptance_needs_limits_and_a_damaged_limits_file_names_its_place() {
     ]);
     assert_eq!(boresight(&over).status.code(), Some(4));
 }
+
+#[test]
+fn a_session_keeps_the_limits_file_with_its_hash() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = trial(dir.path());
+    let limits = write(
+        dir.path(),
+        "limits.csv",
+        "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,15,20\n",
+    );
+    let (session, first, again) = (
+        dir.path().join("s.boresight.json"),
+        dir.path().join("a1.csv"),
+        dir.path().join("a2.csv"),
+    );
+    let mut args: Vec<&str> = vec!["analyze"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend(["--results", "/dev/null", "--limits", limits.to_str().unwrap()]);
+    args.extend([
+        "--acceptance",
+        first.to_str().unwrap(),
+        "--save-session",
+        session.to_str().unwrap(),
+    ]);
+    assert!(boresight(&args).status.success());
+    let saved = std::fs::read_to_string(&session).unwrap();
+    assert!(
+        saved.contains("\"limits\"") && saved.contains("limits.csv"),
+        "{saved}"
+    );
+    let replay = [
+        "analyze",
+        "--session",
+        session.to_str().unwrap(),
+        "--results",
+        "/dev/null",
+        "--acceptance",
+        again.to_str().unwrap(),
+    ];
+    let out = boresight(&replay);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        std::fs::read(&first).unwrap(),
+        std::fs::read(&again).unwrap(),
+        "the same table"
+    );
+    // A changed limits file stops the session like any changed input.
+    std::fs::write(
+        &limits,
+        "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,1,\n",
+    )
+    .unwrap();
+    let out = boresight(&replay);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("limits.csv has changed"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -217,6 +217,7 @@ impl Workbench {
                 }
                 if let Some((opening, _)) = self.opening_load.take() {
                     session_dialog::apply_settings(&opening, &mut self.settings);
+                    self.use_session_limits(&opening);
                     self.session_name = Some(crate::analysis::io::session_file::session_name(&opening.path));
                     self.session_file = Some(opening.path);
                 }
@@ -531,6 +532,26 @@ impl Workbench {
                 .clone()
                 .unwrap_or_else(|| crate::analysis::io::parquet_table::trial_name_of(first_file)),
             epoch_unix_s: loaded.and_then(|l| l.corrected.trial.epoch_unix_s),
+        }
+    }
+
+    /// A session's limits file, when it is still the file that was saved.
+    fn use_session_limits(&mut self, opening: &session_dialog::OpeningSession) {
+        let Some(input) = &opening.file.limits else {
+            return;
+        };
+        let folder = crate::analysis::io::session_file::session_folder(&opening.path);
+        let resolved = input.resolve(&folder);
+        if resolved.state == crate::analysis::io::session_file::InputState::Same {
+            self.use_limits(&resolved.path);
+        } else {
+            self.notify(
+                format!(
+                    "The session's limits file {} is missing or has changed since it was saved; pick it again with Limits…",
+                    resolved.path.display()
+                ),
+                true,
+            );
         }
     }
 

@@ -72,6 +72,11 @@ pub fn session_of(settings: &UiSettings, session: &Session, path: &Path) -> Resu
         renames: (!rename.is_empty())
             .then(|| input(Path::new(rename)))
             .transpose()?,
+        limits: session
+            .limits
+            .as_ref()
+            .map(|limits| input(Path::new(&limits.file)))
+            .transpose()?,
         date: session.date,
         view: serde_json::to_value(view).unwrap_or_default(),
     })

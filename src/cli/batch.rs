@@ -172,6 +172,7 @@ fn plan_of(trial: &ManifestTrial, robust: bool) -> Result<Plan, CliError> {
         profiles: Vec::new(),
         date: None,
         rename: None,
+        limits: None,
         trial: trial.id.clone(),
     };
     let Some(session) = &trial.session else {

@@ -134,8 +134,8 @@ pub struct AnalyzeArgs {
     /// is within its limit, exceeds it, or the trial cannot show either.
     #[arg(long)]
     pub limits: Option<PathBuf>,
-    /// Write the acceptance table here (it needs --limits).
-    #[arg(long, requires = "limits")]
+    /// Write the acceptance table here (it needs --limits, or a session with limits).
+    #[arg(long)]
     pub acceptance: Option<PathBuf>,
     /// Write the trial report here: one self-contained HTML file (verdicts, both
     /// methods' tables, plots, settings, warnings, provenance). It runs the order sweep.
@@ -420,6 +420,7 @@ fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
             .map_err(|e| CliError::load(&e))?,
         date: args.date,
         rename: args.rename.clone(),
+        limits: args.limits.clone(),
         trial: args.trial.clone().unwrap_or_else(|| match &args.session {
             Some(session) => session_name(session),
             None => trial_name_of(args.files.first().map(PathBuf::as_path)),
@@ -434,7 +435,13 @@ fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
 fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     let plan = plan_of(args)?;
     refuse_overwrites(&analyze_inputs(args, &plan), &analyze_outputs(args))?;
-    let limits = args
+    if args.acceptance.is_some() && plan.limits.is_none() {
+        return Err(CliError {
+            status: EXIT_USAGE,
+            message: "boresight: --acceptance needs the limits to judge against: give --limits FILE".into(),
+        });
+    }
+    let limits = plan
         .limits
         .as_deref()
         .map(crate::analysis::io::limits::read_limits)

@@ -25,6 +25,8 @@ pub struct Plan {
     pub profiles: Vec<ImportProfile>,
     pub date: Option<i64>,
     pub rename: Option<PathBuf>,
+    /// The limits of acceptance against tolerances.
+    pub limits: Option<PathBuf>,
     /// The name in Parquet exports.
     pub trial: String,
 }
@@ -68,7 +70,7 @@ pub fn read_renames(path: Option<&Path>) -> Result<Option<Renames>, CliError> {
 }
 
 /// The argument ids of `analyze` a session's values give way to.
-const SESSION_FLAGS: [&str; 9] = [
+const SESSION_FLAGS: [&str; 10] = [
     "reference",
     "order",
     "window",
@@ -78,6 +80,7 @@ const SESSION_FLAGS: [&str; 9] = [
     "profiles",
     "date",
     "rename",
+    "limits",
 ];
 
 /// The ids of `analyze`'s arguments the user typed (not defaults), so that a session's
@@ -115,6 +118,15 @@ pub fn with_session(own: Plan, session_path: &Path, typed: &[String]) -> Result<
     } else {
         session
             .renames
+            .as_ref()
+            .map(|input| checked(session_path, &folder, input))
+            .transpose()?
+    };
+    let limits = if typed("limits") {
+        own.limits
+    } else {
+        session
+            .limits
             .as_ref()
             .map(|input| checked(session_path, &folder, input))
             .transpose()?
@@ -162,6 +174,7 @@ pub fn with_session(own: Plan, session_path: &Path, typed: &[String]) -> Result<
         },
         date: if typed("date") { own.date } else { session.date },
         rename,
+        limits,
         trial: own.trial,
     })
 }
@@ -205,6 +218,7 @@ pub fn session_of(path: &Path, plan: &Plan) -> Result<SessionFile, CliError> {
         method: plan.method,
         profiles: plan.profiles.clone(),
         renames: plan.rename.as_deref().map(input).transpose()?,
+        limits: plan.limits.as_deref().map(input).transpose()?,
         date: plan.date,
         view: serde_json::Value::Null,
     })

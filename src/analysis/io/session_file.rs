@@ -36,6 +36,9 @@ pub struct SessionFile {
     /// The renames CSV, when one was used.
     #[serde(default)]
     pub renames: Option<SessionInput>,
+    /// The limits CSV of acceptance against tolerances, when one was used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<SessionInput>,
     /// The date of times of day (ASTERIX, NMEA without a date): days since 1970,
     /// written as YYYY-MM-DD.
     #[serde(default, with = "date_text")]
@@ -265,6 +268,10 @@ mod tests {
             method: FirstMethod::Paper,
             profiles: Vec::new(),
             renames: None,
+            limits: Some(SessionInput {
+                path: "limits.csv".into(),
+                sha256: "cd".into(),
+            }),
             date: Some(crate::analysis::clock::parse_date_days("2026-05-01").unwrap()),
             view: serde_json::json!({"view": "Tracks"}),
         };
