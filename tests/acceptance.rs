@@ -17,13 +17,7 @@ fn boresight(args: &[&str]) -> Output {
 }
 
 fn trial(dir: &Path) -> Vec<String> {
-    boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::ShipTrial, 3)
-        .write_to(dir)
-        .unwrap()
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .map(|p| p.display().to_string())
-        .collect()
+    common::csv_files(boresight::analysis::simulate::Scenario::ShipTrial, 3, dir)
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {

@@ -1,20 +1,16 @@
 //! The trial report (`analyze --report`): self-contained, every number of the tables.
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use boresight::analysis::simulate::{Scenario, simulate};
+use boresight::analysis::simulate::Scenario;
 use boresight::analysis::stats::Verdict;
 
 fn trial(dir: &Path) -> Vec<String> {
-    simulate(Scenario::ShipPartial, 1)
-        .write_to(dir)
-        .unwrap()
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .map(|p| p.display().to_string())
-        .collect()
+    common::csv_files(Scenario::ShipPartial, 1, dir)
 }
 
 /// Runs `analyze FILES --report R --results … --calibrated …` with a fixed date; the

@@ -17,6 +17,17 @@ pub fn report(scenario: Scenario, seed: u64, order: usize, window_len: usize) ->
     analyze(&corrected(scenario, seed), &settings).expect("analysis runs")
 }
 
+/// A simulated trial's CSV files written into `dir`, as paths for a command line.
+pub fn csv_files(scenario: Scenario, seed: u64, dir: &std::path::Path) -> Vec<String> {
+    simulate(scenario, seed)
+        .write_to(dir)
+        .expect("simulated files write")
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .map(|p| p.display().to_string())
+        .collect()
+}
+
 pub fn results_csv(report: &Report) -> String {
     let mut out = Vec::new();
     boresight::analysis::io::export::write_results(report, &mut out).expect("write to memory");
