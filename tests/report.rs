@@ -6,7 +6,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use boresight::analysis::simulate::Scenario;
+use boresight::analysis::simulate::{Scenario, simulate};
 use boresight::analysis::stats::Verdict;
 
 fn trial(dir: &Path) -> Vec<String> {
@@ -221,4 +221,55 @@ fn the_report_names_the_trial_and_what_the_load_was_told() {
         .collect();
     expected.sort();
     assert_eq!(mounts, expected.join(", "));
+}
+
+#[test]
+fn the_report_judges_a_truth_reference_as_the_summary_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let simulation = simulate(Scenario::GeoTrial, 1);
+    simulation.write_to(dir.path()).unwrap();
+    let path = |name: &str| dir.path().join(name).display().to_string();
+    let files: Vec<String> = [
+        "fcr.csv",
+        "nav.nmea",
+        "sensors.csv",
+        "srch-export.csv",
+        "truth.csv",
+    ]
+    .iter()
+    .map(|n| path(n))
+    .collect();
+    let report = dir.path().join("report.html");
+    let out = Command::new(env!("CARGO_BIN_EXE_boresight"))
+        .arg("analyze")
+        .args(&files)
+        .args(["--profile", &path("srch-profile.json"), "--results", "/dev/null"])
+        .args(["--report", report.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary = String::from_utf8_lossy(&out.stderr);
+    let html = std::fs::read_to_string(&report).unwrap();
+    // Every fit line of the summary is a banner of the report, and no other.
+    let fit_lines: Vec<&str> = summary
+        .lines()
+        .map(|l| l.trim_start_matches("note: ").trim_start_matches("warning: "))
+        .filter(|l| l.starts_with("reference fit") || l.starts_with("against a truth reference"))
+        .collect();
+    assert_eq!(fit_lines.len(), 2, "{summary}");
+    assert!(
+        fit_lines[0].starts_with("reference fit (truth): adequate"),
+        "{summary}"
+    );
+    for line in &fit_lines {
+        let mut chars = line.chars();
+        let sentence: String = chars.next().unwrap().to_uppercase().chain(chars).collect();
+        let escaped = sentence.replace('"', "&quot;");
+        assert!(html.contains(&escaped), "the report lacks: {sentence}");
+    }
+    assert!(
+        !html.contains("NOT valid"),
+        "a truth reference is judged by adequacy only"
+    );
+    assert_eq!(html.matches("class=\"banner").count(), 2);
 }

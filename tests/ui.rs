@@ -117,7 +117,10 @@ fn demo_trial_shows_the_results_table_with_its_verdicts() {
         "eo's laser"
     );
     assert_eq!(h.get_all_by_label("reference").count(), 3);
-    assert!(h.query_by_label_contains("Reference fit valid (paper)").is_some());
+    assert!(
+        h.query_by_label_contains("Reference fit: valid (K-S and chi-square")
+            .is_some()
+    );
     assert!(h.query_by_label("verdict, paper").is_some());
     assert!(h.query_by_label("verdict, calibrated").is_some());
 }
@@ -138,7 +141,7 @@ fn the_method_switch_puts_the_calibrated_verdicts_first_and_says_why_they_differ
     );
     assert!(h.query_by_label("Full table, Calibrated").is_some());
     assert!(
-        h.query_by_label_contains("Reference fit valid (calibrated)")
+        h.query_by_label_contains("Reference fit (calibrated): valid")
             .is_some()
     );
     // The leading verdict column is now the calibrated one; the full table is §9's.
@@ -676,7 +679,7 @@ fn a_trial_with_ownship_shows_its_epoch_truth_and_the_map() {
     assert!(h.query_by_label("Truth: tspi").is_some());
     assert!(h.query_by_label_contains("Ownship: ").is_some());
     assert!(
-        h.query_by_label_contains("Reference fit adequate (truth `tspi`)")
+        h.query_by_label_contains("Reference fit (truth): adequate")
             .is_some()
     );
     h.get_by_label("Plan view").click();

@@ -163,5 +163,5 @@ fn thousands_of_random_inputs_never_panic_and_keep_the_state_consistent() {
         "{:?}",
         h.state().session.analysis_error
     );
-    assert!(h.query_by_label_contains("Reference fit").is_some());
+    assert!(h.query_all_by_label_contains("Reference fit").count() >= 1);
 }

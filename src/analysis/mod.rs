@@ -11,6 +11,7 @@ pub mod distributions;
 pub mod error;
 pub mod error_model;
 pub mod fit;
+pub mod fit_notice;
 pub mod geodesy;
 pub mod geometry;
 pub mod input_match;

@@ -6,7 +6,8 @@ use egui::{Color32, RichText};
 use super::palette::{self, BIASED, UNBIASED, UNDETERMINED};
 use super::settings::{AngleUnit, Method, UiSettings};
 use crate::analysis::acceptance::{AcceptanceRow, Limits, Tolerance, acceptance};
-use crate::analysis::calibrated::{AD_CRIT_01, CORRELATED_RATIO, CalibratedParam};
+use crate::analysis::calibrated::{CORRELATED_RATIO, CalibratedParam};
+use crate::analysis::fit_notice::{FitStatus, fit_notices};
 use crate::analysis::io::calibrated_table::{CALIBRATED_COLUMNS, calibrated_cells};
 use crate::analysis::io::export::{RESULTS_COLUMNS, results_cells};
 use crate::analysis::io::table::{Cell, Column};
@@ -185,84 +186,17 @@ fn banner_ui(ui: &mut egui::Ui, colour: Color32, text: String) {
         });
 }
 
-/// The reference-fit validity banner of the chosen method, with the calibrated mode's
-/// lack-of-fit warning.
-pub fn validity_banner_ui(ui: &mut egui::Ui, report: &Report, method: Method) {
-    let order = report.settings.order;
-    // A truth reference is judged by adequacy for both methods: its residuals are
-    // quantisation, so the normality checks would fail without meaning.
-    if let Some(truth_fit) = &report.truth_fit {
-        if truth_fit.adequate {
-            banner_ui(
-                ui,
-                UNBIASED,
-                format!(
-                    "Reference fit adequate (truth `{}`): its residual RMS is at most 0.1 x every other sensor's precision, so it adds at most 1 % to their variance (order {order}). Against a truth, trust the calibrated verdicts: the paper's pooled t-test mixes the truth's tiny scatter into each sensor's.",
-                    report.reference
-                ),
-            );
-        } else {
-            banner_ui(
-                ui,
-                BIASED,
-                format!(
-                    "Reference fit inadequate (truth `{}`): {}.",
-                    report.reference,
-                    truth_fit.failures.join("; ")
-                ),
-            );
-        }
-        return;
-    }
-    match method {
-        Method::Paper if report.validity.valid => banner_ui(
-            ui,
-            UNBIASED,
-            format!(
-                "Reference fit valid (paper): `{}` residuals pass K-S and chi-square for range, azimuth and elevation (order {order}).",
-                report.reference
-            ),
-        ),
-        Method::Paper => banner_ui(
-            ui,
-            BIASED,
-            format!(
-                "Reference fit NOT valid (paper): {}. The fit under- or over-fits: try another order or window length.",
-                report.validity.failures.join("; ")
-            ),
-        ),
-        Method::Calibrated => {
-            let validity = &report.calibrated_validity;
-            if validity.valid {
-                banner_ui(
-                    ui,
-                    UNBIASED,
-                    format!(
-                        "Reference fit valid (calibrated): `{}` studentized residuals pass the Anderson-Darling normality test at the 1 % level (statistic at most {AD_CRIT_01}) for range, azimuth and elevation (order {order}).",
-                        report.reference
-                    ),
-                );
-            } else {
-                banner_ui(
-                    ui,
-                    BIASED,
-                    format!(
-                        "Reference fit NOT valid (calibrated): {}. Try another order or window length.",
-                        validity.failures.join("; ")
-                    ),
-                );
-            }
-            if !validity.lack_of_fit.is_empty() {
-                banner_ui(
-                    ui,
-                    UNDETERMINED,
-                    format!(
-                        "Lack of fit (a warning): {}. Order {order} leaves structure in the reference track; the order sweep recommends an order.",
-                        validity.lack_of_fit.join("; ")
-                    ),
-                );
-            }
-        }
+/// The reference fit's notices as banners, the same the CLI summary and the report
+/// show (a truth reference by its adequacy; any other by both methods' checks).
+pub fn validity_banner_ui(ui: &mut egui::Ui, report: &Report) {
+    for notice in fit_notices(report) {
+        let colour = match notice.status {
+            FitStatus::Good => UNBIASED,
+            FitStatus::Bad => BIASED,
+            FitStatus::Warning => UNDETERMINED,
+            FitStatus::Note => palette::OUTLIER,
+        };
+        banner_ui(ui, colour, notice.sentence());
     }
 }
 
@@ -524,7 +458,7 @@ pub fn results_ui(
     let unit = settings.angle_unit;
     let pick_limits = method_switch_ui(ui, &mut settings.method, limits);
     let method = settings.method;
-    validity_banner_ui(ui, report, method);
+    validity_banner_ui(ui, report);
     for note in [report.range_rate_note(), report.robust_note()]
         .into_iter()
         .flatten()

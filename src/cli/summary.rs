@@ -5,6 +5,7 @@ use crate::analysis::acceptance::{AcceptanceRow, Tolerance};
 use crate::analysis::checks::{coverage_warning, trial_warnings};
 use crate::analysis::clock::epoch_text;
 use crate::analysis::error_model::{SensorErrorModel, Term};
+use crate::analysis::fit_notice::{FitStatus, fit_notices};
 use crate::analysis::load_context::LoadContext;
 use crate::analysis::{CorrectedTrial, Report, WindowMode};
 
@@ -157,53 +158,13 @@ pub fn summary(
     if let Some(warning) = coverage_warning(trial, report) {
         let _ = writeln!(s, "warning: {warning}");
     }
-    if let Some(truth_fit) = &report.truth_fit {
-        let _ = writeln!(
-            s,
-            "note: against a truth reference trust the calibrated verdicts: the paper's pooled t-test mixes the truth's tiny scatter into each sensor's and says \"biased\" too often"
-        );
-        if truth_fit.adequate {
-            let _ = writeln!(
-                s,
-                "reference fit (truth): adequate (its residual RMS is at most 0.1 x every other sensor's precision)"
-            );
-        } else {
-            let _ = writeln!(
-                s,
-                "reference fit (truth): inadequate: {}",
-                truth_fit.failures.join("; ")
-            );
-        }
-    } else if report.validity.valid {
-        let _ = writeln!(
-            s,
-            "reference fit: valid (K-S and chi-square pass for range, azimuth, elevation)"
-        );
-    } else {
-        let _ = writeln!(
-            s,
-            "reference fit: NOT valid: {}; try another order or window length",
-            report.validity.failures.join("; ")
-        );
-    }
-    // A truth reference is judged by adequacy alone (SPEC §11.3): its residuals are
-    // quantisation, not noise, so the normality and lack-of-fit checks mean nothing.
-    if report.truth_fit.is_none() {
-        if report.calibrated_validity.valid {
-            let _ = writeln!(
-                s,
-                "reference fit (calibrated): valid (Anderson-Darling passes for range, azimuth, elevation)"
-            );
-        } else {
-            let _ = writeln!(
-                s,
-                "reference fit (calibrated): NOT valid: {}",
-                report.calibrated_validity.failures.join("; ")
-            );
-        }
-        for warning in &report.calibrated_validity.lack_of_fit {
-            let _ = writeln!(s, "warning: {warning}");
-        }
+    for notice in fit_notices(report) {
+        let prefix = match notice.status {
+            FitStatus::Warning => "warning: ",
+            FitStatus::Note => "note: ",
+            FitStatus::Good | FitStatus::Bad => "",
+        };
+        let _ = writeln!(s, "{prefix}{}", notice.text);
     }
     for note in [report.range_rate_note(), report.robust_note()]
         .into_iter()

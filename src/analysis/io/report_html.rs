@@ -12,6 +12,7 @@ use sha2::{Digest, Sha256};
 use crate::analysis::checks::{coverage_warning, trial_warnings};
 use crate::analysis::distributions::normal_cdf;
 use crate::analysis::error_model::{SensorErrorModel, Term};
+use crate::analysis::fit_notice::{FitStatus, fit_holds, fit_notices};
 use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::io::calibrated_table::{CALIBRATED_COLUMNS, calibrated_rows};
 use crate::analysis::io::export::{RESULTS_COLUMNS, results_rows};
@@ -210,23 +211,14 @@ fn verdict_cell(verdict: Option<Verdict>) -> Markup {
 }
 
 fn verdicts_section(report: &Report) -> Markup {
-    let paper_valid = report.validity.valid;
-    let calibrated_valid = report.calibrated_validity.valid;
     html! {
         h2 { "Verdicts" }
-        div.banner.(if calibrated_valid { "valid" } else { "invalid" }) {
-            @if calibrated_valid {
-                "Reference fit valid (calibrated): the reference's studentized residuals pass Anderson–Darling for range, azimuth and elevation."
-            } @else {
-                "Reference fit NOT valid (calibrated): " (report.calibrated_validity.failures.join("; "))
-            }
-        }
-        div.banner.(if paper_valid { "valid" } else { "invalid" }) {
-            @if paper_valid {
-                "Reference fit valid (paper): K-S and chi-square pass for range, azimuth and elevation."
-            } @else {
-                "Reference fit NOT valid (paper): " (report.validity.failures.join("; "))
-            }
+        @for notice in fit_notices(report) {
+            div.banner.(match notice.status {
+                FitStatus::Good => "valid",
+                FitStatus::Bad => "invalid",
+                FitStatus::Warning | FitStatus::Note => "note",
+            }) { (notice.sentence()) }
         }
         table {
             tr {
@@ -271,14 +263,8 @@ fn warnings(corrected: &CorrectedTrial, report: &Report) -> Vec<String> {
             .into_iter()
             .map(|l| format!("partial sensor {l}")),
     );
+    // The fit's own notices (lack of fit, a truth's adequacy) are the banners above.
     out.extend(coverage_warning(&corrected.trial, report));
-    out.extend(report.calibrated_validity.lack_of_fit.iter().cloned());
-    if let Some(truth) = report.truth_fit.as_ref().filter(|t| !t.adequate) {
-        out.push(format!(
-            "the truth reference's fit is inadequate: {}",
-            truth.failures.join("; ")
-        ));
-    }
     out.extend(report.range_rate_note());
     out.extend(report.robust_note());
     out
@@ -541,7 +527,7 @@ fn sweep_plot(sweep: &Sweep) -> String {
             continue;
         };
         let point = (column.order as f64, p.max(1e-300).log10());
-        if report.calibrated_validity.valid {
+        if fit_holds(report) {
             valid.push(point);
         } else {
             invalid.push(point);
@@ -552,8 +538,8 @@ fn sweep_plot(sweep: &Sweep) -> String {
         "order L",
         "log10 p",
         &[
-            Series::new("calibrated fit valid", colours::GOOD, Mark::Dots, valid),
-            Series::new("not valid", colours::BAD, Mark::Dots, invalid),
+            Series::new("reference fit holds", colours::GOOD, Mark::Dots, valid),
+            Series::new("a fit check fails", colours::BAD, Mark::Dots, invalid),
         ],
         WIDE,
     )
