@@ -273,3 +273,39 @@ fn the_report_judges_a_truth_reference_as_the_summary_does() {
     );
     assert_eq!(html.matches("class=\"banner").count(), 2);
 }
+
+#[test]
+fn the_first_table_gives_each_bias_with_its_interval_and_the_tolerance_verdicts() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = trial(dir.path());
+    let limits = dir.path().join("limits.csv");
+    std::fs::write(
+        &limits,
+        "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,1000,1000\n",
+    )
+    .unwrap();
+    let (html, _, calibrated) = run(dir.path(), &files, &["--limits", limits.to_str().unwrap()]);
+    let (header, rows) = common::parse_table(&calibrated);
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let mut checked = 0;
+    for row in rows.iter().filter(|r| !r[column("std_error_cal")].is_empty()) {
+        let number = |name: &str| row[column(name)].parse::<f64>().unwrap();
+        let half = (number("ci95_high_cal") - number("ci95_low_cal")) / 2.0;
+        let (bias, half) = boresight::analysis::io::report_html::rounded_pair(number("bias"), half);
+        let unit = &row[column("unit")];
+        assert!(
+            html.contains(&format!("{bias} ± {half} {unit}")),
+            "{} {}",
+            row[0],
+            row[1]
+        );
+        checked += 1;
+    }
+    assert!(checked >= 6, "{checked}");
+    // A kilometre is far beyond every range bias and precision here.
+    assert!(html.contains("<th class=\"text\">bias tolerance</th>"));
+    assert!(
+        html.matches(">within</td>").count() >= 2 * 3,
+        "three sensors' range, both verdicts"
+    );
+}

@@ -125,12 +125,20 @@ pub fn bias_verdict(bias: f64, std_error: f64, dof: f64, limit: f64) -> ((f64, f
     (interval, verdict)
 }
 
+/// The 95 % chi-square interval of σ from a precision of n residuals (n ≥ 2).
+#[must_use]
+pub fn precision_interval(precision: f64, n: usize) -> (f64, f64) {
+    let dof = (n - 1) as f64;
+    (
+        precision * (dof / chi2_quantile(0.95, dof)).sqrt(),
+        precision * (dof / chi2_quantile(0.05, dof)).sqrt(),
+    )
+}
+
 /// The precision's 95 % interval from n residuals and verdict against π.
 #[must_use]
 pub fn precision_verdict(precision: f64, n: usize, limit: f64) -> ((f64, f64), Tolerance) {
-    let dof = (n - 1) as f64;
-    let upper = precision * (dof / chi2_quantile(0.05, dof)).sqrt();
-    let lower = precision * (dof / chi2_quantile(0.95, dof)).sqrt();
+    let (lower, upper) = precision_interval(precision, n);
     let verdict = if upper <= limit {
         Tolerance::Within
     } else if lower > limit {

@@ -29,6 +29,8 @@ pub struct ReportWork {
     pub error_models: Option<Arc<Vec<SensorErrorModel>>>,
     pub first: FirstMethod,
     pub context: LoadContext,
+    /// Tolerances the report judges each sensor against.
+    pub limits: Option<Arc<crate::analysis::acceptance::Limits>>,
 }
 
 /// What one export writes.
@@ -174,6 +176,10 @@ fn report_html(work: &ReportWork, stage: &AtomicU8) -> std::io::Result<String> {
         sweep: Some(&sweep),
         error_models: work.error_models.as_deref().map(Vec::as_slice),
         first: work.first,
+        acceptance: work
+            .limits
+            .as_ref()
+            .map(|limits| crate::analysis::acceptance::acceptance(&work.report, limits)),
         provenance: Provenance {
             produced_by: "the workbench".to_owned(),
             context: work.context.clone(),

@@ -513,6 +513,7 @@ impl Workbench {
                     .collect(),
                 rename_file: self.session.renames.as_ref().map(|r| r.file().to_owned()),
             },
+            limits: self.session.limits.clone(),
         })
     }
 

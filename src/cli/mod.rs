@@ -488,7 +488,13 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         })?;
     }
     if let Some(path) = &args.report {
-        let html = trial_report(&plan, &corrected, &report, models.as_deref())?;
+        let html = trial_report(
+            &plan,
+            &corrected,
+            &report,
+            models.as_deref(),
+            acceptance.as_deref(),
+        )?;
         export(path, |out| out.write_all(html.as_bytes()))?;
     }
     if args.results.is_none() {
@@ -600,6 +606,7 @@ fn trial_report(
     corrected: &CorrectedTrial,
     report: &std::sync::Arc<Report>,
     models: Option<&[crate::analysis::error_model::SensorErrorModel]>,
+    acceptance: Option<&[crate::analysis::acceptance::AcceptanceRow]>,
 ) -> Result<String, CliError> {
     use crate::analysis::io::report_html::{InputFile, Provenance, ReportInputs, generated_now, report_html};
     let inputs = plan
@@ -624,6 +631,7 @@ fn trial_report(
         sweep: Some(&sweep),
         error_models: models,
         first: plan.method,
+        acceptance: acceptance.map(<[_]>::to_vec),
         provenance: Provenance {
             produced_by,
             context: plan.context(),

@@ -9,6 +9,8 @@ use std::path::Path;
 use maud::{DOCTYPE, Markup, PreEscaped, html};
 use sha2::{Digest, Sha256};
 
+use crate::analysis::acceptance::{AcceptanceRow, Tolerance, precision_interval};
+use crate::analysis::calibrated::CalibratedParam;
 use crate::analysis::checks::{coverage_warning, trial_warnings};
 use crate::analysis::distributions::normal_cdf;
 use crate::analysis::error_model::{SensorErrorModel, Term};
@@ -20,6 +22,7 @@ use crate::analysis::io::report_svg::{Mark, Series, colours, plot, thinned};
 use crate::analysis::io::table::{column_names, format_number};
 use crate::analysis::load_context::LoadContext;
 use crate::analysis::quantity::Parameter;
+use crate::analysis::quantity::RowKind;
 use crate::analysis::report::Report;
 use crate::analysis::settings::WindowMode;
 use crate::analysis::stats::{Histogram, Verdict, ks_gap, normalised_sorted, summarize};
@@ -140,6 +143,8 @@ pub struct ReportInputs<'a> {
     pub error_models: Option<&'a [SensorErrorModel]>,
     pub first: FirstMethod,
     pub provenance: Provenance,
+    /// Acceptance against tolerances, when limits were given.
+    pub acceptance: Option<Vec<AcceptanceRow>>,
 }
 
 const STYLE: &str = r"
@@ -175,6 +180,7 @@ pub fn report_html(inputs: &ReportInputs<'_>) -> String {
         error_models,
         first,
         provenance,
+        acceptance,
     } = inputs;
     let title = format!(
         "Boresight trial report: {} (reference {})",
@@ -191,7 +197,7 @@ pub fn report_html(inputs: &ReportInputs<'_>) -> String {
             body {
                 h1 { (title) }
                 p.note { "Generated " (provenance.generated_utc) " by Boresight " (env!("CARGO_PKG_VERSION")) "." }
-                section.first { (verdicts_section(report)) (warnings_list(corrected, report)) }
+                section.first { (verdicts_section(report, acceptance.as_deref())) (warnings_list(corrected, report)) }
                 section { (tables_section(report, *first)) }
                 section { (plots_section(corrected, report, *sweep, *error_models)) }
                 section { (settings_section(corrected, report, *first, &provenance.context)) }
@@ -210,7 +216,107 @@ fn verdict_cell(verdict: Option<Verdict>) -> Markup {
     }
 }
 
-fn verdicts_section(report: &Report) -> Markup {
+/// `value` to the decimal place of `half_width`'s second significant digit, and the
+/// half-width too: `6.17 ± 0.28`, `0.0310 ± 0.0029`, `1230 ± 120`.
+#[must_use]
+pub fn rounded_pair(value: f64, half_width: f64) -> (String, String) {
+    if !(half_width > 0.0) || !half_width.is_finite() || !value.is_finite() {
+        return (format!("{value}"), format!("{half_width}"));
+    }
+    let place = half_width.log10().floor() as i32 - 1;
+    if place >= 0 {
+        let step = 10f64.powi(place);
+        let round = |v: f64| format!("{:.0}", (v / step).round() * step);
+        (round(value), round(half_width))
+    } else {
+        let decimals = (-place) as usize;
+        let show = |v: f64| {
+            let text = format!("{v:.decimals$}");
+            if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+                text.trim_start_matches('-').to_owned()
+            } else {
+                text
+            }
+        };
+        (show(value), show(half_width))
+    }
+}
+
+/// The table an engineer signs: per sensor and parameter the calibrated bias with its
+/// 95 % half-width, the precision with its 95 % interval, both verdicts and, with
+/// limits, the tolerance verdicts, every number rounded to what its interval supports.
+fn signing_table(report: &Report, acceptance: Option<&[AcceptanceRow]>) -> Markup {
+    html! {
+        table {
+            tr {
+                th.text { "sensor" } th.text { "parameter" } th { "bias (95 %)" } th { "precision (95 % interval)" }
+                th.text { "calibrated" } th.text { "paper" }
+                @if acceptance.is_some() { th.text { "bias tolerance" } th.text { "precision tolerance" } }
+            }
+            @for sensor in report.sensors.iter().skip(1) {
+                @let calibrated = report.calibrated_of(&sensor.sensor);
+                @for p in sensor.parameters() {
+                    @let paper = sensor.param(p);
+                    @let cal = calibrated.map(|c| c.param(p));
+                    @let unit = p.unit();
+                    @let row = acceptance.and_then(|rows| rows.iter().find(|r| r.sensor == sensor.sensor && r.kind == RowKind::Position(p)));
+                    tr {
+                        td.text { (sensor.sensor) }
+                        td.text { (p.name()) }
+                        td { (bias_text(cal, unit)) }
+                        td { (precision_text(cal.and_then(|c| c.precision_cal), cal.map_or(0, |c| c.n), unit)) }
+                        (verdict_cell(cal.map(|c| c.verdict)))
+                        (verdict_cell(Some(paper.verdict)))
+                        @if acceptance.is_some() {
+                            (tolerance_cell(row.and_then(|r| r.bias_verdict)))
+                            (tolerance_cell(row.and_then(|r| r.precision_verdict)))
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// `6.17 ± 0.28 m`: the calibrated bias and its 95 % half-width.
+fn bias_text(cal: Option<&CalibratedParam>, unit: &str) -> String {
+    match (cal.and_then(|c| c.bias), cal.and_then(|c| c.test)) {
+        (Some(bias), Some(test)) => {
+            let (bias, half) = rounded_pair(bias, (test.ci95_high - test.ci95_low) / 2.0);
+            format!("{bias} ± {half} {unit}")
+        }
+        _ => String::new(),
+    }
+}
+
+/// `4.79 (4.64 … 4.96) m`: the precision rounded as its chi-square interval allows.
+fn precision_text(precision: Option<f64>, n: usize, unit: &str) -> String {
+    let Some(sigma) = precision.filter(|_| n >= 2) else {
+        return String::new();
+    };
+    let (lower, upper) = precision_interval(sigma, n);
+    let half = (upper - lower) / 2.0;
+    let (shown, _) = rounded_pair(sigma, half);
+    let (low, _) = rounded_pair(lower, half);
+    let (high, _) = rounded_pair(upper, half);
+    format!("{shown} ({low} … {high}) {unit}")
+}
+
+/// A tolerance verdict in the verdicts' colours: within green, exceeds red, not shown
+/// amber.
+fn tolerance_cell(verdict: Option<Tolerance>) -> Markup {
+    let Some(v) = verdict else {
+        return html! { td {} };
+    };
+    let class = match v {
+        Tolerance::Within => "unbiased",
+        Tolerance::Exceeds => "biased",
+        Tolerance::NotShown => "undetermined",
+    };
+    html! { td.text.(class) { (v.as_str()) } }
+}
+
+fn verdicts_section(report: &Report, acceptance: Option<&[AcceptanceRow]>) -> Markup {
     html! {
         h2 { "Verdicts" }
         @for notice in fit_notices(report) {
@@ -220,28 +326,7 @@ fn verdicts_section(report: &Report) -> Markup {
                 FitStatus::Warning | FitStatus::Note => "note",
             }) { (notice.sentence()) }
         }
-        table {
-            tr {
-                th.text rowspan="2" { "sensor" }
-                @for p in Parameter::ALL { th colspan="2" { (p.name()) } }
-            }
-            tr { @for _ in Parameter::ALL { th { "calibrated" } th { "paper" } } }
-            @for sensor in report.sensors.iter().skip(1) {
-                tr {
-                    td.text { (sensor.sensor) }
-                    @for p in Parameter::ALL {
-                        @let paper = sensor.param(p);
-                        @let calibrated = report.calibrated_of(&sensor.sensor).map(|c| c.param(p));
-                        @if paper.n == 0 {
-                            td colspan="2" { "not measured" }
-                        } @else {
-                            (verdict_cell(calibrated.map(|c| c.verdict)))
-                            (verdict_cell(Some(paper.verdict)))
-                        }
-                    }
-                }
-            }
-        }
+        (signing_table(report, acceptance))
         p.note {
             "biased: the bias differs from zero beyond the 0.1 % level; unbiased: within the 1 % level; "
             "undetermined: in between. The calibrated test carries the reference fit's own error into each bias; "
@@ -626,5 +711,23 @@ fn provenance_section(corrected: &CorrectedTrial, provenance: &Provenance) -> Ma
                 tr { td.text { (f.name) } td { (f.bytes) } td { (f.rows) } td.text { code { (f.sha256) } } }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rounded_pair;
+
+    #[test]
+    fn numbers_are_rounded_to_the_half_widths_second_significant_digit() {
+        let pair = |v, h| {
+            let (a, b) = rounded_pair(v, h);
+            format!("{a} ± {b}")
+        };
+        assert_eq!(pair(6.1734, 0.2834), "6.17 ± 0.28");
+        assert_eq!(pair(0.031_04, 0.002_94), "0.0310 ± 0.0029");
+        assert_eq!(pair(40.64, 3.86), "40.6 ± 3.9");
+        assert_eq!(pair(1234.0, 123.0), "1230 ± 120");
+        assert_eq!(pair(-0.0004, 0.28), "0.00 ± 0.28");
     }
 }
