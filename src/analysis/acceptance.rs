@@ -82,6 +82,7 @@ impl Limits {
             .filter_map(|l| l.sensor.clone())
             .filter(|s| !sensors.contains(&s.as_str()))
             .collect();
+        missing.sort();
         missing.dedup();
         missing
     }

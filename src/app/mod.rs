@@ -41,12 +41,17 @@ const NO_DIALOG_WITHIN: Duration = Duration::from_millis(400);
 
 enum PendingDialog {
     Open(Receiver<Option<Vec<PathBuf>>>, Instant),
-    /// The rename file (the first path picked).
-    Renames(Receiver<Option<Vec<PathBuf>>>, Instant),
-    /// The limits file (the first path picked).
-    Limits(Receiver<Option<Vec<PathBuf>>>, Instant),
+    /// A rename or limits file (the first path picked).
+    OneFile(Receiver<Option<Vec<PathBuf>>>, Instant, OneFile),
     Save(Receiver<Option<PathBuf>>, Instant, SaveTarget),
     Session(Receiver<Option<PathBuf>>, Instant),
+}
+
+/// What a single picked file is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum OneFile {
+    Renames,
+    Limits,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -361,16 +366,16 @@ impl Workbench {
                     self.open_paths(paths);
                 }
             }
-            Action::PickRenames => {
-                self.pending_dialog = Some(PendingDialog::Renames(
+            Action::PickRenames | Action::PickLimits => {
+                let purpose = if matches!(action, Action::PickRenames) {
+                    OneFile::Renames
+                } else {
+                    OneFile::Limits
+                };
+                self.pending_dialog = Some(PendingDialog::OneFile(
                     self.dialogs.pick_csv_files(),
                     Instant::now(),
-                ));
-            }
-            Action::PickLimits => {
-                self.pending_dialog = Some(PendingDialog::Limits(
-                    self.dialogs.pick_csv_files(),
-                    Instant::now(),
+                    purpose,
                 ));
             }
             Action::Reload => {
@@ -781,29 +786,22 @@ impl Workbench {
                     self.pending_dialog = Some(PendingDialog::Open(receiver, started));
                 }
             },
-            PendingDialog::Renames(receiver, started) => match receiver.try_recv() {
+            PendingDialog::OneFile(receiver, started, purpose) => match receiver.try_recv() {
                 Ok(Some(paths)) => {
                     if let Some(path) = paths.into_iter().next() {
-                        self.settings.load.rename = path.display().to_string();
-                        self.apply(&Action::Reload);
+                        match purpose {
+                            OneFile::Renames => {
+                                self.settings.load.rename = path.display().to_string();
+                                self.apply(&Action::Reload);
+                            }
+                            OneFile::Limits => self.use_limits(&path),
+                        }
                     }
                 }
                 Ok(None) if started.elapsed() < NO_DIALOG_WITHIN => self.notify(no_dialog, true),
                 Ok(None) | Err(std::sync::mpsc::TryRecvError::Disconnected) => {}
                 Err(std::sync::mpsc::TryRecvError::Empty) => {
-                    self.pending_dialog = Some(PendingDialog::Renames(receiver, started));
-                }
-            },
-            PendingDialog::Limits(receiver, started) => match receiver.try_recv() {
-                Ok(Some(paths)) => {
-                    if let Some(path) = paths.into_iter().next() {
-                        self.use_limits(&path);
-                    }
-                }
-                Ok(None) if started.elapsed() < NO_DIALOG_WITHIN => self.notify(no_dialog, true),
-                Ok(None) | Err(std::sync::mpsc::TryRecvError::Disconnected) => {}
-                Err(std::sync::mpsc::TryRecvError::Empty) => {
-                    self.pending_dialog = Some(PendingDialog::Limits(receiver, started));
+                    self.pending_dialog = Some(PendingDialog::OneFile(receiver, started, purpose));
                 }
             },
             PendingDialog::Save(receiver, started, target) => match receiver.try_recv() {
