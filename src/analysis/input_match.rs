@@ -70,22 +70,14 @@ impl fmt::Display for InputMismatch {
 #[must_use]
 pub fn input_mismatches(trial: &Trial) -> Vec<InputMismatch> {
     let mut out = Vec::new();
-    let tracks_sensors: Vec<&str> = trial
-        .sensors()
-        .into_iter()
-        .filter(|s| !trial.truth_sensors.iter().any(|t| t == s))
-        .collect();
+    let tracks_sensors = trial.tracks_sensors();
     let unmatched: Vec<String> = trial
         .mounts
         .keys()
         .filter(|name| !tracks_sensors.contains(&name.as_str()))
         .cloned()
         .collect();
-    let unmounted: Vec<String> = tracks_sensors
-        .iter()
-        .filter(|s| !trial.mounts.contains_key(**s))
-        .map(|s| (*s).to_owned())
-        .collect();
+    let unmounted: Vec<String> = trial.unmounted_sensors().into_iter().map(str::to_owned).collect();
     if !unmatched.is_empty() && !unmounted.is_empty() {
         out.push(InputMismatch::Mounts { unmatched, unmounted });
     }

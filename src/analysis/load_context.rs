@@ -42,11 +42,7 @@ impl LoadContext {
         if let Some(antenna) = &trial.antenna_mount {
             mounts.push(format!("GNSS antenna {}", position(antenna)));
         }
-        let unmounted: Vec<&str> = trial
-            .sensors()
-            .into_iter()
-            .filter(|s| !trial.mounts.contains_key(*s) && !trial.truth_sensors.iter().any(|t| t == s))
-            .collect();
+        let unmounted = trial.unmounted_sensors();
         if !unmounted.is_empty() {
             mounts.push(format!("none for {} (used as loaded)", unmounted.join(", ")));
         }

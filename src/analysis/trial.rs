@@ -308,6 +308,23 @@ pub struct TargetSummary<'a> {
 }
 
 impl Trial {
+    /// Sensors that measure (not truth), in byte-wise order: those a mounting position
+    /// is for.
+    #[must_use]
+    pub fn tracks_sensors(&self) -> Vec<&str> {
+        let mut names = self.sensors();
+        names.retain(|s| !self.truth_sensors.iter().any(|t| t == s));
+        names
+    }
+
+    /// Tracks sensors without a mounting position (used as loaded).
+    #[must_use]
+    pub fn unmounted_sensors(&self) -> Vec<&str> {
+        let mut names = self.tracks_sensors();
+        names.retain(|s| !self.mounts.contains_key(*s));
+        names
+    }
+
     /// Sensor names in byte-wise order.
     #[must_use]
     pub fn sensors(&self) -> Vec<&str> {

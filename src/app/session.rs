@@ -9,7 +9,6 @@ use super::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
 use crate::analysis::checks::{TrialWarning, trial_warnings};
 use crate::analysis::error_model::{SensorErrorModel, error_models};
 use crate::analysis::geodesy::GeographicPlan;
-use crate::analysis::input_match::input_mismatches;
 use crate::analysis::io::profile::ImportProfile;
 use crate::analysis::io::rename::Renames;
 use crate::analysis::io::{LoadOptions, TrialLoader};
@@ -169,16 +168,14 @@ struct LoadedParts {
 
 impl LoadedParts {
     fn of(sources: Vec<Source>, corrected: CorrectedTrial) -> Self {
+        // Mismatched inputs go above every view; the other warnings to the side panel.
+        let (mismatches, warnings): (Vec<_>, Vec<_>) = trial_warnings(&corrected)
+            .into_iter()
+            .partition(|w| matches!(w, TrialWarning::Mismatch(_)));
+        let text = |list: Vec<TrialWarning>| list.iter().map(ToString::to_string).collect();
         LoadedParts {
-            warnings: trial_warnings(&corrected)
-                .iter()
-                .filter(|w| !matches!(w, TrialWarning::Mismatch(_)))
-                .map(ToString::to_string)
-                .collect(),
-            mismatches: input_mismatches(&corrected.trial)
-                .iter()
-                .map(ToString::to_string)
-                .collect(),
+            warnings: text(warnings),
+            mismatches: text(mismatches),
             plan: GeographicPlan::of(&corrected),
             data_rates: corrected
                 .trial
