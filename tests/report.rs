@@ -96,13 +96,12 @@ fn the_report_holds_every_row_of_both_tables_and_needs_nothing_from_outside() {
     }
     for section in [
         "Verdicts",
-        "Results tables",
+        "Appendix: the full-precision tables",
         "Plots",
         "Order sweep",
         "Error model",
         "Settings",
         "Provenance",
-        "Warnings and skipped windows",
     ] {
         assert!(html.contains(&format!(">{section}</h")), "no section {section}");
     }
@@ -250,7 +249,8 @@ fn the_report_judges_a_truth_reference_as_the_summary_does() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let summary = String::from_utf8_lossy(&out.stderr);
     let html = std::fs::read_to_string(&report).unwrap();
-    // Every fit line of the summary is a banner of the report, and no other.
+    // Every notice of the summary (its warnings, notes and fit lines) is a notice of
+    // the report's first page, and the fit lines are the summary's.
     let fit_lines: Vec<&str> = summary
         .lines()
         .map(|l| l.trim_start_matches("note: ").trim_start_matches("warning: "))
@@ -261,17 +261,59 @@ fn the_report_judges_a_truth_reference_as_the_summary_does() {
         fit_lines[0].starts_with("reference fit (truth): adequate"),
         "{summary}"
     );
-    for line in &fit_lines {
-        let mut chars = line.chars();
-        let sentence: String = chars.next().unwrap().to_uppercase().chain(chars).collect();
-        let escaped = sentence.replace('"', "&quot;");
-        assert!(html.contains(&escaped), "the report lacks: {sentence}");
+    let first_page = &html[..html.find("<h2>Plots</h2>").unwrap()];
+    let notices = summary_notices(&summary);
+    assert!(notices.len() >= 2, "{summary}");
+    for line in &notices {
+        assert!(
+            first_page.contains(&as_banner(line)),
+            "the report's first page lacks: {line}"
+        );
     }
     assert!(
-        !html.contains("NOT valid"),
+        !html.contains("NOT valid") && !html.to_lowercase().contains("not valid"),
         "a truth reference is judged by adequacy only"
     );
-    assert_eq!(html.matches("class=\"banner").count(), 2);
+    assert_eq!(first_page.matches("class=\"notice ").count(), notices.len());
+    assert!(
+        html.contains("Left out: a truth reference"),
+        "no order sweep by the paper's validity for a truth"
+    );
+}
+
+/// The summary's notices: its warning and note lines and the reference-fit lines.
+fn summary_notices(summary: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut in_notices = false;
+    for line in summary.lines() {
+        // The notices come after the windows line and before the verdicts.
+        if line.starts_with("windows: ") {
+            in_notices = true;
+            continue;
+        }
+        if line.starts_with("verdicts (paper / calibrated)") {
+            break;
+        }
+        if in_notices {
+            out.push(
+                line.trim_start_matches("note: ")
+                    .trim_start_matches("warning: ")
+                    .to_owned(),
+            );
+        }
+    }
+    out
+}
+
+/// A notice as the report's HTML writes it: a sentence, escaped.
+fn as_banner(text: &str) -> String {
+    let mut chars = text.chars();
+    let sentence: String = chars.next().unwrap().to_uppercase().chain(chars).collect();
+    sentence
+        .replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 #[test]
@@ -308,4 +350,84 @@ fn the_first_table_gives_each_bias_with_its_interval_and_the_tolerance_verdicts(
         html.matches(">within</td>").count() >= 2 * 3,
         "three sensors' range, both verdicts"
     );
+}
+
+/// `value ± half` to the decimal place of the half-width's second significant digit,
+/// written here from the rule itself (not the report's code): 6.17 ± 0.28, 1230 ± 120.
+fn signed_off(value: f64, half: f64) -> String {
+    let place = half.log10().floor() as i32 - 1;
+    if place >= 0 {
+        let step = 10f64.powi(place);
+        let round = |v: f64| (v / step).round() * step;
+        return format!("{:.0} ± {:.0}", round(value), round(half));
+    }
+    let decimals = (-place) as usize;
+    let mut value_text = format!("{value:.decimals$}");
+    if value_text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        value_text = value_text.trim_start_matches('-').to_owned();
+    }
+    format!("{value_text} ± {half:.decimals$}")
+}
+
+/// The text a reader sees: tags dropped, and of the inline plots only their labels.
+fn visible_text(html: &str) -> String {
+    let mut text = String::new();
+    let mut rest = html;
+    while let Some(open) = rest.find('<') {
+        text.push_str(&rest[..open]);
+        text.push(' ');
+        let tail = &rest[open..];
+        let close = tail.find('>').unwrap();
+        rest = &tail[close + 1..];
+    }
+    text.push_str(rest);
+    text
+}
+
+/// Significant digits of a number as written: leading zeros and the sign do not count.
+fn significant_digits(number: &str) -> usize {
+    let mantissa = number.split(['e', 'E']).next().unwrap();
+    let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+    digits.trim_start_matches('0').len()
+}
+
+#[test]
+fn the_first_page_rounds_every_bias_to_its_interval_and_only_the_appendix_has_full_digits() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = trial(dir.path());
+    let (html, _, calibrated) = run(dir.path(), &files, &[]);
+    let first_page = &html[..html.find("<h2>Plots</h2>").unwrap()];
+    let (header, rows) = common::parse_table(&calibrated);
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let mut checked = 0;
+    for row in rows.iter().filter(|r| !r[column("std_error_cal")].is_empty()) {
+        let number = |name: &str| row[column(name)].parse::<f64>().unwrap();
+        let half = (number("ci95_high_cal") - number("ci95_low_cal")) / 2.0;
+        let shown = format!("{} {}", signed_off(number("bias"), half), row[column("unit")]);
+        assert!(first_page.contains(&shown), "{} {}: no {shown}", row[0], row[1]);
+        checked += 1;
+    }
+    assert!(checked >= 6, "{checked}");
+    // Outside the appendix no decimal number carries more digits than a reader needs.
+    // Whole numbers are counts (rows, bytes) and exact; the plots' own coordinates are
+    // not text a reader sees, so only their labels are read.
+    let start = html.find("<section id=\"appendix\">").unwrap();
+    let end = start + html[start..].find("</section>").unwrap();
+    let outside = format!("{}{}", &html[..start], &html[end..]);
+    let text = visible_text(&outside);
+    let long: Vec<&str> = text
+        .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+        .filter(|t| t.contains('.') && t.chars().any(|c| c.is_ascii_digit()))
+        .filter(|t| significant_digits(t) > 6)
+        .collect();
+    assert!(
+        long.is_empty(),
+        "numbers with more than 6 significant digits: {long:?}"
+    );
+    // The appendix holds the CSV's digits.
+    assert!(html[start..end].contains(&rows[1][column("bias")]));
 }

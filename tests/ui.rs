@@ -660,6 +660,52 @@ fn limits_put_a_tolerance_verdict_beside_each_row_and_a_damaged_file_keeps_them(
 }
 
 #[test]
+fn the_shown_sensors_plots_export_as_svg_with_the_trial_sensor_and_tolerance() {
+    let dir = tempfile::tempdir().unwrap();
+    let limits = dir.path().join("limits.csv");
+    std::fs::write(
+        &limits,
+        "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,25,\n",
+    )
+    .unwrap();
+    let residuals = dir.path().join("plots.svg");
+    let mut h = harness(workbench(Some(vec![limits]), Some(residuals.clone())));
+    h.get_by_label("Limits…").click();
+    h.run();
+    h.run();
+    h.get_by_label("Residuals").click();
+    h.run();
+    h.get_by_label("SVG plots").click();
+    finish_jobs(&mut h);
+    let svg = std::fs::read_to_string(&residuals).unwrap();
+    assert!(svg.starts_with("<svg"), "{}", &svg[..80.min(svg.len())]);
+    let sensor = h.state().settings.focus_sensor.clone().unwrap();
+    let report = h.state().session.report.clone().unwrap();
+    assert!(
+        svg.contains(&format!(
+            ": {sensor}, residuals against the reference fit (reference {})",
+            report.reference
+        )),
+        "the title names the trial, the sensor and the reference"
+    );
+    for label in ["range", "azimuth", "tolerance ± limit", "each window", "time (s)"] {
+        assert!(svg.contains(label), "{label} missing");
+    }
+    assert!(
+        svg.contains("fill=\"#FFFFFF\"") || svg.contains("fill=\"#ffffff\""),
+        "a light background"
+    );
+    // In the Histograms view the same button writes the histograms.
+    h.get_by_label("Histograms").click();
+    h.run();
+    std::fs::remove_file(&residuals).unwrap();
+    h.get_by_label("SVG plots").click();
+    finish_jobs(&mut h);
+    let svg = std::fs::read_to_string(&residuals).unwrap();
+    assert!(svg.contains("histograms of the residuals") && svg.contains("count"));
+}
+
+#[test]
 fn a_trial_with_ownship_shows_its_epoch_truth_and_the_map() {
     let dir = tempfile::tempdir().unwrap();
     let simulation =
@@ -839,10 +885,12 @@ fn a_cat048_recording_loads_with_the_date_and_renames_from_the_side_panel() {
     );
     assert_eq!(trial.asterix.len(), 1);
     assert!(trial.asterix[0].duplicates > 0);
-    assert!(h.query_by_label_contains("surv.ast: ASTERIX:").is_some());
+    // In the side panel and among the results' notes.
+    assert_eq!(h.query_all_by_label_contains("surv.ast: ASTERIX:").count(), 2);
     assert!(
-        h.query_by_label_contains("surv: elevation not measured (2-D)")
-            .is_some()
+        h.query_all_by_label_contains("surv: elevation not measured (2-D)")
+            .count()
+            >= 1
     );
     h.get_by_label("Error model").click();
     h.run();
@@ -1056,6 +1104,7 @@ fn no_save_button_writes_over_an_input() {
         "Save session…",
         "PNG window",
         "PNG plot",
+        "SVG plots",
     ] {
         h.get_by_label(button).click();
         finish_jobs(&mut h);

@@ -345,6 +345,14 @@ pub fn plot_range(values: &[f64], also: &[f64]) -> Option<(f64, f64)> {
 }
 
 impl Histogram {
+    /// The histogram a plot draws: √n bins (5 to 40) over the plot's axis span (see
+    /// [`plot_range`]), and how many values lie beyond it.
+    #[must_use]
+    pub fn for_plot(values: &[f64]) -> Option<(Self, usize)> {
+        let bins = ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 40);
+        plot_range(values, &[0.0]).and_then(|range| Histogram::over(values, bins, range))
+    }
+
     /// `None` for no values or no bins.
     #[must_use]
     pub fn of(values: &[f64], bins: usize) -> Option<Self> {

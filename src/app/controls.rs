@@ -23,6 +23,8 @@ pub enum Action {
     LoadDemo,
     ClearTrial,
     Export(ExportKind),
+    /// The shown sensor's residual plots (histograms in that view) as an SVG file.
+    ExportSvg,
     Screenshot(ShotKind),
     SaveSession,
     /// Pick a session file with the file dialog.
@@ -230,6 +232,13 @@ pub fn files_ui(
             .clicked()
         {
             actions.push(Action::Export(ExportKind::Report));
+        }
+        if ui
+            .button("SVG plots")
+            .on_hover_text("Write the shown sensor's residual plots (in the Histograms view its histograms) as one SVG file: light background, titled with the trial and the sensor, angles in degrees, for pasting into a report of your own")
+            .clicked()
+        {
+            actions.push(Action::ExportSvg);
         }
         if ui
             .button("PNG window")

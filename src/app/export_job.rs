@@ -15,7 +15,9 @@ use crate::analysis::error_model::SensorErrorModel;
 use crate::analysis::io::export::{write_fit, write_residuals, write_results};
 use crate::analysis::io::parquet_table::{TableTag, write_table_export};
 use crate::analysis::io::report_html::FirstMethod;
+use crate::analysis::io::report_plots::{PlotKind, sensor_plots_svg};
 use crate::analysis::load_context::LoadContext;
+use crate::analysis::quantity::{Parameter, RowKind};
 use crate::analysis::sweep::Sweep;
 use crate::analysis::{CorrectedTrial, Report};
 
@@ -36,6 +38,14 @@ pub struct ReportWork {
 /// What one export writes.
 pub enum Work {
     Report(Box<ReportWork>),
+    /// One sensor's plots as SVG, with the tolerance band of its limits.
+    Svg {
+        report: Arc<Report>,
+        trial: String,
+        sensor: String,
+        kind: PlotKind,
+        limits: Option<Arc<crate::analysis::acceptance::Limits>>,
+    },
     Table {
         report: Arc<Report>,
         kind: ExportKind,
@@ -134,6 +144,23 @@ fn write(path: &std::path::Path, work: Work, stage: &AtomicU8) -> std::io::Resul
             ExportKind::Fit => write_fit(&report, out),
             ExportKind::Results | ExportKind::Report => write_results(&report, out),
         }),
+        Work::Svg {
+            report,
+            trial,
+            sensor,
+            kind,
+            limits,
+        } => {
+            let bounds = Parameter::ALL.map(|p| {
+                let limit = limits
+                    .as_ref()?
+                    .of(&sensor, RowKind::Position(p), &report.reference)?;
+                limit.bias
+            });
+            let svg = sensor_plots_svg(&report, &trial, &sensor, kind, bounds);
+            stage.store(WRITING, Ordering::Relaxed);
+            crate::analysis::io::export::write_atomically(path, |out| out.write_all(svg.as_bytes()))
+        }
         Work::Report(work) => {
             let html = report_html(&work, stage)?;
             stage.store(WRITING, Ordering::Relaxed);
@@ -180,6 +207,7 @@ fn report_html(work: &ReportWork, stage: &AtomicU8) -> std::io::Result<String> {
             .limits
             .as_ref()
             .map(|limits| crate::analysis::acceptance::acceptance(&work.report, limits)),
+        notices: crate::analysis::notices::notices(corrected, &work.report, work.limits.as_deref()),
         provenance: Provenance {
             produced_by: "the workbench".to_owned(),
             context: work.context.clone(),

@@ -33,6 +33,7 @@ use settings::{PlanView, UiSettings, View};
 
 use crate::analysis::io::export::write_atomically;
 use crate::analysis::io::input_guard::InputGuard;
+use crate::analysis::io::report_plots::PlotKind;
 
 pub use session::DEMO_SEED;
 
@@ -58,6 +59,8 @@ enum OneFile {
 pub enum SaveTarget {
     Csv(ExportKind),
     Png(ShotKind),
+    /// A sensor's plots as SVG.
+    Svg(PlotKind),
     /// An import profile the import dialog made.
     Profile,
     /// A session file of the workbench's state.
@@ -74,6 +77,8 @@ impl SaveTarget {
             SaveTarget::Csv(kind) => (kind.default_name(), "csv"),
             SaveTarget::Png(ShotKind::Window) => ("boresight.png", "png"),
             SaveTarget::Png(ShotKind::Plot) => ("plot.png", "png"),
+            SaveTarget::Svg(PlotKind::Residuals) => ("residuals.svg", "svg"),
+            SaveTarget::Svg(PlotKind::Histograms) => ("histograms.svg", "svg"),
         }
     }
 
@@ -88,6 +93,8 @@ impl SaveTarget {
             SaveTarget::Csv(ExportKind::Report) => "the trial report",
             SaveTarget::Png(ShotKind::Window) => "a screenshot of the window",
             SaveTarget::Png(ShotKind::Plot) => "a screenshot of the view",
+            SaveTarget::Svg(PlotKind::Residuals) => "the residual plots (SVG)",
+            SaveTarget::Svg(PlotKind::Histograms) => "the histograms (SVG)",
         }
     }
 }
@@ -391,6 +398,14 @@ impl Workbench {
                 self.notify("Trial cleared.", false);
             }
             Action::Export(kind) => self.start_save(SaveTarget::Csv(kind)),
+            Action::ExportSvg => {
+                let kind = if self.settings.view == View::Histograms {
+                    PlotKind::Histograms
+                } else {
+                    PlotKind::Residuals
+                };
+                self.start_save(SaveTarget::Svg(kind));
+            }
             Action::Screenshot(kind) => self.start_save(SaveTarget::Png(kind)),
             Action::SaveSession => self.start_save(SaveTarget::Session),
             Action::OpenSessionDialog => match self.typed_path_list().into_iter().next() {
@@ -463,11 +478,16 @@ impl Workbench {
     }
 
     fn start_save(&mut self, target: SaveTarget) {
-        if self.export.is_some() && matches!(target, SaveTarget::Csv(_)) {
+        if self.export.is_some() && matches!(target, SaveTarget::Csv(_) | SaveTarget::Svg(_)) {
             self.notify("An export is being written; wait for it to finish.", true);
             return;
         }
-        if self.session.report.is_none() && matches!(target, SaveTarget::Csv(_) | SaveTarget::Session) {
+        if self.session.report.is_none()
+            && matches!(
+                target,
+                SaveTarget::Csv(_) | SaveTarget::Svg(_) | SaveTarget::Session
+            )
+        {
             self.notify("Nothing to export: no analysis results yet.", true);
             return;
         }
@@ -708,6 +728,28 @@ impl Workbench {
                 self.export = Some(export_job::ExportJob::start(path, work, self.session.waker()));
             }
             SaveTarget::Png(kind) => self.pending_shot = Some((path, kind)),
+            SaveTarget::Svg(kind) => {
+                let Some(report) = self.session.report.clone() else {
+                    return;
+                };
+                let sensor = self
+                    .settings
+                    .focus_sensor
+                    .clone()
+                    .filter(|s| report.sensors.iter().any(|r| &r.sensor == s))
+                    .or_else(|| report.sensors.get(1).map(|s| s.sensor.clone()));
+                let Some(sensor) = sensor else {
+                    return;
+                };
+                let work = export_job::Work::Svg {
+                    report,
+                    trial: self.table_tag().trial,
+                    sensor,
+                    kind,
+                    limits: self.session.limits.clone(),
+                };
+                self.export = Some(export_job::ExportJob::start(path, work, self.session.waker()));
+            }
             SaveTarget::Session => {
                 let result =
                     session_dialog::session_of(&self.settings, &self.session, &path).and_then(|file| {
@@ -1066,13 +1108,15 @@ impl Workbench {
         for mismatch in &self.session.mismatches {
             ui.colored_label(palette::BIASED, format!("Inputs do not fit together: {mismatch}"));
         }
-        if let Some(why) = skipped_summary(&corrected.trial, &report) {
-            ui.colored_label(palette::WARNING, why);
+        let notices = self.session.notices(&corrected, &report);
+        if self.settings.view != View::Results {
+            results_view::warnings_ui(ui, &notices);
         }
         match self.settings.view {
             View::Results => {
                 let limits = self.session.limits.clone();
-                let asked = results_view::results_ui(ui, &report, &mut self.settings, limits.as_deref());
+                let asked =
+                    results_view::results_ui(ui, &report, &notices, &mut self.settings, limits.as_deref());
                 if asked.copy_table {
                     ui.ctx().copy_text(results_view::table_as_tsv(
                         &report,
@@ -1132,18 +1176,6 @@ impl Workbench {
             self.open_paths(dropped);
         }
     }
-}
-
-fn skipped_summary(trial: &crate::analysis::Trial, report: &crate::analysis::Report) -> Option<String> {
-    let mut parts = Vec::new();
-    if !report.skipped.is_empty() {
-        parts.push(format!(
-            "{} window(s) skipped (too few points)",
-            report.skipped.len()
-        ));
-    }
-    parts.extend(crate::analysis::checks::coverage_warning(trial, report));
-    (!parts.is_empty()).then(|| parts.join("; "))
 }
 
 fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> std::io::Result<()> {

@@ -1,40 +1,44 @@
-//! Every colour the workbench uses, in one colour-blind-safe palette (Okabe & Ito,
-//! "Color Universal Design", 2008). Verdicts, data and estimates each get their own
-//! hue, so points, the bias line and its interval stay apart on screen.
+//! Every colour the workbench uses: the project's one palette (the report draws with
+//! the same, see `analysis::palette`) as egui colours, plus the screen-only roles.
 
 use egui::Color32;
 
+use crate::analysis::palette as shared;
 use crate::analysis::stats::Verdict;
 
-pub const BLUE: Color32 = Color32::from_rgb(0, 114, 178);
-pub const VERMILLION: Color32 = Color32::from_rgb(213, 94, 0);
-pub const BLUISH_GREEN: Color32 = Color32::from_rgb(0, 158, 115);
-pub const ORANGE: Color32 = Color32::from_rgb(230, 159, 0);
-pub const SKY_BLUE: Color32 = Color32::from_rgb(86, 180, 233);
-pub const REDDISH_PURPLE: Color32 = Color32::from_rgb(204, 121, 167);
-pub const YELLOW: Color32 = Color32::from_rgb(240, 228, 66);
-pub const GREY: Color32 = Color32::from_rgb(150, 150, 150);
+const fn rgb(c: shared::Rgb) -> Color32 {
+    Color32::from_rgb(c[0], c[1], c[2])
+}
+
+pub const BLUE: Color32 = rgb(shared::BLUE);
+pub const VERMILLION: Color32 = rgb(shared::VERMILLION);
+pub const BLUISH_GREEN: Color32 = rgb(shared::BLUISH_GREEN);
+pub const ORANGE: Color32 = rgb(shared::ORANGE);
+pub const SKY_BLUE: Color32 = rgb(shared::SKY_BLUE);
+pub const REDDISH_PURPLE: Color32 = rgb(shared::REDDISH_PURPLE);
+pub const YELLOW: Color32 = rgb(shared::YELLOW);
+pub const GREY: Color32 = rgb(shared::GREY);
 
 /// A verdict, a failed check or an error.
-pub const BIASED: Color32 = VERMILLION;
-pub const UNBIASED: Color32 = BLUISH_GREEN;
+pub const BIASED: Color32 = rgb(shared::BIASED);
+pub const UNBIASED: Color32 = rgb(shared::UNBIASED);
 /// "Undetermined", and warnings.
-pub const UNDETERMINED: Color32 = ORANGE;
+pub const UNDETERMINED: Color32 = rgb(shared::UNDETERMINED);
 pub const WARNING: Color32 = ORANGE;
 pub const ERROR: Color32 = VERMILLION;
 
 /// Measurements and residuals.
-pub const DATA: Color32 = SKY_BLUE;
+pub const DATA: Color32 = rgb(shared::DATA);
 /// An estimate drawn over the data: a bias line, a fitted density, a model line.
-pub const ESTIMATE: Color32 = REDDISH_PURPLE;
+pub const ESTIMATE: Color32 = rgb(shared::ESTIMATE);
 /// Points left out by robust statistics, drawn as crosses: a red no sensor has.
 pub const EXCLUDED: Color32 = Color32::from_rgb(255, 40, 40);
 /// Each window's own bias and interval in the residual view.
-pub const WINDOW_BIAS: Color32 = BLUISH_GREEN;
+pub const WINDOW_BIAS: Color32 = rgb(shared::WINDOW_BIAS);
 /// Values beyond a plot's axis, drawn on its edge.
 pub const OUTLIER: Color32 = GREY;
 /// A theoretical curve or zero line the data is compared with.
-pub const THEORY: Color32 = GREY;
+pub const THEORY: Color32 = rgb(shared::THEORY);
 /// The reference fit drawn over the tracks.
 pub const FIT: Color32 = Color32::WHITE;
 /// The window the user selected and a window being picked: magenta, a hue no
@@ -51,15 +55,15 @@ pub fn interval() -> Color32 {
 }
 
 /// One colour per sensor, in the trial's name order.
-pub const SENSORS: [Color32; 7] = [
-    BLUE,
-    ORANGE,
-    BLUISH_GREEN,
-    REDDISH_PURPLE,
-    SKY_BLUE,
-    VERMILLION,
-    YELLOW,
-];
+pub const SENSORS: [Color32; 7] = {
+    let mut out = [Color32::BLACK; 7];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = rgb(shared::SENSORS[i]);
+        i += 1;
+    }
+    out
+};
 
 /// The colour a verdict is shown in; none for the reference row.
 #[must_use]

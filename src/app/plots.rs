@@ -1188,11 +1188,9 @@ impl HistogramData {
             }
             let scale = key.2.show(p, 1.0);
             let values: Vec<f64> = residuals.values(p).iter().map(|v| v * scale).collect();
-            let bins = ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 40);
             // Bins over the same span as the residual view's axis: a few wild values
             // no longer put the bulk into one bar.
-            let binned = crate::analysis::stats::plot_range(&values, &[0.0])
-                .and_then(|range| Histogram::over(&values, bins, range));
+            let binned = Histogram::for_plot(&values);
             match (summarize(&values), binned) {
                 (Some(summary), Some((histogram, outside))) => Ok(HistogramPlot {
                     histogram,

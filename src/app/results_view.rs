@@ -7,10 +7,10 @@ use super::palette::{self, BIASED, UNBIASED, UNDETERMINED};
 use super::settings::{AngleUnit, Method, UiSettings};
 use crate::analysis::acceptance::{AcceptanceRow, Limits, Tolerance, acceptance};
 use crate::analysis::calibrated::{CORRELATED_RATIO, CalibratedParam};
-use crate::analysis::fit_notice::{FitStatus, fit_notices};
 use crate::analysis::io::calibrated_table::{CALIBRATED_COLUMNS, calibrated_cells};
 use crate::analysis::io::export::{RESULTS_COLUMNS, results_cells};
 use crate::analysis::io::table::{Cell, Column};
+use crate::analysis::notices::{Notice, Severity};
 use crate::analysis::stats::Verdict;
 use crate::analysis::{Parameter, Report, RowKind};
 
@@ -186,17 +186,30 @@ fn banner_ui(ui: &mut egui::Ui, colour: Color32, text: String) {
         });
 }
 
-/// The reference fit's notices as banners, the same the CLI summary and the report
-/// show (a truth reference by its adequacy; any other by both methods' checks).
-pub fn validity_banner_ui(ui: &mut egui::Ui, report: &Report) {
-    for notice in fit_notices(report) {
-        let colour = match notice.status {
-            FitStatus::Good => UNBIASED,
-            FitStatus::Bad => BIASED,
-            FitStatus::Warning => UNDETERMINED,
-            FitStatus::Note => palette::OUTLIER,
-        };
-        banner_ui(ui, colour, notice.sentence());
+/// Every notice of the analysis as a banner coloured by its severity: the list the CLI
+/// summary and the report show, in the same order and words.
+pub fn notices_ui(ui: &mut egui::Ui, notices: &[Notice]) {
+    for notice in notices {
+        banner_ui(ui, severity_colour(notice.status), notice.sentence());
+    }
+}
+
+/// Above the plots: only the notices that fail or warn, one line each.
+pub fn warnings_ui(ui: &mut egui::Ui, notices: &[Notice]) {
+    for notice in notices
+        .iter()
+        .filter(|n| matches!(n.status, Severity::Bad | Severity::Warning))
+    {
+        ui.colored_label(severity_colour(notice.status), notice.sentence());
+    }
+}
+
+fn severity_colour(severity: Severity) -> Color32 {
+    match severity {
+        Severity::Good => UNBIASED,
+        Severity::Bad => BIASED,
+        Severity::Warning => UNDETERMINED,
+        Severity::Note => palette::OUTLIER,
     }
 }
 
@@ -448,23 +461,19 @@ fn full_table_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: Angle
         });
 }
 
-/// The results view, judged against `limits` when a limits file is loaded.
+/// The results view with the analysis' `notices`, judged against `limits` when a
+/// limits file is loaded.
 pub fn results_ui(
     ui: &mut egui::Ui,
     report: &Report,
+    notices: &[Notice],
     settings: &mut UiSettings,
     limits: Option<&Limits>,
 ) -> ResultsAsk {
     let unit = settings.angle_unit;
     let pick_limits = method_switch_ui(ui, &mut settings.method, limits);
     let method = settings.method;
-    validity_banner_ui(ui, report);
-    for note in [report.range_rate_note(), report.robust_note()]
-        .into_iter()
-        .flatten()
-    {
-        ui.label(note);
-    }
+    notices_ui(ui, notices);
     let mut copy = false;
     egui::ScrollArea::vertical()
         .id_salt("results-scroll")

@@ -12,6 +12,7 @@ use crate::analysis::geodesy::GeographicPlan;
 use crate::analysis::io::profile::ImportProfile;
 use crate::analysis::io::rename::Renames;
 use crate::analysis::io::{LoadOptions, TrialLoader};
+use crate::analysis::notices::{Notice, notices};
 use crate::analysis::simulate::{Scenario, simulate};
 use crate::analysis::sweep::{Sweep, compute_sweep};
 use crate::analysis::{CorrectedTrial, LoadError, Report, Settings, WindowMode, correct_trial, reanalyze};
@@ -238,7 +239,12 @@ pub struct Session {
     load_outcome: Option<LoadEnd>,
     /// Repainted when a job on a thread ends.
     waker: Option<egui::Context>,
+    /// The notices of the last report with the limits of the time, keyed by both.
+    notices: Option<(NoticesKey, Arc<Vec<Notice>>)>,
 }
+
+/// A report and a limits file (0 for none), each by its address.
+type NoticesKey = (usize, usize);
 
 /// Identifies a report for as long as it lives.
 fn report_key(report: &Arc<Report>) -> usize {
@@ -246,6 +252,21 @@ fn report_key(report: &Arc<Report>) -> usize {
 }
 
 impl Session {
+    /// What the user must be told about `report` on `corrected` with the current limits
+    /// (the list the CLI summary and the report show), found once per report and limits.
+    pub fn notices(&mut self, corrected: &CorrectedTrial, report: &Arc<Report>) -> Arc<Vec<Notice>> {
+        let limits = self.limits.as_ref().map_or(0, |l| Arc::as_ptr(l) as usize);
+        let key = (report_key(report), limits);
+        match &self.notices {
+            Some((cached, notices)) if *cached == key => Arc::clone(notices),
+            _ => {
+                let notices = Arc::new(notices(corrected, report, self.limits.as_deref()));
+                self.notices = Some((key, Arc::clone(&notices)));
+                notices
+            }
+        }
+    }
+
     /// A session on the built-in simulated ship trial.
     #[must_use]
     pub fn demo() -> Self {

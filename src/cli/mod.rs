@@ -487,11 +487,13 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
             crate::analysis::io::acceptance_table::write_acceptance(rows, out)
         })?;
     }
+    let notices = crate::analysis::notices::notices(&corrected, &report, limits.as_ref());
     if let Some(path) = &args.report {
         let html = trial_report(
             &plan,
             &corrected,
             &report,
+            &notices,
             models.as_deref(),
             acceptance.as_deref(),
         )?;
@@ -502,10 +504,10 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     }
     eprint!(
         "{}",
-        summary(&corrected, &report, &plan.context(), models.as_deref())
+        summary(&corrected, &report, &notices, &plan.context(), models.as_deref())
     );
     if let (Some(limits), Some(rows)) = (&limits, &acceptance) {
-        eprint!("{}", acceptance_summary(limits, rows, &corrected.trial));
+        eprint!("{}", acceptance_summary(limits, rows));
     }
     // The process ends next and hands its memory back at once; freeing a day's trial
     // and report block by block first took 0.18 s of a 10 s run at 17 M rows.
@@ -514,12 +516,11 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The summary's acceptance lines: limits for sensors the trial lacks, then a line per
-/// sensor.
+/// The summary's acceptance lines, one per sensor (limits for sensors the trial lacks
+/// are among the notices).
 fn acceptance_summary(
     limits: &crate::analysis::acceptance::Limits,
     rows: &[crate::analysis::acceptance::AcceptanceRow],
-    trial: &crate::analysis::trial::Trial,
 ) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
@@ -528,14 +529,6 @@ fn acceptance_summary(
         "acceptance against {} (bias: 90 % interval inside ± the limit; precision: 95 % interval below it):",
         limits.file
     );
-    let missing = limits.sensors_not_in(&trial.sensors());
-    if !missing.is_empty() {
-        let _ = writeln!(
-            s,
-            "warning: limits for sensors not in the trial: {}",
-            missing.join(", ")
-        );
-    }
     if rows.is_empty() {
         let _ = writeln!(s, "  no sensor of the trial has a limit");
     }
@@ -605,6 +598,7 @@ fn trial_report(
     plan: &session::Plan,
     corrected: &CorrectedTrial,
     report: &std::sync::Arc<Report>,
+    notices: &[crate::analysis::notices::Notice],
     models: Option<&[crate::analysis::error_model::SensorErrorModel]>,
     acceptance: Option<&[crate::analysis::acceptance::AcceptanceRow]>,
 ) -> Result<String, CliError> {
@@ -632,6 +626,7 @@ fn trial_report(
         error_models: models,
         first: plan.method,
         acceptance: acceptance.map(<[_]>::to_vec),
+        notices: notices.to_vec(),
         provenance: Provenance {
             produced_by,
             context: plan.context(),

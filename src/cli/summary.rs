@@ -2,11 +2,10 @@
 //! fit validity by both methods, the verdicts side by side, and the error model.
 
 use crate::analysis::acceptance::{AcceptanceRow, Tolerance};
-use crate::analysis::checks::{coverage_warning, trial_warnings};
 use crate::analysis::clock::epoch_text;
 use crate::analysis::error_model::{SensorErrorModel, Term};
-use crate::analysis::fit_notice::{FitStatus, fit_notices};
 use crate::analysis::load_context::LoadContext;
+use crate::analysis::notices::Notice;
 use crate::analysis::{CorrectedTrial, Report, WindowMode};
 
 /// `value` with `digits` significant digits in plain notation (no exponent above 1e-4).
@@ -101,12 +100,13 @@ pub fn acceptance_lines(rows: &[AcceptanceRow]) -> Vec<String> {
         .collect()
 }
 
-/// The short human summary the CLI prints to stderr; `models` when the error model was
-/// asked for.
+/// The short human summary the CLI prints to stderr, with the analysis' `notices`;
+/// `models` when the error model was asked for.
 #[must_use]
 pub fn summary(
     corrected: &CorrectedTrial,
     report: &Report,
+    notices: &[Notice],
     context: &LoadContext,
     models: Option<&[SensorErrorModel]>,
 ) -> String {
@@ -139,38 +139,8 @@ pub fn summary(
         report.windows.len(),
         report.skipped.len()
     );
-    for skip in &report.skipped {
-        let _ = writeln!(
-            s,
-            "  skipped: target `{}` {}..{} s: {}",
-            skip.target, skip.t_start, skip.t_end, skip.reason
-        );
-    }
-    for counts in &trial.asterix {
-        let _ = writeln!(s, "{counts}");
-    }
-    for line in trial.coverage_lines() {
-        let _ = writeln!(s, "partial sensor {line}");
-    }
-    for warning in trial_warnings(corrected) {
-        let _ = writeln!(s, "warning: {warning}");
-    }
-    if let Some(warning) = coverage_warning(trial, report) {
-        let _ = writeln!(s, "warning: {warning}");
-    }
-    for notice in fit_notices(report) {
-        let prefix = match notice.status {
-            FitStatus::Warning => "warning: ",
-            FitStatus::Note => "note: ",
-            FitStatus::Good | FitStatus::Bad => "",
-        };
-        let _ = writeln!(s, "{prefix}{}", notice.text);
-    }
-    for note in [report.range_rate_note(), report.robust_note()]
-        .into_iter()
-        .flatten()
-    {
-        let _ = writeln!(s, "{note}");
+    for notice in notices {
+        let _ = writeln!(s, "{}{}", notice.status.prefix(), notice.text);
     }
     let _ = writeln!(s, "verdicts (paper / calibrated):");
     for sensor in report.sensors.iter().skip(1) {

@@ -15,6 +15,7 @@ pub mod parquet_table;
 pub mod profile;
 pub mod rename;
 pub mod report_html;
+pub mod report_plots;
 pub mod report_svg;
 mod rows;
 pub mod session_file;

@@ -11,21 +11,22 @@ use sha2::{Digest, Sha256};
 
 use crate::analysis::acceptance::{AcceptanceRow, Tolerance, precision_interval};
 use crate::analysis::calibrated::CalibratedParam;
-use crate::analysis::checks::{coverage_warning, trial_warnings};
-use crate::analysis::distributions::normal_cdf;
+use crate::analysis::clock::epoch_text;
 use crate::analysis::error_model::{SensorErrorModel, Term};
-use crate::analysis::fit_notice::{FitStatus, fit_holds, fit_notices};
 use crate::analysis::geometry::CorrectedTrial;
 use crate::analysis::io::calibrated_table::{CALIBRATED_COLUMNS, calibrated_rows};
 use crate::analysis::io::export::{RESULTS_COLUMNS, results_rows};
+use crate::analysis::io::report_plots::{PLOT_SIZE, ResidualPlots, residual_plots};
 use crate::analysis::io::report_svg::{Mark, Series, colours, plot, thinned};
-use crate::analysis::io::table::{column_names, format_number};
+use crate::analysis::io::table::column_names;
 use crate::analysis::load_context::LoadContext;
+use crate::analysis::notices::{Notice, Severity, fit_holds};
+use crate::analysis::palette::{self, css};
 use crate::analysis::quantity::Parameter;
 use crate::analysis::quantity::RowKind;
 use crate::analysis::report::Report;
 use crate::analysis::settings::WindowMode;
-use crate::analysis::stats::{Histogram, Verdict, ks_gap, normalised_sorted, summarize};
+use crate::analysis::stats::Verdict;
 use crate::analysis::sweep::Sweep;
 use crate::analysis::trial::Sample;
 
@@ -145,30 +146,54 @@ pub struct ReportInputs<'a> {
     pub provenance: Provenance,
     /// Acceptance against tolerances, when limits were given.
     pub acceptance: Option<Vec<AcceptanceRow>>,
+    /// What the user must be told about the result (the summary's warnings and notes).
+    pub notices: Vec<Notice>,
 }
 
+/// The page's look; `{BIASED}` and its kin are the workbench's verdict colours.
 const STYLE: &str = r"
-body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 75em; color: #222; }
-h1 { font-size: 1.6em; } h2 { font-size: 1.25em; border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
+body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 60em; color: #222; }
+h1 { font-size: 1.5em; } h2 { font-size: 1.25em; border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
 table { border-collapse: collapse; font-size: .85em; margin: .6em 0; }
 th, td { border: 1px solid #ddd; padding: .2em .45em; text-align: right; }
 th { background: #f3f3f3; } td.text, th.text { text-align: left; }
-.biased { background: #fdd9b5; } .unbiased { background: #c8ecc8; } .undetermined { background: #fff3b0; } .reference { background: #e4e4e4; }
-.banner { padding: .6em .9em; border-radius: .3em; margin: .4em 0; }
-.valid { background: #dff3df; } .invalid { background: #fde0d6; }
-.warnings li { margin: .2em 0; } .note { color: #666; font-size: .9em; }
-.plots { display: flex; flex-wrap: wrap; gap: .5em; } .plots svg { border: 1px solid #eee; }
-code { font-size: .9em; } details summary { cursor: pointer; margin: .5em 0; }
-.wide { overflow-x: auto; }
-@page { size: A4 landscape; margin: 10mm; }
+.biased { background: {BIASED}; } .unbiased { background: {UNBIASED}; } .undetermined { background: {UNDETERMINED}; } .reference { background: #e4e4e4; }
+.notice { padding: .4em .8em; border-left: .4em solid; margin: .3em 0; }
+.good { border-color: {UNBIASED_SOLID}; background: {UNBIASED}; } .bad { border-color: {BIASED_SOLID}; background: {BIASED}; }
+.warning { border-color: {UNDETERMINED_SOLID}; background: {UNDETERMINED}; } .note-line { border-color: #bbb; background: #f5f5f5; }
+.note { color: #555; font-size: .9em; } table.signing { font-size: .95em; }
+.key span { display: inline-block; margin-right: 1.2em; } .key i { display: inline-block; width: 1.4em; height: .7em; margin-right: .3em; vertical-align: middle; }
+.key i.dashed { height: 0; border-top: 2px dashed; }
+.plots { display: flex; flex-wrap: wrap; gap: .5em; } .plots svg { border: 1px solid #eee; max-width: 100%; height: auto; }
+code { font-size: .9em; word-break: break-all; } details summary { cursor: pointer; margin: .5em 0; }
+.wide { overflow-x: auto; } .print-only { display: none; }
+@page { size: portrait; margin: 12mm; }
 @media print {
-  body { margin: 0; max-width: none; } section { break-before: page; } section.first { break-before: auto; }
-  table { font-size: 5.5pt; } th, td { padding: .1em .2em; } .wide { overflow: visible; }
-  h2, h3 { break-after: avoid; }
+  body { margin: 0; max-width: none; font-size: 10pt; } section { break-before: page; } section.first { break-before: auto; }
+  table { font-size: 7.5pt; } th, td { padding: .1em .25em; } .print-only table { width: 100%; }
+  table.signing { font-size: 9pt; width: 100%; } .key { font-size: 8pt; } td.text { overflow-wrap: anywhere; }
+  h2, h3 { break-after: avoid; } tr, .notice { break-inside: avoid; }
+  .screen-only { display: none; } .print-only { display: block; }
   details > summary { display: none; } details::details-content { display: block; content-visibility: visible; }
-  .plots svg { break-inside: avoid; }
+  .plots svg { break-inside: avoid; width: 48%; }
 }
 ";
+
+/// The stylesheet with the palette's colours put in: light tints for cells and banners,
+/// the solid hue for their edges.
+fn style() -> String {
+    let tint = |rgb: palette::Rgb| {
+        let mix = |c: u8| (f64::from(c) + (255.0 - f64::from(c)) * 0.65).round() as u8;
+        css([mix(rgb[0]), mix(rgb[1]), mix(rgb[2])])
+    };
+    STYLE
+        .replace("{BIASED_SOLID}", &css(palette::BIASED))
+        .replace("{UNBIASED_SOLID}", &css(palette::UNBIASED))
+        .replace("{UNDETERMINED_SOLID}", &css(palette::UNDETERMINED))
+        .replace("{BIASED}", &tint(palette::BIASED))
+        .replace("{UNBIASED}", &tint(palette::UNBIASED))
+        .replace("{UNDETERMINED}", &tint(palette::UNDETERMINED))
+}
 
 /// The whole report as HTML.
 #[must_use]
@@ -181,6 +206,7 @@ pub fn report_html(inputs: &ReportInputs<'_>) -> String {
         first,
         provenance,
         acceptance,
+        notices,
     } = inputs;
     let title = format!(
         "Boresight trial report: {} (reference {})",
@@ -192,15 +218,19 @@ pub fn report_html(inputs: &ReportInputs<'_>) -> String {
             head {
                 meta charset="utf-8";
                 title { (title) }
-                style { (PreEscaped(STYLE)) }
+                style { (PreEscaped(style())) }
             }
             body {
                 h1 { (title) }
                 p.note { "Generated " (provenance.generated_utc) " by Boresight " (env!("CARGO_PKG_VERSION")) "." }
-                section.first { (verdicts_section(report, acceptance.as_deref())) (warnings_list(corrected, report)) }
-                section { (tables_section(report, *first)) }
-                section { (plots_section(corrected, report, *sweep, *error_models)) }
+                section.first {
+                    (trial_table(corrected, report, provenance))
+                    (notices_list(notices))
+                    (verdicts_section(report, acceptance.as_deref()))
+                }
+                section { (plots_section(corrected, report, *sweep, *error_models, acceptance.as_deref())) }
                 section { (settings_section(corrected, report, *first, &provenance.context)) }
+                section #appendix { (tables_section(report, *first)) }
                 section { (provenance_section(corrected, provenance)) }
             }
         }
@@ -247,7 +277,7 @@ pub fn rounded_pair(value: f64, half_width: f64) -> (String, String) {
 /// limits, the tolerance verdicts, every number rounded to what its interval supports.
 fn signing_table(report: &Report, acceptance: Option<&[AcceptanceRow]>) -> Markup {
     html! {
-        table {
+        table.signing {
             tr {
                 th.text { "sensor" } th.text { "parameter" } th { "bias (95 %)" } th { "precision (95 % interval)" }
                 th.text { "calibrated" } th.text { "paper" }
@@ -268,8 +298,8 @@ fn signing_table(report: &Report, acceptance: Option<&[AcceptanceRow]>) -> Marku
                         (verdict_cell(cal.map(|c| c.verdict)))
                         (verdict_cell(Some(paper.verdict)))
                         @if acceptance.is_some() {
-                            (tolerance_cell(row.and_then(|r| r.bias_verdict)))
-                            (tolerance_cell(row.and_then(|r| r.precision_verdict)))
+                            (tolerance_cell(row.and_then(|r| r.bias_verdict), row.and_then(|r| r.bias_limit)))
+                            (tolerance_cell(row.and_then(|r| r.precision_verdict), row.and_then(|r| r.precision_limit)))
                         }
                     }
                 }
@@ -303,10 +333,10 @@ fn precision_text(precision: Option<f64>, n: usize, unit: &str) -> String {
 }
 
 /// A tolerance verdict in the verdicts' colours: within green, exceeds red, not shown
-/// amber.
-fn tolerance_cell(verdict: Option<Tolerance>) -> Markup {
+/// amber; a dash for a limit with nothing to judge it by.
+fn tolerance_cell(verdict: Option<Tolerance>, limit: Option<f64>) -> Markup {
     let Some(v) = verdict else {
-        return html! { td {} };
+        return html! { td.text.note { (if limit.is_some() { "—" } else { "no limit" }) } };
     };
     let class = match v {
         Tolerance::Within => "unbiased",
@@ -316,72 +346,96 @@ fn tolerance_cell(verdict: Option<Tolerance>) -> Markup {
     html! { td.text.(class) { (v.as_str()) } }
 }
 
-fn verdicts_section(report: &Report, acceptance: Option<&[AcceptanceRow]>) -> Markup {
+/// What was analysed: the trial, its epoch, its inputs and the reference.
+fn trial_table(corrected: &CorrectedTrial, report: &Report, provenance: &Provenance) -> Markup {
+    let trial = &corrected.trial;
+    let truth = trial.truth_sensors.contains(&report.reference);
+    let windows = match &report.settings.windows {
+        WindowMode::Tiled => format!("tiled, W = {} reference points", report.settings.window_len),
+        WindowMode::Manual(spans) => format!("{} picked by hand", spans.len()),
+    };
     html! {
-        h2 { "Verdicts" }
-        @for notice in fit_notices(report) {
-            div.banner.(match notice.status {
-                FitStatus::Good => "valid",
-                FitStatus::Bad => "invalid",
-                FitStatus::Warning | FitStatus::Note => "note",
-            }) { (notice.sentence()) }
-        }
-        (signing_table(report, acceptance))
-        p.note {
-            "biased: the bias differs from zero beyond the 0.1 % level; unbiased: within the 1 % level; "
-            "undetermined: in between. The calibrated test carries the reference fit's own error into each bias; "
-            "the paper's does not, so it says \"biased\" too often."
-        }
-    }
-}
-
-/// The warnings the workbench and the CLI summary show.
-fn warnings(corrected: &CorrectedTrial, report: &Report) -> Vec<String> {
-    let mut out: Vec<String> = trial_warnings(corrected)
-        .iter()
-        .map(ToString::to_string)
-        .collect();
-    out.extend(
-        corrected
-            .trial
-            .coverage_lines()
-            .into_iter()
-            .map(|l| format!("partial sensor {l}")),
-    );
-    // The fit's own notices (lack of fit, a truth's adequacy) are the banners above.
-    out.extend(coverage_warning(&corrected.trial, report));
-    out.extend(report.range_rate_note());
-    out.extend(report.robust_note());
-    out
-}
-
-fn warnings_list(corrected: &CorrectedTrial, report: &Report) -> Markup {
-    let warnings = warnings(corrected, report);
-    html! {
-        h2 { "Warnings and skipped windows" }
-        @if warnings.is_empty() && report.skipped.is_empty() {
-            p { "None." }
-        }
-        ul.warnings {
-            @for w in &warnings { li { (w) } }
-            @for s in &report.skipped {
-                li { "window skipped: target " code { (s.target) } " " (s.t_start) "–" (s.t_end) " s (" (s.points) " points): " (s.reason) }
+        table {
+            tr { th.text { "trial" } td.text { (provenance.context.trial) } }
+            tr { th.text { "epoch (time 0)" } td.text { (trial.epoch_unix_s.map_or_else(|| "none: times are relative".to_owned(), epoch_text)) } }
+            tr { th.text { "inputs" } td.text { (provenance.inputs.len()) " files (names and hashes under Provenance)" } }
+            tr {
+                th.text { "reference" }
+                td.text {
+                    code { (report.reference) } @if truth { " (truth)" }
+                    ", order " (report.settings.order) ", windows " (windows) ": "
+                    (report.windows.len()) " used, " (report.skipped.len()) " skipped"
+                }
             }
         }
     }
 }
 
-fn csv_table(columns: &[&str], rows: &[Vec<String>]) -> Markup {
+/// Every notice of the analysis, coloured by its severity, in the summary's order.
+fn notices_list(notices: &[Notice]) -> Markup {
     html! {
-        div.wide { table {
-            tr { @for c in columns { th { (c) } } }
+        @for notice in notices {
+            div.notice.(match notice.status {
+                Severity::Good => "good",
+                Severity::Bad => "bad",
+                Severity::Warning => "warning",
+                Severity::Note => "note-line",
+            }) { (notice.sentence()) }
+        }
+    }
+}
+
+fn verdicts_section(report: &Report, acceptance: Option<&[AcceptanceRow]>) -> Markup {
+    html! {
+        h2 { "Verdicts" }
+        (signing_table(report, acceptance))
+        p.note {
+            "Bias: the calibrated bias ± its 95 % half-width; precision: the calibrated precision and its 95 % interval, "
+            "each rounded to its interval's second significant digit. "
+            "biased: the bias differs from zero beyond the 0.1 % level; unbiased: within the 1 % level; "
+            "undetermined: in between. The calibrated test carries the reference fit's own error into each bias; "
+            "the paper's does not, so it says \"biased\" too often."
+            @if acceptance.is_some() {
+                " Tolerance: within when the bias's 90 % interval lies inside ± the limit (and the precision's 95 % interval below it), "
+                "exceeds when the bias is beyond it at the 2.5 % level (or the precision's interval above it), not shown otherwise."
+            }
+        }
+    }
+}
+
+fn table_cells(columns: &[&str], rows: &[Vec<String>], shown: &[usize]) -> Markup {
+    html! {
+        table {
+            // Long names break after an underscore, not inside a word.
+            tr { @for &i in shown { th { (PreEscaped(columns[i].replace('_', "_<wbr>"))) } } }
             @for row in rows {
-                tr { @for cell in row {
+                tr { @for &i in shown {
+                    @let cell = &row[i];
                     @if Verdict::ALL_TEXT.contains(&cell.as_str()) { td.(cell) { (cell) } }
                     @else { td { (cell) } }
                 } }
             }
-        } }
+        }
+    }
+}
+
+/// Columns on one printed block besides the sensor and parameter that start each.
+const PRINT_BLOCK_COLUMNS: usize = 6;
+
+/// A CSV's table: whole and scrolling sideways on screen; on paper in blocks of a few
+/// columns, each led by the sensor and parameter, so nothing is cut off.
+fn csv_table(columns: &[&str], rows: &[Vec<String>]) -> Markup {
+    let all: Vec<usize> = (0..columns.len()).collect();
+    let keys = [0, 1];
+    let rest: Vec<usize> = (2..columns.len()).collect();
+    html! {
+        div.wide.screen-only { (table_cells(columns, rows, &all)) }
+        div.print-only {
+            @for block in rest.chunks(PRINT_BLOCK_COLUMNS) {
+                @let shown: Vec<usize> = keys.iter().chain(block).copied().collect();
+                (table_cells(columns, rows, &shown))
+            }
+        }
     }
 }
 
@@ -395,8 +449,8 @@ fn tables_section(report: &Report, first: FirstMethod) -> Markup {
         (csv_table(&column_names(&CALIBRATED_COLUMNS), &calibrated_rows(report)))
     };
     html! {
-        h2 { "Results tables" }
-        p.note { "The same numbers as the CSV exports, to the last digit. Units: m and deg (range rate m/s)." }
+        h2 { "Appendix: the full-precision tables" }
+        p.note { "The same numbers as the CSV exports, to the last digit, for checking. Units: m and deg (range rate m/s)." }
         @match first {
             FirstMethod::Calibrated => { (calibrated) details { summary { "The paper's table" } (paper) } }
             FirstMethod::Paper => { (paper) details { summary { "The calibrated table" } (calibrated) } }
@@ -404,16 +458,28 @@ fn tables_section(report: &Report, first: FirstMethod) -> Markup {
     }
 }
 
-const PLOT: (u32, u32) = (380, 260);
-const WIDE: (u32, u32) = (1140, 320);
+const PLOT: (u32, u32) = PLOT_SIZE;
+const WIDE: (u32, u32) = (860, 300);
 
-fn sensor_colour(report: &Report, sensor: &str) -> plotters::style::RGBColor {
-    let index = report
+/// A sensor's place in the report's order, which picks its colour.
+fn sensor_index(report: &Report, sensor: &str) -> usize {
+    report
         .sensors
         .iter()
         .position(|s| s.sensor == sensor)
-        .unwrap_or(0);
-    colours::SENSORS[index % colours::SENSORS.len()]
+        .unwrap_or(0)
+}
+
+fn sensor_colour(report: &Report, sensor: &str) -> plotters::style::RGBColor {
+    colours::sensor(sensor_index(report, sensor))
+}
+
+/// A position limit in the results' units (m, deg), when one is given.
+fn limit_of(acceptance: Option<&[AcceptanceRow]>, sensor: &str, p: Parameter) -> Option<f64> {
+    acceptance?
+        .iter()
+        .find(|r| r.sensor == sensor && r.kind == RowKind::Position(p))?
+        .bias_limit
 }
 
 fn plots_section(
@@ -421,16 +487,30 @@ fn plots_section(
     report: &Report,
     sweep: Option<&Sweep>,
     error_models: Option<&[SensorErrorModel]>,
+    acceptance: Option<&[AcceptanceRow]>,
 ) -> Markup {
+    let truth = corrected.trial.truth_sensors.contains(&report.reference);
     html! {
         h2 { "Plots" }
         h3 { "Tracks, the reference fit and its windows" }
+        (tracks_key(corrected, report))
         div.plots { @for p in Parameter::ALL { (PreEscaped(track_plot(corrected, report, p))) } }
         @for sensor in report.sensors.iter().skip(1) {
             h3 { "Residuals of " (sensor.sensor) " against the reference fit" }
-            (PreEscaped(sensor_plots(report, &sensor.sensor)))
+            (residual_key(acceptance.is_some()))
+            @for p in Parameter::ALL {
+                @if let Some(plots) = residual_plots(report, &sensor.sensor, p, limit_of(acceptance, &sensor.sensor, p)) {
+                    (sensor_plot_pair(&plots, &sensor.sensor, p))
+                }
+            }
         }
-        @if let Some(sweep) = sweep {
+        @if truth {
+            h3 { "Order sweep" }
+            p.note {
+                "Left out: a truth reference's fit is judged by its adequacy (its residuals against every sensor's precision), "
+                "not by the normality checks the sweep compares orders by, which a truth's quantisation fails at every order."
+            }
+        } @else if let Some(sweep) = sweep {
             h3 { "Order sweep" }
             div.plots { (PreEscaped(sweep_plot(sweep))) }
         }
@@ -439,6 +519,48 @@ fn plots_section(
             (error_model_table(models))
         }
     }
+}
+
+/// Each sensor's colour in the track plots, and the fit's.
+fn tracks_key(corrected: &CorrectedTrial, report: &Report) -> Markup {
+    let index = |sensor: &str| sensor_index(report, sensor);
+    html! {
+        p.note.key {
+            @for sensor in corrected.sensors() {
+                span { i style={"background:" (css(palette::SENSORS[index(sensor) % palette::SENSORS.len()]))} {} (sensor) }
+            }
+            span { i style={"background:" (css(palette::on_light::FIT))} {} "the reference fit, one line per window" }
+        }
+    }
+}
+
+/// What the residual plots' colours mean, once above them (the plots are too small for
+/// a legend of their own).
+fn residual_key(with_limits: bool) -> Markup {
+    let swatch = |rgb: palette::Rgb, dashed: bool, text: &str| {
+        let colour = css(rgb);
+        html! {
+            span {
+                @if dashed { i.dashed style={"border-color:" (colour)} {} }
+                @else { i style={"background:" (colour)} {} }
+                (text)
+            }
+        }
+    };
+    html! {
+        p.note.key {
+            (swatch(palette::DATA, false, "residuals"))
+            (swatch(palette::WINDOW_BIAS, false, "each window's bias and 95 % interval"))
+            (swatch(palette::ESTIMATE, false, "the calibrated bias; the normal density"))
+            (swatch(palette::on_light::INTERVAL, true, "its 95 % interval"))
+            @if with_limits { (swatch(palette::on_light::TOLERANCE, true, "tolerance ± the limit")) }
+        }
+    }
+}
+
+fn sensor_plot_pair(plots: &ResidualPlots, sensor: &str, p: Parameter) -> Markup {
+    let [residuals, histogram] = plots.svg(&format!("{sensor} {}", p.name()), PLOT);
+    html! { div.plots { (PreEscaped(residuals)) (PreEscaped(histogram)) } }
 }
 
 fn track_plot(corrected: &CorrectedTrial, report: &Report, p: Parameter) -> String {
@@ -496,111 +618,6 @@ fn track_plot(corrected: &CorrectedTrial, report: &Report, p: Parameter) -> Stri
     )
 }
 
-/// A sensor's residuals, histogram and K-S plot for each parameter it measures.
-fn sensor_plots(report: &Report, sensor: &str) -> String {
-    let residuals = report.pooled_residuals(sensor, None);
-    let mut out = String::new();
-    for p in Parameter::ALL {
-        let values = residuals.values(p);
-        let Some(summary) = summarize(&values) else {
-            continue;
-        };
-        let unit = p.unit();
-        out.push_str("<div class=\"plots\">");
-        let mut points: Vec<(f64, f64)> = residuals
-            .times(p)
-            .iter()
-            .zip(values.iter())
-            .map(|(&t, &v)| (t, v))
-            .collect();
-        points.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let (first, last) = (
-            points.first().map_or(0.0, |p| p.0),
-            points.last().map_or(1.0, |p| p.0),
-        );
-        out.push_str(&plot(
-            &format!("{sensor} {} residuals", p.name()),
-            "time (s)",
-            &format!("residual ({unit})"),
-            &[
-                Series::new("residuals", colours::DATA, Mark::Dots, thinned(&points)),
-                Series::new(
-                    format!("bias {:.4}", summary.bias),
-                    colours::ESTIMATE,
-                    Mark::Line,
-                    vec![(first, summary.bias), (last, summary.bias)],
-                ),
-            ],
-            PLOT,
-        ));
-        let bins = ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 40);
-        if let Some(histogram) = Histogram::of(&values, bins) {
-            let bars = histogram
-                .counts
-                .iter()
-                .enumerate()
-                .map(|(i, &c)| (histogram.low + (i as f64 + 0.5) * histogram.bin_width, c as f64))
-                .collect();
-            let (lo, hi) = (histogram.low, histogram.high());
-            let density = if summary.precision > 0.0 {
-                (0..=80)
-                    .map(|k| {
-                        let x = lo + (hi - lo) * f64::from(k) / 80.0;
-                        (x, histogram.expected_count(x, summary.bias, summary.precision))
-                    })
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            out.push_str(&plot(
-                &format!("{sensor} {} histogram", p.name()),
-                &format!("residual ({unit})"),
-                "count",
-                &[
-                    Series::new("residuals", colours::DATA, Mark::Bars(histogram.bin_width), bars),
-                    Series::new("normal density", colours::ESTIMATE, Mark::Line, density),
-                ],
-                PLOT,
-            ));
-        }
-        if summary.precision > 0.0 {
-            let z = normalised_sorted(&values, &summary);
-            if let Some(gap) = ks_gap(&z) {
-                let n = z.len() as f64;
-                let steps: Vec<(f64, f64)> = z
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &v)| (v, (i as f64 + 1.0) / n))
-                    .collect();
-                let theory = (0..=80)
-                    .map(|k| {
-                        let x = -4.0 + 8.0 * f64::from(k) / 80.0;
-                        (x, normal_cdf(x))
-                    })
-                    .collect();
-                out.push_str(&plot(
-                    &format!("{sensor} {} K-S", p.name()),
-                    "normalised residual z",
-                    "cumulative probability",
-                    &[
-                        Series::new("empirical CDF", colours::DATA, Mark::Line, thinned(&steps)),
-                        Series::new("Φ(z)", colours::THEORY, Mark::Line, theory),
-                        Series::new(
-                            format!("D = {:.4}", gap.d),
-                            colours::ESTIMATE,
-                            Mark::Line,
-                            vec![(gap.z, gap.edf), (gap.z, gap.cdf)],
-                        ),
-                    ],
-                    PLOT,
-                ));
-            }
-        }
-        out.push_str("</div>");
-    }
-    out
-}
-
 fn sweep_plot(sweep: &Sweep) -> String {
     let mut valid = Vec::new();
     let mut invalid = Vec::new();
@@ -630,26 +647,28 @@ fn sweep_plot(sweep: &Sweep) -> String {
     )
 }
 
+/// Each estimated term as `value ± half-width unit`, rounded as the signing table is.
 fn error_model_table(models: &[SensorErrorModel]) -> Markup {
-    let format = format_number;
     html! {
         table {
-            tr { th.text { "sensor" } th.text { "term" } th { "estimate" } th { "95 % interval" } th { "verdict" } }
+            tr { th.text { "sensor" } th.text { "term" } th { "estimate (95 %)" } th { "verdict" } }
             @for model in models {
                 @if let Some(fit) = &model.fit {
                     @for term in Term::ALL {
                         @if let Some(estimate) = fit.term(term) {
                             tr {
                                 td.text { (model.sensor) }
-                                td.text { (term.name()) " (" (term.unit()) ")" }
-                                td { (format(estimate.value)) }
-                                td { @if let Some(test) = estimate.test { "[" (format(test.ci95_low)) ", " (format(test.ci95_high)) "]" } @else { "—" } }
+                                td.text { (term.name().replace('_', " ")) }
+                                td { @if let Some(test) = estimate.test {
+                                    @let (value, half) = rounded_pair(estimate.value, (test.ci95_high - test.ci95_low) / 2.0);
+                                    (value) " ± " (half) " " (term.unit())
+                                } @else { (rounded_pair(estimate.value, estimate.value.abs() * 1e-4).0) " " (term.unit()) " (no interval)" } }
                                 (verdict_cell(Some(estimate.verdict)))
                             }
                         }
                     }
                 } @else {
-                    tr { td.text { (model.sensor) } td.text colspan="4" { "not estimated" } }
+                    tr { td.text { (model.sensor) } td.text colspan="3" { "not estimated" } }
                 }
             }
         }
@@ -682,9 +701,19 @@ fn settings_section(
             }
         }
         @if let WindowMode::Manual(spans) = &settings.windows {
+            h3 { "Windows picked by hand" }
             table {
                 tr { th.text { "target" } th { "from (s)" } th { "to (s)" } }
-                @for s in spans { tr { td.text { (s.target) } td { (s.t0) } td { (s.t1) } } }
+                @for s in spans { tr { td.text { (s.target) } td { (format!("{:.3}", s.t0)) } td { (format!("{:.3}", s.t1)) } } }
+            }
+        }
+        @if !report.skipped.is_empty() {
+            h3 { "Skipped windows" }
+            table {
+                tr { th.text { "target" } th { "from (s)" } th { "to (s)" } th { "points" } th.text { "why" } }
+                @for s in &report.skipped {
+                    tr { td.text { (s.target) } td { (format!("{:.3}", s.t_start)) } td { (format!("{:.3}", s.t_end)) } td { (s.points) } td.text { (s.reason) } }
+                }
             }
         }
     }
