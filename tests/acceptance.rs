@@ -65,11 +65,14 @@ fn every_verdict_follows_from_the_calibrated_table() {
     );
     let mut args: Vec<&str> = vec!["analyze"];
     args.extend(files.iter().map(String::as_str));
+    let report = dir.path().join("report.html");
     args.extend([
         "--limits",
         limits.to_str().unwrap(),
         "--acceptance",
         accepted.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
     ]);
     args.extend([
         "--calibrated",
@@ -138,13 +141,58 @@ fn every_verdict_follows_from_the_calibrated_table() {
         assert_eq!(row["precision_verdict"], expected, "{row:?}");
     }
     assert_eq!(seen.len(), 3, "every bias verdict occurs: {seen:?}");
+    // The summary's line per sensor and the report's first table say the same.
+    let summary = String::from_utf8_lossy(&out.stderr);
+    let html = std::fs::read_to_string(&report).unwrap();
+    let first_table = &html[..html.find("<h2>Plots</h2>").unwrap()];
+    for row in &acc {
+        let line = summary
+            .lines()
+            .skip_while(|l| !l.starts_with("acceptance against"))
+            .find(|l| l.starts_with(&format!("  {}: ", row["sensor"])))
+            .unwrap();
+        let said = |verdict: &str| match verdict {
+            "not shown" => "not shown against".to_owned(),
+            other => other.to_owned(),
+        };
+        assert!(
+            line.contains(&format!(
+                "{} bias {}",
+                row["parameter"],
+                said(&row["bias_verdict"])
+            )),
+            "{line} / {row:?}"
+        );
+        let cells = format!(
+            "<td class=\"text\">{}</td><td class=\"text\">{}</td>",
+            row["sensor"], row["parameter"]
+        );
+        let start = first_table.find(&cells).unwrap();
+        let table_row = &first_table[start..start + first_table[start..].find("</tr>").unwrap()];
+        let tolerance_cells: Vec<&str> = table_row
+            .split("<td class=\"text ")
+            .skip(1)
+            .map(|cell| &cell[cell.find('>').unwrap() + 1..cell.find("</td>").unwrap()])
+            .collect();
+        assert_eq!(
+            tolerance_cells.first(),
+            Some(&row["bias_verdict"].as_str()),
+            "{table_row}"
+        );
+        if !row["precision_verdict"].is_empty() {
+            assert_eq!(
+                tolerance_cells.get(1),
+                Some(&row["precision_verdict"].as_str()),
+                "{table_row}"
+            );
+        }
+    }
     // eo's own range row wins over `*`, in metres.
     let eo_range = acc
         .iter()
         .find(|r| r["sensor"] == "eo" && r["parameter"] == "range")
         .unwrap();
     assert_eq!(eo_range["bias_limit"], "1.0");
-    let summary = String::from_utf8_lossy(&out.stderr);
     assert!(summary.contains("\n  eo: range bias "), "{summary}");
     assert!(
         summary.contains("±0.001 km (90 % interval"),

@@ -728,6 +728,12 @@ fn a_trial_with_ownship_shows_its_epoch_truth_and_the_map() {
         h.query_by_label_contains("Reference fit (truth): adequate")
             .is_some()
     );
+    assert_eq!(
+        h.query_all_by_label_contains("not valid").count()
+            + h.query_all_by_label_contains("NOT valid").count(),
+        0,
+        "a truth reference is judged by adequacy only"
+    );
     h.get_by_label("Plan view").click();
     h.run();
     h.get_by_label("On the map (from the ownship)").click();
