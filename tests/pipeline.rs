@@ -415,9 +415,10 @@ fn error_model_tables_and_range_rate_rows_agree_with_the_independent_numpy_imple
     assert!(checked >= 8, "only {checked} golden error-model files");
 }
 
-/// SPEC §10.9 as revised against `bench/peer/robust.py` on `ship-outliers` trials
-/// (three gross errors planted in every sensor): the results tables, the residual
-/// export with its `excluded` column, and the excluded rows of two more trials.
+/// Robust statistics against `bench/peer/robust.py` on `ship-outliers` trials (three
+/// gross errors planted in every sensor, two more on the reference's window end
+/// points): the results tables, the residual export with its `excluded` column, and the
+/// excluded rows of three more trials (`scripts/golden_robust.sh` writes them).
 #[test]
 fn robust_statistics_agree_with_the_independent_numpy_implementation() {
     fn robust_report(
@@ -476,6 +477,15 @@ fn robust_statistics_agree_with_the_independent_numpy_implementation() {
             25,
             include_str!("data/peer/robust/ship-outliers-seed3-L5-W25.csv"),
             include_str!("data/peer/robust/ship-outliers-seed3-L5-W25-excluded.csv"),
+        ),
+        // The scenario's own reference, with its errors on window end points.
+        (
+            4,
+            None,
+            7,
+            40,
+            include_str!("data/peer/robust/ship-outliers-seed4-L7-W40.csv"),
+            include_str!("data/peer/robust/ship-outliers-seed4-L7-W40-excluded.csv"),
         ),
     ] {
         let report = robust_report(seed, reference, order, window_len);

@@ -190,7 +190,7 @@ fn a_reference_outlier_among_good_points_leaves_alone_where_all_at_once_takes_it
         robust: true,
         ..Settings::default()
     };
-    let report = run_with(&spoiled, &robust, ReferenceRule::OneAtATime);
+    let report = run_with(&spoiled, &robust, ReferenceRule::Studentized);
     assert_eq!(reference_exclusions(&report), [(time, "range")]);
     let summary = report.robust.clone().unwrap();
     assert_eq!(summary.excluded_of("fcr"), 1);
@@ -215,7 +215,7 @@ fn two_outliers_in_one_window_both_leave_the_worst_first() {
         robust: true,
         ..Settings::default()
     };
-    let report = run_with(&spoiled, &robust, ReferenceRule::OneAtATime);
+    let report = run_with(&spoiled, &robust, ReferenceRule::Studentized);
     assert_eq!(
         reference_exclusions(&report),
         [(larger, "range"), (smaller, "range")]
@@ -258,7 +258,7 @@ fn a_window_that_would_keep_fewer_than_l_plus_2_points_is_dropped_and_reported()
         windows: WindowMode::Manual(spans),
         ..Settings::default()
     };
-    let report = run_with(&spoiled, &settings, ReferenceRule::OneAtATime);
+    let report = run_with(&spoiled, &settings, ReferenceRule::Studentized);
     let summary = report.robust.clone().unwrap();
     assert_eq!(summary.dropped_windows, [1]);
     assert_eq!(
@@ -269,5 +269,57 @@ fn a_window_that_would_keep_fewer_than_l_plus_2_points_is_dropped_and_reported()
         report.robust_note().unwrap().contains("windows 1 were dropped"),
         "{:?}",
         report.robust_note()
+    );
+}
+
+/// The data row of `file` measuring `target` at `time_s`.
+fn row_of(simulation: &Simulation, file: &str, target: &str, time_s: f64) -> usize {
+    let (_, text) = simulation.files.iter().find(|(n, _)| n == file).unwrap();
+    text.lines()
+        .skip(1)
+        .position(|l| {
+            let fields: Vec<&str> = l.split(',').collect();
+            fields[1] == target && fields[2].parse::<f64>().unwrap() == time_s
+        })
+        .unwrap()
+}
+
+#[test]
+fn errors_on_a_windows_first_and_last_points_leave_alone() {
+    let clean = simulate(Scenario::ShipRates, 3);
+    let robust = Settings {
+        robust: true,
+        ..Settings::default()
+    };
+    let plain = run_with(&clean, &robust, ReferenceRule::Studentized);
+    assert!(
+        reference_exclusions(&plain).is_empty(),
+        "a clean reference keeps every point"
+    );
+    // fcr's range noise is 5 m: 200 m is 40 σ, on the points the fit leans towards most.
+    let (first, last) = (&plain.windows[2].window, &plain.windows[5].window);
+    let mut spoiled = clean.clone();
+    let at_first = spoil_row(
+        &mut spoiled,
+        "fcr.csv",
+        row_of(&clean, "fcr.csv", &first.target, first.t_start),
+        200.0,
+    );
+    let at_last = spoil_row(
+        &mut spoiled,
+        "fcr.csv",
+        row_of(&clean, "fcr.csv", &last.target, last.t_end),
+        -200.0,
+    );
+    let report = run_with(&spoiled, &robust, ReferenceRule::Studentized);
+    let mut excluded = reference_exclusions(&report);
+    excluded.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert_eq!(excluded, [(at_first, "range"), (at_last, "range")]);
+    // Scored by raw residuals, the end points' small variance hides them: the fit
+    // follows each error and a neighbour, or nothing, leaves instead.
+    let raw = reference_exclusions(&run_with(&spoiled, &robust, ReferenceRule::RawOneAtATime));
+    assert!(
+        !(raw.contains(&(at_first, "range")) && raw.contains(&(at_last, "range")) && raw.len() == 2),
+        "{raw:?}"
     );
 }

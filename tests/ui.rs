@@ -1078,10 +1078,21 @@ fn excluded_outliers_show_in_the_track_and_residual_views() {
     h.get_by_label("Exclude outliers").click();
     h.run();
     let report = h.state().session.report.clone().unwrap();
+    let covered = simulation
+        .truth
+        .gross_errors
+        .iter()
+        .filter(|g| {
+            report.windows.iter().any(|w| {
+                w.window.target == g.target && w.window.t_start <= g.time_s && g.time_s <= w.window.t_end
+            })
+        })
+        .count();
+    assert!(covered >= 9, "{covered}");
     assert_eq!(
         report.robust.as_ref().unwrap().exclusions.len(),
-        9,
-        "the nine planted errors"
+        covered,
+        "the planted errors inside a window (three per sensor, two more on the reference's window ends)"
     );
     // The residual view's colour key (above its three plots) names the crosses.
     assert!(

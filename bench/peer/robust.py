@@ -1,5 +1,6 @@
-"""Independent implementation of robust statistics (SPEC §10.9, revised): the
-reference's outliers leave its window fits one at a time, worst score first, against a
+"""Independent implementation of robust statistics (SPEC §10.9, revised again): the
+reference's points are scored by their studentized residuals xi / sqrt(1 - leverage)
+of the current fit and leave its window fits one at a time, worst score first, against a
 scale fixed from the first pass; other sensors are judged on the residuals of the final
 fits. Written from SPEC.md alone, on top of analyze.py's loading, correction, windows
 and statistics. Prints the results table, or with --residuals the residual export with
@@ -24,6 +25,23 @@ def fit_on(times, values, L, tc, h):
     G = np.linalg.cholesky(A.T @ A)
     c = np.linalg.solve(G.T, np.linalg.solve(G, A.T @ values))
     return lambda t: np.vander((np.asarray(t) - tc) / h, L + 1, increasing=True) @ c
+
+
+def leverages(times, L, tc, h):
+    """l_i = ||G^-1 phi(u_i)||^2 with G the Cholesky factor of A^T A of exactly these points."""
+    A = np.vander((times - tc) / h, L + 1, increasing=True)
+    G = np.linalg.cholesky(A.T @ A)
+    Z = np.linalg.solve(G, A.T)
+    return np.sum(Z * Z, axis=0)
+
+
+def studentized(res, lev):
+    """eta = xi / sqrt(1 - l); rows with 1 - l <= 1e-12 have none (NaN: neither pooled nor scored)."""
+    gap = 1.0 - lev
+    out = np.full(res.shape, np.nan)
+    ok = gap > 1e-12
+    out[ok] = res[ok] / np.sqrt(gap[ok])[:, None]
+    return out
 
 
 def rule(values):
@@ -79,7 +97,8 @@ def analyze_robust(paths, reference=None, L=7, W=40, residual_rows=None):
     first = []
     for _, _, w in windows:
         tc, h = (w[0, 0] + w[-1, 0]) / 2, (w[-1, 0] - w[0, 0]) / 2
-        first.append(residuals_of(w, *fits_of(w, np.ones(len(w), bool), L, tc, h)))
+        xi = residuals_of(w, *fits_of(w, np.ones(len(w), bool), L, tc, h))
+        first.append(studentized(xi, leverages(w[:, 0], L, tc, h)))
     pooled_first = np.vstack(first)
     rules = [rule(pooled_first[:, p]) for p in range(3)]
     # Step 3: one point at a time.
@@ -91,7 +110,8 @@ def analyze_robust(paths, reference=None, L=7, W=40, residual_rows=None):
         while True:
             fits = fits_of(w, keep, L, tc, h)
             idx = np.flatnonzero(keep)
-            s = scores(residuals_of(w[idx], *fits), rules)
+            eta = studentized(residuals_of(w[idx], *fits), leverages(w[idx, 0], L, tc, h))
+            s = scores(eta, rules)
             j = int(np.argmax(s))  # the earliest of equal scores
             if not s[j] > 1:
                 break

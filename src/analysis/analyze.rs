@@ -36,7 +36,7 @@ pub fn reanalyze(
     settings: &Settings,
     previous: Option<&Report>,
 ) -> Result<Report, AnalysisError> {
-    analyze_with(corrected, settings, previous, ReferenceRule::OneAtATime)
+    analyze_with(corrected, settings, previous, ReferenceRule::Studentized)
 }
 
 /// [`analyze`] with the robust statistics' first reference rule, for the validation

@@ -1,6 +1,7 @@
 //! SPEC §10.9: robust statistics. Outliers by the median and the median absolute
-//! deviation (step 1), the reference's outliers out of its window fits (steps 2–4),
-//! other sensors' outliers out of every statistic (step 5).
+//! deviation (step 1), the reference's outliers out of its window fits by their
+//! studentized residuals (steps 2–4), other sensors' outliers out of every statistic
+//! (step 5).
 
 use rayon::prelude::*;
 
@@ -109,30 +110,40 @@ fn outlier_rules<'a>(sets: impl Iterator<Item = &'a SensorResiduals> + Clone) ->
 }
 
 fn is_outlier_in_any(rules: &[Option<OutlierRule>; 4], set: &SensorResiduals, i: usize) -> bool {
-    let values = [
-        Some(set.range_m[i]),
-        Some(set.azimuth_deg[i]),
-        Some(set.elevation_deg[i]),
-        set.range_rate_mps.get(i).copied(),
-    ];
+    let values = values_of(set, i);
     rules
         .iter()
         .zip(values)
         .any(|(rule, value)| matches!((rule, value), (Some(rule), Some(v)) if rule.is_outlier(v)))
 }
 
-/// How the reference's outliers leave its window fits (SPEC §10.9 step 3).
+/// How the reference's outliers leave its window fits (SPEC §10.9 steps 2 and 3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ReferenceRule {
-    /// The rule in force: the worst-scoring point leaves and the window is refitted,
-    /// until no score is above 1.
+    /// The rule in force: points are scored by their studentized residuals
+    /// η = ξ/√(1 − ℓ), whose variance is σ² at every point of a window; the
+    /// worst-scoring point leaves and the window is refitted, until no score is above 1.
     #[default]
-    OneAtATime,
-    /// The first rule, kept for the validation study's comparison: every point flagged
-    /// after the first fit leaves at once. One large outlier pulls its window's fit,
-    /// so its neighbours are flagged with it.
+    Studentized,
+    /// The second rule, kept for the validation study's comparison: the same, scoring
+    /// the raw residuals ξ. Their variance σ²(1 − ℓ) is smallest at a window's ends, so
+    /// the fit follows an error there and a neighbour leaves instead.
+    RawOneAtATime,
+    /// The first rule, kept for the same comparison: every point flagged (by its raw
+    /// residual) after the first fit leaves at once. One large outlier pulls its
+    /// window's fit, so its neighbours are flagged with it.
     AllAtOnce,
 }
+
+impl ReferenceRule {
+    fn studentized(self) -> bool {
+        self == ReferenceRule::Studentized
+    }
+}
+
+/// A point whose 1 − ℓ is at most this has no studentized residual: the fit passes
+/// through it whatever its value, so its residual says nothing about it.
+pub const LEVERAGE_GAP_MIN: f64 = 1e-12;
 
 /// One measurement robust statistics excluded, and why (shown on hover).
 #[derive(Debug, Clone, PartialEq)]
@@ -149,15 +160,40 @@ pub struct Exclusion {
 
 const PARAMETER_NAMES: [&str; 4] = ["range", "azimuth", "elevation", "range_rate"];
 
-/// The score of measurement `i` of `set`, and the parameter that gives it (the first
-/// of range, azimuth, elevation, range rate on a tie); `None` when no rule applies.
-fn score(rules: &[Option<OutlierRule>; 4], set: &SensorResiduals, i: usize) -> Option<(f64, &'static str)> {
-    let values = [
+/// The values of measurement `i` of `set`: range, azimuth, elevation and range rate
+/// (`None` without range rate).
+fn values_of(set: &SensorResiduals, i: usize) -> [Option<f64>; 4] {
+    [
         Some(set.range_m[i]),
         Some(set.azimuth_deg[i]),
         Some(set.elevation_deg[i]),
         set.range_rate_mps.get(i).copied(),
-    ];
+    ]
+}
+
+/// The values the reference's point `i` is scored by: its studentized residuals
+/// ξ/√(1 − ℓ) with `leverages` of the current fit, or the raw ξ for the earlier rules;
+/// `None` when 1 − ℓ ≤ [`LEVERAGE_GAP_MIN`] (neither pooled nor scored).
+fn reference_values(
+    set: &SensorResiduals,
+    leverages: &[f64],
+    i: usize,
+    studentized: bool,
+) -> Option<[Option<f64>; 4]> {
+    let values = values_of(set, i);
+    if !studentized {
+        return Some(values);
+    }
+    let gap = 1.0 - leverages.get(i).copied()?;
+    (gap > LEVERAGE_GAP_MIN).then(|| {
+        let scale = gap.sqrt().recip();
+        values.map(|v| v.map(|v| v * scale))
+    })
+}
+
+/// The score of `values` and the parameter that gives it (the first of range,
+/// azimuth, elevation, range rate on a tie); `None` when no rule applies.
+fn score(rules: &[Option<OutlierRule>; 4], values: [Option<f64>; 4]) -> Option<(f64, &'static str)> {
     let mut best: Option<(f64, &'static str)> = None;
     for ((rule, value), name) in rules.iter().zip(values).zip(PARAMETER_NAMES) {
         if let (Some(rule), Some(v)) = (rule, value)
@@ -172,6 +208,25 @@ fn score(rules: &[Option<OutlierRule>; 4], set: &SensorResiduals, i: usize) -> O
     best
 }
 
+/// Step 2: the reference's rules from the first-pass values of every window (its
+/// studentized residuals, or the raw ones for the earlier rules).
+fn reference_rules(first: &[WindowAnalysis], studentized: bool) -> [Option<OutlierRule>; 4] {
+    let mut pools: [Vec<f64>; 4] = Default::default();
+    for window in first {
+        let Some(set) = window.residuals.first() else {
+            continue;
+        };
+        for i in 0..set.len() {
+            if let Some(values) = reference_values(set, &window.calibration.leverages, i, studentized) {
+                for (pool, value) in pools.iter_mut().zip(values) {
+                    pool.extend(value);
+                }
+            }
+        }
+    }
+    pools.map(|pool| OutlierRule::of(pool.into_iter()))
+}
+
 /// How one window's reference came out of step 3.
 struct RefittedWindow {
     /// `None`: dropped, too few points were left.
@@ -180,16 +235,17 @@ struct RefittedWindow {
     exclusions: Vec<Exclusion>,
 }
 
-/// Step 3 as revised: the worst-scoring reference point leaves the fit (the earliest
-/// on a tie) and the window is analysed again, until no score is above 1; a window that
-/// would keep fewer than L + 2 points is dropped.
+/// Step 3: the worst-scoring reference point leaves the fit (the earliest on a tie) and
+/// the window is analysed again, until no score is above 1; a window that would keep
+/// fewer than L + 2 points is dropped. Scores are of the studentized residuals of the
+/// current fit, or of the raw ones for the second rule.
 fn one_at_a_time(
     corrected: &CorrectedTrial,
     reference: &str,
-    order: usize,
-    rates: RateMode,
+    (order, rates): (usize, RateMode),
     rules: &[Option<OutlierRule>; 4],
     first: WindowAnalysis,
+    studentized: bool,
 ) -> Result<RefittedWindow, AnalysisError> {
     let number = first.window.number;
     let points = first.window.last - first.window.first + 1;
@@ -199,8 +255,10 @@ fn one_at_a_time(
     while let Some(set) = current.residuals.first() {
         // The reference's residual set holds exactly the kept points, in time order.
         let mut worst: Option<(usize, f64, &'static str)> = None;
+        let leverages = &current.calibration.leverages;
         for i in 0..set.len() {
-            if let Some((s, parameter)) = score(rules, set, i)
+            if let Some((s, parameter)) =
+                reference_values(set, leverages, i, studentized).and_then(|values| score(rules, values))
                 && worst.is_none_or(|(_, w, _)| s > w)
             {
                 worst = Some((i, s, parameter));
@@ -247,8 +305,7 @@ fn one_at_a_time(
 fn all_at_once(
     corrected: &CorrectedTrial,
     reference: &str,
-    order: usize,
-    rates: RateMode,
+    (order, rates): (usize, RateMode),
     rules: &[Option<OutlierRule>; 4],
     first: WindowAnalysis,
 ) -> Result<RefittedWindow, AnalysisError> {
@@ -262,7 +319,7 @@ fn all_at_once(
     };
     let mut exclusions = Vec::new();
     let keep: Vec<bool> = (0..set.len())
-        .map(|i| match score(rules, set, i) {
+        .map(|i| match score(rules, values_of(set, i)) {
             Some((s, parameter)) if s > 1.0 => {
                 exclusions.push(Exclusion {
                     sensor: reference.to_owned(),
@@ -315,15 +372,18 @@ pub fn robust_windows(
     let mut summary = RobustSummary::default();
     // Step 2: the reference's scale, from the first pass, fixed from here on. Its range
     // rate counts only when it has range rate.
-    let mut rules = outlier_rules(first.iter().filter_map(|w| w.residuals.first()));
+    let mut rules = reference_rules(&first, rule.studentized());
     if rates != RateMode::Fitted {
         rules[3] = None;
     }
+    let fitting = (order, rates);
     let refitted: Vec<RefittedWindow> = first
         .into_par_iter()
         .map(|w| match rule {
-            ReferenceRule::OneAtATime => one_at_a_time(corrected, reference, order, rates, &rules, w),
-            ReferenceRule::AllAtOnce => all_at_once(corrected, reference, order, rates, &rules, w),
+            ReferenceRule::Studentized | ReferenceRule::RawOneAtATime => {
+                one_at_a_time(corrected, reference, fitting, &rules, w, rule.studentized())
+            }
+            ReferenceRule::AllAtOnce => all_at_once(corrected, reference, fitting, &rules, w),
         })
         .collect::<Result<_, _>>()?;
     let mut windows = Vec::with_capacity(refitted.len());
@@ -355,7 +415,7 @@ pub fn robust_windows(
                     // Step 1's rule decides (as `exclude` below); the score is what the
                     // workbench shows.
                     if is_outlier_in_any(&rules, set, i)
-                        && let Some((s, parameter)) = score(&rules, set, i)
+                        && let Some((s, parameter)) = score(&rules, values_of(set, i))
                     {
                         summary.exclusions.push(Exclusion {
                             sensor: sensor.to_owned(),
@@ -378,6 +438,36 @@ pub fn robust_windows(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_point_the_fit_passes_through_is_neither_pooled_nor_scored() {
+        let set = SensorResiduals {
+            sensor: "fcr".into(),
+            time_s: vec![0.0, 1.0, 2.0],
+            range_m: vec![3.0, 1e6, 2.0],
+            azimuth_deg: vec![0.1, 0.2, 0.3],
+            elevation_deg: vec![0.0, 0.0, 0.0],
+            range_rate_mps: Vec::new(),
+        };
+        // Leverage 0.75: η = ξ / √0.25 = 2ξ. Leverage 1 − 1e-13: no η at all, however
+        // large its residual.
+        let leverages = [0.75, 1.0 - 1e-13, 0.0];
+        let eta = reference_values(&set, &leverages, 0, true).unwrap();
+        assert!((eta[0].unwrap() - 6.0).abs() < 1e-12 && (eta[1].unwrap() - 0.2).abs() < 1e-12);
+        assert_eq!(eta[3], None, "no range rate");
+        assert_eq!(reference_values(&set, &leverages, 1, true), None);
+        assert_eq!(reference_values(&set, &leverages, 2, true).unwrap()[0], Some(2.0));
+        // The earlier rules score the raw residual of every point.
+        assert_eq!(
+            reference_values(&set, &leverages, 1, false).unwrap()[0],
+            Some(1e6)
+        );
+        assert_eq!(
+            reference_values(&set, &[], 1, true),
+            None,
+            "no leverage known: not scored"
+        );
+    }
 
     #[test]
     fn median_and_mad_follow_the_spec() {

@@ -710,11 +710,20 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
         files.push(("attitude.csv".into(), attitude));
     }
     let gross_errors = if scenario == Scenario::ShipOutliers {
-        let truths: Vec<(String, [f64; 3])> = sensors
+        let planted: Vec<crate::analysis::simulate_outliers::Planted<'_>> = sensors
             .iter()
-            .map(|s| (s.truth.name.clone(), s.truth.noise))
+            .map(|s| crate::analysis::simulate_outliers::Planted {
+                name: &s.truth.name,
+                noise: s.truth.noise,
+                is_reference: s.is_reference,
+            })
             .collect();
-        crate::analysis::simulate_outliers::plant_gross_errors(&mut files, &truths, seed)
+        crate::analysis::simulate_outliers::plant_gross_errors(
+            &mut files,
+            &planted,
+            crate::analysis::settings::Settings::default().window_len,
+            seed,
+        )
     } else {
         Vec::new()
     };

@@ -1,8 +1,10 @@
 //! The outlier study of `boresight validate --outliers`: seeded `ship-outliers` trials
-//! (gross errors planted in every sensor, the reference too), analysed with robust
-//! statistics under one reference rule. Per rule: how many planted errors are excluded
-//! (recall), how many clean measurements are excluded, how many trials exclude exactly
-//! the planted set, and how often the 95 % intervals cover the set bias.
+//! (gross errors planted in every sensor, the reference too, two of them on window end
+//! points), analysed with robust statistics under one reference rule. Per rule: how
+//! many planted errors are excluded (recall; in the reference; on window end points),
+//! how many clean measurements are excluded, how many windows are dropped, how many
+//! trials exclude exactly the planted set, and how often the 95 % intervals cover the
+//! set bias.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -27,6 +29,11 @@ pub struct OutlierFigures {
     pub recall: Rate,
     /// Planted errors in the reference that were excluded, out of those.
     pub reference_recall: Rate,
+    /// Planted errors on a window's first or last reference point that were excluded,
+    /// out of those: where the fit leans hardest towards an error.
+    pub end_point_recall: Rate,
+    /// Windows dropped for keeping fewer than L + 2 points, over every trial.
+    pub dropped_windows: usize,
     /// Clean covered measurements excluded, out of every clean covered one.
     pub false_exclusions: Rate,
     /// Trials whose excluded measurements are exactly the planted ones covered.
@@ -50,6 +57,8 @@ pub fn outlier_study(
         reference: String,
         planted: Vec<bool>,
         reference_planted: Vec<bool>,
+        end_points: Vec<bool>,
+        dropped: usize,
         clean: (usize, usize),
         exact: bool,
         paper: Vec<bool>,
@@ -77,6 +86,12 @@ pub fn outlier_study(
                     .windows
                     .iter()
                     .any(|w| w.window.target == target && w.window.t_start <= t && t <= w.window.t_end)
+            };
+            let on_a_window_end = |target: &str, t: f64| {
+                report
+                    .windows
+                    .iter()
+                    .any(|w| w.window.target == target && (w.window.t_start == t || w.window.t_end == t))
             };
             let planted: Vec<_> = simulation
                 .truth
@@ -144,6 +159,12 @@ pub fn outlier_study(
                     .filter(|g| g.sensor == report.reference)
                     .map(|g| excluded(&g.sensor, &g.target, g.time_s))
                     .collect(),
+                end_points: planted
+                    .iter()
+                    .filter(|g| g.sensor == report.reference && on_a_window_end(&g.target, g.time_s))
+                    .map(|g| excluded(&g.sensor, &g.target, g.time_s))
+                    .collect(),
+                dropped: summary.dropped_windows.len(),
                 clean: (clean_excluded, covered - planted.len()),
                 exact: clean_excluded == 0
                     && planted.iter().all(|g| excluded(&g.sensor, &g.target, g.time_s)),
@@ -162,6 +183,8 @@ pub fn outlier_study(
         reference: trials.first().map(|t| t.reference.clone()).unwrap_or_default(),
         recall: Rate::count(trials.iter().flat_map(|t| t.planted.iter().copied())),
         reference_recall: Rate::count(trials.iter().flat_map(|t| t.reference_planted.iter().copied())),
+        end_point_recall: Rate::count(trials.iter().flat_map(|t| t.end_points.iter().copied())),
+        dropped_windows: trials.iter().map(|t| t.dropped).sum(),
         false_exclusions: Rate {
             hits: clean_hits,
             cases: clean_cases,

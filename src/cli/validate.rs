@@ -86,17 +86,20 @@ fn run_outlier_study(args: &ValidateArgs) -> Result<(), CliError> {
         ..Settings::default()
     };
     println!(
-        "Outlier study: {} ship-outliers trials ({} gross errors of 30 to 60 sigma planted in each sensor), robust statistics, order {}, W = {}.",
+        "Outlier study: {} ship-outliers trials ({} gross errors of 30 to 60 sigma planted in each sensor at random, {} more in the reference on window end points at W = {}), robust statistics, order {}, W = {}.",
         args.seeds,
         crate::analysis::simulate_outliers::GROSS_ERRORS_PER_SENSOR,
+        crate::analysis::simulate_outliers::END_POINT_ERRORS,
+        Settings::default().window_len,
         args.fit.order,
         args.fit.window
     );
     println!("Figures are percentages ± one binomial standard error.");
     let mut table = String::new();
     for (label, rule) in [
-        ("one at a time", ReferenceRule::OneAtATime),
-        ("all at once (first rule)", ReferenceRule::AllAtOnce),
+        ("studentized, one at a time", ReferenceRule::Studentized),
+        ("raw, one at a time (2nd)", ReferenceRule::RawOneAtATime),
+        ("raw, all at once (1st)", ReferenceRule::AllAtOnce),
     ] {
         let progress = AtomicUsize::new(0);
         let outcome = std::thread::scope(|scope| {
@@ -118,11 +121,13 @@ fn run_outlier_study(args: &ValidateArgs) -> Result<(), CliError> {
             let _ = writeln!(table, "\nreference `{}`", figures.reference);
             let _ = writeln!(
                 table,
-                "  {:<26} {:>17} {:>17} {:>21} {:>17} {:>17} {:>17}",
+                "  {:<27} {:>17} {:>17} {:>17} {:>21} {:>8} {:>17} {:>17} {:>17}",
                 "reference rule",
                 "planted excluded",
                 "in the reference",
+                "on window ends",
                 "clean excluded",
+                "dropped",
                 "trials exact",
                 "paper covers",
                 "calibrated covers"
@@ -130,13 +135,15 @@ fn run_outlier_study(args: &ValidateArgs) -> Result<(), CliError> {
         }
         let _ = writeln!(
             table,
-            "  {label:<26} {:>17} {:>17} {:>21} {:>17} {:>17} {:>17}",
+            "  {label:<27} {:>17} {:>17} {:>17} {:>21} {:>8} {:>17} {:>17} {:>17}",
             percent(figures.recall),
             percent(figures.reference_recall),
+            percent(figures.end_point_recall),
             format!(
                 "{} of {}",
                 figures.false_exclusions.hits, figures.false_exclusions.cases
             ),
+            figures.dropped_windows,
             percent(figures.exact),
             percent(figures.coverage.paper),
             percent(figures.coverage.calibrated),
