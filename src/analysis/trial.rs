@@ -162,7 +162,7 @@ pub struct Trial {
     /// three coordinates in every row.
     pub partial: BTreeMap<String, Coverage>,
     /// SPEC §13: per ASTERIX file, in load order, what it held and what was left out.
-    pub asterix: Vec<crate::analysis::io::asterix::FileCounts>,
+    pub asterix: Vec<FileCounts>,
 }
 
 /// One ownship row: where the ship's GNSS antenna was.
@@ -443,5 +443,53 @@ impl Trial {
             }
         }
         best.map(|(name, _)| name)
+    }
+}
+
+/// What one file held (SPEC §13's report).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct FileCounts {
+    pub file: String,
+    /// CAT048 records decoded.
+    pub records: usize,
+    pub kept: usize,
+    /// Repeats of a record already read (redundant feeds), left out.
+    pub duplicates: usize,
+    /// Records left out, by the reason ("no I048/040", ...).
+    pub skipped: std::collections::BTreeMap<String, usize>,
+    /// Blocks of other categories, by category.
+    pub other_categories: std::collections::BTreeMap<u8, usize>,
+    /// Capture packets that were not IPv4/UDP (or were fragments).
+    pub other_packets: usize,
+}
+
+impl std::fmt::Display for FileCounts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: ASTERIX: {} CAT048 records, {} kept, {} duplicates",
+            self.file, self.records, self.kept, self.duplicates
+        )?;
+        let skipped: usize = self.skipped.values().sum();
+        if skipped > 0 {
+            let why: Vec<String> = self.skipped.iter().map(|(r, n)| format!("{n} {r}")).collect();
+            write!(f, ", {skipped} skipped ({})", why.join(", "))?;
+        }
+        if !self.other_categories.is_empty() {
+            let which: Vec<String> = self
+                .other_categories
+                .iter()
+                .map(|(c, n)| format!("CAT{c:03}: {n}"))
+                .collect();
+            write!(f, "; blocks of other categories skipped ({})", which.join(", "))?;
+        }
+        if self.other_packets > 0 {
+            write!(
+                f,
+                "; {} packets without ASTERIX over UDP/IPv4",
+                self.other_packets
+            )?;
+        }
+        Ok(())
     }
 }

@@ -6,7 +6,7 @@ pub mod cat048;
 pub mod encode;
 pub mod pcap;
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::HashMap;
 
 use crate::analysis::error::LoadError;
 
@@ -127,53 +127,8 @@ impl Plot {
     }
 }
 
-/// What one file held (SPEC §13's report).
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
-pub struct FileCounts {
-    pub file: String,
-    /// CAT048 records decoded.
-    pub records: usize,
-    pub kept: usize,
-    /// Repeats of a record already read (redundant feeds), left out.
-    pub duplicates: usize,
-    /// Records left out, by the reason ("no I048/040", ...).
-    pub skipped: BTreeMap<String, usize>,
-    /// Blocks of other categories, by category.
-    pub other_categories: BTreeMap<u8, usize>,
-    /// Capture packets that were not IPv4/UDP (or were fragments).
-    pub other_packets: usize,
-}
-
-impl std::fmt::Display for FileCounts {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{}: ASTERIX: {} CAT048 records, {} kept, {} duplicates",
-            self.file, self.records, self.kept, self.duplicates
-        )?;
-        let skipped: usize = self.skipped.values().sum();
-        if skipped > 0 {
-            let why: Vec<String> = self.skipped.iter().map(|(r, n)| format!("{n} {r}")).collect();
-            write!(f, ", {skipped} skipped ({})", why.join(", "))?;
-        }
-        if !self.other_categories.is_empty() {
-            let which: Vec<String> = self
-                .other_categories
-                .iter()
-                .map(|(c, n)| format!("CAT{c:03}: {n}"))
-                .collect();
-            write!(f, "; blocks of other categories skipped ({})", which.join(", "))?;
-        }
-        if self.other_packets > 0 {
-            write!(
-                f,
-                "; {} packets without ASTERIX over UDP/IPv4",
-                self.other_packets
-            )?;
-        }
-        Ok(())
-    }
-}
+// What one file held is defined with the trial, which keeps one per ASTERIX input.
+pub use crate::analysis::trial::FileCounts;
 
 /// A measurement from a CAT048 file, on the clock: the tracks row it stands for.
 #[derive(Debug, Clone, PartialEq)]
