@@ -8,10 +8,10 @@
 
 use std::time::{Duration, Instant};
 
-use boresight::analysis::simulate_large::write_large_trial;
-use boresight::app::Workbench;
-use boresight::app::dialogs::FixedDialogs;
-use boresight::app::settings::{UiSettings, View};
+use boresight_app::Workbench;
+use boresight_app::dialogs::FixedDialogs;
+use boresight_app::settings::{UiSettings, View};
+use boresight_sim::simulate_large::write_large_trial;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 

@@ -1,13 +1,6 @@
-//! Boresight: how biased and how precise is each of a ship's sensors?
-//!
-//! - [`analysis`]: the logic layer (loading, position correction, windows, the
-//!   polynomial reference fit, residuals, statistics, reports, exports, simulation).
-//!   It follows `SPEC.md` and knows nothing of the GUI.
-//! - [`cli`]: the headless commands.
-//! - `app` (feature `gui`): the workbench window.
+//! Boresight's command line (`boresight analyze`, `batch`, `simulate`, `validate`, …):
+//! the same functions the workbench calls, from `boresight-core`, `boresight-io` and
+//! `boresight-sim`. The binary opens the workbench (`boresight-app`) when given no
+//! subcommand.
 
-pub mod analysis;
 pub mod cli;
-
-#[cfg(feature = "gui")]
-pub mod app;

@@ -29,7 +29,7 @@ fn main() -> ExitCode {
 
 #[cfg(feature = "gui")]
 fn open_gui() -> ExitCode {
-    match boresight::app::run() {
+    match boresight_app::run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("boresight: cannot open the window: {e}");

@@ -17,7 +17,7 @@ fn boresight(args: &[&str]) -> Output {
 }
 
 fn trial(dir: &Path) -> Vec<String> {
-    common::csv_files(boresight::analysis::simulate::Scenario::ShipTrial, 3, dir)
+    common::csv_files(boresight_sim::simulate::Scenario::ShipTrial, 3, dir)
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {

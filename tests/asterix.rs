@@ -6,9 +6,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use boresight::analysis::io::asterix::encode::{self, Extras};
-use boresight::analysis::io::asterix::{AsterixClock, CAT048, Container, Plot, read_plots, recognise};
-use boresight::analysis::simulate::{Scenario, SimulationOptions, simulate_with};
+use boresight_io::asterix::encode::{self, Extras};
+use boresight_io::asterix::{AsterixClock, CAT048, Container, Plot, read_plots, recognise};
+use boresight_sim::simulate::{Scenario, SimulationOptions, simulate_with};
 use proptest::prelude::*;
 
 /// 2026-05-01 in days since 1970.

@@ -4,12 +4,12 @@
 
 use std::fmt::Write as _;
 
-use boresight::analysis::Parameter;
-use boresight::analysis::io::TrialLoader;
-use boresight::analysis::io::export::results_cells;
-use boresight::analysis::io::table::Cell;
-use boresight::analysis::stats::Verdict;
-use boresight::analysis::{AnalysisError, CorrectedTrial, Report, Settings, analyze, correct_trial};
+use boresight_core::Parameter;
+use boresight_core::stats::Verdict;
+use boresight_core::{AnalysisError, CorrectedTrial, Report, Settings, analyze, correct_trial};
+use boresight_io::TrialLoader;
+use boresight_io::export::results_cells;
+use boresight_io::table::Cell;
 
 const HEADER: &str = "sensor,target,time_s,range_m,azimuth_deg,elevation_deg\n";
 

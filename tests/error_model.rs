@@ -4,13 +4,13 @@
 
 use std::fmt::Write as _;
 
-use boresight::analysis::Parameter;
-use boresight::analysis::calibrated::CalibratedSensor;
-use boresight::analysis::error_model::{SensorErrorModel, Term, error_models};
-use boresight::analysis::io::TrialLoader;
-use boresight::analysis::simulate::{Scenario, simulate};
-use boresight::analysis::stats::Verdict;
-use boresight::analysis::{CorrectedTrial, Report, Settings, analyze, correct_trial};
+use boresight_core::Parameter;
+use boresight_core::calibrated::CalibratedSensor;
+use boresight_core::error_model::{SensorErrorModel, Term, error_models};
+use boresight_core::stats::Verdict;
+use boresight_core::{CorrectedTrial, Report, Settings, analyze, correct_trial};
+use boresight_io::TrialLoader;
+use boresight_sim::simulate::{Scenario, simulate};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 
@@ -31,7 +31,7 @@ fn trial(
     ] {
         for i in 0..=((duration_s * rate) as usize) {
             let t = i as f64 / rate;
-            let (range, az, el) = boresight::analysis::geometry::polar_from_cartesian(position(t - delay));
+            let (range, az, el) = boresight_core::geometry::polar_from_cartesian(position(t - delay));
             let mut n = || -> f64 { StandardNormal.sample(&mut rng) };
             writeln!(
                 text,
@@ -224,6 +224,6 @@ fn an_order_zero_fit_has_no_rates_so_the_time_bias_is_dropped_without_nan() {
     assert_eq!(fit.dropped[0].term, Term::TimeBias);
     assert!(fit.range_gain_ident.is_some_and(f64::is_finite));
     let mut out = Vec::new();
-    boresight::analysis::io::error_model_table::write_error_model(&[model], &mut out).unwrap();
+    boresight_io::error_model_table::write_error_model(&[model], &mut out).unwrap();
     assert!(!String::from_utf8(out).unwrap().contains("NaN"));
 }

@@ -257,7 +257,7 @@ fn the_command_line_follows_the_usual_conventions() {
     // Every scenario the simulator has is listed in both commands' help.
     for command in ["simulate", "validate"] {
         let help = stdout(&boresight(&[command, "--help"]));
-        for scenario in boresight::analysis::simulate::Scenario::ALL {
+        for scenario in boresight_sim::simulate::Scenario::ALL {
             assert!(
                 help.contains(scenario.name()),
                 "{command} --help lacks {}",

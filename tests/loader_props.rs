@@ -1,7 +1,7 @@
 //! Property tests: the loaders never panic, and errors point inside the file.
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
-use boresight::analysis::io::TrialLoader;
+use boresight_io::TrialLoader;
 use proptest::prelude::*;
 
 const VALID: &str = "sensor,target,time_s,range_km,azimuth_deg,elevation_deg,range_rate_mps\n\
@@ -44,11 +44,11 @@ fn check(bytes: &[u8]) -> Result<(), TestCaseError> {
                 }
             }
             for sensor in trial.sensors() {
-                let complete = trial.series.iter().filter(|s| s.sensor == sensor).all(|s| {
-                    s.samples
-                        .iter()
-                        .all(boresight::analysis::trial::Sample::is_complete)
-                });
+                let complete = trial
+                    .series
+                    .iter()
+                    .filter(|s| s.sensor == sensor)
+                    .all(|s| s.samples.iter().all(boresight_core::trial::Sample::is_complete));
                 prop_assert_eq!(complete, trial.coverage(sensor).is_none(), "{}", sensor);
             }
         }
@@ -125,7 +125,7 @@ proptest! {
     #[test]
     fn arbitrary_nmea_never_panics(text in "((\\$[A-Z]{2,5}(,[0-9A-Z.\\-]{0,12}){0,12}(\\*[0-9A-F]{2})?|[a-z #]{0,12})\r?\n){0,8}") {
         let lines = text.split('\n').count() as u64;
-        let read = |date| boresight::analysis::io::nmea::read_nmea("fuzz.nmea", &text, date);
+        let read = |date| boresight_io::nmea::read_nmea("fuzz.nmea", &text, date);
         let (without, with) = (read(None), read(Some(20_574)));
         for result in [&without, &with] {
             if let Err(e) = result {
@@ -147,7 +147,7 @@ proptest! {
     fn untimed_sentences_land_between_their_timed_neighbours(
         kinds in proptest::collection::vec(0usize..5, 1..60),
     ) {
-        use boresight::analysis::io::nmea::{read_nmea, sentence};
+        use boresight_io::nmea::{read_nmea, sentence};
         let mut second = 0;
         let mut text = String::new();
         for kind in &kinds {
@@ -168,7 +168,7 @@ proptest! {
         match read_nmea("log.nmea", &text, None) {
             Ok(log) => {
                 prop_assert_eq!(log.interpolated + log.untimed_skipped, untimed);
-                let first = boresight::analysis::clock::parse_rfc3339_ns("2026-05-01T10:00:01Z").unwrap();
+                let first = boresight_core::clock::parse_rfc3339_ns("2026-05-01T10:00:01Z").unwrap();
                 let last = first + (second - 1) * 1_000_000_000;
                 for (t, _, _) in &log.attitude {
                     prop_assert!(*t >= first && *t < last.max(first + 1), "{} outside {}..{}", t, first, last);
@@ -192,9 +192,9 @@ proptest! {
             _ => (format!("-{oh:02}:{om:02}"), -(oh * 3600 + om * 60)),
         };
         let text = format!("{y:04}-{mo:02}-{d:02}T{h:02}:{mi:02}:{s:02}{fraction}{offset}");
-        let days = boresight::analysis::clock::days_from_civil(y, mo, d).unwrap();
+        let days = boresight_core::clock::days_from_civil(y, mo, d).unwrap();
         let fraction_ns: i64 = format!("{digits:0<9}").parse().unwrap();
         let expected = ((days * 86_400 + h * 3600 + mi * 60 + s - offset_s) * 1_000_000_000) + fraction_ns;
-        prop_assert_eq!(boresight::analysis::clock::parse_rfc3339_ns(&text), Ok(expected));
+        prop_assert_eq!(boresight_core::clock::parse_rfc3339_ns(&text), Ok(expected));
     }
 }

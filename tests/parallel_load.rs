@@ -4,8 +4,8 @@
 
 use std::fmt::Write as _;
 
-use boresight::analysis::io::TrialLoader;
-use boresight::analysis::{LoadError, Trial};
+use boresight_core::{LoadError, Trial};
+use boresight_io::TrialLoader;
 
 /// About 6 MB of tracks with comments, blank lines, CRLF ends and quoted targets
 /// scattered through it, so part boundaries fall everywhere.

@@ -5,13 +5,13 @@
 use std::path::Path;
 use std::process::Command;
 
-use boresight::analysis::error::AnalysisError;
-use boresight::analysis::error_model::error_models;
-use boresight::analysis::io::TrialLoader;
-use boresight::analysis::simulate::{SURVEILLANCE_RADAR, Scenario, simulate};
-use boresight::analysis::{Parameter, Settings, analyze, correct_trial};
+use boresight_core::error::AnalysisError;
+use boresight_core::error_model::error_models;
+use boresight_core::{Parameter, Settings, analyze, correct_trial};
+use boresight_io::TrialLoader;
+use boresight_sim::simulate::{SURVEILLANCE_RADAR, Scenario, simulate};
 
-fn load(files: &[(&str, &str)]) -> boresight::analysis::trial::Trial {
+fn load(files: &[(&str, &str)]) -> boresight_core::trial::Trial {
     let mut loader = TrialLoader::default();
     for (name, text) in files {
         loader
@@ -134,18 +134,18 @@ fn statistics_are_per_parameter_and_unmeasured_parameters_have_no_rows() {
     }
     // The tables: no surv elevation row in either method.
     let mut results = Vec::new();
-    boresight::analysis::io::export::write_results(&report, &mut results).unwrap();
+    boresight_io::export::write_results(&report, &mut results).unwrap();
     let results = String::from_utf8(results).unwrap();
     assert!(results.contains("\nsurv,azimuth,"));
     assert!(!results.contains("\nsurv,elevation,"));
     let mut calibrated = Vec::new();
-    boresight::analysis::io::calibrated_table::write_calibrated(&report, &mut calibrated).unwrap();
+    boresight_io::calibrated_table::write_calibrated(&report, &mut calibrated).unwrap();
     let calibrated = String::from_utf8(calibrated).unwrap();
     assert!(calibrated.contains("\nsurv,azimuth,") && !calibrated.contains("\nsurv,elevation,"));
     // The residual export: empty fields where a row did not measure; as many range
     // residuals as the results' n.
     let mut residuals = Vec::new();
-    boresight::analysis::io::export::write_residuals(&report, &mut residuals).unwrap();
+    boresight_io::export::write_residuals(&report, &mut residuals).unwrap();
     let residuals = String::from_utf8(residuals).unwrap();
     let rows: Vec<Vec<&str>> = residuals
         .lines()
@@ -162,11 +162,11 @@ fn statistics_are_per_parameter_and_unmeasured_parameters_have_no_rows() {
     assert_eq!(surv_model.not_measured, vec![Parameter::Elevation]);
     let fit = surv_model.fit.as_ref().unwrap();
     assert!(
-        fit.term(boresight::analysis::error_model::Term::ElevationOffset)
+        fit.term(boresight_core::error_model::Term::ElevationOffset)
             .is_none()
     );
     assert!(
-        fit.term(boresight::analysis::error_model::Term::AzimuthOffset)
+        fit.term(boresight_core::error_model::Term::AzimuthOffset)
             .is_some()
     );
     assert_eq!(fit.sigma[2], None);

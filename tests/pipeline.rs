@@ -4,10 +4,10 @@
 
 mod common;
 
-use boresight::analysis::Parameter;
-use boresight::analysis::simulate::{Scenario, simulate};
-use boresight::analysis::stats::Verdict;
-use boresight::analysis::{Settings, analyze, correct_trial};
+use boresight_core::Parameter;
+use boresight_core::stats::Verdict;
+use boresight_core::{Settings, analyze, correct_trial};
+use boresight_sim::simulate::{Scenario, simulate};
 use common::{assert_tables_agree, corrected, report, results_csv};
 
 /// Golden tables from `bench/peer/analyze.py` (numpy/scipy, written from SPEC.md
@@ -83,8 +83,7 @@ fn results_agree_with_the_independent_numpy_implementation() {
 fn partial_sensor_residuals_agree_with_the_independent_numpy_implementation() {
     let expected = include_str!("data/peer/ship-partial-seed1-L7-W40-residuals.csv");
     let mut out = Vec::new();
-    boresight::analysis::io::export::write_residuals(&report(Scenario::ShipPartial, 1, 7, 40), &mut out)
-        .unwrap();
+    boresight_io::export::write_residuals(&report(Scenario::ShipPartial, 1, 7, 40), &mut out).unwrap();
     let ours = String::from_utf8(out).unwrap();
     let mut lines = ours.lines();
     let mut filtered = format!("{}\n", lines.next().unwrap());
@@ -186,7 +185,7 @@ fn simulated_files_reload_to_the_same_trial_from_disk() {
         .into_iter()
         .filter(|p| p.extension().is_some_and(|e| e == "csv"))
         .collect();
-    let from_disk = boresight::analysis::io::load_paths(&csvs).unwrap();
+    let from_disk = boresight_io::load_paths(&csvs).unwrap();
     let in_memory = simulation.load().unwrap();
     assert_eq!(from_disk.series, in_memory.series);
     assert_eq!(from_disk.mounts, in_memory.mounts);
@@ -194,10 +193,7 @@ fn simulated_files_reload_to_the_same_trial_from_disk() {
 }
 
 /// Largest |estimated − set bias| in combined standard errors, over sensors and parameters.
-fn worst_bias_error(
-    report: &boresight::analysis::Report,
-    truth: &boresight::analysis::simulate::Truth,
-) -> f64 {
+fn worst_bias_error(report: &boresight_core::Report, truth: &boresight_sim::simulate::Truth) -> f64 {
     let mut worst = 0.0f64;
     for sensor in truth.sensors.iter().filter(|s| s.name != report.reference) {
         for (i, p) in Parameter::ALL.into_iter().enumerate() {
@@ -237,7 +233,7 @@ fn one_window_reanalysed_alone_matches_the_full_run() {
     let trial = corrected(Scenario::ShipTrial, 1);
     let full = report(Scenario::ShipTrial, 1, 7, 40);
     let third = &full.windows[2];
-    let alone = boresight::analysis::window_analysis::analyze_window(
+    let alone = boresight_core::window_analysis::analyze_window(
         &trial,
         &full.reference,
         &third.window,
@@ -249,17 +245,17 @@ fn one_window_reanalysed_alone_matches_the_full_run() {
     assert_eq!(alone.stats(), third.stats());
 }
 
-fn window_stats_csv(report: &boresight::analysis::Report) -> String {
+fn window_stats_csv(report: &boresight_core::Report) -> String {
     let mut out = Vec::new();
-    boresight::analysis::io::export::write_window_stats(report, &mut out).unwrap();
+    boresight_io::export::write_window_stats(report, &mut out).unwrap();
     String::from_utf8(out).unwrap()
 }
 
 #[test]
 fn reanalysis_after_editing_one_manual_window_matches_a_fresh_analysis() {
-    use boresight::analysis::ManualSpan;
-    use boresight::analysis::WindowMode;
-    use boresight::analysis::reanalyze;
+    use boresight_core::ManualSpan;
+    use boresight_core::WindowMode;
+    use boresight_core::reanalyze;
     let trial = corrected(Scenario::ShipTrial, 1);
     let tiled = report(Scenario::ShipTrial, 1, 7, 40);
     let spans: Vec<ManualSpan> = tiled
@@ -309,11 +305,8 @@ fn calibrated_tables_agree_with_the_independent_numpy_implementation() {
         let name = path.file_stem().unwrap().to_str().unwrap().to_owned();
         let (trial, settings) = golden_trial(&name);
         let mut ours = Vec::new();
-        boresight::analysis::io::calibrated_table::write_calibrated(
-            &analyze(&trial, &settings).unwrap(),
-            &mut ours,
-        )
-        .unwrap();
+        boresight_io::calibrated_table::write_calibrated(&analyze(&trial, &settings).unwrap(), &mut ours)
+            .unwrap();
         let expected = std::fs::read_to_string(&path).unwrap();
         assert_tables_agree(&String::from_utf8(ours).unwrap(), &expected, &name);
         checked += 1;
@@ -323,10 +316,10 @@ fn calibrated_tables_agree_with_the_independent_numpy_implementation() {
 
 #[test]
 fn the_recommended_order_is_the_smallest_sound_one() {
-    use boresight::analysis::report::recommended_order;
-    use boresight::analysis::settings::SWEEP_ORDERS as RECOMMENDABLE_ORDERS;
+    use boresight_core::report::recommended_order;
+    use boresight_core::settings::SWEEP_ORDERS as RECOMMENDABLE_ORDERS;
     let trial = corrected(Scenario::ShipTrial, 1);
-    let reports: Vec<(usize, boresight::analysis::Report)> = RECOMMENDABLE_ORDERS
+    let reports: Vec<(usize, boresight_core::Report)> = RECOMMENDABLE_ORDERS
         .map(|order| {
             let settings = Settings {
                 order,
@@ -353,7 +346,7 @@ fn the_recommended_order_is_the_smallest_sound_one() {
 /// `<scenario>-seed<S>-L<order>-W<window>[-partial]`; `-partial` empties every 17th
 /// range rate of the reference `fcr` (0-based data rows), so the reference has no
 /// range rate (§10.3).
-fn golden_trial(name: &str) -> (boresight::analysis::CorrectedTrial, Settings) {
+fn golden_trial(name: &str) -> (boresight_core::CorrectedTrial, Settings) {
     let (base, partial) = match name.strip_suffix("-partial") {
         Some(base) => (base, true),
         None => (name, false),
@@ -404,9 +397,9 @@ fn error_model_tables_and_range_rate_rows_agree_with_the_independent_numpy_imple
             assert!(!rows.is_empty(), "{name}: no range_rate rows");
             format!("{header}\n{}\n", rows.join("\n"))
         } else {
-            let models = boresight::analysis::error_model::error_models(&trial, &report);
+            let models = boresight_core::error_model::error_models(&trial, &report);
             let mut out = Vec::new();
-            boresight::analysis::io::error_model_table::write_error_model(&models, &mut out).unwrap();
+            boresight_io::error_model_table::write_error_model(&models, &mut out).unwrap();
             String::from_utf8(out).unwrap()
         };
         assert_tables_agree(&ours, &expected, &name);
@@ -426,7 +419,7 @@ fn robust_statistics_agree_with_the_independent_numpy_implementation() {
         reference: Option<&str>,
         order: usize,
         window_len: usize,
-    ) -> boresight::analysis::Report {
+    ) -> boresight_core::Report {
         let settings = Settings {
             reference: reference.map(str::to_owned),
             order,
@@ -436,9 +429,9 @@ fn robust_statistics_agree_with_the_independent_numpy_implementation() {
         };
         analyze(&corrected(Scenario::ShipOutliers, seed), &settings).unwrap()
     }
-    fn residuals_csv(report: &boresight::analysis::Report) -> String {
+    fn residuals_csv(report: &boresight_core::Report) -> String {
         let mut out = Vec::new();
-        boresight::analysis::io::export::write_residuals(report, &mut out).unwrap();
+        boresight_io::export::write_residuals(report, &mut out).unwrap();
         String::from_utf8(out).unwrap()
     }
     fn excluded_rows(csv: &str) -> String {

@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use boresight::analysis::geodesy::{GeodeticPosition, ecef_from_geodetic, enu_from_ecef_difference};
+use boresight_core::geodesy::{GeodeticPosition, ecef_from_geodetic, enu_from_ecef_difference};
 
 fn boresight(args: &[String]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_boresight"))
@@ -328,12 +328,12 @@ fn truth_in_the_ship_frame_agrees_with_the_independent_python_implementation() {
         .iter()
         .map(|f| dir.join(f))
         .collect();
-    let trial = boresight::analysis::io::load_paths(&files).unwrap();
+    let trial = boresight_io::load_paths(&files).unwrap();
     assert_eq!(trial.truth_sensors, vec!["tspi".to_owned()]);
     assert_eq!(
         trial
             .epoch_unix_s
-            .map(boresight::analysis::clock::epoch_text)
+            .map(boresight_core::clock::epoch_text)
             .as_deref(),
         Some("2026-05-01T10:00:02Z")
     );
@@ -429,7 +429,7 @@ fn a_file_read_through_a_profile_gives_the_trial_of_the_same_data_with_our_names
     );
 }
 
-use boresight::analysis::io::nmea::sentence as nmea;
+use boresight_io::nmea::sentence as nmea;
 
 #[test]
 fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
@@ -521,7 +521,7 @@ fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
 
 #[test]
 fn the_geo_trial_brings_every_input_kind_and_recovers_its_biases() {
-    use boresight::analysis::simulate::{Scenario, simulate};
+    use boresight_sim::simulate::{Scenario, simulate};
     let simulation = simulate(Scenario::GeoTrial, 3);
     let names: Vec<&str> = simulation.files.iter().map(|(n, _)| n.as_str()).collect();
     for kind in [
@@ -539,9 +539,9 @@ fn the_geo_trial_brings_every_input_kind_and_recovers_its_biases() {
         !trial.ownship.is_empty() && !trial.attitude.is_empty(),
         "from the NMEA log"
     );
-    let report = boresight::analysis::analyze(
-        &boresight::analysis::correct_trial(trial),
-        &boresight::analysis::Settings::default(),
+    let report = boresight_core::analyze(
+        &boresight_core::correct_trial(trial),
+        &boresight_core::Settings::default(),
     )
     .unwrap();
     assert_eq!(report.reference, "tspi");
@@ -551,7 +551,7 @@ fn the_geo_trial_brings_every_input_kind_and_recovers_its_biases() {
         report.truth_fit
     );
     for sensor in simulation.truth.sensors.iter().filter(|s| s.name != "tspi") {
-        for p in boresight::analysis::Parameter::ALL {
+        for p in boresight_core::Parameter::ALL {
             let summary = report.stats(&sensor.name, p).and_then(|s| s.summary).unwrap();
             let set = sensor.bias[p as usize];
             // Within four standard errors of the set bias.
@@ -585,7 +585,7 @@ fn a_truth_sensor_named_like_a_tracks_sensor_is_an_error_at_the_later_file() {
 
 /// The geo trial written to a folder, with its analyse command's files and flags.
 fn geo_trial_in(dir: &Path) -> (Vec<PathBuf>, Vec<String>) {
-    use boresight::analysis::simulate::{Scenario, simulate};
+    use boresight_sim::simulate::{Scenario, simulate};
     let simulation = simulate(Scenario::GeoTrial, 3);
     simulation.write_to(dir).unwrap();
     let files: Vec<PathBuf> = [

@@ -6,8 +6,8 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use boresight::analysis::simulate::{Scenario, simulate};
-use boresight::analysis::stats::Verdict;
+use boresight_core::stats::Verdict;
+use boresight_sim::simulate::{Scenario, simulate};
 
 fn trial(dir: &Path) -> Vec<String> {
     common::csv_files(Scenario::ShipPartial, 1, dir)
@@ -333,7 +333,7 @@ fn the_first_table_gives_each_bias_with_its_interval_and_the_tolerance_verdicts(
     for row in rows.iter().filter(|r| !r[column("std_error_cal")].is_empty()) {
         let number = |name: &str| row[column(name)].parse::<f64>().unwrap();
         let half = (number("ci95_high_cal") - number("ci95_low_cal")) / 2.0;
-        let (bias, half) = boresight::analysis::io::report_html::rounded_pair(number("bias"), half);
+        let (bias, half) = boresight_io::report_html::rounded_pair(number("bias"), half);
         let unit = &row[column("unit")];
         assert!(
             html.contains(&format!("{bias} ± {half} {unit}")),

@@ -1,12 +1,12 @@
 //! SPEC §10.9 robust statistics on the seeded ship-rates trial with outliers put in.
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
-use boresight::analysis::Parameter;
-use boresight::analysis::robust::ReferenceRule;
-use boresight::analysis::simulate::{Scenario, Simulation, simulate};
-use boresight::analysis::{
+use boresight_core::Parameter;
+use boresight_core::robust::ReferenceRule;
+use boresight_core::{
     CorrectedTrial, ManualSpan, Report, Settings, WindowMode, analyze, analyze_with_rule, correct_trial,
 };
+use boresight_sim::simulate::{Scenario, Simulation, simulate};
 
 /// Adds `delta` to field `column` of every `every`-th data row (from row `first`) of a
 /// sensor's file; returns the data rows changed.
@@ -52,7 +52,7 @@ fn run(simulation: &Simulation, robust: bool) -> (CorrectedTrial, Report) {
 
 fn results(report: &Report) -> String {
     let mut out = Vec::new();
-    boresight::analysis::io::export::write_results(report, &mut out).unwrap();
+    boresight_io::export::write_results(report, &mut out).unwrap();
     String::from_utf8(out).unwrap()
 }
 
@@ -104,11 +104,11 @@ fn a_sensors_outliers_are_excluded_from_every_parameter_and_counted() {
         .unwrap();
     assert!((spoiled_bias.bias - clean_bias.bias).abs() < 2.0 * clean_bias.std_error);
     // The error model says how many it excluded; the residual export lists them all.
-    let models = boresight::analysis::error_model::error_models(&corrected, &report);
+    let models = boresight_core::error_model::error_models(&corrected, &report);
     let srch = models.iter().find(|m| m.sensor == "srch").unwrap();
     assert_eq!(srch.excluded, Some(spoiled_rows));
     let mut out = Vec::new();
-    boresight::analysis::io::export::write_residuals(&report, &mut out).unwrap();
+    boresight_io::export::write_residuals(&report, &mut out).unwrap();
     let text = String::from_utf8(out).unwrap();
     assert!(
         text.lines()

@@ -5,11 +5,11 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use boresight::analysis::Parameter;
-use boresight::analysis::stats::Verdict;
-use boresight::app::Workbench;
-use boresight::app::dialogs::FixedDialogs;
-use boresight::app::settings::UiSettings;
+use boresight_app::Workbench;
+use boresight_app::dialogs::FixedDialogs;
+use boresight_app::settings::UiSettings;
+use boresight_core::Parameter;
+use boresight_core::stats::Verdict;
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
@@ -41,9 +41,9 @@ fn finish_jobs(h: &mut Harness<'_, Workbench>) {
 
 /// The ship-partial demo trial written as files, and their paths.
 fn demo_files(dir: &std::path::Path) -> Vec<PathBuf> {
-    let simulation = boresight::analysis::simulate::simulate(
-        boresight::analysis::simulate::Scenario::ShipPartial,
-        boresight::app::DEMO_SEED,
+    let simulation = boresight_sim::simulate::simulate(
+        boresight_sim::simulate::Scenario::ShipPartial,
+        boresight_app::DEMO_SEED,
     );
     simulation
         .write_to(dir)
@@ -62,7 +62,7 @@ fn hashes(paths: &[PathBuf]) -> Vec<String> {
         .collect()
 }
 
-fn stats(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> boresight::analysis::stats::ParamStats {
+fn stats(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> boresight_core::stats::ParamStats {
     h.state()
         .session
         .report
@@ -137,7 +137,7 @@ fn the_method_switch_puts_the_calibrated_verdicts_first_and_says_why_they_differ
     h.run();
     assert_eq!(
         h.state().settings.method,
-        boresight::app::settings::Method::Calibrated
+        boresight_app::settings::Method::Calibrated
     );
     assert!(h.query_by_label("Full table, Calibrated").is_some());
     assert!(
@@ -273,9 +273,9 @@ fn exporting_the_results_writes_the_same_bytes_as_the_cli() {
     finish_jobs(&mut h);
     let gui_bytes = std::fs::read(&exported).unwrap();
 
-    let simulation = boresight::analysis::simulate::simulate(
-        boresight::analysis::simulate::Scenario::ShipPartial,
-        boresight::app::DEMO_SEED,
+    let simulation = boresight_sim::simulate::simulate(
+        boresight_sim::simulate::Scenario::ShipPartial,
+        boresight_app::DEMO_SEED,
     );
     let inputs = simulation.write_to(&dir.path().join("inputs")).unwrap();
     let cli_results = dir.path().join("cli-results.csv");
@@ -329,7 +329,7 @@ fn dragging_across_the_track_plot_adds_a_manual_window() {
     let settings = UiSettings {
         manual_windows: true,
         drag_adds_window: true,
-        view: boresight::app::settings::View::Tracks,
+        view: boresight_app::settings::View::Tracks,
         ..UiSettings::default()
     };
     let mut h = harness(Workbench::with(
@@ -391,8 +391,7 @@ fn loading_reports_progress_in_bytes() {
     use std::sync::Arc;
     use std::sync::atomic::{AtomicU64, Ordering};
     let dir = tempfile::tempdir().unwrap();
-    let simulation =
-        boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::PaperSet1, 2);
+    let simulation = boresight_sim::simulate::simulate(boresight_sim::simulate::Scenario::PaperSet1, 2);
     let paths: Vec<PathBuf> = simulation
         .write_to(dir.path())
         .unwrap()
@@ -402,23 +401,23 @@ fn loading_reports_progress_in_bytes() {
     let total: u64 = paths.iter().map(|p| std::fs::metadata(p).unwrap().len()).sum();
     let sources: Vec<_> = paths
         .into_iter()
-        .map(boresight::app::session::Source::File)
+        .map(boresight_app::session::Source::File)
         .collect();
     let read = Arc::new(AtomicU64::new(0));
     let cancel = Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let options = boresight::analysis::io::LoadOptions::default();
-    boresight::app::session::load_sources(&sources, &read, &cancel, &options).unwrap();
+    let options = boresight_io::LoadOptions::default();
+    boresight_app::session::load_sources(&sources, &read, &cancel, &options).unwrap();
     assert_eq!(read.load(Ordering::Relaxed), total);
     cancel.store(true, Ordering::Relaxed);
-    let cancelled = boresight::app::session::load_sources(&sources, &read, &cancel, &options);
-    assert_eq!(cancelled.unwrap_err(), boresight::analysis::LoadError::Cancelled);
+    let cancelled = boresight_app::session::load_sources(&sources, &read, &cancel, &options);
+    assert_eq!(cancelled.unwrap_err(), boresight_core::LoadError::Cancelled);
 }
 
 #[test]
 fn cancelling_a_load_keeps_the_trial_already_loaded() {
     let dir = tempfile::tempdir().unwrap();
     // Large enough to load off the UI thread.
-    let paths = boresight::analysis::simulate_large::write_large_trial(dir.path(), 200_000, 1).unwrap();
+    let paths = boresight_sim::simulate_large::write_large_trial(dir.path(), 200_000, 1).unwrap();
     let mut h = harness(workbench(Some(paths), None));
     let before = h
         .state()
@@ -476,8 +475,7 @@ fn open_trial(paths: Vec<PathBuf>) -> Harness<'static, Workbench> {
 #[test]
 fn the_error_model_view_shows_each_term_and_the_robust_toggle_marks_outliers() {
     let dir = tempfile::tempdir().unwrap();
-    let mut simulation =
-        boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::ShipRates, 1);
+    let mut simulation = boresight_sim::simulate::simulate(boresight_sim::simulate::Scenario::ShipRates, 1);
     // Three gross azimuth errors in srch's track of T1 (its first rows, all covered).
     let (_, text) = simulation
         .files
@@ -538,7 +536,7 @@ fn one_window_that_cannot_separate_time_bias_says_so() {
         for i in 0..=(4.0 * rate) as usize {
             let t = i as f64 / rate;
             let p = [-200.0 + 100.0 * t, 2000.0, 30_000.0];
-            let (r, az, el) = boresight::analysis::geometry::polar_from_cartesian(p);
+            let (r, az, el) = boresight_core::geometry::polar_from_cartesian(p);
             let jitter = wobble * ((i * 7919 % 13) as f64 / 13.0 - 0.5);
             writeln!(
                 text,
@@ -569,8 +567,7 @@ fn one_window_that_cannot_separate_time_bias_says_so() {
 #[test]
 fn the_side_panel_warns_about_lever_arms_without_attitude() {
     let dir = tempfile::tempdir().unwrap();
-    let simulation =
-        boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::ShipTrial, 1);
+    let simulation = boresight_sim::simulate::simulate(boresight_sim::simulate::Scenario::ShipTrial, 1);
     let paths: Vec<PathBuf> = simulation
         .write_to(dir.path())
         .unwrap()
@@ -591,7 +588,7 @@ fn the_side_panel_warns_about_lever_arms_without_attitude() {
 fn a_mounting_position_under_another_name_shows_in_red_above_the_results() {
     let dir = tempfile::tempdir().unwrap();
     let paths: Vec<PathBuf> =
-        boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::ShipTrial, 1)
+        boresight_sim::simulate::simulate(boresight_sim::simulate::Scenario::ShipTrial, 1)
             .write_to(dir.path())
             .unwrap()
             .into_iter()
@@ -633,10 +630,10 @@ fn limits_put_a_tolerance_verdict_beside_each_row_and_a_damaged_file_keeps_them(
     assert!(h.query_all_by_label_contains("Tolerances from").count() >= 1);
     // Every sensor's range is within a kilometre; no azimuth is within a microradian.
     let report = h.state().session.report.clone().unwrap();
-    let rows = boresight::analysis::acceptance::acceptance(&report, &shown);
+    let rows = boresight_core::acceptance::acceptance(&report, &shown);
     assert!(
         rows.iter()
-            .any(|r| r.bias_verdict == Some(boresight::analysis::acceptance::Tolerance::Within))
+            .any(|r| r.bias_verdict == Some(boresight_core::acceptance::Tolerance::Within))
     );
     assert!(h.query_all_by_label("bias within").count() >= 1);
     assert!(h.query_all_by_label("bias exceeds").count() >= 1);
@@ -708,8 +705,7 @@ fn the_shown_sensors_plots_export_as_svg_with_the_trial_sensor_and_tolerance() {
 #[test]
 fn a_trial_with_ownship_shows_its_epoch_truth_and_the_map() {
     let dir = tempfile::tempdir().unwrap();
-    let simulation =
-        boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::GeoTrial, 1);
+    let simulation = boresight_sim::simulate::simulate(boresight_sim::simulate::Scenario::GeoTrial, 1);
     // The radar in another tool's dialect needs its profile; the rest opens as it is.
     let paths: Vec<PathBuf> = simulation
         .write_to(dir.path())
@@ -740,7 +736,7 @@ fn a_trial_with_ownship_shows_its_epoch_truth_and_the_map() {
     h.run();
     assert_eq!(
         h.state().settings.plan_view,
-        boresight::app::settings::PlanView::Map
+        boresight_app::settings::PlanView::Map
     );
     assert!(h.state().session.geographic_plan.is_some());
 }
@@ -829,7 +825,7 @@ fn the_import_dialog_names_the_sensor_and_the_utc_offset_a_file_does_not_give() 
     assert_eq!(loaded.corrected.trial.sensors(), vec!["fcr"]);
     assert_eq!(
         loaded.corrected.trial.epoch_unix_s,
-        Some(boresight::analysis::clock::parse_rfc3339_ns("2026-05-01T10:00:00Z").unwrap() / 1_000_000_000),
+        Some(boresight_core::clock::parse_rfc3339_ns("2026-05-01T10:00:00Z").unwrap() / 1_000_000_000),
         "12:00 at +02:00 is 10:00 UTC"
     );
     assert_eq!(
@@ -844,17 +840,14 @@ fn the_import_dialog_names_the_sensor_and_the_utc_offset_a_file_does_not_give() 
 #[test]
 fn a_cat048_recording_loads_with_the_date_and_renames_from_the_side_panel() {
     let dir = tempfile::tempdir().unwrap();
-    let options = boresight::analysis::simulate::SimulationOptions {
+    let options = boresight_sim::simulate::SimulationOptions {
         asterix: true,
-        ..boresight::analysis::simulate::SimulationOptions::default()
+        ..boresight_sim::simulate::SimulationOptions::default()
     };
-    let written = boresight::analysis::simulate::simulate_with(
-        boresight::analysis::simulate::Scenario::ShipPartial,
-        2,
-        options,
-    )
-    .write_to(dir.path())
-    .unwrap();
+    let written =
+        boresight_sim::simulate::simulate_with(boresight_sim::simulate::Scenario::ShipPartial, 2, options)
+            .write_to(dir.path())
+            .unwrap();
     let paths: Vec<PathBuf> = written
         .into_iter()
         .filter(|p| p.extension().is_some_and(|e| e == "csv" || e == "ast"))
@@ -935,9 +928,9 @@ fn report_without_run_fields(html: &str) -> String {
 #[test]
 fn the_workbench_report_is_the_cli_report_of_the_same_settings() {
     let dir = tempfile::tempdir().unwrap();
-    let simulation = boresight::analysis::simulate::simulate(
-        boresight::analysis::simulate::Scenario::ShipPartial,
-        boresight::app::DEMO_SEED,
+    let simulation = boresight_sim::simulate::simulate(
+        boresight_sim::simulate::Scenario::ShipPartial,
+        boresight_app::DEMO_SEED,
     );
     let inputs: Vec<PathBuf> = simulation
         .write_to(&dir.path().join("inputs"))
@@ -972,18 +965,18 @@ fn the_workbench_report_is_the_cli_report_of_the_same_settings() {
     assert_eq!(report_without_run_fields(&gui), report_without_run_fields(&cli));
 }
 
-fn results_csv(report: &boresight::analysis::Report) -> String {
+fn results_csv(report: &boresight_core::Report) -> String {
     let mut out = Vec::new();
-    boresight::analysis::io::export::write_results(report, &mut out).unwrap();
+    boresight_io::export::write_results(report, &mut out).unwrap();
     String::from_utf8(out).unwrap()
 }
 
 #[test]
 fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
     let dir = tempfile::tempdir().unwrap();
-    let simulation = boresight::analysis::simulate::simulate(
-        boresight::analysis::simulate::Scenario::ShipPartial,
-        boresight::app::DEMO_SEED,
+    let simulation = boresight_sim::simulate::simulate(
+        boresight_sim::simulate::Scenario::ShipPartial,
+        boresight_app::DEMO_SEED,
     );
     let inputs: Vec<PathBuf> = simulation
         .write_to(&dir.path().join("inputs"))
@@ -1014,7 +1007,7 @@ fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
     assert_eq!(saved.settings.order, 5);
     assert!(matches!(
         saved.settings.windows,
-        boresight::analysis::WindowMode::Manual(_)
+        boresight_core::WindowMode::Manual(_)
     ));
     let saved_csv = results_csv(&saved);
     assert!(session_path.exists(), "{:?}", h.state().notice);
@@ -1034,7 +1027,7 @@ fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
     h.run();
     let settings = &h.state().settings;
     assert_eq!((settings.order, settings.manual_windows), (5, true));
-    assert_eq!(settings.view, boresight::app::settings::View::Histograms);
+    assert_eq!(settings.view, boresight_app::settings::View::Histograms);
     assert_eq!(results_csv(&h.state().session.report.clone().unwrap()), saved_csv);
 
     // A changed input: the dialog says so, and the session opens with it on request.
@@ -1060,8 +1053,7 @@ fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
 #[test]
 fn excluded_outliers_show_in_the_track_and_residual_views() {
     let dir = tempfile::tempdir().unwrap();
-    let simulation =
-        boresight::analysis::simulate::simulate(boresight::analysis::simulate::Scenario::ShipOutliers, 1);
+    let simulation = boresight_sim::simulate::simulate(boresight_sim::simulate::Scenario::ShipOutliers, 1);
     let paths: Vec<PathBuf> = simulation
         .write_to(dir.path())
         .unwrap()
@@ -1195,7 +1187,7 @@ fn clear_demo_and_a_new_load_start_a_new_trial_clean() {
     let leave_state = |h: &mut Harness<'_, Workbench>| {
         let settings = &mut h.state_mut().settings;
         settings.manual_windows = true;
-        settings.manual_spans = vec![boresight::analysis::ManualSpan {
+        settings.manual_spans = vec![boresight_core::ManualSpan {
             target: "T3".into(),
             t0: 20.0,
             t1: 140.0,
@@ -1244,7 +1236,7 @@ fn picking_harness() -> Harness<'static, Workbench> {
         manual_windows: true,
         drag_adds_window: true,
         target_filter: Some("T1".into()),
-        view: boresight::app::settings::View::Tracks,
+        view: boresight_app::settings::View::Tracks,
         ..UiSettings::default()
     };
     harness(Workbench::with(

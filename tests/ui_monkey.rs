@@ -4,9 +4,9 @@
 #![cfg(feature = "gui")]
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
-use boresight::app::Workbench;
-use boresight::app::dialogs::FixedDialogs;
-use boresight::app::settings::UiSettings;
+use boresight_app::Workbench;
+use boresight_app::dialogs::FixedDialogs;
+use boresight_app::settings::UiSettings;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use rand::{Rng, SeedableRng};
@@ -71,9 +71,9 @@ fn thousands_of_random_inputs_never_panic_and_keep_the_state_consistent() {
     // Every Open… loads these files and every save dialog answers with the first of
     // them: whatever the monkey clicks, no input may change.
     let dir = tempfile::tempdir().unwrap();
-    let inputs: Vec<std::path::PathBuf> = boresight::analysis::simulate::simulate(
-        boresight::analysis::simulate::Scenario::ShipPartial,
-        boresight::app::DEMO_SEED,
+    let inputs: Vec<std::path::PathBuf> = boresight_sim::simulate::simulate(
+        boresight_sim::simulate::Scenario::ShipPartial,
+        boresight_app::DEMO_SEED,
     )
     .write_to(dir.path())
     .unwrap()

@@ -3,9 +3,9 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use boresight::analysis::Settings;
-use boresight::analysis::simulate::Scenario;
-use boresight::analysis::validate::{Rate, validate};
+use boresight_core::Settings;
+use boresight_sim::simulate::Scenario;
+use boresight_sim::validate::{Rate, validate};
 
 const SEEDS: usize = 40;
 
@@ -59,7 +59,7 @@ fn calibrated_mode_is_calibrated_on_the_ship_trial() {
 
 #[test]
 fn error_model_terms_are_calibrated_on_the_ship_rates_scenario() {
-    use boresight::analysis::error_model::Term;
+    use boresight_core::error_model::Term;
     let progress = AtomicUsize::new(0);
     let figures = validate(Scenario::ShipRates, SEEDS, &Settings::default(), &progress).unwrap();
     let extended = [Term::TimeBias, Term::RangeGain, Term::RangeRateOffset];

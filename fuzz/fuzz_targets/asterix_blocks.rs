@@ -2,8 +2,8 @@
 //! panic, plots inside the input, errors at an offset inside the input.
 #![no_main]
 
-use boresight::analysis::error::LoadError;
-use boresight::analysis::io::asterix::{AsterixClock, read_plots};
+use boresight_core::error::LoadError;
+use boresight_io::asterix::{AsterixClock, read_plots};
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     match read_plots("fuzz.ast", data) {
@@ -18,7 +18,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     }
     let _ = AsterixClock::new(20_574).read("fuzz.ast", data);
     // The whole loader, which recognises the file by its content.
-    let mut loader = boresight::analysis::io::TrialLoader::default();
+    let mut loader = boresight_io::TrialLoader::default();
     loader.set_date(Some(20_574));
     if loader.add_bytes("fuzz.ast", "fuzz", data).is_ok() {
         let _ = loader.finish();

@@ -3,7 +3,7 @@
 #![no_main]
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    if let Ok((_, len)) = boresight::analysis::io::asterix::cat048::decode_record(data) {
+    if let Ok((_, len)) = boresight_io::asterix::cat048::decode_record(data) {
         assert!(len >= 1 && len <= data.len(), "consumed {len} of {}", data.len());
     }
 });

@@ -4,14 +4,14 @@
 //! (SPEC §9), error model (§10) — may hold a non-finite number.
 #![no_main]
 
-use boresight::analysis::io::TrialLoader;
-use boresight::analysis::error_model::error_models;
-use boresight::analysis::io::calibrated_table::calibrated_cells;
-use boresight::analysis::io::error_model_table::error_model_cells;
-use boresight::analysis::io::export::results_cells;
-use boresight::analysis::io::table::Cell;
-use boresight::analysis::Parameter;
-use boresight::analysis::{Settings, analyze, correct_trial};
+use boresight_io::TrialLoader;
+use boresight_core::error_model::error_models;
+use boresight_io::calibrated_table::calibrated_cells;
+use boresight_io::error_model_table::error_model_cells;
+use boresight_io::export::results_cells;
+use boresight_io::table::Cell;
+use boresight_core::Parameter;
+use boresight_core::{Settings, analyze, correct_trial};
 
 fn assert_finite(cells: Vec<Cell<'_>>, what: &str) {
     for cell in cells {

@@ -3,9 +3,9 @@
 
 use clap::Args;
 
-use crate::analysis::settings::{DEFAULT_ORDER, DEFAULT_WINDOW};
-use crate::analysis::simulate::Scenario;
-use crate::analysis::{ManualSpan, Settings, WindowMode};
+use boresight_core::settings::{DEFAULT_ORDER, DEFAULT_WINDOW};
+use boresight_core::{ManualSpan, Settings, WindowMode};
+use boresight_sim::simulate::Scenario;
 
 /// The reference fit's order and window length, shared by every command that analyses.
 #[derive(Debug, Clone, Args)]
@@ -78,7 +78,7 @@ pub fn parse_span(text: &str) -> Result<ManualSpan, String> {
         return Err(format!("`{text}` is not TARGET:T0:T1"));
     };
     let number = |s: &str| {
-        crate::analysis::io::parse_plain_decimal(s.trim())
+        boresight_io::parse_plain_decimal(s.trim())
             .filter(|v| v.is_finite())
             .ok_or_else(|| format!("`{s}` in `{text}` is not a number"))
     };

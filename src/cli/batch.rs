@@ -13,17 +13,17 @@ use rayon::prelude::*;
 
 use super::exit::{CliError, EXIT_USAGE, EXIT_WRITE_ERROR};
 use super::session::{Plan, with_session};
-use crate::analysis::error_model::error_models;
-use crate::analysis::io::export::write_atomically;
-use crate::analysis::io::input_guard::InputGuard;
-use crate::analysis::io::manifest::{ManifestTrial, read_manifest};
-use crate::analysis::io::parquet_table::{TableTag, write_table_export};
-use crate::analysis::io::report_html::FirstMethod;
-use crate::analysis::io::table::write_table;
-use crate::analysis::io::table_kind::TableKind;
-use crate::analysis::settings::Settings;
-use crate::analysis::stats::Verdict;
-use crate::analysis::{Report, analyze};
+use boresight_core::error_model::error_models;
+use boresight_core::settings::Method;
+use boresight_core::settings::Settings;
+use boresight_core::stats::Verdict;
+use boresight_core::{Report, analyze};
+use boresight_io::export::write_atomically;
+use boresight_io::input_guard::InputGuard;
+use boresight_io::manifest::{ManifestTrial, read_manifest};
+use boresight_io::table::write_table;
+use boresight_io::table_export::{TableTag, write_table_export};
+use boresight_io::table_kind::TableKind;
 
 /// Exit status when some trials of a batch failed (the others were written).
 pub const EXIT_SOME_TRIALS_FAILED: u8 = 5;
@@ -168,7 +168,7 @@ fn plan_of(trial: &ManifestTrial, robust: bool) -> Result<Plan, CliError> {
             robust,
             ..defaults
         },
-        method: FirstMethod::Calibrated,
+        method: Method::Calibrated,
         profiles: Vec::new(),
         date: None,
         rename: None,

@@ -5,15 +5,15 @@ use clap::Args;
 
 use super::args::AnalysisArgs;
 use super::exit::CliError;
-use crate::analysis::error_model::error_models;
-use crate::analysis::io::load_paths;
-use crate::analysis::report::AnalysedWindows;
-use crate::analysis::settings::SWEEP_ORDERS;
-use crate::analysis::sweep::{compute_sweep, sweep_over};
-use crate::analysis::window_analysis::analyze_window;
-use crate::analysis::{
+use boresight_core::error_model::error_models;
+use boresight_core::report::AnalysedWindows;
+use boresight_core::settings::SWEEP_ORDERS;
+use boresight_core::sweep::{compute_sweep, sweep_over};
+use boresight_core::window_analysis::analyze_window;
+use boresight_core::{
     CorrectedTrial, ManualSpan, Report, Settings, WindowMode, analyze, correct_trial, reanalyze,
 };
+use boresight_io::load_paths;
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {

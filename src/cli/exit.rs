@@ -1,9 +1,9 @@
 //! How a command fails: one message and the exit status it carries. Every failure is
 //! a [`CliError`], printed once by `cli::run`.
 
-use crate::analysis::input_match::{InputMismatch, input_mismatches};
-use crate::analysis::trial::Trial;
-use crate::analysis::{AnalysisError, LoadError};
+use boresight_core::input_match::{InputMismatch, input_mismatches};
+use boresight_core::trial::Trial;
+use boresight_core::{AnalysisError, LoadError};
 
 /// Exit status for bad command-line arguments (sysexits' EX_USAGE).
 pub const EXIT_USAGE: u8 = 64;

@@ -22,20 +22,20 @@ pub use batch::EXIT_SOME_TRIALS_FAILED;
 pub use exit::{CliError, EXIT_ANALYSIS_ERROR, EXIT_LOAD_ERROR, EXIT_USAGE, EXIT_WRITE_ERROR};
 pub use summary::summary;
 
-use crate::analysis::error_model::error_models;
-use crate::analysis::io::asterix::AsterixClock;
-use crate::analysis::io::export::write_converted;
-use crate::analysis::io::export::{write_atomically, write_results};
-use crate::analysis::io::input_guard::{InputGuard, same_output_twice};
-use crate::analysis::io::parquet_table::{TableTag, trial_name_of, write_table_export};
-use crate::analysis::io::profile::ImportProfile;
-use crate::analysis::io::report_html::FirstMethod;
-use crate::analysis::io::session_file::session_name;
-use crate::analysis::io::table_kind::TableKind;
-use crate::analysis::simulate::{
+use boresight_core::error_model::error_models;
+use boresight_core::settings::Method;
+use boresight_core::{CorrectedTrial, Report, analyze};
+use boresight_io::asterix::AsterixClock;
+use boresight_io::export::write_converted;
+use boresight_io::export::{write_atomically, write_results};
+use boresight_io::input_guard::{InputGuard, same_output_twice};
+use boresight_io::profile::ImportProfile;
+use boresight_io::session_file::session_name;
+use boresight_io::table_export::{TableTag, trial_name_of, write_table_export};
+use boresight_io::table_kind::TableKind;
+use boresight_sim::simulate::{
     ASTERIX_EPOCH_S, ASTERIX_RENAME_FILE, Scenario, SimulationOptions, simulate_with,
 };
-use crate::analysis::{CorrectedTrial, Report, analyze};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -142,15 +142,15 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub report: Option<PathBuf>,
     /// The method whose table leads the report (the other is folded).
-    #[arg(long, value_enum, default_value_t = ReportMethod::Calibrated)]
-    pub method: ReportMethod,
+    #[arg(long, value_parser = method_named, default_value = "calibrated")]
+    pub method: Method,
     /// An import profile (JSON) mapping a file's own column names to Boresight's;
     /// repeat for several. It applies to each file whose header has one of its columns.
     #[arg(long = "profile")]
     pub profiles: Vec<PathBuf>,
     /// The UTC date (YYYY-MM-DD) of times of day: ASTERIX recordings, and NMEA
     /// sentences when the log has no ZDA or RMC sentence (a log's own dates win).
-    #[arg(long, value_parser = crate::analysis::clock::parse_date_days)]
+    #[arg(long, value_parser = boresight_core::clock::parse_date_days)]
     pub date: Option<i64>,
     /// A CSV of renames `sensor,target,as_sensor,as_target` (target `*`: any), applied
     /// on load: a radar's `SAC-SIC` and track numbers become the trial's names.
@@ -164,7 +164,7 @@ pub struct ConvertArgs {
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     /// The UTC date (YYYY-MM-DD) of the first record's time of day.
-    #[arg(long, value_parser = crate::analysis::clock::parse_date_days)]
+    #[arg(long, value_parser = boresight_core::clock::parse_date_days)]
     pub date: i64,
     /// The tracks CSV to write (`time_utc,sensor,target,range_m,azimuth_deg`).
     #[arg(long)]
@@ -231,20 +231,9 @@ pub fn run(command: Command) -> ExitCode {
     }
 }
 
-/// The method whose table leads the trial report.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ReportMethod {
-    Paper,
-    Calibrated,
-}
-
-impl From<ReportMethod> for FirstMethod {
-    fn from(method: ReportMethod) -> Self {
-        match method {
-            ReportMethod::Paper => FirstMethod::Paper,
-            ReportMethod::Calibrated => FirstMethod::Calibrated,
-        }
-    }
+/// `--method paper|calibrated`.
+fn method_named(name: &str) -> Result<Method, String> {
+    Method::from_name(name).ok_or_else(|| format!("`{name}` is not a method: paper or calibrated"))
 }
 
 /// SPEC §13: ASTERIX files to one tracks CSV, rows in file order, duplicates removed.
@@ -261,16 +250,16 @@ fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
     for path in &args.files {
         let name = path.display().to_string();
         let bytes = std::fs::read(path).map_err(|e| {
-            CliError::load(&crate::analysis::error::LoadError::file(
+            CliError::load(&boresight_core::error::LoadError::file(
                 &name,
                 format!("cannot read file: {e}"),
             ))
         })?;
-        if crate::analysis::io::asterix::recognise_named(&name, &bytes).is_none() {
-            return Err(CliError::load(&crate::analysis::error::LoadError::AtByte {
+        if boresight_io::asterix::recognise_named(&name, &bytes).is_none() {
+            return Err(CliError::load(&boresight_core::error::LoadError::AtByte {
                 file: name,
                 offset: 0,
-                message: crate::analysis::io::asterix::why_not_asterix(&bytes),
+                message: boresight_io::asterix::why_not_asterix(&bytes),
             }));
         }
         let (file_rows, counts) = clock.read(&name, &bytes).map_err(|e| CliError::load(&e))?;
@@ -292,8 +281,8 @@ fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
 
 /// A skeleton import profile for one file, to stdout or a new file.
 fn run_profile(args: &ProfileArgs) -> Result<(), CliError> {
-    use crate::analysis::error::LoadError;
-    use crate::analysis::io::profile::{Preview, skeleton_profile};
+    use boresight_core::error::LoadError;
+    use boresight_io::profile::{Preview, skeleton_profile};
     let name = args.file.display().to_string();
     let bytes = std::fs::read(&args.file)
         .map_err(|e| CliError::load(&LoadError::file(&name, format!("cannot read file: {e}"))))?;
@@ -335,7 +324,7 @@ fn run_profile(args: &ProfileArgs) -> Result<(), CliError> {
 
 fn run_simulate(args: &SimulateArgs) -> Result<(), CliError> {
     let (written, what) = if args.scenario == "large" {
-        let written = crate::analysis::simulate_large::write_large_trial(&args.out, args.rows, args.seed);
+        let written = boresight_sim::simulate_large::write_large_trial(&args.out, args.rows, args.seed);
         (written, format!("large ({} rows)", args.rows))
     } else {
         let scenario = parse_scenario(&args.scenario).map_err(|e| CliError {
@@ -368,7 +357,7 @@ fn run_simulate(args: &SimulateArgs) -> Result<(), CliError> {
         let dir = args.out.display();
         eprintln!(
             "boresight: analyse it with: boresight analyze {dir}/*.csv {dir}/surv.ast --date {} --rename {dir}/{ASTERIX_RENAME_FILE}",
-            crate::analysis::clock::epoch_text(ASTERIX_EPOCH_S)
+            boresight_core::clock::epoch_text(ASTERIX_EPOCH_S)
                 .get(..10)
                 .unwrap_or("")
         );
@@ -411,7 +400,7 @@ fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
     let own = session::Plan {
         files: args.files.clone(),
         settings: args.analysis.settings(),
-        method: args.method.into(),
+        method: args.method,
         profiles: args
             .profiles
             .iter()
@@ -444,7 +433,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     let limits = plan
         .limits
         .as_deref()
-        .map(crate::analysis::io::limits::read_limits)
+        .map(boresight_io::limits::read_limits)
         .transpose()
         .map_err(|e| CliError::load(&e))?;
     let corrected = plan.load()?;
@@ -481,13 +470,13 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     }
     let acceptance = limits
         .as_ref()
-        .map(|limits| crate::analysis::acceptance::acceptance(&report, limits));
+        .map(|limits| boresight_core::acceptance::acceptance(&report, limits));
     if let (Some(path), Some(rows)) = (&args.acceptance, &acceptance) {
         export_table(path, &tag, |out| {
-            crate::analysis::io::acceptance_table::write_acceptance(rows, out)
+            boresight_io::acceptance_table::write_acceptance(rows, out)
         })?;
     }
-    let notices = crate::analysis::notices::notices(&corrected, &report, limits.as_ref());
+    let notices = boresight_core::notices::notices(&corrected, &report, limits.as_ref());
     if let Some(path) = &args.report {
         let html = trial_report(
             &plan,
@@ -519,8 +508,8 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
 /// The summary's acceptance lines, one per sensor (limits for sensors the trial lacks
 /// are among the notices).
 fn acceptance_summary(
-    limits: &crate::analysis::acceptance::Limits,
-    rows: &[crate::analysis::acceptance::AcceptanceRow],
+    limits: &boresight_core::acceptance::Limits,
+    rows: &[boresight_core::acceptance::AcceptanceRow],
 ) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
@@ -598,11 +587,11 @@ fn trial_report(
     plan: &session::Plan,
     corrected: &CorrectedTrial,
     report: &std::sync::Arc<Report>,
-    notices: &[crate::analysis::notices::Notice],
-    models: Option<&[crate::analysis::error_model::SensorErrorModel]>,
-    acceptance: Option<&[crate::analysis::acceptance::AcceptanceRow]>,
+    notices: &[boresight_core::notices::Notice],
+    models: Option<&[boresight_core::error_model::SensorErrorModel]>,
+    acceptance: Option<&[boresight_core::acceptance::AcceptanceRow]>,
 ) -> Result<String, CliError> {
-    use crate::analysis::io::report_html::{InputFile, Provenance, ReportInputs, generated_now, report_html};
+    use boresight_io::report_html::{InputFile, Provenance, ReportInputs, generated_now, report_html};
     let inputs = plan
         .files
         .iter()
@@ -614,7 +603,7 @@ fn trial_report(
         })
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| CliError::write("the report's input files", &e))?;
-    let sweep = crate::analysis::sweep::compute_sweep(corrected, &report.settings, Some(report));
+    let sweep = boresight_core::sweep::compute_sweep(corrected, &report.settings, Some(report));
     let produced_by = std::iter::once("boresight".to_owned())
         .chain(std::env::args().skip(1))
         .collect::<Vec<_>>()

@@ -5,23 +5,21 @@
 use std::path::{Path, PathBuf};
 
 use super::exit::{CliError, EXIT_LOAD_ERROR};
-use crate::analysis::error::LoadError;
-use crate::analysis::io::profile::ImportProfile;
-use crate::analysis::io::rename::Renames;
-use crate::analysis::io::report_html::FirstMethod;
-use crate::analysis::io::session_file::{
-    InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder,
-};
-use crate::analysis::io::{LoadOptions, load_paths_with};
-use crate::analysis::load_context::LoadContext;
-use crate::analysis::{CorrectedTrial, Settings, correct_trial};
+use boresight_core::error::LoadError;
+use boresight_core::load_context::LoadContext;
+use boresight_core::settings::Method;
+use boresight_core::{CorrectedTrial, Settings, correct_trial};
+use boresight_io::profile::ImportProfile;
+use boresight_io::rename::Renames;
+use boresight_io::session_file::{InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder};
+use boresight_io::{LoadOptions, load_paths_with};
 
 /// Everything one analysis runs on.
 #[derive(Debug, Clone)]
 pub struct Plan {
     pub files: Vec<PathBuf>,
     pub settings: Settings,
-    pub method: FirstMethod,
+    pub method: Method,
     pub profiles: Vec<ImportProfile>,
     pub date: Option<i64>,
     pub rename: Option<PathBuf>,

@@ -1,12 +1,12 @@
 //! The short human summary `analyze` prints to stderr: settings, windows, warnings,
 //! fit validity by both methods, the verdicts side by side, and the error model.
 
-use crate::analysis::acceptance::{AcceptanceRow, Tolerance};
-use crate::analysis::clock::epoch_text;
-use crate::analysis::error_model::{SensorErrorModel, Term};
-use crate::analysis::load_context::LoadContext;
-use crate::analysis::notices::Notice;
-use crate::analysis::{CorrectedTrial, Report, WindowMode};
+use boresight_core::acceptance::{AcceptanceRow, Tolerance};
+use boresight_core::clock::epoch_text;
+use boresight_core::error_model::{SensorErrorModel, Term};
+use boresight_core::load_context::LoadContext;
+use boresight_core::notices::Notice;
+use boresight_core::{CorrectedTrial, Report, WindowMode};
 
 /// `value` with `digits` significant digits in plain notation (no exponent above 1e-4).
 fn significant(value: f64, digits: i32) -> (String, usize) {

@@ -10,11 +10,11 @@ use clap::Args;
 use super::args::{FitArgs, validate_scenarios};
 use super::exit::{CliError, EXIT_ANALYSIS_ERROR};
 
-use crate::analysis::Settings;
-use crate::analysis::robust::ReferenceRule;
-use crate::analysis::simulate::Scenario;
-use crate::analysis::validate::{ModeRates, Rate, ScenarioFigures, validate};
-use crate::analysis::validate_outliers::outlier_study;
+use boresight_core::Settings;
+use boresight_core::robust::ReferenceRule;
+use boresight_sim::simulate::Scenario;
+use boresight_sim::validate::{ModeRates, Rate, ScenarioFigures, validate};
+use boresight_sim::validate_outliers::outlier_study;
 
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
@@ -88,8 +88,8 @@ fn run_outlier_study(args: &ValidateArgs) -> Result<(), CliError> {
     println!(
         "Outlier study: {} ship-outliers trials ({} gross errors of 30 to 60 sigma planted in each sensor at random, {} more in the reference on window end points at W = {}), robust statistics, order {}, W = {}.",
         args.seeds,
-        crate::analysis::simulate_outliers::GROSS_ERRORS_PER_SENSOR,
-        crate::analysis::simulate_outliers::END_POINT_ERRORS,
+        boresight_sim::simulate_outliers::GROSS_ERRORS_PER_SENSOR,
+        boresight_sim::simulate_outliers::END_POINT_ERRORS,
         Settings::default().window_len,
         args.fit.order,
         args.fit.window

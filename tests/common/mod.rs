@@ -1,8 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use boresight::analysis::simulate::{Scenario, simulate};
-use boresight::analysis::{CorrectedTrial, Report, Settings, analyze, correct_trial};
+use boresight_core::{CorrectedTrial, Report, Settings, analyze, correct_trial};
+use boresight_sim::simulate::{Scenario, simulate};
 
 pub fn corrected(scenario: Scenario, seed: u64) -> CorrectedTrial {
     correct_trial(simulate(scenario, seed).load().expect("simulated files load"))
@@ -30,7 +30,7 @@ pub fn csv_files(scenario: Scenario, seed: u64, dir: &std::path::Path) -> Vec<St
 
 pub fn results_csv(report: &Report) -> String {
     let mut out = Vec::new();
-    boresight::analysis::io::export::write_results(report, &mut out).expect("write to memory");
+    boresight_io::export::write_results(report, &mut out).expect("write to memory");
     String::from_utf8(out).expect("utf-8")
 }
 

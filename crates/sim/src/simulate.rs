@@ -1,0 +1,838 @@
+//! Seeded trial simulator (SPEC §8). It writes ordinary input files, so simulated
+//! and recorded trials take the same path.
+
+use std::f64::consts::TAU;
+use std::path::Path;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::Serialize;
+
+use boresight_core::error::LoadError;
+use boresight_core::geometry::{Attitude, Vec3, offset_in_inertial, polar_from_cartesian};
+use boresight_core::motion::{AttitudeRate, offset_rate};
+use boresight_core::trial::Trial;
+use boresight_io::TrialLoader;
+use boresight_io::export::write_atomically;
+use boresight_io::profile::ImportProfile;
+use boresight_io::rename::Renames;
+use boresight_io::table::format_number;
+
+/// The built-in scenarios.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scenario {
+    /// Paper §3 data set 1: `low` clearly biased.
+    PaperSet1,
+    /// Paper §3 data set 2: `low` with a bias too small to show.
+    PaperSet2,
+    /// A ship at sea: attitude, lever arms, three sensors, four targets.
+    ShipTrial,
+    /// The ship trial with Doppler range rates (fcr, srch) and SPEC §10's error terms:
+    /// a time bias on eo, a range gain and a range-rate bias on srch.
+    ShipRates,
+    /// SPEC §12: the ship trial with a 2-D surveillance radar (`surv`: range and
+    /// azimuth, the azimuth in radians) and the EO tracker's laser firing in one row of
+    /// four.
+    ShipPartial,
+    /// SPEC §11: a moving ship on the clock with GNSS truth as the reference, NMEA
+    /// navigation and a radar in a foreign dialect read through an import profile.
+    GeoTrial,
+    /// SPEC §10.9: the ship trial with gross errors planted at random, three in each
+    /// sensor, listed in `truth.json` (`gross_errors`).
+    ShipOutliers,
+}
+
+impl Scenario {
+    pub const ALL: [Scenario; 7] = [
+        Scenario::PaperSet1,
+        Scenario::PaperSet2,
+        Scenario::ShipTrial,
+        Scenario::ShipRates,
+        Scenario::ShipPartial,
+        Scenario::GeoTrial,
+        Scenario::ShipOutliers,
+    ];
+
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Scenario::PaperSet1 => "paper-set1",
+            Scenario::PaperSet2 => "paper-set2",
+            Scenario::ShipTrial => "ship-trial",
+            Scenario::ShipRates => "ship-rates",
+            Scenario::ShipPartial => "ship-partial",
+            Scenario::GeoTrial => "geo-trial",
+            Scenario::ShipOutliers => "ship-outliers",
+        }
+    }
+
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+/// The set noise and bias of one sensor, as written to `truth.json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SensorTruth {
+    pub name: String,
+    pub kind: String,
+    pub rate_hz: f64,
+    /// Noise σ: range m, azimuth deg, elevation deg.
+    pub noise: [f64; 3],
+    /// Bias: range m, azimuth deg, elevation deg.
+    pub bias: [f64; 3],
+    /// Body-frame mounting position (x starboard, y up, z bow), m.
+    pub mount_m: Option<[f64; 3]>,
+    /// SPEC §10.5 τ: a measurement stamped t is taken at t − τ, s.
+    pub time_bias_s: f64,
+    /// SPEC §10.5 ζ: the range is stretched by ζ·10⁻⁶, ppm.
+    pub range_gain_ppm: f64,
+    /// Range-rate noise σ, m/s; `None`: the sensor reports no range rate.
+    pub range_rate_noise_mps: Option<f64>,
+    pub range_rate_bias_mps: f64,
+}
+
+impl SensorTruth {
+    /// No error beyond noise and offsets; the fields every scenario sets are filled in.
+    pub(crate) fn plain() -> Self {
+        SensorTruth {
+            name: String::new(),
+            kind: String::new(),
+            rate_hz: 1.0,
+            noise: [0.0; 3],
+            bias: [0.0; 3],
+            mount_m: None,
+            time_bias_s: 0.0,
+            range_gain_ppm: 0.0,
+            range_rate_noise_mps: None,
+            range_rate_bias_mps: 0.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TargetTruth {
+    pub id: String,
+    pub description: String,
+    pub start_s: f64,
+    pub end_s: f64,
+}
+
+/// Everything the simulator set, for checking estimates against.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Truth {
+    pub scenario: String,
+    pub seed: u64,
+    /// Measurements given a gross error (ship-outliers).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub gross_errors: Vec<crate::simulate_outliers::GrossError>,
+    pub sensors: Vec<SensorTruth>,
+    pub targets: Vec<TargetTruth>,
+    pub ship_motion: Option<String>,
+}
+
+/// The simulated files (name, CSV text) and the truth behind them.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    pub files: Vec<(String, String)>,
+    /// Binary files (SPEC §13 ASTERIX), with `--asterix`.
+    pub binary_files: Vec<(String, Vec<u8>)>,
+    /// The UTC date (days since 1970) the binary files' times of day need.
+    pub date_days: Option<i64>,
+    pub truth: Truth,
+}
+
+enum Motion {
+    /// p(t) = p0 + v (t − t0) + ½ a (t − t0)²
+    Straight { p0: Vec3, v: Vec3, a: Vec3 },
+    /// A level turn about a centre at constant speed.
+    Orbit {
+        centre: Vec3,
+        radius: f64,
+        omega: f64,
+        phase: f64,
+    },
+}
+
+struct TargetPlan {
+    truth: TargetTruth,
+    motion: Motion,
+    /// Times the reference sensor loses track (start, end).
+    reference_gap: Option<(f64, f64)>,
+}
+
+impl TargetPlan {
+    fn position(&self, t: f64) -> Vec3 {
+        let dt = t - self.truth.start_s;
+        match self.motion {
+            Motion::Straight { p0, v, a } => [0, 1, 2].map(|i| p0[i] + v[i] * dt + 0.5 * a[i] * dt * dt),
+            Motion::Orbit {
+                centre,
+                radius,
+                omega,
+                phase,
+            } => {
+                let angle = phase + omega * dt;
+                [
+                    centre[0] + radius * angle.sin(),
+                    centre[1],
+                    centre[2] + radius * angle.cos(),
+                ]
+            }
+        }
+    }
+}
+
+impl TargetPlan {
+    fn velocity(&self, t: f64) -> Vec3 {
+        let dt = t - self.truth.start_s;
+        match self.motion {
+            Motion::Straight { v, a, .. } => [0, 1, 2].map(|i| v[i] + a[i] * dt),
+            Motion::Orbit {
+                radius, omega, phase, ..
+            } => {
+                let angle = phase + omega * dt;
+                [radius * omega * angle.cos(), 0.0, -radius * omega * angle.sin()]
+            }
+        }
+    }
+}
+
+struct SensorPlan {
+    truth: SensorTruth,
+    phase_s: f64,
+    is_reference: bool,
+    /// The file's columns (SPEC §12): range, azimuth, elevation.
+    columns: [bool; 3],
+    /// Range in one row of this many (a laser that fires now and then); 1: every row.
+    range_every: usize,
+    /// The azimuth column in radians rather than degrees.
+    azimuth_rad: bool,
+}
+
+impl SensorPlan {
+    fn new(truth: SensorTruth, phase_s: f64, is_reference: bool) -> Self {
+        SensorPlan {
+            truth,
+            phase_s,
+            is_reference,
+            columns: [true; 3],
+            range_every: 1,
+            azimuth_rad: false,
+        }
+    }
+
+    /// The tracks file's header.
+    fn header(&self, with_rates: bool, time_column: &'static str) -> String {
+        let mut columns = vec!["sensor", "target", time_column];
+        let [range, azimuth, elevation] = self.columns;
+        if range {
+            columns.push("range_m");
+        }
+        if azimuth {
+            columns.push(if self.azimuth_rad {
+                "azimuth_rad"
+            } else {
+                "azimuth_deg"
+            });
+        }
+        if elevation {
+            columns.push("elevation_deg");
+        }
+        if with_rates {
+            columns.push("range_rate_mps");
+        }
+        let mut header = columns.join(",");
+        header.push('\n');
+        header
+    }
+}
+
+/// The ship-partial scenario (SPEC §12): the ship trial's sensors, the EO tracker's
+/// laser in one row of four, and a 2-D surveillance radar.
+fn ship_partial_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
+    let (mut sensors, targets) = ship_plan();
+    for sensor in &mut sensors {
+        if sensor.truth.name == "eo" {
+            sensor.truth.kind = "electro-optical tracker, laser range in one row of four".into();
+            sensor.range_every = 4;
+        }
+    }
+    let mut surv = SensorPlan::new(
+        SensorTruth {
+            name: SURVEILLANCE_RADAR.into(),
+            kind: "2-D surveillance radar (range and azimuth)".into(),
+            rate_hz: 0.25,
+            noise: [30.0, 0.15, 0.0],
+            bias: [-25.0, 0.3, 0.0],
+            mount_m: Some([-2.0, 30.0, -15.0]),
+            ..SensorTruth::plain()
+        },
+        // A whole number of 1/128 s, as an ASTERIX time of day is.
+        1.25,
+        false,
+    );
+    surv.columns = [true, true, false];
+    surv.azimuth_rad = true;
+    sensors.push(surv);
+    (sensors, targets)
+}
+
+/// The 2-D radar of the ship-partial scenario.
+pub const SURVEILLANCE_RADAR: &str = "surv";
+
+/// Ship motion of the ship trial: a slow yaw about a base course, pitch and roll.
+fn ship_attitude(t: f64) -> (f64, f64, f64) {
+    let heading = 40.0 + 1.5 * (TAU * t / 60.0).sin();
+    let pitch = 2.0 * (TAU * t / 7.0).sin();
+    let roll = 6.0 * (TAU * t / 11.0 + 0.5).sin();
+    (heading, pitch, roll)
+}
+
+/// d/dt of [`ship_attitude`], deg/s.
+fn ship_attitude_rate(t: f64) -> (f64, f64, f64) {
+    let heading = 1.5 * TAU / 60.0 * (TAU * t / 60.0).cos();
+    let pitch = 2.0 * TAU / 7.0 * (TAU * t / 7.0).cos();
+    let roll = 6.0 * TAU / 11.0 * (TAU * t / 11.0 + 0.5).cos();
+    (heading, pitch, roll)
+}
+
+fn ship_attitude_rad(t: f64) -> Attitude {
+    let (h, p, r) = ship_attitude(t);
+    Attitude {
+        heading_rad: h.to_radians(),
+        pitch_rad: p.to_radians(),
+        roll_rad: r.to_radians(),
+    }
+}
+
+/// The ship-rates scenario: the ship trial's sensors with Doppler and SPEC §10's terms.
+fn ship_rates_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
+    let (mut sensors, targets) = ship_plan();
+    for sensor in &mut sensors {
+        let truth = &mut sensor.truth;
+        match truth.name.as_str() {
+            // A tracking radar in fine track: the §10 regressors (the reference fit's
+            // rates) are then precise enough that their noise biases τ by under 1 %.
+            "fcr" => {
+                truth.noise = [3.0, 0.02, 0.02];
+                truth.range_rate_noise_mps = Some(0.1);
+            }
+            "eo" => truth.time_bias_s = 0.15,
+            "srch" => {
+                truth.range_rate_noise_mps = Some(0.3);
+                truth.range_rate_bias_mps = 0.5;
+                truth.range_gain_ppm = 1000.0;
+            }
+            _ => {}
+        }
+    }
+    (sensors, targets)
+}
+
+fn paper_plan(low_bias: [f64; 3]) -> (Vec<SensorPlan>, Vec<TargetPlan>) {
+    let sensors = vec![
+        SensorPlan::new(
+            SensorTruth {
+                name: "high".into(),
+                kind: "fire-control radar (reference)".into(),
+                rate_hz: 2.0,
+                noise: [30.0, 0.2, 0.2],
+                bias: [0.0; 3],
+                mount_m: None,
+                ..SensorTruth::plain()
+            },
+            0.0,
+            true,
+        ),
+        SensorPlan::new(
+            SensorTruth {
+                name: "low".into(),
+                kind: "search radar".into(),
+                rate_hz: 1.0,
+                noise: [50.0, 0.3, 0.3],
+                bias: low_bias,
+                mount_m: None,
+                ..SensorTruth::plain()
+            },
+            0.3,
+            false,
+        ),
+    ];
+    let targets = vec![
+        TargetPlan {
+            truth: TargetTruth {
+                id: "ca".into(),
+                description: "straight line, constant acceleration 4 m/s² from 180 m/s, 2 km altitude".into(),
+                start_s: 0.0,
+                end_s: 160.0,
+            },
+            motion: Motion::Straight {
+                p0: [14_000.0, 2_000.0, 16_000.0],
+                v: [-60.0, 0.0, -170.0],
+                a: [-1.3, 0.0, -3.8],
+            },
+            reference_gap: None,
+        },
+        TargetPlan {
+            truth: TargetTruth {
+                id: "cv".into(),
+                description: "straight line, constant velocity 250 m/s, 1.5 km altitude".into(),
+                start_s: 0.0,
+                end_s: 160.0,
+            },
+            motion: Motion::Straight {
+                p0: [-8_000.0, 1_500.0, 22_000.0],
+                v: [150.0, 0.0, -200.0],
+                a: [0.0; 3],
+            },
+            reference_gap: None,
+        },
+    ];
+    (sensors, targets)
+}
+
+fn ship_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
+    let sensor = |name: &str, kind: &str, rate_hz, noise, bias, mount, phase_s, is_reference| {
+        SensorPlan::new(
+            SensorTruth {
+                name: name.into(),
+                kind: kind.into(),
+                rate_hz,
+                noise,
+                bias,
+                mount_m: Some(mount),
+                ..SensorTruth::plain()
+            },
+            phase_s,
+            is_reference,
+        )
+    };
+    let sensors = vec![
+        sensor(
+            "fcr",
+            "fire-control radar (reference)",
+            4.0,
+            [5.0, 0.05, 0.05],
+            [0.0; 3],
+            [0.0, 18.0, 25.0],
+            0.0,
+            true,
+        ),
+        sensor(
+            "eo",
+            "electro-optical tracker with laser range finder",
+            2.0,
+            [8.0, 0.03, 0.03],
+            [-15.0, 0.08, -0.05],
+            [3.0, 14.0, 40.0],
+            0.1,
+            false,
+        ),
+        sensor(
+            "srch",
+            "rotating search radar",
+            0.5,
+            [25.0, 0.25, 0.3],
+            [40.0, -0.4, 0.2],
+            [0.0, 32.0, 5.0],
+            0.7,
+            false,
+        ),
+    ];
+    let straight = |id: &str, description: &str, start_s, end_s, p0, v, a, gap| TargetPlan {
+        truth: TargetTruth {
+            id: id.into(),
+            description: description.into(),
+            start_s,
+            end_s,
+        },
+        motion: Motion::Straight { p0, v, a },
+        reference_gap: gap,
+    };
+    let targets = vec![
+        straight(
+            "T1",
+            "crossing north at 9 km, 120 m/s, 800 m altitude",
+            0.0,
+            100.0,
+            [-6_000.0, 800.0, 9_000.0],
+            [120.0, 0.0, 0.0],
+            [0.0; 3],
+            None,
+        ),
+        straight(
+            "T2",
+            "sea-skimmer inbound from 16 km, 30 m altitude",
+            10.0,
+            110.0,
+            [8_000.0, 30.0, 14_000.0],
+            [-50.0, 0.0, -90.0],
+            [0.0; 3],
+            None,
+        ),
+        TargetPlan {
+            truth: TargetTruth {
+                id: "T3".into(),
+                description: "level orbit of 4 km radius at 3 km altitude, 80 m/s".into(),
+                start_s: 0.0,
+                end_s: 150.0,
+            },
+            motion: Motion::Orbit {
+                centre: [5_000.0, 3_000.0, -12_000.0],
+                radius: 4_000.0,
+                omega: 0.02,
+                phase: 1.0,
+            },
+            reference_gap: None,
+        },
+        straight(
+            "T4",
+            "accelerating outbound, reference loses track for 20 s",
+            20.0,
+            140.0,
+            [2_000.0, 1_200.0, 5_000.0],
+            [90.0, 5.0, 60.0],
+            [1.5, 0.0, 1.0],
+            Some((70.0, 90.0)),
+        ),
+    ];
+    (sensors, targets)
+}
+
+fn csv_line(fields: &[String]) -> String {
+    let mut line = fields.join(",");
+    line.push('\n');
+    line
+}
+
+/// What to change in a scenario, for validation studies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationOptions {
+    /// `false`: every sensor unbiased (the null hypothesis of the verdicts).
+    pub biases: bool,
+    /// ship-partial: the 2-D radar as an ASTERIX CAT048 recording (with a rename file
+    /// for its names), every other file on the clock from [`ASTERIX_EPOCH_S`].
+    pub asterix: bool,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        SimulationOptions {
+            biases: true,
+            asterix: false,
+        }
+    }
+}
+
+/// With `asterix`: trial time 0 is 2026-05-01T10:00:00Z.
+pub const ASTERIX_EPOCH_S: i64 = 1_777_629_600;
+/// The 2-D radar's ASTERIX data source (SAC, SIC) and its first track number.
+pub const ASTERIX_SOURCE: (u8, u8) = (25, 201);
+const ASTERIX_FIRST_TRACK: u16 = 3561;
+/// The rename file `--asterix` writes beside the recording.
+pub const ASTERIX_RENAME_FILE: &str = "surv-rename.txt";
+
+/// Simulates a scenario with a seed; the same inputs always give the same files.
+#[must_use]
+pub fn simulate(scenario: Scenario, seed: u64) -> Simulation {
+    simulate_with(scenario, seed, SimulationOptions::default())
+}
+
+/// [`simulate`] with the scenario changed as `options` say.
+#[must_use]
+pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) -> Simulation {
+    let (mut sensors, targets) = match scenario {
+        // Its own files (truth, NMEA, a foreign export): a generator of its own.
+        Scenario::GeoTrial => return crate::simulate_geo::simulate_geo(seed, options),
+        Scenario::PaperSet1 => paper_plan([100.0, 1.5, 1.5]),
+        Scenario::PaperSet2 => paper_plan([5.0, 0.05, 0.05]),
+        Scenario::ShipTrial | Scenario::ShipOutliers => ship_plan(),
+        Scenario::ShipRates => ship_rates_plan(),
+        Scenario::ShipPartial => ship_partial_plan(),
+    };
+    if !options.biases {
+        for sensor in &mut sensors {
+            let truth = &mut sensor.truth;
+            truth.bias = [0.0; 3];
+            truth.time_bias_s = 0.0;
+            truth.range_gain_ppm = 0.0;
+            truth.range_rate_bias_mps = 0.0;
+        }
+    }
+    let ship_motion = matches!(
+        scenario,
+        Scenario::ShipTrial | Scenario::ShipRates | Scenario::ShipPartial | Scenario::ShipOutliers
+    );
+    let with_rates = sensors.iter().any(|s| s.truth.range_rate_noise_mps.is_some());
+    let asterix = options.asterix && scenario == Scenario::ShipPartial;
+    let time_column = if asterix { "time_utc" } else { "time_s" };
+    let time_text = |t: f64| {
+        if asterix {
+            boresight_core::clock::utc_text(ASTERIX_EPOCH_S * 1_000_000_000 + (t * 1e9).round() as i64)
+        } else {
+            format_number(t)
+        }
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut files = Vec::new();
+    let mut binary_files = Vec::new();
+    for sensor in &sensors {
+        let as_asterix = asterix && sensor.truth.name == SURVEILLANCE_RADAR;
+        let mut plots: Vec<boresight_io::asterix::Plot> = Vec::new();
+        let mut text = sensor.header(with_rates, time_column);
+        let step = 1.0 / sensor.truth.rate_hz;
+        for (target_index, target) in targets.iter().enumerate() {
+            let count =
+                ((target.truth.end_s - target.truth.start_s - sensor.phase_s) / step).floor() as usize + 1;
+            for i in 0..count {
+                let t = target.truth.start_s + sensor.phase_s + i as f64 * step;
+                if sensor.is_reference && target.reference_gap.is_some_and(|(a, b)| t > a && t < b) {
+                    continue;
+                }
+                // SPEC §10.5: stamped t, taken at t − τ.
+                let taken = t - sensor.truth.time_bias_s;
+                let p = target.position(taken);
+                let (offset, offset_velocity) = match (ship_motion, sensor.truth.mount_m) {
+                    (true, Some(mount)) => {
+                        let (hd, pd, rd) = ship_attitude_rate(taken);
+                        let rate = AttitudeRate {
+                            heading: hd.to_radians(),
+                            pitch: pd.to_radians(),
+                            roll: rd.to_radians(),
+                        };
+                        let attitude = ship_attitude_rad(taken);
+                        (
+                            offset_in_inertial(mount, attitude),
+                            offset_rate(mount, attitude, rate),
+                        )
+                    }
+                    _ => ([0.0; 3], [0.0; 3]),
+                };
+                let d = [p[0] - offset[0], p[1] - offset[1], p[2] - offset[2]];
+                let (range, az, el) = polar_from_cartesian(d);
+                let mut noise = || -> f64 { StandardNormal.sample(&mut rng) };
+                let [nr, na, ne] = sensor.truth.noise;
+                let [br, ba, be] = sensor.truth.bias;
+                let gain = 1.0 + sensor.truth.range_gain_ppm * 1e-6;
+                let range_m = (range * gain + br + nr * noise()).max(0.0);
+                let azimuth_deg = (az.to_degrees() + ba + na * noise()).rem_euclid(360.0);
+                let elevation_deg = (el.to_degrees() + be + ne * noise()).clamp(-90.0, 90.0);
+                if as_asterix {
+                    let track = ASTERIX_FIRST_TRACK + target_index as u16;
+                    plots.push(asterix_plot(track, t, range_m, azimuth_deg));
+                    continue;
+                }
+                let mut fields = vec![sensor.truth.name.clone(), target.truth.id.clone(), time_text(t)];
+                let [with_range, with_azimuth, with_elevation] = sensor.columns;
+                if with_range {
+                    let fired = i % sensor.range_every == 0;
+                    fields.push(if fired {
+                        format_number(range_m)
+                    } else {
+                        String::new()
+                    });
+                }
+                if with_azimuth {
+                    fields.push(format_number(if sensor.azimuth_rad {
+                        azimuth_deg.to_radians()
+                    } else {
+                        azimuth_deg
+                    }));
+                }
+                if with_elevation {
+                    fields.push(format_number(elevation_deg));
+                }
+                if with_rates {
+                    fields.push(sensor.truth.range_rate_noise_mps.map_or(String::new(), |sigma| {
+                        let v = target.velocity(taken);
+                        let relative = [0, 1, 2].map(|k| v[k] - offset_velocity[k]);
+                        let rate = (d[0] * relative[0] + d[1] * relative[1] + d[2] * relative[2]) / range;
+                        format_number(rate + sensor.truth.range_rate_bias_mps + sigma * noise())
+                    }));
+                }
+                text.push_str(&csv_line(&fields));
+            }
+        }
+        if as_asterix {
+            binary_files.push((
+                format!("{}.ast", sensor.truth.name),
+                asterix_recording(&mut plots),
+            ));
+        } else {
+            files.push((format!("{}.csv", sensor.truth.name), text));
+        }
+    }
+    if asterix {
+        let mut rules = String::from("sensor,target,as_sensor,as_target\n");
+        let (sac, sic) = ASTERIX_SOURCE;
+        for (i, target) in targets.iter().enumerate() {
+            let track = ASTERIX_FIRST_TRACK + i as u16;
+            rules.push_str(&csv_line(&[
+                format!("{sac}-{sic}"),
+                track.to_string(),
+                SURVEILLANCE_RADAR.to_owned(),
+                target.truth.id.clone(),
+            ]));
+        }
+        files.push((ASTERIX_RENAME_FILE.into(), rules));
+    }
+    if ship_motion {
+        let mut mounts = String::from("sensor,x_m,y_m,z_m\n");
+        for sensor in &sensors {
+            if let Some(m) = sensor.truth.mount_m {
+                mounts.push_str(&csv_line(&[
+                    sensor.truth.name.clone(),
+                    format_number(m[0]),
+                    format_number(m[1]),
+                    format_number(m[2]),
+                ]));
+            }
+        }
+        files.push(("sensors.csv".into(), mounts));
+        let mut attitude = format!("{time_column},heading_deg,pitch_deg,roll_deg\n");
+        let end = targets.iter().map(|t| t.truth.end_s).fold(0.0, f64::max);
+        // From 5 s before the first measurement to 5 s after the last: 10 Hz, or 50 Hz
+        // with range rates, whose lever-arm term uses the slope between samples.
+        let rate_hz = if with_rates { 50.0 } else { 10.0 };
+        for i in 0..=((end + 10.0) * rate_hz) as usize {
+            let t = -5.0 + i as f64 / rate_hz;
+            let (h, p, r) = ship_attitude(t);
+            attitude.push_str(&csv_line(&[
+                time_text(t),
+                format_number(h),
+                format_number(p),
+                format_number(r),
+            ]));
+        }
+        files.push(("attitude.csv".into(), attitude));
+    }
+    let gross_errors = if scenario == Scenario::ShipOutliers {
+        let planted: Vec<crate::simulate_outliers::Planted<'_>> = sensors
+            .iter()
+            .map(|s| crate::simulate_outliers::Planted {
+                name: &s.truth.name,
+                noise: s.truth.noise,
+                is_reference: s.is_reference,
+            })
+            .collect();
+        crate::simulate_outliers::plant_gross_errors(
+            &mut files,
+            &planted,
+            boresight_core::settings::Settings::default().window_len,
+            seed,
+        )
+    } else {
+        Vec::new()
+    };
+    let truth = Truth {
+        scenario: scenario.name().into(),
+        seed,
+        gross_errors,
+        sensors: sensors.into_iter().map(|s| s.truth).collect(),
+        targets: targets.into_iter().map(|t| t.truth).collect(),
+        ship_motion: ship_motion.then(|| {
+            "heading 40° ± 1.5° (60 s), pitch ± 2° (7 s), roll ± 6° (11 s), sampled at 10 Hz".to_owned()
+        }),
+    };
+    Simulation {
+        files,
+        binary_files,
+        date_days: asterix.then(|| ASTERIX_EPOCH_S.div_euclid(86_400)),
+        truth,
+    }
+}
+
+/// One CAT048 plot of the 2-D radar, quantised as the format is (RHO 1/256 NM,
+/// THETA 360°/2¹⁶, time of day 1/128 s).
+fn asterix_plot(track: u16, t: f64, range_m: f64, azimuth_deg: f64) -> boresight_io::asterix::Plot {
+    let (sac, sic) = ASTERIX_SOURCE;
+    let time_of_day = ((ASTERIX_EPOCH_S.rem_euclid(86_400) as f64 + t) * 128.0).round() as u32;
+    boresight_io::asterix::Plot {
+        sac,
+        sic,
+        track,
+        time_of_day,
+        rho: (range_m * 256.0 / 1852.0).round().min(f64::from(u16::MAX)) as u16,
+        theta: ((azimuth_deg * 65_536.0 / 360.0).round() as u32 % 65_536) as u16,
+        offset: 0,
+    }
+}
+
+/// The plots in time order as raw CAT048 blocks of up to 8 records, a CAT034 north
+/// marker before every fifth block, and each block written twice, as two redundant
+/// feeds would record it.
+fn asterix_recording(plots: &mut [boresight_io::asterix::Plot]) -> Vec<u8> {
+    use boresight_io::asterix::encode;
+    plots.sort_by_key(|p| (p.time_of_day, p.track));
+    let mut out = Vec::new();
+    for (n, chunk) in plots.chunks(8).enumerate() {
+        let records: Vec<Vec<u8>> = chunk
+            .iter()
+            .enumerate()
+            .map(|(i, p)| encode::record(p, encode::Extras::cycling(n * 8 + i)))
+            .collect();
+        if n % 5 == 0 {
+            let (sac, sic) = ASTERIX_SOURCE;
+            out.extend(encode::cat034_north_marker(sac, sic, chunk[0].time_of_day));
+        }
+        let block = encode::block(boresight_io::asterix::CAT048, &records);
+        out.extend(&block);
+        out.extend(&block);
+    }
+    out
+}
+
+impl Simulation {
+    /// Loads the simulated files as a trial, exactly as if read from disk.
+    ///
+    /// # Errors
+    /// Never for the built-in scenarios; a `LoadError` would mean a simulator bug.
+    pub fn load(&self) -> Result<Trial, LoadError> {
+        let mut loader = TrialLoader::default();
+        // Import profiles first: they apply to the files read after them.
+        let is_profile = |name: &str| {
+            Path::new(name)
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        };
+        for (name, text) in self.files.iter().filter(|(n, _)| is_profile(n)) {
+            loader.use_profiles(vec![ImportProfile::from_text(name, text)?]);
+        }
+        loader.set_date(self.date_days);
+        for (name, text) in self.files.iter().filter(|(n, _)| !is_profile(n)) {
+            if name == ASTERIX_RENAME_FILE {
+                loader.use_renames(Renames::from_bytes(name, text.as_bytes())?);
+                continue;
+            }
+            let stem = name.trim_end_matches(".csv");
+            loader.add_bytes(name, stem, text.as_bytes())?;
+        }
+        for (name, bytes) in &self.binary_files {
+            loader.add_bytes(name, name, bytes)?;
+        }
+        loader.finish()
+    }
+
+    /// Writes the CSV files and `truth.json` into `dir` (created if needed).
+    ///
+    /// # Errors
+    /// The folder cannot be created or a file cannot be written.
+    pub fn write_to(&self, dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
+        std::fs::create_dir_all(dir)?;
+        let mut written = Vec::new();
+        let texts = self.files.iter().map(|(n, t)| (n, t.as_bytes()));
+        for (name, bytes) in texts.chain(self.binary_files.iter().map(|(n, b)| (n, b.as_slice()))) {
+            let path = dir.join(name);
+            write_atomically(&path, |out| out.write_all(bytes))?;
+            written.push(path);
+        }
+        let truth = serde_json::to_string_pretty(&self.truth).map_err(std::io::Error::other)?;
+        let path = dir.join("truth.json");
+        write_atomically(&path, |out| out.write_all(truth.as_bytes()))?;
+        written.push(path);
+        Ok(written)
+    }
+}
