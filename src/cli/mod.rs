@@ -478,14 +478,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     }
     let notices = boresight_core::notices::notices(&corrected, &report, limits.as_ref());
     if let Some(path) = &args.report {
-        let html = trial_report(
-            &plan,
-            &corrected,
-            &report,
-            &notices,
-            models.as_deref(),
-            acceptance.as_deref(),
-        )?;
+        let html = trial_report(&plan, &corrected, &report, models.as_deref(), limits.as_ref())?;
         export(path, |out| out.write_all(html.as_bytes()))?;
     }
     if args.results.is_none() {
@@ -587,40 +580,27 @@ fn trial_report(
     plan: &session::Plan,
     corrected: &CorrectedTrial,
     report: &std::sync::Arc<Report>,
-    notices: &[boresight_core::notices::Notice],
     models: Option<&[boresight_core::error_model::SensorErrorModel]>,
-    acceptance: Option<&[boresight_core::acceptance::AcceptanceRow]>,
+    limits: Option<&boresight_core::acceptance::Limits>,
 ) -> Result<String, CliError> {
-    use boresight_io::report_html::{InputFile, Provenance, ReportInputs, generated_now, report_html};
-    let inputs = plan
-        .files
-        .iter()
-        .map(|path| {
-            InputFile::of(
-                path,
-                InputFile::asterix_records(corrected, &path.display().to_string()),
-            )
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| CliError::write("the report's input files", &e))?;
-    let sweep = boresight_core::sweep::compute_sweep(corrected, &report.settings, Some(report));
+    use boresight_io::report_html::{ReportInput, ReportRequest, build_report};
     let produced_by = std::iter::once("boresight".to_owned())
         .chain(std::env::args().skip(1))
         .collect::<Vec<_>>()
         .join(" ");
-    Ok(report_html(&ReportInputs {
-        corrected,
-        report,
-        sweep: Some(&sweep),
-        error_models: models,
-        first: plan.method,
-        acceptance: acceptance.map(<[_]>::to_vec),
-        notices: notices.to_vec(),
-        provenance: Provenance {
+    build_report(
+        ReportRequest {
+            corrected,
+            report,
+            sweep: None,
+            error_models: models,
+            first: plan.method,
+            limits,
             produced_by,
             context: plan.context(),
-            generated_utc: generated_now(),
-            inputs,
+            inputs: plan.files.iter().map(|path| ReportInput::File(path)).collect(),
         },
-    }))
+        |_| {},
+    )
+    .map_err(|e| CliError::write("the report's input files", &e))
 }

@@ -172,47 +172,34 @@ fn write(path: &std::path::Path, work: Work, stage: &AtomicU8) -> std::io::Resul
 /// The trial report as `boresight analyze --report` writes it: with the order sweep
 /// (run now if the workbench had none) and the error models when they were computed.
 fn report_html(work: &ReportWork, stage: &AtomicU8) -> std::io::Result<String> {
-    use boresight_io::report_html::{InputFile, Provenance, ReportInputs, generated_now, report_html};
-    let corrected = &work.corrected;
-    let sweep = if let Some(sweep) = &work.sweep {
-        Arc::clone(sweep)
-    } else {
-        stage.store(SWEEPING, Ordering::Relaxed);
-        Arc::new(boresight_core::sweep::compute_sweep(
-            corrected,
-            &work.report.settings,
-            Some(&work.report),
-        ))
-    };
-    stage.store(HASHING, Ordering::Relaxed);
-    let records = |name: &str| InputFile::asterix_records(corrected, name);
-    // A report names every input with its hash: one that cannot be read now fails the
-    // export, as on the command line, rather than leaving the input out.
+    use boresight_io::report_html::{ReportInput, ReportRequest, ReportStage, build_report};
     let inputs = work
         .sources
         .iter()
         .map(|source| match source {
-            Source::File(path) => InputFile::of(path, records(&path.display().to_string())),
-            Source::Memory { name, bytes } => Ok(InputFile::of_bytes(name, bytes, records(name))),
+            Source::File(path) => ReportInput::File(path),
+            Source::Memory { name, bytes } => ReportInput::Memory { name, bytes },
         })
-        .collect::<std::io::Result<Vec<_>>>()?;
-    stage.store(DRAWING, Ordering::Relaxed);
-    Ok(report_html(&ReportInputs {
-        corrected,
-        report: &work.report,
-        sweep: Some(&sweep),
-        error_models: work.error_models.as_deref().map(Vec::as_slice),
-        first: work.first,
-        acceptance: work
-            .limits
-            .as_ref()
-            .map(|limits| boresight_core::acceptance::acceptance(&work.report, limits)),
-        notices: boresight_core::notices::notices(corrected, &work.report, work.limits.as_deref()),
-        provenance: Provenance {
+        .collect();
+    build_report(
+        ReportRequest {
+            corrected: &work.corrected,
+            report: &work.report,
+            sweep: work.sweep.as_deref(),
+            error_models: work.error_models.as_deref().map(Vec::as_slice),
+            first: work.first,
+            limits: work.limits.as_deref(),
             produced_by: "the workbench".to_owned(),
             context: work.context.clone(),
-            generated_utc: generated_now(),
             inputs,
         },
-    }))
+        |step| {
+            let code = match step {
+                ReportStage::Sweeping => SWEEPING,
+                ReportStage::Hashing => HASHING,
+                ReportStage::Drawing => DRAWING,
+            };
+            stage.store(code, Ordering::Relaxed);
+        },
+    )
 }

@@ -117,16 +117,6 @@ pub fn median_of_sorted(sorted: &[f64]) -> Option<f64> {
 /// faster than comparing floats, in the same buffer (the collects are in place).
 #[must_use]
 pub fn sorted(values: Vec<f64>) -> Vec<f64> {
-    sorted_on(values, false)
-}
-
-/// [`sorted`] on every core, for the largest samples.
-#[must_use]
-pub fn sorted_in_parallel(values: Vec<f64>) -> Vec<f64> {
-    sorted_on(values, true)
-}
-
-fn sorted_on(values: Vec<f64>, parallel: bool) -> Vec<f64> {
     const SIGN: u64 = 1 << 63;
     let mut keys: Vec<u64> = values
         .into_iter()
@@ -135,11 +125,7 @@ fn sorted_on(values: Vec<f64>, parallel: bool) -> Vec<f64> {
             if bits & SIGN == 0 { bits | SIGN } else { !bits }
         })
         .collect();
-    if parallel {
-        rayon::slice::ParallelSliceMut::par_sort_unstable(&mut keys[..]);
-    } else {
-        keys.sort_unstable();
-    }
+    keys.sort_unstable();
     keys.into_iter()
         .map(|key| f64::from_bits(if key & SIGN == 0 { !key } else { key & !SIGN }))
         .collect()
@@ -513,12 +499,6 @@ pub enum Comparison<'a> {
     TwoSample(&'a [f64]),
     /// SPEC §10.4 without a range-rate reference: t = ξ̄/(σ/√n), ν = n − 1.
     OneSample,
-}
-
-/// SPEC §10.4: t = ξ̄ / (σ/√n) with ν = n − 1; `None` when n < 2 or σ = 0.
-#[must_use]
-pub fn one_sample_t_test(values: &[f64]) -> Option<TTest> {
-    one_sample_t_test_of(Moments::of(values.iter().copied())?)
 }
 
 fn one_sample_t_test_of(moments: Moments) -> Option<TTest> {

@@ -14,7 +14,7 @@ use crate::palette::{self, css};
 use crate::report_plots::{PLOT_SIZE, ResidualPlots, residual_plots};
 use crate::report_svg::{Mark, Series, colours, plot, thinned};
 use crate::table::column_names;
-use boresight_core::acceptance::{AcceptanceRow, Tolerance, precision_interval};
+use boresight_core::acceptance::{AcceptanceRow, Limits, Tolerance, precision_interval};
 use boresight_core::calibrated::CalibratedParam;
 use boresight_core::clock::epoch_text;
 use boresight_core::error_model::{SensorErrorModel, Term};
@@ -115,7 +115,7 @@ pub fn generated_now() -> String {
 }
 
 /// What a report holds besides the analysis itself.
-pub struct ReportInputs<'a> {
+struct ReportInputs<'a> {
     pub corrected: &'a CorrectedTrial,
     pub report: &'a Report,
     pub sweep: Option<&'a Sweep>,
@@ -126,6 +126,94 @@ pub struct ReportInputs<'a> {
     pub acceptance: Option<Vec<AcceptanceRow>>,
     /// What the user must be told about the result (the summary's warnings and notes).
     pub notices: Vec<Notice>,
+}
+
+/// One input file of a report: on disk (read again for its hash), or in memory (the
+/// workbench's demo trial).
+pub enum ReportInput<'a> {
+    File(&'a Path),
+    Memory { name: &'a str, bytes: &'a [u8] },
+}
+
+/// The steps of building a report, for a progress display.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReportStage {
+    Sweeping,
+    Hashing,
+    Drawing,
+}
+
+/// Everything a trial report is built from, the command line's and the workbench's
+/// alike.
+pub struct ReportRequest<'a> {
+    pub corrected: &'a CorrectedTrial,
+    pub report: &'a std::sync::Arc<Report>,
+    /// The order sweep when it is at hand for these settings; else it is run.
+    pub sweep: Option<&'a Sweep>,
+    pub error_models: Option<&'a [SensorErrorModel]>,
+    pub first: Method,
+    pub limits: Option<&'a Limits>,
+    /// "boresight analyze …" or "the workbench".
+    pub produced_by: String,
+    pub context: LoadContext,
+    pub inputs: Vec<ReportInput<'a>>,
+}
+
+/// The trial report of `request` as HTML: runs the order sweep if none was given,
+/// hashes every input (one that cannot be read fails the report rather than being left
+/// out), judges the tolerances and gathers the notices, then draws. `stage` hears each
+/// step as it starts.
+///
+/// # Errors
+/// An input file cannot be read.
+pub fn build_report(
+    request: ReportRequest<'_>,
+    mut stage: impl FnMut(ReportStage),
+) -> std::io::Result<String> {
+    let ReportRequest {
+        corrected,
+        report,
+        sweep,
+        error_models,
+        first,
+        limits,
+        produced_by,
+        context,
+        inputs,
+    } = request;
+    let computed;
+    let sweep = if let Some(sweep) = sweep {
+        sweep
+    } else {
+        stage(ReportStage::Sweeping);
+        computed = boresight_core::sweep::compute_sweep(corrected, &report.settings, Some(report));
+        &computed
+    };
+    stage(ReportStage::Hashing);
+    let records = |name: &str| InputFile::asterix_records(corrected, name);
+    let inputs = inputs
+        .into_iter()
+        .map(|input| match input {
+            ReportInput::File(path) => InputFile::of(path, records(&path.display().to_string())),
+            ReportInput::Memory { name, bytes } => Ok(InputFile::of_bytes(name, bytes, records(name))),
+        })
+        .collect::<std::io::Result<Vec<_>>>()?;
+    stage(ReportStage::Drawing);
+    Ok(report_html(&ReportInputs {
+        corrected,
+        report,
+        sweep: Some(sweep),
+        error_models,
+        first,
+        acceptance: limits.map(|limits| boresight_core::acceptance::acceptance(report, limits)),
+        notices: boresight_core::notices::notices(corrected, report, limits),
+        provenance: Provenance {
+            produced_by,
+            context,
+            generated_utc: generated_now(),
+            inputs,
+        },
+    }))
 }
 
 /// The page's look; `{BIASED}` and its kin are the workbench's verdict colours.
@@ -175,7 +263,7 @@ fn style() -> String {
 
 /// The whole report as HTML.
 #[must_use]
-pub fn report_html(inputs: &ReportInputs<'_>) -> String {
+fn report_html(inputs: &ReportInputs<'_>) -> String {
     let ReportInputs {
         corrected,
         report,

@@ -5,5 +5,6 @@ pub mod simulate;
 pub mod simulate_geo;
 pub mod simulate_large;
 pub mod simulate_outliers;
+pub mod simulation;
 pub mod validate;
 pub mod validate_outliers;

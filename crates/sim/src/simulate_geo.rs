@@ -10,7 +10,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use crate::simulate::{SensorTruth, Simulation, SimulationOptions, TargetTruth, Truth};
+use crate::simulation::{SensorTruth, Simulation, SimulationOptions, TargetTruth, Truth};
 use boresight_core::geodesy::{offset_geodetic, truth_measurement};
 use boresight_core::geometry::{Attitude, cartesian_from_polar, offset_in_inertial, polar_from_cartesian};
 use boresight_core::trial::{GeodeticPosition, OwnshipSample};
