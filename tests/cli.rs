@@ -68,7 +68,7 @@ fn expect_load_error_at(path: &Path, line: u64, column: usize, fragment: &str) {
     );
 }
 
-/// `tests/data/bad/`: one file per SPEC §1 rule (and damage seen in real exports),
+/// `tests/data/bad/`: one file per method §1 rule (and damage seen in real exports),
 /// each with the line, column and message it must give (`expected.tsv`).
 #[test]
 fn every_malformed_file_in_the_corpus_gives_its_error() {

@@ -1,5 +1,5 @@
-//! SPEC §10: the error model on hand-made geometries and on the seeded ship-rates
-//! scenario, and the §10.8 check that it reduces to SPEC §9 when τ and ζ are dropped.
+//! method §10: the error model on hand-made geometries and on the seeded ship-rates
+//! scenario, and the §10.8 check that it reduces to method §9 when τ and ζ are dropped.
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::fmt::Write as _;
@@ -90,7 +90,7 @@ fn a_constant_range_orbit_drops_both_terms_and_reduces_to_the_calibrated_mode() 
     );
     let gain = dropped.iter().find(|(t, _)| *t == Term::RangeGain).unwrap();
     assert!(gain.1.starts_with("range spread too small ("), "{gain:?}");
-    // SPEC §10.8's check: the offsets are the §6 biases, SE and ν are §9's.
+    // method §10.8's check: the offsets are the §6 biases, SE and ν are §9's.
     let fit = model.fit.as_ref().unwrap();
     let calibrated: &CalibratedSensor = report.calibrated.iter().find(|c| c.sensor == "s").unwrap();
     for (term, p) in [

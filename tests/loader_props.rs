@@ -33,7 +33,7 @@ fn check(bytes: &[u8]) -> Result<(), TestCaseError> {
         Ok(trial) => {
             for series in &trial.series {
                 prop_assert!(series.samples.windows(2).all(|p| p[0].time_s < p[1].time_s));
-                // SPEC §12: a coordinate may be missing (NaN), but a row measures
+                // method §12: a coordinate may be missing (NaN), but a row measures
                 // something and what it measures is finite (a range also >= 0).
                 for s in &series.samples {
                     let measured = [s.range_m, s.azimuth_rad, s.elevation_rad].map(|v| !v.is_nan());

@@ -1,4 +1,4 @@
-//! Sensors that measure part of (r, θ, φ) (SPEC §12): loading, the reference rule,
+//! Sensors that measure part of (r, θ, φ) (method §12): loading, the reference rule,
 //! per-parameter statistics and exports, and the summary.
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
@@ -156,7 +156,7 @@ fn statistics_are_per_parameter_and_unmeasured_parameters_have_no_rows() {
     assert!(!surv_rows.is_empty() && surv_rows.iter().all(|r| r[6].is_empty() && !r[5].is_empty()));
     let eo_ranges = rows.iter().filter(|r| r[2] == "eo" && !r[4].is_empty()).count();
     assert_eq!(eo_ranges, range_n);
-    // SPEC §10: the error model of a sensor without elevation has no elevation offset.
+    // method §10: the error model of a sensor without elevation has no elevation offset.
     let models = error_models(&corrected, &report);
     let surv_model = models.iter().find(|m| m.sensor == SURVEILLANCE_RADAR).unwrap();
     assert_eq!(surv_model.not_measured, vec![Parameter::Elevation]);

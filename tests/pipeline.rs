@@ -10,7 +10,7 @@ use boresight_core::{Settings, analyze, correct_trial};
 use boresight_sim::simulate::{Scenario, simulate};
 use common::{assert_tables_agree, corrected, report, results_csv};
 
-/// Golden tables from `bench/peer/analyze.py` (numpy/scipy, written from SPEC.md
+/// Golden tables from `bench/peer/analyze.py` (numpy/scipy, written from the method's description
 /// alone); each file's first line is the command that produced it.
 #[test]
 fn results_agree_with_the_independent_numpy_implementation() {
@@ -36,7 +36,7 @@ fn results_agree_with_the_independent_numpy_implementation() {
             12,
             include_str!("data/peer/ship-trial-seed2-L3-W12.csv"),
         ),
-        // SPEC §12: a 2-D radar (azimuth in radians) and an intermittent laser, both
+        // method §12: a 2-D radar (azimuth in radians) and an intermittent laser, both
         // on lever arms.
         (
             Scenario::ShipPartial,
@@ -77,7 +77,7 @@ fn results_agree_with_the_independent_numpy_implementation() {
     }
 }
 
-/// SPEC §12's residual export against `bench/peer/analyze.py --residuals`: the rows of
+/// method §12's residual export against `bench/peer/analyze.py --residuals`: the rows of
 /// the intermittent laser (`eo`) and the 2-D radar (`surv`), empty fields included.
 #[test]
 fn partial_sensor_residuals_agree_with_the_independent_numpy_implementation() {
@@ -294,7 +294,7 @@ fn reanalysis_after_editing_one_manual_window_matches_a_fresh_analysis() {
     }
 }
 
-/// Golden SPEC §9 tables from `bench/peer/calibrated.py` (numpy/scipy triangular
+/// Golden method §9 tables from `bench/peer/calibrated.py` (numpy/scipy triangular
 /// solves, scipy's log_ndtr and distributions); the file name gives the case.
 #[test]
 fn calibrated_tables_agree_with_the_independent_numpy_implementation() {
@@ -375,7 +375,7 @@ fn golden_trial(name: &str) -> (boresight_core::CorrectedTrial, Settings) {
     (correct_trial(simulation.load().unwrap()), settings)
 }
 
-/// Golden SPEC §10 tables and range_rate rows from `bench/peer/error_model.py` (SVD
+/// Golden method §10 tables and range_rate rows from `bench/peer/error_model.py` (SVD
 /// least squares, explicit inverses); the file name gives the case.
 #[test]
 fn error_model_tables_and_range_rate_rows_agree_with_the_independent_numpy_implementation() {

@@ -1,4 +1,4 @@
-//! Real-trial inputs (SPEC §11): clock time, GNSS truth with the ship's own position as
+//! Real-trial inputs (method §11): clock time, GNSS truth with the ship's own position as
 //! the reference, foreign units, and every fault they bring.
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
@@ -222,7 +222,7 @@ fn truth_on_another_clock_stops_the_load_naming_both_spans() {
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
 }
 
-/// Each SPEC §11 fault: a load error at FILE:LINE:COLUMN, exit 2.
+/// Each method §11 fault: a load error at FILE:LINE:COLUMN, exit 2.
 fn expect_fault(files: &[PathBuf], at: &str, fragment: &str) {
     let out = analyze(files, &[]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
@@ -358,7 +358,7 @@ fn truth_in_the_ship_frame_agrees_with_the_independent_python_implementation() {
         })
         .collect();
     assert_eq!(ours.len(), rows.len());
-    // SPEC §7's agreement: 1e-9 relative plus 1e-9 absolute.
+    // method §7's agreement: 1e-9 relative plus 1e-9 absolute.
     for ((sensor, target, values), row) in ours.iter().zip(&rows) {
         assert_eq!(
             (sensor.as_str(), target.as_str()),

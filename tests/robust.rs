@@ -1,4 +1,4 @@
-//! SPEC §10.9 robust statistics on the seeded ship-rates trial with outliers put in.
+//! method §10.9 robust statistics on the seeded ship-rates trial with outliers put in.
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use boresight_core::Parameter;

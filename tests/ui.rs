@@ -834,7 +834,7 @@ fn the_import_dialog_names_the_sensor_and_the_utc_offset_a_file_does_not_give() 
     );
 }
 
-/// SPEC §13 in the workbench: a CAT048 recording fails to load without a date (the
+/// method §13 in the workbench: a CAT048 recording fails to load without a date (the
 /// message says so and asks for it), then loads with the date and the rename file typed
 /// in the side panel; the Error model view explains what a 2-D radar cannot have.
 #[test]

@@ -1,5 +1,5 @@
 //! A small seeded validation study: the calibrated mode's verdicts and intervals are
-//! calibrated (SPEC §9), within tolerances from the binomial standard error.
+//! calibrated (method §9), within tolerances from the binomial standard error.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -93,7 +93,7 @@ fn error_model_terms_are_calibrated_on_the_ship_rates_scenario() {
     }
 }
 
-/// SPEC §12: the partial sensors' calibrated intervals cover and their verdicts hold
+/// method §12: the partial sensors' calibrated intervals cover and their verdicts hold
 /// like the complete ones', per parameter; the 2-D radar's elevation has no figures.
 #[test]
 fn partial_sensors_are_calibrated_per_parameter() {

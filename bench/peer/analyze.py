@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""An independent SPEC.md §1-§7 implementation with numpy/scipy, used to cross-check
+"""An independent method §1-§7 implementation with numpy/scipy, used to cross-check
 Boresight's results table (tests/data and `python3 bench/peer/analyze.py FILES...`).
 
-Written from SPEC.md alone; it does not share code or structure with the Rust crate.
+Written from the method's description (docs/method.md) alone; it does not share code or structure with the Rust crate.
 Only valid input is handled: it is a checker, not a loader of damaged files.
 """
 import csv
@@ -39,7 +39,7 @@ def load(paths):
                 sensor = r[col["sensor"]] if "sensor" in col else stem
                 target = r[col["target"]] if "target" in col else "1"
 
-                # SPEC §12: an absent column or an empty field is not measured (NaN).
+                # method §12: an absent column or an empty field is not measured (NaN).
                 def value(name, scale=1.0):
                     if name not in col or r[col[name]] == "":
                         return None
@@ -95,7 +95,7 @@ def correct(tracks, mounts, att):
         rows = []
         for t, r, az, el in data:
             if math.isnan(r) or math.isnan(az) or math.isnan(el):
-                # SPEC §12: corrected later, inside each window that covers it.
+                # method §12: corrected later, inside each window that covers it.
                 rows.append((t, r, az, el))
                 continue
             o = mounts[sensor] @ rotation(*attitude_at(att, t))
@@ -106,7 +106,7 @@ def correct(tracks, mounts, att):
 
 
 def complete_in_window(m, mount, att, fr, fa, fe):
-    """SPEC §12: each incomplete row of a mounted sensor, its missing coordinates taken
+    """method §12: each incomplete row of a mounted sensor, its missing coordinates taken
     from the window's predicted target as the sensor sees it, then corrected; the
     coordinates it lacked stay NaN."""
     out = m.copy()
@@ -206,12 +206,12 @@ COLUMNS = "sensor,parameter,unit,n,bias,precision,std_error,ci95_low,ci95_high,k
 
 
 def sensors_in_order(data, reference=None):
-    """SPEC §3/§7: the reference (default: most measurements, ties by name), then the
+    """method §3/§7: the reference (default: most measurements, ties by name), then the
     other sensors in byte order."""
     sensors = sorted({s for s, _ in data}, key=lambda s: s.encode())
     counts = {s: sum(len(v) for (s2, _), v in data.items() if s2 == s) for s in sensors}
     if reference is None:
-        # SPEC §12: only a sensor with every row complete can be the reference.
+        # method §12: only a sensor with every row complete can be the reference.
         complete = [s for s in sensors if all(not np.isnan(v[:, 1:]).any() for (s2, _), v in data.items() if s2 == s)]
         best = max(counts[s] for s in complete)
         reference = sorted([s for s in complete if counts[s] == best], key=lambda s: s.encode())[0]
@@ -219,7 +219,7 @@ def sensors_in_order(data, reference=None):
 
 
 def covered(data, sensor, target, w):
-    """SPEC §5: the sensor's measurements of the target within the window's span, or None."""
+    """method §5: the sensor's measurements of the target within the window's span, or None."""
     if (sensor, target) not in data:
         return None
     m = data[(sensor, target)]
@@ -231,8 +231,8 @@ RESIDUAL_COLUMNS = "window,target,sensor,time_s,range_residual_m,azimuth_residua
 
 
 def analyze(paths, reference=None, L=7, W=40, residuals=None):
-    """The results rows; with a list `residuals`, the SPEC §7 residual rows go into it
-    (NaN where a row did not measure, SPEC §12)."""
+    """The results rows; with a list `residuals`, the method §7 residual rows go into it
+    (NaN where a row did not measure, method §12)."""
     tracks, mounts, att = load(paths)
     data = correct(tracks, mounts, att)
     reference, order = sensors_in_order(data, reference)
@@ -272,7 +272,7 @@ def analyze(paths, reference=None, L=7, W=40, residuals=None):
             x = np.array(pooled[s][p])
             x = x[~np.isnan(x)]
             if len(x) == 0:
-                continue  # SPEC §12: never measured, no row
+                continue  # method §12: never measured, no row
             row = param_stats(x, None if s == reference else refres[p])
             row.update(sensor=s, parameter=name, unit=unit)
             rows.append(row)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The SPEC.md §1-§7 analysis the way a competent engineer would write it with pandas,
+"""The method §1-§7 analysis the way a competent engineer would write it with pandas,
 numpy and scipy: vectorised loading and position correction, all windows of one length
 fitted by one batched Cholesky solve, residuals evaluated for all measurements at once. Used as the performance peer (`boresight bench` is the Rust side); its
 results table matches `analyze.py` and Boresight on the simulated trials.
@@ -56,7 +56,7 @@ def load(paths):
 
 
 def correct(tracks, mounts, att):
-    """SPEC §2, vectorised per sensor: the rows are sorted by sensor, so each sensor is
+    """method §2, vectorised per sensor: the rows are sorted by sensor, so each sensor is
     one slice of plain arrays."""
     codes = tracks["scode"].to_numpy()
     names = tracks.attrs["names"][0]
@@ -115,7 +115,7 @@ def tiles(times, W, L):
 
 
 def fit_windows(windows, L):
-    """SPEC §4 for every window at once: one batched Cholesky solve per window length.
+    """method §4 for every window at once: one batched Cholesky solve per window length.
     `windows` is a list of (k_i, 4) arrays of reference rows (time, r, az, el); returns
     the coefficients (n, L+1, 3), the centres and the half-spans."""
     n = len(windows)

@@ -1,4 +1,4 @@
-"""SPEC §9 calibrated table, written independently of Boresight with numpy/scipy.
+"""method §9 calibrated table, written independently of Boresight with numpy/scipy.
 
 python3 bench/peer/calibrated.py FILES... [--reference R] [--order L] [--window W]
 Loading, correction and tiling come from analyze.py (already cross-checked); the §9
@@ -27,7 +27,7 @@ def design(t, tc, h, L):
 
 
 def residuals(m, coeffs, tc, h, L):
-    """SPEC §5 residuals of measurements m (t, r, az, el) against three coefficient sets."""
+    """method §5 residuals of measurements m (t, r, az, el) against three coefficient sets."""
     A = design(m[:, 0], tc, h, L)
     dr = m[:, 1] - A @ coeffs[0]
     da = m[:, 2] - A @ coeffs[1]

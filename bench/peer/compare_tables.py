@@ -1,4 +1,4 @@
-"""Checks two results tables agree to SPEC §7's tolerance and prints how closely.
+"""Checks two results tables agree to method §7's tolerance and prints how closely.
 
 python3 bench/peer/compare_tables.py OURS.csv THEIRS.csv
 Numbers within 1e-9 relative plus 1e-9 absolute, every other field exactly.

@@ -1,9 +1,9 @@
-"""SPEC §10 error-model table, written independently of Boresight with numpy/scipy.
+"""method §10 error-model table, written independently of Boresight with numpy/scipy.
 
 python3 bench/peer/error_model.py FILES... [--reference R] [--order L] [--window W]
 Loading, position correction and tiling come from analyze.py (already cross-checked).
 Everything of §10 is done here its own way: finite sums over numpy arrays, the weighted
-least squares by SVD (lstsq of the sqrt(w)-weighted design, as SPEC §10.11 suggests),
+least squares by SVD (lstsq of the sqrt(w)-weighted design, as method §10.11 suggests),
 Schur complements and covariances with explicit inverses, (AᵀA)⁻¹ by inversion rather
 than triangular solves. Prints the §10.10 table as CSV on stdout.
 """
@@ -38,7 +38,7 @@ def load_rates(paths):
 
 
 def attitude_and_rates(att, t):
-    """(h, p, b) in rad by SPEC §2's interpolation, and their slopes (§10.2)."""
+    """(h, p, b) in rad by method §2's interpolation, and their slopes (§10.2)."""
     if att is None:
         return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
     ts = att[:, 0]
@@ -187,7 +187,7 @@ def analyze(paths, reference=None, L=7, W=40):
 
 
 def rate_rows(per_sensor, reference, fitted):
-    """SPEC §10.4 range_rate rows, reference first then name order."""
+    """method §10.4 range_rate rows, reference first then name order."""
     def values(s):
         v = np.concatenate([p["xi"][3] for p in per_sensor[s]]) if per_sensor[s] else np.array([])
         return v[~np.isnan(v)]

@@ -1,8 +1,8 @@
-"""Independent implementation of robust statistics (SPEC §10.9, revised again): the
+"""Independent implementation of robust statistics (method §10.9, revised again): the
 reference's points are scored by their studentized residuals xi / sqrt(1 - leverage)
 of the current fit and leave its window fits one at a time, worst score first, against a
 scale fixed from the first pass; other sensors are judged on the residuals of the final
-fits. Written from SPEC.md alone, on top of analyze.py's loading, correction, windows
+fits. Written from the method's description (docs/method.md) alone, on top of analyze.py's loading, correction, windows
 and statistics. Prints the results table, or with --residuals the residual export with
 its `excluded` column. Positions only (range, azimuth, elevation).
 
@@ -20,7 +20,7 @@ LIMIT = 5 * 1.4826
 
 
 def fit_on(times, values, L, tc, h):
-    """SPEC §4 on the points given, with the window's own t_c and h."""
+    """method §4 on the points given, with the window's own t_c and h."""
     A = np.vander((times - tc) / h, L + 1, increasing=True)
     G = np.linalg.cholesky(A.T @ A)
     c = np.linalg.solve(G.T, np.linalg.solve(G, A.T @ values))
@@ -45,7 +45,7 @@ def studentized(res, lev):
 
 
 def rule(values):
-    """(median, c) of SPEC §10.9 step 1, or None when MAD = 0 or there are no values."""
+    """(median, c) of method §10.9 step 1, or None when MAD = 0 or there are no values."""
     x = np.asarray(values, dtype=float)
     x = x[~np.isnan(x)]
     if len(x) == 0:

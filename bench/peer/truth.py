@@ -1,4 +1,4 @@
-"""SPEC §11.1-11.3 written independently of Boresight, in plain Python (no numpy):
+"""method §11.1-11.3 written independently of Boresight, in plain Python (no numpy):
 truth rows (WGS-84) placed in the ship frame through the ownship's GNSS antenna, the
 ship's attitude and the `gnss` lever arm, on the clock of §11.1.
 
@@ -6,8 +6,7 @@ python3 bench/peer/truth.py TRUTH OWNSHIP ATTITUDE SENSORS > truth-tracks.csv
 
 Writes sensor,target,time_s,range_m,azimuth_deg,elevation_deg per truth row inside
 the ownship span, sorted by sensor, target and time. Times are `time_utc` (RFC 3339)
-in every file. The antenna's offset is *added* to the east-north-up vector (SPEC
-§11.3 writes a minus, which contradicts §2's rule that a sensor's offset is added to
+in every file. The antenna's offset is *added* to the east-north-up vector (method §11.3 writes a minus, which contradicts §2's rule that a sensor's offset is added to
 take its measurement to the ship's reference point; see the README).
 """
 
@@ -97,7 +96,7 @@ def attitude_at(samples, t):
 
 
 def body_to_level(v, heading_deg, pitch_deg, roll_deg):
-    """o = v · B · P · H (row vector), SPEC §2."""
+    """o = v · B · P · H (row vector), method §2."""
     h, p, b = math.radians(heading_deg), math.radians(pitch_deg), math.radians(roll_deg)
     B = [[math.cos(b), -math.sin(b), 0.0], [math.sin(b), math.cos(b), 0.0], [0.0, 0.0, 1.0]]
     P = [[1.0, 0.0, 0.0], [0.0, math.cos(p), -math.sin(p)], [0.0, math.sin(p), math.cos(p)]]

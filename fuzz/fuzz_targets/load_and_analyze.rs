@@ -1,7 +1,7 @@
 //! Arbitrary bytes through loading, correction and analysis. The input is split at
 //! NUL bytes into up to three files; the first byte picks order and window length
 //! (and, when a second byte is odd, robust statistics). No table — results, calibrated
-//! (SPEC §9), error model (§10) — may hold a non-finite number.
+//! (method §9), error model (§10) — may hold a non-finite number.
 #![no_main]
 
 use boresight_io::TrialLoader;

@@ -236,7 +236,7 @@ fn method_named(name: &str) -> Result<Method, String> {
     Method::from_name(name).ok_or_else(|| format!("`{name}` is not a method: paper or calibrated"))
 }
 
-/// SPEC §13: ASTERIX files to one tracks CSV, rows in file order, duplicates removed.
+/// method §13: ASTERIX files to one tracks CSV, rows in file order, duplicates removed.
 fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
     let mut guard = InputGuard::of(&args.files);
     if let Some(rename) = &args.rename {

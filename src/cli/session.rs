@@ -41,7 +41,7 @@ impl Plan {
         }
     }
 
-    /// Loads the renames, then loads and corrects the input files (SPEC §1–§2, §11–§13).
+    /// Loads the renames, then loads and corrects the input files (method §1–§2, §11–§13).
     ///
     /// # Errors
     /// A file that cannot be loaded (exit 2).

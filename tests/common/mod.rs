@@ -58,7 +58,7 @@ pub fn parse_table(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
     (header, rows)
 }
 
-/// SPEC §7 agreement: numbers within 1e-9 relative + 1e-9 absolute, the rest exact.
+/// method §7 agreement: numbers within 1e-9 relative + 1e-9 absolute, the rest exact.
 pub fn assert_tables_agree(ours: &str, theirs: &str, context: &str) {
     let (h1, r1) = parse_table(ours);
     let (h2, r2) = parse_table(theirs);

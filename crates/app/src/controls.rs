@@ -258,7 +258,7 @@ pub fn files_ui(
 }
 
 /// What a sensor measures, shortly ("r θ φ", "r θ", "θ φ, r in 25 %"), and what it
-/// lacks in words for a tooltip (SPEC §12).
+/// lacks in words for a tooltip (method §12).
 fn measures_text(trial: &boresight_core::trial::Trial, sensor: &str) -> (String, Option<String>) {
     use boresight_core::Parameter;
     use std::fmt::Write as _;
@@ -417,7 +417,7 @@ pub fn analysis_ui(
                 format!("{default_reference} (default)"),
             );
             for sensor in &sensors {
-                // SPEC §12: the reference must measure all three coordinates in every row.
+                // method §12: the reference must measure all three coordinates in every row.
                 match trial.coverage(sensor) {
                     None => {
                         ui.selectable_value(&mut settings.reference, Some((*sensor).to_owned()), *sensor);

@@ -1,4 +1,4 @@
-//! The "Error model" view (SPEC §10): each term of one sensor with its interval and
+//! The "Error model" view (method §10): each term of one sensor with its interval and
 //! verdict, the dropped terms and why, and the two plots that show the terms at work:
 //! range residual against range (gain) and azimuth residual against the azimuth rate
 //! (time bias), excluded outliers in another colour.
@@ -277,7 +277,7 @@ pub fn error_model_ui(
     });
 }
 
-/// "Exclude outliers": the robust-statistics setting (SPEC §10.9), wherever it is shown.
+/// "Exclude outliers": the robust-statistics setting (method §10.9), wherever it is shown.
 pub fn robust_checkbox_ui(ui: &mut egui::Ui, robust: &mut bool) {
     ui.checkbox(robust, "Exclude outliers").on_hover_text(
         "Measurements beyond 5 x 1.4826 x MAD of their sensor's residuals leave every statistic; the reference's leave its fits",

@@ -1,6 +1,6 @@
 //! The import dialog: a file whose header fits no kind is shown with its first rows,
 //! and each column gets a role and unit (one of the names the loader reads) until the
-//! file reads as a kind. The mapping becomes an import profile (SPEC §11.4), used at
+//! file reads as a kind. The mapping becomes an import profile (method §11.4), used at
 //! once and kept for next time, and can be saved for `boresight analyze --profile`.
 
 use std::collections::BTreeMap;

@@ -310,7 +310,7 @@ impl TrackPoints {
             trial: std::sync::Arc::downgrade(corrected),
             parameter,
             unit,
-            // SPEC §12: a sensor's rows without this parameter are not drawn, and a
+            // method §12: a sensor's rows without this parameter are not drawn, and a
             // sensor that never measures it has no series here.
             series: corrected
                 .series()
@@ -1151,7 +1151,7 @@ const CALIBRATED_INTERVAL: &str = "95 % interval of the bias (calibrated)";
 const WINDOW_BIAS: &str = "bias per window";
 const WINDOW_INTERVAL: &str = "95 % interval per window (calibrated)";
 
-/// The SPEC §9 interval of a sensor's bias (deg for angles), when it has one.
+/// The method §9 interval of a sensor's bias (deg for angles), when it has one.
 fn calibrated_interval(report: &Report, sensor: &str, p: Parameter) -> Option<(f64, f64)> {
     let row = report.calibrated_of(sensor)?.param(p);
     row.test.map(|t| (t.ci95_low, t.ci95_high))

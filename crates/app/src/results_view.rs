@@ -1,4 +1,4 @@
-//! The results view: both methods' verdicts side by side, the SPEC §7 / §9 tables
+//! The results view: both methods' verdicts side by side, the method §7 / §9 tables
 //! drawn from the export's typed cells, the validity banner, copy as tab-separated text.
 
 use egui::{Color32, RichText};
@@ -104,7 +104,7 @@ pub struct ShownTable {
 }
 
 impl ShownTable {
-    /// The chosen method's full table (SPEC §7 or §9), as shown in `unit`.
+    /// The chosen method's full table (method §7 or §9), as shown in `unit`.
     #[must_use]
     pub fn of(report: &Report, method: Method, unit: AngleUnit) -> Self {
         let shown = |kind: RowKind, cells: Vec<Cell<'_>>| -> Vec<ShownCell> {
@@ -156,7 +156,7 @@ impl ShownTable {
     }
 
     /// Column order on screen: the verdict third, where it is seen first (the CSV keeps
-    /// SPEC order).
+    /// the method's order).
     fn screen_order(&self) -> Vec<usize> {
         let verdict = self
             .rows

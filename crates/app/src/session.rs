@@ -117,10 +117,10 @@ pub enum LoadEnd {
     Cancelled,
 }
 
-/// Loads sources into a corrected trial (SPEC §1–§2).
+/// Loads sources into a corrected trial (method §1–§2).
 ///
 /// # Errors
-/// The first source that breaks a SPEC §1 rule.
+/// The first source that breaks a method §1 rule.
 pub fn load_sources(
     sources: &[Source],
     bytes_read: &Arc<AtomicU64>,
@@ -190,7 +190,7 @@ impl LoadedParts {
     }
 }
 
-/// The error models of one report (SPEC §10), keyed by the report they belong to.
+/// The error models of one report (method §10), keyed by the report they belong to.
 pub struct ErrorModels {
     pub report: Arc<Report>,
     pub models: Arc<Vec<SensorErrorModel>>,

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use boresight_core::{ManualSpan, Parameter, Settings, WindowMode};
 
-/// How angles are shown on screen (exports stay in SPEC units, degrees).
+/// How angles are shown on screen (exports stay in degrees).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum AngleUnit {
     #[default]
@@ -123,7 +123,7 @@ pub struct UiSettings {
     /// Dragging on the track plot adds a manual window instead of panning.
     pub drag_adds_window: bool,
     pub method: Method,
-    /// SPEC §10.9 outlier exclusion.
+    /// method §10.9 outlier exclusion.
     pub robust: bool,
     pub plan_view: PlanView,
     /// Import profiles made in the import dialog, tried on every file opened.

@@ -1,4 +1,4 @@
-//! The order sweep view (SPEC §9): bias and precision per sensor and parameter for
+//! The order sweep view (method §9): bias and precision per sensor and parameter for
 //! each order side by side, both methods' fit validity, the lack-of-fit p-value and
 //! the recommended order.
 
@@ -130,7 +130,7 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) -> Option<usi
             }
             ui.end_row();
             for sensor in &first.sensors {
-                // SPEC §12: a parameter the sensor never measured has no row.
+                // method §12: a parameter the sensor never measured has no row.
                 for p in sensor.parameters() {
                     ui.label(&sensor.sensor);
                     let unit_label = unit.unit_of(p);

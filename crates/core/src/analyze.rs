@@ -1,5 +1,5 @@
 //! The pure analysis, start to end: corrected trial + settings → report. It chains
-//! SPEC §3 (reference and windows), §4–§5 (each window's fit and residuals), §10.9
+//! method §3 (reference and windows), §4–§5 (each window's fit and residuals), §10.9
 //! (robust statistics) and §6–§9 (pooled statistics, in [`Report::pool`]).
 
 use std::collections::HashMap;

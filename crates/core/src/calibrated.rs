@@ -1,4 +1,4 @@
-//! SPEC §9: the calibrated mode. The reference fit's error is propagated into each
+//! method §9: the calibrated mode. The reference fit's error is propagated into each
 //! sensor's bias through the window's Cholesky factor; the reference fit is checked
 //! by Anderson–Darling on studentized residuals, with a lack-of-fit warning.
 
@@ -11,7 +11,7 @@ use crate::quantity::Parameter;
 use crate::residuals::SensorResiduals;
 use crate::stats::{Moments, Verdict, mean_and_sd, sorted};
 
-/// Anderson–Darling critical values of A*² (SPEC §9): 5 % and 1 %.
+/// Anderson–Darling critical values of A*² (method §9): 5 % and 1 %.
 pub const AD_CRIT_05: f64 = 0.752;
 pub const AD_CRIT_01: f64 = 1.035;
 
@@ -29,7 +29,7 @@ const AD_MIN_POINTS: usize = 8;
 /// `lof_pass` when the lack-of-fit p-value is at least this.
 const LOF_LEVEL: f64 = 0.01;
 
-/// How much of one residual set's mean comes from the window's fit error (SPEC §9).
+/// How much of one residual set's mean comes from the window's fit error (method §9).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FitLoading {
     /// n_w: the set's measurements in the window.
@@ -54,7 +54,7 @@ pub struct WindowCalibration {
     /// h_i of the reference's residuals, in their order.
     pub leverages: Vec<f64>,
     /// One per residual set of the window, in the same order (the reference first),
-    /// per parameter: a partial sensor's sets differ by parameter (SPEC §12).
+    /// per parameter: a partial sensor's sets differ by parameter (method §12).
     pub loadings: Vec<[FitLoading; 3]>,
 }
 
@@ -154,7 +154,7 @@ pub struct CalibrationInput<'a> {
     pub residuals: &'a [SensorResiduals],
 }
 
-/// The propagated-error test of a sensor's bias (SPEC §9), present when N ≥ 2 and
+/// The propagated-error test of a sensor's bias (method §9), present when N ≥ 2 and
 /// V_own + V_fit > 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CalibratedTest {
@@ -171,7 +171,7 @@ pub struct CalibratedTest {
     pub p_value: f64,
 }
 
-/// Anderson–Darling on the reference's studentized residuals (SPEC §9).
+/// Anderson–Darling on the reference's studentized residuals (method §9).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AndersonDarling {
     pub a2: f64,
@@ -180,7 +180,7 @@ pub struct AndersonDarling {
     pub pass: bool,
 }
 
-/// The lack-of-fit check against order L + 2 (SPEC §9): a warning, not validity.
+/// The lack-of-fit check against order L + 2 (method §9): a warning, not validity.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LackOfFit {
     /// 2K⁺.
@@ -242,7 +242,7 @@ impl CalibratedSensor {
         &self.params[parameter as usize]
     }
 
-    /// The parameters with residuals (SPEC §12: the others have no row).
+    /// The parameters with residuals (method §12: the others have no row).
     #[must_use]
     pub fn parameters(&self) -> Vec<Parameter> {
         Parameter::ALL
@@ -346,7 +346,7 @@ impl Given {
 /// A window covering a sensor: its calibration, the sensor's residuals and loadings.
 type Covered<'a> = (&'a WindowCalibration, &'a SensorResiduals, &'a [FitLoading; 3]);
 
-/// What a sensor's calibrated row is computed from (SPEC §9), for one parameter.
+/// What a sensor's calibrated row is computed from (method §9), for one parameter.
 struct SensorEstimate {
     n: usize,
     windows: usize,
@@ -378,7 +378,7 @@ impl EstimateSums {
 
 /// `known`: the moments of the sensor's values of `p`, if already computed.
 fn sensor_estimate(all_covered: &[Covered<'_>], p: Parameter, known: Given) -> SensorEstimate {
-    // SPEC §12: only the windows where the sensor measured p, with that n_w.
+    // method §12: only the windows where the sensor measured p, with that n_w.
     let covered: Vec<(&WindowCalibration, &SensorResiduals, &FitLoading)> = all_covered
         .iter()
         .map(|(c, r, l)| (*c, *r, &l[p as usize]))
@@ -490,7 +490,7 @@ fn sensor_param(all_covered: &[Covered<'_>], p: Parameter, known: Given) -> Cali
 }
 
 /// A sensor's calibrated bias and its 95 % interval per parameter within one window
-/// (SPEC §9 on that window alone): the numbers [`calibrated_stats`] gives the window's
+/// (method §9 on that window alone): the numbers [`calibrated_stats`] gives the window's
 /// row, without the tests and the reference's Anderson–Darling that a plot of window
 /// biases does not show (they were nearly all of its time). `None` when the window
 /// does not cover `sensor`; the reference's own entries are `None` (it has no test).
@@ -518,7 +518,7 @@ pub fn window_interval(input: CalibrationInput<'_>, sensor: &str) -> Option<[Opt
 
 fn reference_param(windows: &[CalibrationInput<'_>], p: Parameter, known: Given) -> CalibratedParam {
     let n: usize = windows.iter().map(|w| w.calibration.reference_points).sum();
-    // The reference is complete (SPEC §12), so its columns are its values; read in
+    // The reference is complete (method §12), so its columns are its values; read in
     // place, as the studentised copy is the one the test needs.
     let values = windows
         .iter()
@@ -556,7 +556,7 @@ fn reference_param(windows: &[CalibrationInput<'_>], p: Parameter, known: Given)
     }
 }
 
-/// SPEC §9: A² of the standardised values against N(0, 1), with compensated sums.
+/// method §9: A² of the standardised values against N(0, 1), with compensated sums.
 /// `None` when n < 8 or the values do not vary. The values are standardised and
 /// sorted in place: the reference's residuals of a day are hundreds of megabytes.
 #[must_use]
@@ -613,7 +613,7 @@ pub fn anderson_darling(mut values: Vec<f64>) -> Option<AndersonDarling> {
     })
 }
 
-/// SPEC §9's piecewise p-value of A*² (D'Agostino & Stephens).
+/// method §9's piecewise p-value of A*² (D'Agostino & Stephens).
 #[must_use]
 pub fn anderson_darling_p(a: f64) -> f64 {
     if a >= 153.467 {
@@ -657,7 +657,7 @@ fn ln_normal_cdf(z: f64) -> f64 {
     -0.5 * z2 - (-z).ln() - 0.5 * (2.0 * std::f64::consts::PI).ln() + series.ln()
 }
 
-/// SPEC §9: X = Σ (m_w − L − 3)·ln(RSS/RSS⁺) over windows with m_w ≥ L + 4 and RSS > 0.
+/// method §9: X = Σ (m_w − L − 3)·ln(RSS/RSS⁺) over windows with m_w ≥ L + 4 and RSS > 0.
 fn lack_of_fit(windows: &[CalibrationInput<'_>], p: Parameter) -> LackOfFit {
     let mut statistic = NeumaierSum::default();
     let mut count = 0;
@@ -943,7 +943,7 @@ mod tests {
         let inputs = inputs_of(&[&w1, &w2]);
         let table = calibrated_stats(&inputs, &["ref", "b"]);
         let b = table[1].param(Parameter::Range);
-        // By hand from SPEC §9: values 1, 2, 1.5, 3, 2.5: mean 2, s² = 0.625, N = 5.
+        // By hand from method §9: values 1, 2, 1.5, 3, 2.5: mean 2, s² = 0.625, N = 5.
         let (s2, n): (f64, f64) = (0.625, 5.0);
         let c1: f64 = 9.0 * 0.2 * (0.4 / 5.0) / 25.0;
         let c2: f64 = 4.0 * 0.3 * (0.9 / 3.0) / 25.0;

@@ -1,5 +1,5 @@
 //! Input that loads and analyses but could give a wrong answer unseen. The product's
-//! own checks (SPEC states no rule for them), warned about in the CLI summary and the
+//! own checks (the method states no rule for them), warned about in the CLI summary and the
 //! workbench: a file without a `target` column, merged tracks, lever arms without
 //! attitude, sensors whose targets match none of the reference's.
 

@@ -1,4 +1,4 @@
-//! SPEC §11.1 absolute time: RFC 3339 date-times to exact nanoseconds, and the epoch
+//! method §11.1 absolute time: RFC 3339 date-times to exact nanoseconds, and the epoch
 //! shown to the user. Calendar rules (month lengths, leap years, offsets) are jiff's;
 //! the shape is checked here first, because jiff also accepts ISO 8601 forms that RFC
 //! 3339 does not (`20260501T100000Z`, a missing seconds field).

@@ -1,4 +1,4 @@
-//! The distribution functions the statistics need (SPEC §6 and §9), on top of statrs.
+//! The distribution functions the statistics need (method §6 and §9), on top of statrs.
 //!
 //! Quantiles are polished by Newton steps on the CDF: statrs has had inverse-CDF
 //! accuracy bugs (statrs issue #156), while its incomplete beta and gamma CDFs are

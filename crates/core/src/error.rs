@@ -27,7 +27,7 @@ pub enum LoadError {
     UnknownHeader { at: Location, message: String },
     #[error("{file}: {message}")]
     File { file: String, message: String },
-    /// A binary file (SPEC §13): `FILE:@OFFSET: message`, the offset in bytes.
+    /// A binary file (method §13): `FILE:@OFFSET: message`, the offset in bytes.
     #[error("{file}:@{offset}: {message}")]
     AtByte {
         file: String,
@@ -86,7 +86,7 @@ pub enum AnalysisError {
         "unknown reference sensor `{name}` (sensors: {known}); a sensor under another name can be renamed on load (--rename)"
     )]
     UnknownReference { name: String, known: String },
-    /// SPEC §12: the reference must measure range, azimuth and elevation in every row.
+    /// method §12: the reference must measure range, azimuth and elevation in every row.
     #[error(
         "reference sensor `{name}` does not measure range, azimuth and elevation in every row (first incomplete row: {first_incomplete}); choose a complete sensor"
     )]

@@ -1,4 +1,4 @@
-//! SPEC §10.5–10.8: the extended error model of one sensor. Offsets in range,
+//! method §10.5–10.8: the extended error model of one sensor. Offsets in range,
 //! azimuth, elevation and range rate, a range gain and a time bias, estimated jointly
 //! by weighted least squares over all covered measurements, with the reference fit's
 //! error propagated into their uncertainty.
@@ -16,7 +16,7 @@ use crate::residuals::SensorResiduals;
 use crate::stats::Verdict;
 use crate::window_analysis::WindowAnalysis;
 
-/// The model's terms, in SPEC §10.10's order.
+/// The model's terms, in method §10.10's order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Term {
     RangeOffset,
@@ -60,7 +60,7 @@ impl Term {
         }
     }
 
-    /// Why the identifiability rule drops this term (SPEC §10.7).
+    /// Why the identifiability rule drops this term (method §10.7).
     fn drop_reason(self) -> &'static str {
         match self {
             Term::TimeBias => "rates nearly constant",
@@ -74,7 +74,7 @@ const GAIN: usize = Term::RangeGain as usize;
 const TAU: usize = Term::TimeBias as usize;
 const RATE_OFFSET: usize = Term::RangeRateOffset as usize;
 
-/// The kinds of equation (SPEC §10.5): the three positions and the range rate. A kind
+/// The kinds of equation (method §10.5): the three positions and the range rate. A kind
 /// also names the window's fitted quantity whose error an equation's residual carries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum EquationKind {
@@ -108,7 +108,7 @@ impl EquationKind {
     }
 }
 
-/// One equation ξ_i = x_iᵀβ + e_i (SPEC §10.5). x_i is 1 at its kind's offset and
+/// One equation ξ_i = x_iᵀβ + e_i (method §10.5). x_i is 1 at its kind's offset and
 /// has at most two more entries, kept as these numbers. Equations are built from
 /// their measurement's [`MeasurementTerms`] each time they are summed, never stored.
 #[derive(Clone, Copy)]
@@ -118,7 +118,7 @@ struct Equation {
     x_gain: f64,
     x_tau: f64,
     xi: f64,
-    /// v_i,j for ζ and τ (SPEC §10.5).
+    /// v_i,j for ζ and τ (method §10.5).
     v_gain: f64,
     v_tau: f64,
     /// g_i,k: the derivative of the residual by the coefficients of one fitted quantity.
@@ -214,7 +214,7 @@ struct WindowFacts<'a> {
     variance: [f64; 4],
 }
 
-/// What one covered measurement's equations are made of (SPEC §10.5). Its up to four
+/// What one covered measurement's equations are made of (method §10.5). Its up to four
 /// equations share their time, whitened norms and rates: kept once here, they take a
 /// third of the memory the equations took, and the sums read them six times.
 struct MeasurementTerms {
@@ -247,7 +247,7 @@ struct WindowEquations<'a> {
     terms: Vec<MeasurementTerms>,
     /// Aligned with `terms` when the sensor's residuals carry range rates, else empty.
     rates: Vec<RateTerms>,
-    /// Whether the range-rate equations take part (SPEC §10.5: not with fewer than
+    /// Whether the range-rate equations take part (method §10.5: not with fewer than
     /// three range rates or no spread in them).
     with_rates: bool,
     /// The window fits ρ̂ to the reference's range rates (else ρ̂ = dr̂/dt).
@@ -356,7 +356,7 @@ fn summed<const N: usize>(
     total
 }
 
-/// One term's estimate (SPEC §10.8).
+/// One term's estimate (method §10.8).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TermEstimate {
     pub value: f64,
@@ -384,7 +384,7 @@ pub struct DroppedTerm {
     pub why: String,
 }
 
-/// The error model of one sensor (one row of the SPEC §10.10 table).
+/// The error model of one sensor (one row of the method §10.10 table).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SensorErrorModel {
     pub sensor: String,
@@ -393,7 +393,7 @@ pub struct SensorErrorModel {
     pub windows: usize,
     /// With robust statistics: the sensor's covered measurements excluded.
     pub excluded: Option<usize>,
-    /// SPEC §12: the parameters the sensor has no residual of, whose terms are absent
+    /// method §12: the parameters the sensor has no residual of, whose terms are absent
     /// (range: the offset and the gain).
     pub not_measured: Vec<Parameter>,
     /// `None` when the sensor is not estimated (too few measurements, a zero precision).
@@ -418,7 +418,7 @@ impl ModelFit {
     }
 }
 
-/// What a measurement's equations are built from (SPEC §10.5): the reference fit's
+/// What a measurement's equations are built from (method §10.5): the reference fit's
 /// state at its time and the range-rate reference ρ̂ (fitted, or dr̂/dt).
 struct Regressors {
     state: FitState,
@@ -446,7 +446,7 @@ pub struct RegressorRow {
     pub azimuth_rate_deg_s: f64,
     pub range_residual_m: f64,
     pub azimuth_residual_deg: f64,
-    /// Left out by robust statistics (SPEC §10.9), so not in the model's equations.
+    /// Left out by robust statistics (method §10.9), so not in the model's equations.
     pub excluded: bool,
 }
 
@@ -569,7 +569,7 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
     let Some(first) = first_sums.solve(kept) else {
         return model;
     };
-    // n_p − k_p per kind, k_p counting the kept terms that SPEC §10.5 puts in p's
+    // n_p − k_p per kind, k_p counting the kept terms that method §10.5 puts in p's
     // equations (τ in the range-rate ones only when the reference has range rate).
     let dof = kind_dof(&equations, kept, fitted_rates);
     let Some(s2) = residual_variances(&equations, &first, &dof) else {
@@ -601,7 +601,7 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
     model
 }
 
-/// SPEC §10.5: the equations of one sensor's covered measurements in one window.
+/// method §10.5: the equations of one sensor's covered measurements in one window.
 fn window_equations<'a>(
     corrected: &CorrectedTrial,
     sensor: &str,
@@ -628,7 +628,7 @@ fn window_equations<'a>(
         // The fit's values the position equations use, each as `FitState` computes
         // it; the whole state only for a range rate.
         let fit = &w.fit;
-        // SPEC §12: a coordinate the row did not measure (NaN) has no equation.
+        // method §12: a coordinate the row did not measure (NaN) has no equation.
         terms.push(MeasurementTerms {
             time_s: t,
             xi: [set.range_m[k], set.azimuth_deg[k], set.elevation_deg[k]],
@@ -684,7 +684,7 @@ fn kept_indices(kept: [bool; TERMS]) -> Vec<usize> {
 }
 
 /// The sums of one weighting: N = Σ w x xᵀ and Σ w x ξ over all six terms (a set of
-/// kept terms reads its rows and columns, the same sums), and E_τ, E_ζ of SPEC §10.7.
+/// kept terms reads its rows and columns, the same sums), and E_τ, E_ζ of method §10.7.
 /// One pass over the equations serves the identifiability rule and the solve.
 struct WeightedSums {
     weights: [f64; 4],
@@ -738,7 +738,7 @@ impl WeightedSums {
     }
 }
 
-/// SPEC §10.7: drops τ or ζ while the smaller ι is below 1. Returns the dropped terms
+/// method §10.7: drops τ or ζ while the smaller ι is below 1. Returns the dropped terms
 /// in order and the last ι computed for τ and ζ.
 fn identify(sums: &WeightedSums, kept: &mut [bool; TERMS]) -> (Vec<DroppedTerm>, [Option<f64>; TERMS]) {
     let mut dropped = Vec::new();
@@ -853,7 +853,7 @@ fn squared_residuals_per_kind(equations: &[WindowEquations<'_>], beta: &[f64; TE
     })
 }
 
-/// SPEC §10.8: V = N⁻¹(Σ O_p + Σ F_k,w)N⁻¹, SE, Satterthwaite ν, t, interval, verdict.
+/// method §10.8: V = N⁻¹(Σ O_p + Σ F_k,w)N⁻¹, SE, Satterthwaite ν, t, interval, verdict.
 fn uncertainty(
     equations: &[WindowEquations<'_>],
     sums: &WeightedSums,
@@ -967,7 +967,7 @@ fn uncertainty(
 }
 
 /// The diagonal of one window's reference-fit parts of V, one per fitted quantity
-/// with equations and noise (SPEC §10.8).
+/// with equations and noise (method §10.8).
 fn window_fit_parts(
     w: &WindowEquations<'_>,
     weights: &[f64; 4],

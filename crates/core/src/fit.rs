@@ -1,4 +1,4 @@
-//! Polynomial reference fit by Cholesky-solved normal equations (SPEC §4).
+//! Polynomial reference fit by Cholesky-solved normal equations (method §4).
 
 use std::f64::consts::{PI, TAU};
 
@@ -15,7 +15,7 @@ pub struct TimeScale {
 }
 
 impl TimeScale {
-    /// SPEC §4: t_c = (t_a + t_b)/2, h = (t_b − t_a)/2.
+    /// method §4: t_c = (t_a + t_b)/2, h = (t_b − t_a)/2.
     #[must_use]
     pub fn of_window(t_start: f64, t_end: f64) -> Self {
         TimeScale {
@@ -30,7 +30,7 @@ impl TimeScale {
     }
 }
 
-/// p̂(t) = Σ c_j u^j (SPEC §4).
+/// p̂(t) = Σ c_j u^j (method §4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Polynomial {
     pub scale: TimeScale,
@@ -67,7 +67,7 @@ impl Polynomial {
     }
 }
 
-/// The three reference fits of one window (SPEC §4). Azimuth and elevation in radians.
+/// The three reference fits of one window (method §4). Azimuth and elevation in radians.
 #[derive(Debug, Clone)]
 pub struct WindowFit {
     pub system: NormalSystem,
@@ -119,7 +119,7 @@ impl WindowFit {
         values
     }
 
-    /// The fit at `order` and the same points fitted at `order + 2` (SPEC §9's lack of
+    /// The fit at `order` and the same points fitted at `order + 2` (method §9's lack of
     /// fit; `None` when there are fewer than L + 4 points or it does not factor). Both
     /// come from one pass over the points: the lower order's sums are the leading block
     /// of the higher order's.
@@ -150,7 +150,7 @@ impl WindowSums {
         let terms = terms.min(MAX_TERMS);
         // The fit's rounding error grows with the size of the values fitted: a range of
         // 17 km fitted as it is came out up to 3e-9 m from the exact least-squares
-        // values, above SPEC §7's tolerance on a residual. Fitted as the change from
+        // values, above method §7's tolerance on a residual. Fitted as the change from
         // the first point it is far smaller; the constant term takes the first point
         // back. (The first azimuth is the unwrapped series' first, unchanged.)
         let offsets = points
@@ -267,7 +267,7 @@ impl NormalSystem {
         Self::with_scale(times_s, order, TimeScale::of_window(first, last))
     }
 
-    /// [`NormalSystem::new`] on a given time axis: a robust refit (SPEC §10.9) keeps the
+    /// [`NormalSystem::new`] on a given time axis: a robust refit (method §10.9) keeps the
     /// window's t_c and h when points leave it.
     #[must_use]
     pub fn with_scale(times_s: &[f64], order: usize, scale: TimeScale) -> Option<Self> {
@@ -351,7 +351,7 @@ impl NormalSystem {
         phi
     }
 
-    /// φ'(u) = (0, 1, 2u, …, L·u^(L−1)) at the scaled time of `time_s` (SPEC §10.5).
+    /// φ'(u) = (0, 1, 2u, …, L·u^(L−1)) at the scaled time of `time_s` (method §10.5).
     #[must_use]
     pub fn basis_slope(&self, time_s: f64) -> [f64; MAX_TERMS] {
         let u = self.scale.u(time_s);
@@ -383,7 +383,7 @@ impl NormalSystem {
 }
 
 /// G⁻¹ of one window, formed once for the many vectors a window whitens (every
-/// measurement's φ in SPEC §9's leverages and loadings): a product per vector where
+/// measurement's φ in method §9's leverages and loadings): a product per vector where
 /// forward substitution needs a division per term (a tenth of a whole analysis).
 pub struct Whitener {
     scale: TimeScale,
@@ -515,7 +515,7 @@ impl NormalSystem {
     }
 }
 
-/// One row of the design matrix A: u^j for j = 0..terms (SPEC §4), each power the
+/// One row of the design matrix A: u^j for j = 0..terms (method §4), each power the
 /// previous one times u.
 fn design_row(u: f64, terms: usize) -> [f64; MAX_TERMS] {
     let mut row = [0.0; MAX_TERMS];
@@ -531,7 +531,7 @@ fn design_row(u: f64, terms: usize) -> [f64; MAX_TERMS] {
 /// the lack-of-fit test, with room to spare.
 pub const MAX_TERMS: usize = 24;
 
-/// SPEC §4 (paper §2.2.1, simplified): each azimuth moved by a multiple of 2π to lie
+/// method §4 (paper §2.2.1, simplified): each azimuth moved by a multiple of 2π to lie
 /// within π of the previous, already moved one.
 #[must_use]
 pub fn unwrap_azimuths(azimuths_rad: &[f64]) -> Vec<f64> {
@@ -734,7 +734,7 @@ mod tests {
     #[test]
     fn a_large_constant_in_the_values_does_not_cost_the_fit_its_precision() {
         // A target 17 km out, moving 300 m in the window: fitted as they were, the
-        // values came out up to 3e-9 m from the exact least-squares fit (SPEC §7 allows
+        // values came out up to 3e-9 m from the exact least-squares fit (method §7 allows
         // 1e-9 on a residual). Fitted from the first point, the fit of the far track
         // is the fit of the same track near zero, shifted, to within an ulp or so of
         // 17 km (fitted as they were: up to 17 ulps apart).

@@ -1,4 +1,4 @@
-//! SPEC §11.2–11.3: geodetic truth in the ship frame. WGS-84 latitude, longitude and
+//! method §11.2–11.3: geodetic truth in the ship frame. WGS-84 latitude, longitude and
 //! height to ECEF, the difference to the ship's GNSS antenna in east-north-up, and the
 //! antenna's lever arm taken out, so a truth row becomes an ordinary measurement.
 
@@ -59,7 +59,7 @@ pub fn geodetic_from_ecef(q: Vec3) -> GeodeticPosition {
     }
 }
 
-/// SPEC §11.3 step 3: an ECEF difference `d` in east, north, up at (φ₀, λ₀).
+/// method §11.3 step 3: an ECEF difference `d` in east, north, up at (φ₀, λ₀).
 #[must_use]
 pub fn enu_from_ecef_difference(d: Vec3, at: GeodeticPosition) -> [f64; 3] {
     let (sin_lat, cos_lat) = at.latitude_deg.to_radians().sin_cos();
@@ -94,7 +94,7 @@ pub fn offset_geodetic(origin: GeodeticPosition, enu: [f64; 3]) -> GeodeticPosit
     geodetic_from_ecef([o[0] + d[0], o[1] + d[1], o[2] + d[2]])
 }
 
-/// SPEC §11.3 step 1: the antenna at `time_s`, interpolated linearly between the two
+/// method §11.3 step 1: the antenna at `time_s`, interpolated linearly between the two
 /// neighbouring ownship samples (longitude along the shorter way round); `None`
 /// outside the ownship's span.
 #[must_use]
@@ -123,10 +123,10 @@ pub fn antenna_at(ownship: &[OwnshipSample], time_s: f64) -> Option<GeodeticPosi
     })
 }
 
-/// SPEC §11.3 steps 1–4: a truth position as a measurement from the ship's reference
+/// method §11.3 steps 1–4: a truth position as a measurement from the ship's reference
 /// point (x east, y up, z north); `None` outside the ownship's span.
 ///
-/// SPEC §11.3 writes q = ENU − o_g. That contradicts §2, where a sensor's offset o is
+/// method §11.3 writes q = ENU − o_g. That contradicts §2, where a sensor's offset o is
 /// *added* to take its measurement to the reference point. The antenna is o_g from the
 /// reference point, so the target is ENU + o_g from it, and that is used here.
 #[must_use]
@@ -211,7 +211,7 @@ impl GeographicPlan {
     }
 }
 
-/// +1: the antenna's offset is added (see [`truth_measurement`]); SPEC §11.3 as written
+/// +1: the antenna's offset is added (see [`truth_measurement`]); method §11.3 as written
 /// would be −1.
 const ANTENNA_SIGN: f64 = 1.0;
 

@@ -1,4 +1,4 @@
-//! Frames and position correction (SPEC §2).
+//! Frames and position correction (method §2).
 //!
 //! Inertial frame: x east, y up, z north. Body frame: x starboard, y up, z bow.
 //! Row-vector convention: `o = v_body · M` with `M = B·P·H` (paper Eq. 4–8).
@@ -10,7 +10,7 @@ use crate::trial::{AttitudeSample, MountBody, Sample, Series, Trial};
 pub type Vec3 = [f64; 3];
 pub type Mat3 = [[f64; 3]; 3];
 
-/// SPEC §2: polar (r, θ from north clockwise, φ up) to inertial Cartesian.
+/// method §2: polar (r, θ from north clockwise, φ up) to inertial Cartesian.
 #[must_use]
 pub fn cartesian_from_polar(range_m: f64, azimuth_rad: f64, elevation_rad: f64) -> Vec3 {
     let (sin_el, cos_el) = elevation_rad.sin_cos();
@@ -22,7 +22,7 @@ pub fn cartesian_from_polar(range_m: f64, azimuth_rad: f64, elevation_rad: f64) 
     ]
 }
 
-/// SPEC §2: inertial Cartesian to (r, θ in [0, 2π), φ).
+/// method §2: inertial Cartesian to (r, θ in [0, 2π), φ).
 #[must_use]
 pub fn polar_from_cartesian(q: Vec3) -> (f64, f64, f64) {
     let [x, y, z] = q;
@@ -77,14 +77,14 @@ pub fn row_times(v: Vec3, m: &Mat3) -> Vec3 {
     out
 }
 
-/// SPEC §2: `M = B·P·H`, taking body row vectors to the inertial frame.
+/// method §2: `M = B·P·H`, taking body row vectors to the inertial frame.
 #[must_use]
 pub fn inertial_from_body(heading_rad: f64, pitch_rad: f64, roll_rad: f64) -> Mat3 {
     let [b, p, h] = rotation_factors(heading_rad, pitch_rad, roll_rad);
     mat_mul(&mat_mul(&b, &p), &h)
 }
 
-/// SPEC §2's B (roll), P (pitch) and H (heading), whose product is M.
+/// method §2's B (roll), P (pitch) and H (heading), whose product is M.
 #[must_use]
 pub(crate) fn rotation_factors(heading_rad: f64, pitch_rad: f64, roll_rad: f64) -> [Mat3; 3] {
     let (sb, cb) = roll_rad.sin_cos();
@@ -105,7 +105,7 @@ pub struct Attitude {
     pub roll_rad: f64,
 }
 
-/// SPEC §2: attitude at `time_s` by linear interpolation (heading along the shorter
+/// method §2: attitude at `time_s` by linear interpolation (heading along the shorter
 /// arc); outside the series' span the nearest sample. Returns `(attitude, outside)`.
 #[must_use]
 pub fn attitude_at(series: &[AttitudeSample], time_s: f64) -> (Attitude, bool) {
@@ -199,13 +199,13 @@ pub struct CorrectedTrial {
     pub trial: Trial,
     /// Measurements (of mounted sensors) outside the attitude series' span.
     pub outside_attitude: usize,
-    /// Some measurement carries a range rate (SPEC §10.1).
+    /// Some measurement carries a range rate (method §10.1).
     pub has_range_rates: bool,
     /// The trial's sensor names in byte-wise order, computed once: every window needs
     /// them, and a day's recording has thousands of series to gather them from.
     sensor_names: Vec<String>,
     /// Per series (in the trial's order): whether any row lacks a coordinate and so
-    /// needs a window's prediction to be corrected (SPEC §12). Most series have none,
+    /// needs a window's prediction to be corrected (method §12). Most series have none,
     /// and every window would otherwise scan its rows for them.
     incomplete: Vec<bool>,
 }
@@ -239,7 +239,7 @@ impl CorrectedTrial {
             .ok()
     }
 
-    /// Whether series `index` has a row that lacks a coordinate (SPEC §12).
+    /// Whether series `index` has a row that lacks a coordinate (method §12).
     #[must_use]
     pub fn has_incomplete_rows(&self, index: usize) -> bool {
         self.incomplete.get(index).copied().unwrap_or(true)
@@ -252,7 +252,7 @@ impl CorrectedTrial {
     }
 }
 
-/// SPEC §2: converts each mounted sensor's measurements to the ship's reference
+/// method §2: converts each mounted sensor's measurements to the ship's reference
 /// point. Computed once per load; analyses reuse it.
 #[must_use]
 pub fn correct_trial(mut trial: Trial) -> CorrectedTrial {
@@ -271,7 +271,7 @@ pub fn correct_trial(mut trial: Trial) -> CorrectedTrial {
             for sample in &mut series.samples {
                 let (at, outside) = cursor.at(attitude, sample.time_s);
                 outside_count += usize::from(outside);
-                // SPEC §12: an incomplete row needs a window's prediction to be
+                // method §12: an incomplete row needs a window's prediction to be
                 // corrected, so it stays as measured until a window covers it.
                 if sample.is_complete() {
                     *sample = correct_sample(sample, mount, at);
@@ -308,7 +308,7 @@ pub fn offset_in_inertial(mount_body: Vec3, attitude: Attitude) -> Vec3 {
     )
 }
 
-/// SPEC §12: how a mounted sensor's incomplete rows are completed and corrected in a
+/// method §12: how a mounted sensor's incomplete rows are completed and corrected in a
 /// window, from the target the window's fit predicts.
 #[derive(Debug, Clone, Copy)]
 pub struct Completion<'a> {

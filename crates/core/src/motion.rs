@@ -1,4 +1,4 @@
-//! SPEC §10.2: the motion of a sensor's lever arm from the attitude rates, which the
+//! method §10.2: the motion of a sensor's lever arm from the attitude rates, which the
 //! range rate (a Doppler measurement from the sensor's own centre) includes.
 
 use crate::geometry::{Attitude, Mat3, Vec3, mat_mul, rotation_factors, row_times, wrap_degrees_180};
@@ -12,7 +12,7 @@ pub struct AttitudeRate {
     pub roll: f64,
 }
 
-/// The slopes of SPEC §2's interpolation at `time_s`: 0 outside the series' span,
+/// The slopes of method §2's interpolation at `time_s`: 0 outside the series' span,
 /// with fewer than two samples, or without attitude.
 #[must_use]
 pub fn attitude_rate_at(series: &[AttitudeSample], time_s: f64) -> AttitudeRate {
@@ -43,7 +43,7 @@ fn scaled_sum(terms: [(&Mat3, f64); 3]) -> Mat3 {
     out
 }
 
-/// Ṁ = B'·P·H·ḃ + B·P'·H·ṗ + B·P·H'·ḣ (SPEC §10.2).
+/// Ṁ = B'·P·H·ḃ + B·P'·H·ṗ + B·P·H'·ḣ (method §10.2).
 #[must_use]
 pub fn inertial_from_body_rate(attitude: Attitude, rate: AttitudeRate) -> Mat3 {
     let [b, p, h] = rotation_factors(attitude.heading_rad, attitude.pitch_rad, attitude.roll_rad);

@@ -1,4 +1,4 @@
-//! SPEC §6's K-S distance and chi-square counts of a large sample without sorting it:
+//! method §6's K-S distance and chi-square counts of a large sample without sorting it:
 //! the same numbers as `stats::ks_test` and `stats::chi2_test` give on the sorted sample.
 //!
 //! One pass puts each value in a bucket of a fixed z grid and keeps each bucket's

@@ -1,4 +1,4 @@
-//! SPEC §6 pooled over windows: each sensor's residuals gathered from every window
+//! method §6 pooled over windows: each sensor's residuals gathered from every window
 //! that covers it, its statistics against the reference's, and whether the reference
 //! fit is sound.
 
@@ -10,12 +10,12 @@ use crate::residuals::SensorResiduals;
 use crate::stats::{Against, Moments, ParamStats, param_stats_of, param_stats_with};
 use crate::window_analysis::WindowAnalysis;
 
-/// SPEC §6 statistics of one sensor, for range, azimuth and elevation.
+/// method §6 statistics of one sensor, for range, azimuth and elevation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SensorStats {
     pub sensor: String,
     pub params: [ParamStats; 3],
-    /// SPEC §10.4: present when the sensor has at least one covered range rate.
+    /// method §10.4: present when the sensor has at least one covered range rate.
     pub range_rate: Option<ParamStats>,
 }
 
@@ -25,7 +25,7 @@ impl SensorStats {
         &self.params[parameter as usize]
     }
 
-    /// The parameters with residuals (SPEC §12: the others have no row).
+    /// The parameters with residuals (method §12: the others have no row).
     #[must_use]
     pub fn parameters(&self) -> Vec<Parameter> {
         Parameter::ALL
@@ -34,11 +34,11 @@ impl SensorStats {
             .collect()
     }
 
-    /// The sensor's results rows in SPEC order: range, azimuth, elevation (those it
+    /// The sensor's results rows in the method's order: range, azimuth, elevation (those it
     /// has residuals of), then the range rate when it has one (§10.4).
     #[must_use]
     pub fn rows(&self) -> Vec<(RowKind, &ParamStats)> {
-        // SPEC §12: a parameter without residuals has no row.
+        // method §12: a parameter without residuals has no row.
         let mut rows: Vec<(RowKind, &ParamStats)> = Parameter::ALL
             .iter()
             .map(|&p| (RowKind::Position(p), self.param(p)))
@@ -106,7 +106,7 @@ impl SensorSets<'_> {
 }
 
 /// Statistics for residual sets ordered reference first; the first is the reference.
-/// `rates` says how range-rate rows are tested (SPEC §10.4).
+/// `rates` says how range-rate rows are tested (method §10.4).
 #[must_use]
 pub fn stats_against_reference(residuals: &[SensorResiduals], rates: RateMode) -> Vec<SensorStats> {
     let sensors: Vec<SensorSets<'_>> = residuals
@@ -130,7 +130,7 @@ pub fn pooled_moments(sensors: &[SensorSets<'_>]) -> Vec<[Option<Moments>; 3]> {
     moments.chunks_exact(3).map(|m| [m[0], m[1], m[2]]).collect()
 }
 
-/// SPEC §6 statistics of each sensor over all its sets, reference first.
+/// method §6 statistics of each sensor over all its sets, reference first.
 #[must_use]
 pub fn pooled_stats(sensors: &[SensorSets<'_>], rates: RateMode) -> Vec<SensorStats> {
     pooled_stats_with(sensors, rates, &pooled_moments(sensors))
@@ -209,7 +209,7 @@ fn range_rate_stats(
 }
 
 impl WindowAnalysis {
-    /// SPEC §6 statistics within this window, against the reference's residuals in it.
+    /// method §6 statistics within this window, against the reference's residuals in it.
     /// Computed on demand: the pooled table does not need them, and they would cost a
     /// full re-analysis a third of its time.
     #[must_use]
@@ -218,7 +218,7 @@ impl WindowAnalysis {
     }
 }
 
-/// Whether the reference fit is sound (SPEC §6), and if not, why.
+/// Whether the reference fit is sound (method §6), and if not, why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FitValidity {
     pub valid: bool,
@@ -227,7 +227,7 @@ pub struct FitValidity {
 }
 
 impl FitValidity {
-    /// SPEC §6: the reference's residuals pass K-S and chi-square (where applicable)
+    /// method §6: the reference's residuals pass K-S and chi-square (where applicable)
     /// for range, azimuth and elevation; not valid without reference residuals.
     #[must_use]
     pub fn of_reference(reference: Option<&SensorStats>) -> Self {

@@ -1,7 +1,7 @@
-//! The measured quantities (SPEC §5, §7 order; §10.4 range rate): what a residual or
+//! The measured quantities (method §5, §7 order; §10.4 range rate): what a residual or
 //! a results row is about, with its name and unit.
 
-/// The measured parameters, in SPEC §7's order.
+/// The measured parameters, in method §7's order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Parameter {
     Range,

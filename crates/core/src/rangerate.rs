@@ -1,4 +1,4 @@
-//! SPEC §10.3: the range-rate reference of a window and every sensor's range-rate
+//! method §10.3: the range-rate reference of a window and every sensor's range-rate
 //! residuals against it. Range rates are measured from each sensor's own centre, so
 //! the lever arm's motion (§10.2) enters here rather than in §2's position correction.
 
@@ -8,7 +8,7 @@ use crate::motion::{attitude_rate_at, offset_rate};
 use crate::trial::Sample;
 use crate::window::Window;
 
-/// The reference fit's state at one instant (SPEC §10.3): position and rates.
+/// The reference fit's state at one instant (method §10.3): position and rates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FitState {
     pub range_m: f64,
@@ -115,7 +115,7 @@ pub fn predicted_rate(state: &FitState, rho_hat: f64, arm: &LeverArm) -> f64 {
     )
 }
 
-/// How range rates enter an analysis (SPEC §10.3), decided over all active windows.
+/// How range rates enter an analysis (method §10.3), decided over all active windows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RateMode {
     /// No measurement of the trial carries a range rate.
@@ -126,7 +126,7 @@ pub enum RateMode {
     Fitted,
 }
 
-/// SPEC §10.3: the reference has range rate when every reference point of every active
+/// method §10.3: the reference has range rate when every reference point of every active
 /// window carries one. Also returns how many of those points lack one.
 #[must_use]
 pub fn rate_mode(corrected: &CorrectedTrial, reference: &str, windows: &[Window]) -> (RateMode, usize) {
@@ -154,7 +154,7 @@ pub fn rate_mode(corrected: &CorrectedTrial, reference: &str, windows: &[Window]
 }
 
 /// ρ̂ of one window when the reference has range rate: a polynomial fitted to the
-/// reference's rates at the reference point (SPEC §10.3).
+/// reference's rates at the reference point (method §10.3).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FittedRate {
     pub polynomial: Polynomial,

@@ -1,4 +1,4 @@
-//! SPEC §7 (and §9's pooled table): the report of one analysis. Its windows pooled
+//! method §7 (and §9's pooled table): the report of one analysis. Its windows pooled
 //! into per-sensor statistics by both methods, fit validity, and the notes summaries
 //! print.
 
@@ -18,7 +18,7 @@ use crate::stats::ParamStats;
 use crate::window::{SkippedWindow, reference_first};
 use crate::window_analysis::WindowAnalysis;
 
-/// The windows of one analysis, ready to pool: what SPEC §3–§5 and §10.9 produced.
+/// The windows of one analysis, ready to pool: what method §3–§5 and §10.9 produced.
 #[derive(Debug, Clone)]
 pub struct AnalysedWindows {
     pub reference: String,
@@ -42,25 +42,25 @@ pub struct Report {
     /// Sensors whose measurements no window covers (no results row).
     pub uncovered: Vec<String>,
     pub validity: FitValidity,
-    /// SPEC §9, reference first then name order, like `sensors`.
+    /// method §9, reference first then name order, like `sensors`.
     pub calibrated: Vec<CalibratedSensor>,
     pub calibrated_validity: CalibratedValidity,
-    /// How range rates entered (SPEC §10.3).
+    /// How range rates entered (method §10.3).
     pub rate_mode: RateMode,
     /// Reference points of the active windows without a range rate (§10.3).
     pub reference_missing_rates: usize,
-    /// With robust statistics: what they excluded (SPEC §10.9).
+    /// With robust statistics: what they excluded (method §10.9).
     pub robust: Option<RobustSummary>,
-    /// SPEC §11.3: when the reference is a truth sensor, whether its fit is adequate.
+    /// method §11.3: when the reference is a truth sensor, whether its fit is adequate.
     /// It then replaces `validity` and `calibrated_validity` in what users are told.
     pub truth_fit: Option<TruthAdequacy>,
 }
 
-/// SPEC §11.3: a truth reference's fit is adequate when, per parameter, the RMS of its
+/// method §11.3: a truth reference's fit is adequate when, per parameter, the RMS of its
 /// residuals is at most this share of the smallest precision of the other sensors.
 pub const TRUTH_RMS_SHARE: f64 = 0.1;
 
-/// Whether a truth reference's fit is adequate (SPEC §11.3), and if not, why.
+/// Whether a truth reference's fit is adequate (method §11.3), and if not, why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TruthAdequacy {
     pub adequate: bool,
@@ -102,7 +102,7 @@ impl TruthAdequacy {
     }
 }
 
-/// One window's calibrated bias of one sensor (SPEC §9 on that window alone).
+/// One window's calibrated bias of one sensor (method §9 on that window alone).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WindowBias {
     pub t_start: f64,
@@ -111,7 +111,7 @@ pub struct WindowBias {
     pub per_parameter: [Option<(f64, f64, f64)>; 3],
 }
 
-/// Whether the reference fit is sound by SPEC §9 (Anderson–Darling), with the
+/// Whether the reference fit is sound by method §9 (Anderson–Darling), with the
 /// lack-of-fit warnings beside it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CalibratedValidity {
@@ -160,7 +160,7 @@ impl CalibratedValidity {
 }
 
 impl Report {
-    /// Pools the windows into the report (SPEC §6 and §9 pooled over all windows).
+    /// Pools the windows into the report (method §6 and §9 pooled over all windows).
     #[must_use]
     pub fn pool(corrected: &CorrectedTrial, settings: &Settings, analysed: AnalysedWindows) -> Self {
         let AnalysedWindows {
@@ -225,7 +225,7 @@ impl Report {
         )
     }
 
-    /// Each window's own calibrated bias of `sensor` with its 95 % interval (SPEC §9 on
+    /// Each window's own calibrated bias of `sensor` with its 95 % interval (method §9 on
     /// that window alone), for the windows of `target` (all for `None`) that cover it:
     /// a drifting bias shows as windows whose intervals disagree.
     #[must_use]
@@ -244,7 +244,7 @@ impl Report {
             .collect()
     }
 
-    /// The calibrated (SPEC §9) statistics of one sensor.
+    /// The calibrated (method §9) statistics of one sensor.
     #[must_use]
     pub fn calibrated_of(&self, sensor: &str) -> Option<&CalibratedSensor> {
         self.calibrated.iter().find(|c| c.sensor == sensor)
@@ -323,7 +323,7 @@ pub fn recommended_order<'a>(reports: impl IntoIterator<Item = (usize, &'a Repor
 }
 
 impl Report {
-    /// How range rates entered (SPEC §10.3–10.4), for summaries; `None` without them.
+    /// How range rates entered (method §10.3–10.4), for summaries; `None` without them.
     #[must_use]
     pub fn range_rate_note(&self) -> Option<String> {
         match self.rate_mode {
@@ -350,7 +350,7 @@ impl Report {
         }
     }
 
-    /// What robust statistics excluded (SPEC §10.9), in plain words; `None` when off.
+    /// What robust statistics excluded (method §10.9), in plain words; `None` when off.
     #[must_use]
     pub fn robust_note(&self) -> Option<String> {
         use std::fmt::Write as _;

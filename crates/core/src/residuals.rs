@@ -1,4 +1,4 @@
-//! Residuals of every covered measurement against a window's reference fit (SPEC §5).
+//! Residuals of every covered measurement against a window's reference fit (method §5).
 
 use std::borrow::Cow;
 
@@ -8,7 +8,7 @@ use crate::quantity::Parameter;
 use crate::trial::{Sample, Series};
 use crate::window::Window;
 
-/// Residuals of one sensor in one window: metres and degrees (SPEC §5).
+/// Residuals of one sensor in one window: metres and degrees (method §5).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SensorResiduals {
     pub sensor: String,
@@ -16,7 +16,7 @@ pub struct SensorResiduals {
     pub range_m: Vec<f64>,
     pub azimuth_deg: Vec<f64>,
     pub elevation_deg: Vec<f64>,
-    /// ξ_ṙ in m/s (SPEC §10.3), NaN for a measurement without a range rate; empty when
+    /// ξ_ṙ in m/s (method §10.3), NaN for a measurement without a range rate; empty when
     /// the trial has no range rates at all.
     pub range_rate_mps: Vec<f64>,
 }
@@ -33,7 +33,7 @@ impl SensorResiduals {
     }
 
     /// One parameter's residuals aligned with `time_s`: NaN where the row did not
-    /// measure it (SPEC §12).
+    /// measure it (method §12).
     #[must_use]
     pub fn column(&self, parameter: Parameter) -> &[f64] {
         match parameter {
@@ -43,7 +43,7 @@ impl SensorResiduals {
         }
     }
 
-    /// The residuals of one parameter that exist (SPEC §12), borrowed when every row
+    /// The residuals of one parameter that exist (method §12), borrowed when every row
     /// has one.
     #[must_use]
     pub fn values(&self, parameter: Parameter) -> Cow<'_, [f64]> {
@@ -140,7 +140,7 @@ fn measured_only<'a>(by: &[f64], of: &'a [f64]) -> Cow<'a, [f64]> {
     }
 }
 
-/// SPEC §5: residuals of every measurement of `series` with t_a ≤ t ≤ t_b; SPEC §12:
+/// method §5: residuals of every measurement of `series` with t_a ≤ t ≤ t_b; method §12:
 /// incomplete rows are first corrected with `completion`, when the sensor is mounted.
 #[must_use]
 pub fn residuals_in_window(
@@ -169,8 +169,8 @@ pub fn residuals_in_window(
     }
 }
 
-/// SPEC §5 residuals of the given measurements of one sensor; a coordinate a row did
-/// not measure (NaN) has a NaN residual (SPEC §12).
+/// method §5 residuals of the given measurements of one sensor; a coordinate a row did
+/// not measure (NaN) has a NaN residual (method §12).
 #[must_use]
 pub fn residuals_of(sensor: &str, covered: &[Sample], fit: &WindowFit) -> SensorResiduals {
     let mut out = SensorResiduals {

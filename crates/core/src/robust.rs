@@ -1,4 +1,4 @@
-//! SPEC §10.9: robust statistics. Outliers by the median and the median absolute
+//! method §10.9: robust statistics. Outliers by the median and the median absolute
 //! deviation (step 1), the reference's outliers out of its window fits by their
 //! studentized residuals (steps 2–4), other sensors' outliers out of every statistic
 //! (step 5).
@@ -45,7 +45,7 @@ impl OutlierRule {
     }
 }
 
-/// What robust statistics removed (SPEC §10.9 reporting).
+/// What robust statistics removed (method §10.9 reporting).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RobustSummary {
     /// Covered measurements excluded, per sensor in results order (the reference first).
@@ -117,7 +117,7 @@ fn is_outlier_in_any(rules: &[Option<OutlierRule>; 4], set: &SensorResiduals, i:
         .any(|(rule, value)| matches!((rule, value), (Some(rule), Some(v)) if rule.is_outlier(v)))
 }
 
-/// How the reference's outliers leave its window fits (SPEC §10.9 steps 2 and 3).
+/// How the reference's outliers leave its window fits (method §10.9 steps 2 and 3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ReferenceRule {
     /// The rule in force: points are scored by their studentized residuals

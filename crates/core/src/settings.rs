@@ -1,20 +1,20 @@
-//! What the user chooses for an analysis (SPEC §3–§4 defaults, §10.9 robust switch):
+//! What the user chooses for an analysis (method §3–§4 defaults, §10.9 robust switch):
 //! reference, order, window length, tiled or manual windows. Shared by the CLI,
 //! `validate` and the workbench, so their defaults and limits cannot drift apart.
 
 use crate::error::AnalysisError;
 
-/// SPEC §4: the reference fit's polynomial order when none is chosen.
+/// method §4: the reference fit's polynomial order when none is chosen.
 pub const DEFAULT_ORDER: usize = 7;
-/// SPEC §3: reference points per tiled window when none is chosen.
+/// method §3: reference points per tiled window when none is chosen.
 pub const DEFAULT_WINDOW: usize = 40;
 /// The highest order the analysis accepts: above it the normal equations of a short
 /// window are too ill-conditioned to trust.
 pub const MAX_ORDER: usize = 20;
-/// The orders offered interactively and swept when recommending one (SPEC §9).
+/// The orders offered interactively and swept when recommending one (method §9).
 pub const SWEEP_ORDERS: std::ops::RangeInclusive<usize> = 1..=12;
 
-/// A user-given span on one target (SPEC §3 manual windows).
+/// A user-given span on one target (method §3 manual windows).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ManualSpan {
     pub target: String,
@@ -22,7 +22,7 @@ pub struct ManualSpan {
     pub t1: f64,
 }
 
-/// How reference windows are chosen (SPEC §3).
+/// How reference windows are chosen (method §3).
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub enum WindowMode {
     /// Tile every reference series, cut at gaps.
@@ -41,7 +41,7 @@ pub struct Settings {
     pub order: usize,
     pub window_len: usize,
     pub windows: WindowMode,
-    /// SPEC §10.9 robust statistics (outlier exclusion), off by default.
+    /// method §10.9 robust statistics (outlier exclusion), off by default.
     pub robust: bool,
 }
 

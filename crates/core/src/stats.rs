@@ -1,10 +1,10 @@
-//! Bias, precision, K-S, chi-square and the two-sample t-test (SPEC §6).
+//! Bias, precision, K-S, chi-square and the two-sample t-test (method §6).
 
 use crate::distributions::{
     chi2_quantile, normal_cdf, normal_pdf, normal_quantile, t_quantile, t_two_sided_p,
 };
 
-/// The per-parameter verdict of SPEC §6 / §7.
+/// The per-parameter verdict of method §6 / §7.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Verdict {
     Reference,
@@ -27,7 +27,7 @@ impl Verdict {
         }
     }
 
-    /// SPEC §6: |t| > T₁ biased; |t| ≤ T₂ unbiased; otherwise undetermined.
+    /// method §6: |t| > T₁ biased; |t| ≤ T₂ unbiased; otherwise undetermined.
     #[must_use]
     pub fn from_t(t: f64, crit_01: f64, crit_001: f64) -> Self {
         if t.abs() > crit_001 {
@@ -40,7 +40,7 @@ impl Verdict {
     }
 }
 
-/// Mean, sample standard deviation and the bias interval (SPEC §6, Eq. 12–13).
+/// Mean, sample standard deviation and the bias interval (method §6, Eq. 12–13).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Summary {
     pub bias: f64,
@@ -50,7 +50,7 @@ pub struct Summary {
     pub ci95_high: f64,
 }
 
-/// Kolmogorov–Smirnov normality check (SPEC §6, Eq. 15).
+/// Kolmogorov–Smirnov normality check (method §6, Eq. 15).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KsTest {
     pub d: f64,
@@ -58,7 +58,7 @@ pub struct KsTest {
     pub pass: bool,
 }
 
-/// Chi-square normality check with equiprobable bins (SPEC §6, Eq. 16).
+/// Chi-square normality check with equiprobable bins (method §6, Eq. 16).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Chi2Test {
     pub statistic: f64,
@@ -67,7 +67,7 @@ pub struct Chi2Test {
     pub pass: bool,
 }
 
-/// Two-sample pooled Student t against the reference (SPEC §6, Eq. 17).
+/// Two-sample pooled Student t against the reference (method §6, Eq. 17).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TTest {
     pub t: f64,
@@ -77,7 +77,7 @@ pub struct TTest {
     pub p_value: f64,
 }
 
-/// All SPEC §6 statistics of one (sensor, parameter).
+/// All method §6 statistics of one (sensor, parameter).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamStats {
     pub n: usize,
@@ -175,7 +175,7 @@ impl Moments {
     }
 }
 
-/// SPEC §6: bias, precision, standard error and 95 % interval.
+/// method §6: bias, precision, standard error and 95 % interval.
 #[must_use]
 pub fn summarize(values: &[f64]) -> Option<Summary> {
     Moments::of(values.iter().copied()).map(Summary::of_moments)
@@ -203,7 +203,7 @@ impl Summary {
     }
 }
 
-/// SPEC §6 (Eq. 14): z = (ξ − ξ̄)/σ sorted ascending.
+/// method §6 (Eq. 14): z = (ξ − ξ̄)/σ sorted ascending.
 #[must_use]
 pub fn normalised_sorted(values: &[f64], summary: &Summary) -> Vec<f64> {
     sorted(
@@ -237,7 +237,7 @@ fn ks_of_distance(d: f64, n: usize) -> KsTest {
     }
 }
 
-/// SPEC §6: D = max_i max(i/n − Φ(z_(i)), Φ(z_(i)) − (i−1)/n), threshold 1.36/√(n−1).
+/// method §6: D = max_i max(i/n − Φ(z_(i)), Φ(z_(i)) − (i−1)/n), threshold 1.36/√(n−1).
 #[must_use]
 pub fn ks_test(sorted_z: &[f64]) -> KsTest {
     let n = sorted_z.len() as f64;
@@ -417,7 +417,7 @@ fn equiprobable_edges(k: usize) -> Vec<f64> {
     EDGES.with(|e| e[k].clone())
 }
 
-/// SPEC §6: k = min(20, ⌊n/5⌋) equiprobable bins; `None` below n = 20.
+/// method §6: k = min(20, ⌊n/5⌋) equiprobable bins; `None` below n = 20.
 #[must_use]
 pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
     let n = sorted_z.len();
@@ -458,7 +458,7 @@ pub fn chi2_from_counts(observed: &[usize], n: usize) -> Chi2Test {
     }
 }
 
-/// SPEC §6 (Eq. 17): sensor 1 against the reference (sensor 2). `None` when either
+/// method §6 (Eq. 17): sensor 1 against the reference (sensor 2). `None` when either
 /// has fewer than 2 values or the pooled variance is 0.
 #[must_use]
 pub fn t_test(sensor: &[f64], reference: &[f64]) -> Option<TTest> {
@@ -495,9 +495,9 @@ pub fn t_test_of_moments(sensor: Moments, reference: Moments) -> Option<TTest> {
 pub enum Comparison<'a> {
     /// The row is the reference's own: no test.
     Reference,
-    /// SPEC §6: two samples, against the reference's residuals.
+    /// method §6: two samples, against the reference's residuals.
     TwoSample(&'a [f64]),
-    /// SPEC §10.4 without a range-rate reference: t = ξ̄/(σ/√n), ν = n − 1.
+    /// method §10.4 without a range-rate reference: t = ξ̄/(σ/√n), ν = n − 1.
     OneSample,
 }
 
@@ -518,7 +518,7 @@ fn one_sample_t_test_of(moments: Moments) -> Option<TTest> {
     })
 }
 
-/// Every SPEC §6 statistic of one (sensor, parameter). `reference` is `None` for the
+/// Every method §6 statistic of one (sensor, parameter). `reference` is `None` for the
 /// reference sensor itself.
 #[must_use]
 pub fn param_stats(values: &[f64], reference: Option<&[f64]>) -> ParamStats {

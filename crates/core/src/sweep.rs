@@ -1,4 +1,4 @@
-//! The order sweep (SPEC §9): the trial analysed at every order of [`SWEEP_ORDERS`]
+//! The order sweep (method §9): the trial analysed at every order of [`SWEEP_ORDERS`]
 //! and the current one, like the paper's Tables 3–5, and the order to recommend.
 
 use std::sync::Arc;
@@ -25,7 +25,7 @@ pub struct SweepColumn {
 pub struct Sweep {
     pub settings: Settings,
     pub columns: Vec<SweepColumn>,
-    /// Among [`SWEEP_ORDERS`] (SPEC §9 validity and lack of fit).
+    /// Among [`SWEEP_ORDERS`] (method §9 validity and lack of fit).
     pub recommended: Option<usize>,
 }
 

@@ -1,12 +1,12 @@
 //! The loaded data of a trial: measurements per (sensor, target), mounting
-//! positions and the ship's attitude series (SPEC §1).
+//! positions and the ship's attitude series (method §1).
 
 use std::collections::BTreeMap;
 
 use crate::quantity::Parameter;
 
 /// One measurement in SI units: metres, radians, seconds. A coordinate the sensor did
-/// not measure in this row is NaN (SPEC §12); the loader rejects NaN in the files, so
+/// not measure in this row is NaN (method §12); the loader rejects NaN in the files, so
 /// NaN means nothing else.
 #[derive(Debug, Clone, Copy)]
 pub struct Sample {
@@ -14,7 +14,7 @@ pub struct Sample {
     pub range_m: f64,
     pub azimuth_rad: f64,
     pub elevation_rad: f64,
-    /// Doppler range rate from the sensor's centre (SPEC §10.1); NaN when the row has
+    /// Doppler range rate from the sensor's centre (method §10.1); NaN when the row has
     /// none, like the coordinates (an `Option` would cost 8 bytes a row).
     pub range_rate_mps: f64,
 }
@@ -56,7 +56,7 @@ impl Sample {
     }
 }
 
-/// SPEC §12: what a sensor with incomplete rows left unmeasured.
+/// method §12: what a sensor with incomplete rows left unmeasured.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Coverage {
     /// All of the sensor's rows.
@@ -149,19 +149,19 @@ pub struct Trial {
     pub attitude: Vec<AttitudeSample>,
     /// What loading noticed that the user must be told (the file still loaded).
     pub notes: Vec<LoadNote>,
-    /// SPEC §11.1: the whole second (since 1970, UTC) every `time_s` counts from, when
+    /// method §11.1: the whole second (since 1970, UTC) every `time_s` counts from, when
     /// the files carry absolute times.
     pub epoch_unix_s: Option<i64>,
-    /// Sensors made from truth files (SPEC §11.2), in name order.
+    /// Sensors made from truth files (method §11.2), in name order.
     pub truth_sensors: Vec<String>,
-    /// The ship's GNSS antenna, sorted by time (SPEC §11.2); empty without an ownship file.
+    /// The ship's GNSS antenna, sorted by time (method §11.2); empty without an ownship file.
     pub ownship: Vec<OwnshipSample>,
     /// The antenna's body position (the sensors file's `gnss` row).
     pub antenna_mount: Option<MountBody>,
-    /// SPEC §12: the sensors with at least one incomplete row; the others measure all
+    /// method §12: the sensors with at least one incomplete row; the others measure all
     /// three coordinates in every row.
     pub partial: BTreeMap<String, Coverage>,
-    /// SPEC §13: per ASTERIX file, in load order, what it held and what was left out.
+    /// method §13: per ASTERIX file, in load order, what it held and what was left out.
     pub asterix: Vec<FileCounts>,
 }
 
@@ -172,7 +172,7 @@ pub struct OwnshipSample {
     pub position: GeodeticPosition,
 }
 
-/// A point on or above the WGS-84 ellipsoid (SPEC §11.2).
+/// A point on or above the WGS-84 ellipsoid (method §11.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeodeticPosition {
     pub latitude_deg: f64,
@@ -402,7 +402,7 @@ impl Trial {
         self.partial.get(sensor)
     }
 
-    /// SPEC §12: one line per partial sensor saying what it lacks and in how many rows,
+    /// method §12: one line per partial sensor saying what it lacks and in how many rows,
     /// e.g. "srch: elevation not measured (2-D)", in name order.
     #[must_use]
     pub fn coverage_lines(&self) -> Vec<String> {
@@ -424,7 +424,7 @@ impl Trial {
         self.coverage(sensor).is_none_or(|c| !c.never_measures(parameter))
     }
 
-    /// SPEC §3, §11.3 and §12: the first truth sensor, else the complete sensor with the
+    /// method §3, §11.3 and §12: the first truth sensor, else the complete sensor with the
     /// most measurements, ties broken by name order.
     #[must_use]
     pub fn default_reference(&self) -> Option<&str> {
@@ -446,7 +446,7 @@ impl Trial {
     }
 }
 
-/// What one file held (SPEC §13's report).
+/// What one file held (method §13's report).
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct FileCounts {
     pub file: String,

@@ -1,5 +1,5 @@
-//! SPEC §3: the reference sensor, and its windows: tiling with gaps and remainders,
-//! or the user's manual spans, numbered in SPEC order.
+//! method §3: the reference sensor, and its windows: tiling with gaps and remainders,
+//! or the user's manual spans, numbered in the method's order.
 
 use crate::error::AnalysisError;
 use crate::geometry::CorrectedTrial;
@@ -10,7 +10,7 @@ use crate::trial::Series;
 /// A run of consecutive reference measurements of one target.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Window {
-    /// 1-based number among the windows in use (SPEC §3 order).
+    /// 1-based number among the windows in use (method §3 order).
     pub number: usize,
     pub target: String,
     /// Inclusive index range into the reference's corrected series for the target.
@@ -51,7 +51,7 @@ pub struct WindowPlan {
     pub skipped: Vec<SkippedWindow>,
 }
 
-/// SPEC §3: cuts a time series at gaps (> 5 × median step) into segments,
+/// method §3: cuts a time series at gaps (> 5 × median step) into segments,
 /// returned as inclusive index ranges.
 #[must_use]
 pub fn segments(times: &[f64]) -> Vec<(usize, usize)> {
@@ -75,7 +75,7 @@ pub fn segments(times: &[f64]) -> Vec<(usize, usize)> {
     out
 }
 
-/// SPEC §3 tiling of one reference series. Returns windows (numbers unset, 0) and skips.
+/// method §3 tiling of one reference series. Returns windows (numbers unset, 0) and skips.
 #[must_use]
 pub fn tile_series(series: &Series, window_len: usize, order: usize) -> WindowPlan {
     let times: Vec<f64> = series.samples.iter().map(|s| s.time_s).collect();
@@ -127,7 +127,7 @@ pub fn tile_series(series: &Series, window_len: usize, order: usize) -> WindowPl
     plan
 }
 
-/// SPEC §3 manual window: every reference point of the target with t0 <= t <= t1.
+/// method §3 manual window: every reference point of the target with t0 <= t <= t1.
 ///
 /// # Errors
 /// Reversed span, or fewer than L + 2 points.
@@ -161,7 +161,7 @@ pub fn manual_window(series: &Series, span: &ManualSpan, order: usize) -> Result
     })
 }
 
-/// Numbers windows 1, 2, … by target (byte-wise), then time (SPEC §3).
+/// Numbers windows 1, 2, … by target (byte-wise), then time (method §3).
 pub fn number_windows(windows: &mut [Window]) {
     windows.sort_by(|a, b| {
         a.target
@@ -182,10 +182,10 @@ pub fn reference_first<'a>(reference: &'a str, sensors: &[&'a str]) -> Vec<&'a s
     out
 }
 
-/// The reference sensor the settings name, or the SPEC §3 default.
+/// The reference sensor the settings name, or the method §3 default.
 ///
 /// # Errors
-/// An unknown or partial (SPEC §12) sensor named, an empty trial, or no complete sensor.
+/// An unknown or partial (method §12) sensor named, an empty trial, or no complete sensor.
 pub fn choose_reference(corrected: &CorrectedTrial, settings: &Settings) -> Result<String, AnalysisError> {
     let trial = &corrected.trial;
     match &settings.reference {
@@ -214,7 +214,7 @@ pub fn choose_reference(corrected: &CorrectedTrial, settings: &Settings) -> Resu
     }
 }
 
-/// SPEC §3: the windows in use, numbered, and the skipped ones.
+/// method §3: the windows in use, numbered, and the skipped ones.
 ///
 /// # Errors
 /// Bad settings, an unknown target, a manual window too small, or no usable window.

@@ -1,4 +1,4 @@
-//! One window on its own (SPEC §4–§5, §9 inputs, §10.3 range-rate residuals): the
+//! One window on its own (method §4–§5, §9 inputs, §10.3 range-rate residuals): the
 //! reference fit, every covered sensor's residuals, and what the window contributes to
 //! the calibrated statistics. A changed window needs only this to be redone.
 
@@ -18,19 +18,19 @@ pub struct WindowAnalysis {
     pub fit: WindowFit,
     /// Reference first, then the other covered sensors in name order.
     pub residuals: Vec<SensorResiduals>,
-    /// What the window contributes to the calibrated statistics (SPEC §9).
+    /// What the window contributes to the calibrated statistics (method §9).
     pub calibration: WindowCalibration,
-    /// How range rates entered the analysis this window belongs to (SPEC §10.3).
+    /// How range rates entered the analysis this window belongs to (method §10.3).
     pub rate_mode: RateMode,
     /// ρ̂ fitted to the reference's rates, when `rate_mode` is [`RateMode::Fitted`].
     pub fitted_rate: Option<FittedRate>,
-    /// With robust statistics: the covered measurements excluded (SPEC §10.9), one set
+    /// With robust statistics: the covered measurements excluded (method §10.9), one set
     /// per sensor that has any, in `residuals`' order.
     pub excluded: Vec<SensorResiduals>,
 }
 
 impl WindowAnalysis {
-    /// SPEC §9 statistics within this window alone (a hand-picked window's own verdicts).
+    /// method §9 statistics within this window alone (a hand-picked window's own verdicts).
     #[must_use]
     pub fn calibrated_stats(&self) -> Vec<CalibratedSensor> {
         let names: Vec<&str> = self.residuals.iter().map(|r| r.sensor.as_str()).collect();
@@ -68,7 +68,7 @@ pub fn analyze_window(
 }
 
 /// [`analyze_window`] with the reference's points `keep` rejects left out of the
-/// fits (SPEC §10.9), on the window's own time axis.
+/// fits (method §10.9), on the window's own time axis.
 ///
 /// # Errors
 /// The normal equations do not factor.
@@ -118,7 +118,7 @@ pub fn analyze_window_keeping(
         })
         .filter(|r| !r.is_empty())
         .collect();
-    // SPEC §9 lack of fit: the same points refitted two orders higher.
+    // method §9 lack of fit: the same points refitted two orders higher.
     let refit_rss = higher.map(|higher| squared_residual_sums(&points, &higher));
     let fitted_rate = match rates {
         RateMode::Absent | RateMode::FromRange => None,

@@ -1,4 +1,4 @@
-//! SPEC §9 calibrated table: columns, cells and the CSV writer.
+//! method §9 calibrated table: columns, cells and the CSV writer.
 
 use std::io::Write;
 
@@ -7,7 +7,7 @@ use boresight_core::calibrated::{AD_CRIT_01, AD_CRIT_05, CalibratedParam};
 use boresight_core::quantity::Parameter;
 use boresight_core::report::Report;
 
-/// SPEC §9 calibrated-table columns, in order, with what each means.
+/// method §9 calibrated-table columns, in order, with what each means.
 pub const CALIBRATED_COLUMNS: [Column; 30] = [
     Column::new("sensor", "Sensor name; the reference sensor comes first"),
     Column::new("parameter", "Measured parameter: range, azimuth or elevation"),
@@ -84,7 +84,7 @@ const AD_CRIT_HELP: &str = "Critical values of A*^2 at 5 % and 1 %";
 const LOF_HELP: &str =
     "Lack of fit: does order L+2 fit the reference clearly better? Chi-square over windows with m >= L+4";
 
-/// The SPEC §9 fields of one (sensor, parameter), in column order.
+/// The method §9 fields of one (sensor, parameter), in column order.
 #[must_use]
 pub fn calibrated_cells<'a>(sensor: &'a str, parameter: Parameter, row: &CalibratedParam) -> Vec<Cell<'a>> {
     let measure = |v: Option<f64>| v.map_or(Cell::Empty, Cell::Measure);
@@ -135,14 +135,14 @@ pub fn calibrated_cells<'a>(sensor: &'a str, parameter: Parameter, row: &Calibra
     ]
 }
 
-/// All calibrated-table rows in SPEC §7's order.
+/// All calibrated-table rows in method §7's order.
 #[must_use]
 pub fn calibrated_rows(report: &Report) -> Vec<Vec<String>> {
     report
         .calibrated
         .iter()
         .flat_map(|s| {
-            // SPEC §12: a parameter without residuals has no row.
+            // method §12: a parameter without residuals has no row.
             s.parameters().into_iter().map(|p| {
                 calibrated_cells(&s.sensor, p, s.param(p))
                     .into_iter()
@@ -153,7 +153,7 @@ pub fn calibrated_rows(report: &Report) -> Vec<Vec<String>> {
         .collect()
 }
 
-/// Writes the SPEC §9 calibrated table as CSV.
+/// Writes the method §9 calibrated table as CSV.
 ///
 /// # Errors
 /// The writer fails.

@@ -1,4 +1,4 @@
-//! Physical-line-aware CSV rows on top of the `csv` crate (SPEC §1 syntax rules).
+//! Physical-line-aware CSV rows on top of the `csv` crate (method §1 syntax rules).
 
 use super::time_style::TimeStyle;
 use boresight_core::error::LoadError;
@@ -8,7 +8,7 @@ use boresight_core::error::LoadError;
 #[derive(Debug, Default)]
 pub struct Row {
     pub line: u64,
-    /// Numbers may use a decimal comma: the file is `;`- or tab-separated (SPEC §11.4).
+    /// Numbers may use a decimal comma: the file is `;`- or tab-separated (method §11.4).
     pub decimal_comma: bool,
     text: String,
     /// Field `i` (trimmed) is `text[starts[i]..ends[i]]`.
@@ -119,11 +119,11 @@ pub const MAX_MAGNITUDE: f64 = 1e15;
 /// The most fields accepted on one line.
 pub const MAX_COLUMNS: usize = 1024;
 
-/// Reads SPEC §1 CSV line by line from any buffered reader: `#` comments in the first
+/// Reads method §1 CSV line by line from any buffered reader: `#` comments in the first
 /// column, blank lines and lines of only empty fields skipped, a UTF-8 byte-order mark
 /// ignored, LF or CRLF line ends, fields trimmed, RFC 4180 quoting within a line (a
 /// quote must close on its own line). The delimiter is `,` unless the first row has
-/// none and has `;` or else a tab (SPEC §11.4). Memory is bounded by the longest line,
+/// none and has `;` or else a tab (method §11.4). Memory is bounded by the longest line,
 /// not the file size.
 pub struct CsvRows<'a, R> {
     file: &'a str,
@@ -337,7 +337,7 @@ fn too_many_fields(file: &str, line: u64) -> LoadError {
 
 /// The bytes of a file as the CSV reader takes them: UTF-16 (with its byte-order mark,
 /// a spreadsheet's "Unicode text") decoded to UTF-8, and CR-only line ends (a
-/// spreadsheet's "CSV (Macintosh)") turned into LF (SPEC §11.4). Line numbers stay
+/// spreadsheet's "CSV (Macintosh)") turned into LF (method §11.4). Line numbers stay
 /// those of the file.
 pub fn spreadsheet_bytes<'a>(name: &str, bytes: &'a [u8]) -> Result<std::borrow::Cow<'a, [u8]>, LoadError> {
     use std::borrow::Cow;
@@ -450,7 +450,7 @@ const POWERS_OF_TEN: [f64; EXACT_DIGITS + 1] = [
     1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
 ];
 
-/// Field access for one row with SPEC §1's error rules.
+/// Field access for one row with method §1's error rules.
 pub struct RowReader<'a> {
     pub file: &'a str,
     pub row: &'a Row,

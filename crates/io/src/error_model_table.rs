@@ -1,4 +1,4 @@
-//! SPEC §10.10 error-model table: one row per sensor other than the reference.
+//! method §10.10 error-model table: one row per sensor other than the reference.
 
 use std::io::Write;
 
@@ -26,7 +26,7 @@ const TAIL: [&str; 8] = [
     "dropped_why",
 ];
 
-/// SPEC §10.10 columns, in order.
+/// method §10.10 columns, in order.
 #[must_use]
 pub fn error_model_columns() -> Vec<String> {
     let mut columns: Vec<String> = ["sensor", "n", "n_range_rate", "windows", "excluded"]
@@ -96,7 +96,7 @@ fn dropped_fields(model: &SensorErrorModel) -> [String; 2] {
     ]
 }
 
-/// Writes the SPEC §10.10 table as CSV.
+/// Writes the method §10.10 table as CSV.
 ///
 /// # Errors
 /// The writer fails.

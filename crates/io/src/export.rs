@@ -1,4 +1,4 @@
-//! SPEC §7 exports: the results table, residuals and fit (and the per-window and
+//! method §7 exports: the results table, residuals and fit (and the per-window and
 //! per-target results tables), and the atomic write every export goes through.
 
 use std::io::Write;
@@ -12,7 +12,7 @@ use boresight_core::residuals::SensorResiduals;
 use boresight_core::stats::ParamStats;
 use boresight_core::window_analysis::WindowAnalysis;
 
-/// SPEC §7 results-table columns, in order, with what each means.
+/// method §7 results-table columns, in order, with what each means.
 pub const RESULTS_COLUMNS: [Column; 22] = [
     Column::new("sensor", "Sensor name; the reference sensor comes first"),
     Column::new("parameter", "Measured parameter: range, azimuth or elevation"),
@@ -67,7 +67,7 @@ pub const RESULTS_COLUMNS: [Column; 22] = [
 
 const CI95_HELP: &str = "95 % interval of the bias: bias ± t(0.975, n-1) · std_error";
 
-/// SPEC §7 residuals-export columns.
+/// method §7 residuals-export columns.
 pub const RESIDUALS_COLUMNS: [&str; 7] = [
     "window",
     "target",
@@ -78,7 +78,7 @@ pub const RESIDUALS_COLUMNS: [&str; 7] = [
     "elevation_residual_deg",
 ];
 
-/// SPEC §7 fit-export columns.
+/// method §7 fit-export columns.
 pub const FIT_COLUMNS: [&str; 9] = [
     "window",
     "target",
@@ -91,7 +91,7 @@ pub const FIT_COLUMNS: [&str; 9] = [
     "elevation_rate_deg_s",
 ];
 
-/// The SPEC §7 fields of one (sensor, parameter), in column order.
+/// The method §7 fields of one (sensor, parameter), in column order.
 #[must_use]
 pub fn results_cells<'a>(sensor: &'a str, parameter: RowKind, stats: &ParamStats) -> Vec<Cell<'a>> {
     let s = stats.summary;
@@ -128,7 +128,7 @@ pub fn results_cells<'a>(sensor: &'a str, parameter: RowKind, stats: &ParamStats
     ]
 }
 
-/// One results-table row for a (sensor, parameter), formatted as SPEC §7 says.
+/// One results-table row for a (sensor, parameter), formatted as method §7 says.
 #[must_use]
 pub fn results_row(sensor: &str, parameter: RowKind, stats: &ParamStats) -> Vec<String> {
     results_cells(sensor, parameter, stats)
@@ -137,7 +137,7 @@ pub fn results_row(sensor: &str, parameter: RowKind, stats: &ParamStats) -> Vec<
         .collect()
 }
 
-/// All results-table rows (SPEC §7 order: reference first, then name order).
+/// All results-table rows (method §7 order: reference first, then name order).
 #[must_use]
 pub fn results_rows(report: &Report) -> Vec<Vec<String>> {
     report
@@ -151,7 +151,7 @@ pub fn results_rows(report: &Report) -> Vec<Vec<String>> {
         .collect()
 }
 
-/// Writes the SPEC §7 results table as CSV.
+/// Writes the method §7 results table as CSV.
 ///
 /// # Errors
 /// The writer fails.
@@ -206,7 +206,7 @@ pub fn write_per_target<W: Write>(report: &Report, out: W) -> std::io::Result<()
     write_table(out, &header, rows)
 }
 
-/// SPEC §13: ASTERIX measurements as a tracks CSV,
+/// method §13: ASTERIX measurements as a tracks CSV,
 /// `time_utc,sensor,target,range_m,azimuth_deg`, times with the digits they need.
 ///
 /// # Errors
@@ -227,7 +227,7 @@ pub fn write_converted<W: Write>(rows: &[crate::asterix::TrackRow], out: W) -> s
     )
 }
 
-/// A residual, or an empty field where the row did not measure it (NaN, SPEC §12).
+/// A residual, or an empty field where the row did not measure it (NaN, method §12).
 fn format_measured(value: f64) -> String {
     if value.is_nan() {
         String::new()
@@ -236,13 +236,13 @@ fn format_measured(value: f64) -> String {
     }
 }
 
-/// Writes the SPEC §7 residuals export.
+/// Writes the method §7 residuals export.
 ///
 /// # Errors
 /// The writer fails.
 pub fn write_residuals<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
-    // SPEC §10.4: the range-rate column only when the trial has range rates, so a
-    // trial without them exports exactly the SPEC §7 columns; §10.9: `excluded` last
+    // method §10.4: the range-rate column only when the trial has range rates, so a
+    // trial without them exports exactly the method §7 columns; §10.9: `excluded` last
     // with robust statistics, every covered measurement still listed.
     let with_rates = report.rate_mode != RateMode::Absent;
     let robust = report.robust.is_some();
@@ -310,7 +310,7 @@ fn window_rows(w: &WindowAnalysis) -> Vec<(&SensorResiduals, usize, bool)> {
     rows
 }
 
-/// Writes the SPEC §7 fit export, sampled at the reference measurement times.
+/// Writes the method §7 fit export, sampled at the reference measurement times.
 ///
 /// # Errors
 /// The writer fails.

@@ -1,4 +1,4 @@
-//! File-kind detection from the header row (SPEC §1, §10.1, §11.1 time formats, §11.2
+//! File-kind detection from the header row (method §1, §10.1, §11.1 time formats, §11.2
 //! geodetic kinds, §11.4 units and delimiters).
 
 use super::time_style::TimeStyle;
@@ -13,7 +13,7 @@ pub enum RangeUnit {
 }
 
 impl RangeUnit {
-    /// Metres in one unit (SPEC §1, §11.4: 1 nmi = 1852 m, 1 ft = 0.3048 m exactly).
+    /// Metres in one unit (method §1, §11.4: 1 nmi = 1852 m, 1 ft = 0.3048 m exactly).
     #[must_use]
     pub fn metres(self) -> f64 {
         match self {
@@ -29,7 +29,7 @@ impl RangeUnit {
 pub enum AngleUnit {
     Degrees,
     Radians,
-    /// NATO mils, 6400 to the turn (SPEC §11.4).
+    /// NATO mils, 6400 to the turn (method §11.4).
     Mils,
 }
 
@@ -44,7 +44,7 @@ impl AngleUnit {
     }
 }
 
-/// How a file gives its times (SPEC §1, §11.1).
+/// How a file gives its times (method §1, §11.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TimeFormat {
     /// `time_s`: seconds on the trial's own clock.
@@ -111,7 +111,7 @@ pub const ACCEPTED_COLUMNS: [&str; 36] = [
     "ship_alt_ft",
 ];
 
-/// Heights above the WGS-84 ellipsoid (SPEC §11.2).
+/// Heights above the WGS-84 ellipsoid (method §11.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum HeightUnit {
     Metres,
@@ -208,7 +208,7 @@ impl Quantity {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TracksColumns {
     pub time: TimeColumn,
-    /// SPEC §12: any of the three may be absent, but not all.
+    /// method §12: any of the three may be absent, but not all.
     pub range: Option<(usize, RangeUnit)>,
     pub azimuth: Option<(usize, AngleUnit)>,
     pub elevation: Option<(usize, AngleUnit)>,
@@ -233,7 +233,7 @@ pub struct AttitudeColumns {
     pub roll: (usize, AngleUnit),
 }
 
-/// A geodetic position file (SPEC §11.2): truth rows, or the ship's antenna.
+/// A geodetic position file (method §11.2): truth rows, or the ship's antenna.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct GeodeticColumns {
     pub time: TimeColumn,

@@ -31,7 +31,7 @@ struct FileTimes {
     column: usize,
 }
 
-/// A truth row (SPEC §11.2) before it is placed in the ship frame.
+/// A truth row (method §11.2) before it is placed in the ship frame.
 #[derive(Debug, Clone)]
 struct TruthRow {
     sensor: String,
@@ -40,7 +40,7 @@ struct TruthRow {
     position: GeodeticPosition,
 }
 
-/// Builds a [`Trial`] from several files, merging them (SPEC §1).
+/// Builds a [`Trial`] from several files, merging them (method §1).
 #[derive(Default)]
 pub struct TrialLoader {
     /// Bytes consumed so far over all files, for a progress bar.
@@ -58,12 +58,12 @@ pub struct TrialLoader {
     /// (file, header line, latitude column) of the first truth file.
     first_truth_file: Option<(usize, u64, usize)>,
     notes: Vec<LoadNote>,
-    /// SPEC §11.4 import profiles tried on every file's header.
+    /// method §11.4 import profiles tried on every file's header.
     profiles: Vec<ImportProfile>,
     /// Dates NMEA sentences and ASTERIX records, which only have a time of day (days
     /// since 1970).
     date: Option<i64>,
-    /// SPEC §13: the ASTERIX files' per-sensor dates and the records seen, over the
+    /// method §13: the ASTERIX files' per-sensor dates and the records seen, over the
     /// whole load.
     asterix_clock: Option<AsterixClock>,
     asterix_counts: Vec<crate::asterix::FileCounts>,
@@ -86,7 +86,7 @@ type SeriesKey = (String, String);
 /// Loads and merges the files at `paths`.
 ///
 /// # Errors
-/// The first file that cannot be read or breaks a SPEC §1 rule.
+/// The first file that cannot be read or breaks a method §1 rule.
 pub fn load_paths<P: AsRef<Path>>(paths: &[P]) -> Result<Trial, LoadError> {
     load_paths_with(paths, LoadOptions::default())
 }
@@ -94,7 +94,7 @@ pub fn load_paths<P: AsRef<Path>>(paths: &[P]) -> Result<Trial, LoadError> {
 /// What a load needs beside the files.
 #[derive(Debug, Clone, Default)]
 pub struct LoadOptions {
-    /// SPEC §11.4 import profiles, tried on every file's header.
+    /// method §11.4 import profiles, tried on every file's header.
     pub profiles: Vec<ImportProfile>,
     /// The date (days since 1970) of times of day: NMEA without a date, ASTERIX.
     pub date: Option<i64>,
@@ -290,7 +290,7 @@ impl TrialLoader {
     }
 
     /// The date (days since 1970) of sources that carry only a time of day: NMEA
-    /// sentences and ASTERIX records (SPEC §13).
+    /// sentences and ASTERIX records (method §13).
     /// Stops the load with [`LoadError::Cancelled`] soon after `flag` is set: at the
     /// next file, or within a few tens of thousands of rows.
     pub fn cancel_on(&mut self, flag: std::sync::Arc<std::sync::atomic::AtomicBool>) {
@@ -312,7 +312,7 @@ impl TrialLoader {
         self.date = days;
     }
 
-    /// SPEC §13: an ASTERIX recording, raw or in a pcap capture; its CAT048 plots
+    /// method §13: an ASTERIX recording, raw or in a pcap capture; its CAT048 plots
     /// become tracks rows of range and azimuth, on the clock.
     fn add_asterix(&mut self, name: &str, bytes: &[u8]) -> Result<(), LoadError> {
         let Some(date) = self.date else {
@@ -431,7 +431,7 @@ impl TrialLoader {
         self.renames = Some(renames);
     }
 
-    /// Adds import profiles (SPEC §11.4), tried on every file read after this.
+    /// Adds import profiles (method §11.4), tried on every file read after this.
     pub fn use_profiles(&mut self, profiles: Vec<ImportProfile>) {
         self.profiles.extend(profiles);
     }
@@ -444,7 +444,7 @@ impl TrialLoader {
     /// Reads one file from disk.
     ///
     /// # Errors
-    /// The file cannot be read or breaks a SPEC §1 rule.
+    /// The file cannot be read or breaks a method §1 rule.
     pub fn add_path(&mut self, path: &Path) -> Result<(), LoadError> {
         let name = path.display().to_string();
         if path.is_dir() {
@@ -563,7 +563,7 @@ impl TrialLoader {
     /// of a tracks file without a `sensor` column.
     ///
     /// # Errors
-    /// The contents break a SPEC §1 rule.
+    /// The contents break a method §1 rule.
     pub fn add_bytes(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
         self.check_cancelled()?;
         if crate::asterix::recognise_named(name, bytes).is_some() {
@@ -590,7 +590,7 @@ impl TrialLoader {
     /// kept, not with the file.
     ///
     /// # Errors
-    /// The input cannot be read or breaks a SPEC §1 rule.
+    /// The input cannot be read or breaks a method §1 rule.
     pub fn add_reader<R: std::io::BufRead>(
         &mut self,
         name: &str,
@@ -813,7 +813,7 @@ impl TrialLoader {
             None => names.target(),
         };
         let (time_s, utc_ns) = Self::time_of(reader, cols.time)?;
-        // SPEC §12: an absent column or an empty field is "not measured" (NaN).
+        // method §12: an absent column or an empty field is "not measured" (NaN).
         let mut range_m = f64::NAN;
         if let Some((index, unit)) = cols.range
             && let Some(range) = reader.optional_number(index)?
@@ -950,7 +950,7 @@ impl TrialLoader {
         Ok(())
     }
 
-    /// Latitude, longitude and ellipsoidal height of a geodetic row (SPEC §11.2).
+    /// Latitude, longitude and ellipsoidal height of a geodetic row (method §11.2).
     fn position_of(reader: &RowReader<'_>, cols: GeodeticColumns) -> Result<GeodeticPosition, LoadError> {
         let latitude_deg = reader.number(cols.latitude)?;
         if !(-90.0..=90.0).contains(&latitude_deg) {
@@ -1014,7 +1014,7 @@ impl TrialLoader {
         Ok(())
     }
 
-    /// Places times on the trial's clock (SPEC §11.1), the truth in the ship frame
+    /// Places times on the trial's clock (method §11.1), the truth in the ship frame
     /// (§11.3), sorts, checks duplicates across files and returns the trial.
     ///
     /// # Errors
@@ -1248,7 +1248,7 @@ fn rename_all(
     }
 }
 
-/// SPEC §12: for each sensor with an incomplete row, how many rows lack each
+/// method §12: for each sensor with an incomplete row, how many rows lack each
 /// coordinate and where its first incomplete row is in load order.
 fn coverage_of(files: &[String], series: &BTreeMap<(String, String), Rows>) -> BTreeMap<String, Coverage> {
     let mut out: BTreeMap<String, (Coverage, Origin)> = BTreeMap::new();
@@ -1288,7 +1288,7 @@ fn coverage_of(files: &[String], series: &BTreeMap<(String, String), Rows>) -> B
         .collect()
 }
 
-/// The sensors-file row that gives the GNSS antenna's body position (SPEC §11.2).
+/// The sensors-file row that gives the GNSS antenna's body position (method §11.2).
 pub const GNSS_MOUNT: &str = "gnss";
 
 /// A truth sensor may not share a tracks sensor's name: the error is at the later file.
@@ -1325,7 +1325,7 @@ fn check_truth_names(
     Ok(())
 }
 
-/// SPEC §11.1: with absolute times, every file with times must have them, and the epoch
+/// method §11.1: with absolute times, every file with times must have them, and the epoch
 /// is the earliest tracks or truth time, truncated to the whole second.
 fn clock_epoch(
     files: &[String],

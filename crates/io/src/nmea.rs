@@ -1,7 +1,7 @@
 //! NMEA 0183 ship navigation (issue: real trial data in): a log of sentences becomes
-//! the attitude series and the ownship series, on the clock of SPEC §11.1.
+//! the attitude series and the ownship series, on the clock of method §11.1.
 //!
-//! Sentences read, and how their signs map to SPEC §2 (heading clockwise from north,
+//! Sentences read, and how their signs map to method §2 (heading clockwise from north,
 //! bow up and starboard down positive):
 //! - `HDT` (IEC 61162-1): true heading, degrees.
 //! - `THS` (IEC 61162-1): true heading and a mode; mode `V` (not valid) is skipped.

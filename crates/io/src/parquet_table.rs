@@ -1,7 +1,7 @@
 //! Parquet exports: every table Boresight writes as CSV can be written as Parquet, with
 //! typed columns (numbers as doubles, counts as integers, checks as booleans, names and
 //! verdicts as strings; an empty cell is null) and two columns first: `trial` and
-//! `epoch` (SPEC §11.1's epoch as a UTC timestamp, null without clock time). The CSV
+//! `epoch` (method §11.1's epoch as a UTC timestamp, null without clock time). The CSV
 //! writer's text is converted as it streams, one row group at a time, so the values
 //! are the CSV's to the bit and a large residual export is never held whole.
 

@@ -1,4 +1,4 @@
-//! SPEC §11.4 import profiles: a small JSON file that maps a foreign file's own column
+//! method §11.4 import profiles: a small JSON file that maps a foreign file's own column
 //! names to Boresight's (and may set its delimiter), so another tool's export loads
 //! without a converter. A profile changes no number: the file gives the trial the same
 //! data written with Boresight's names would give.

@@ -1,10 +1,10 @@
-//! The loader's rows before they become a trial (SPEC §1): each with where it came
+//! The loader's rows before they become a trial (method §1): each with where it came
 //! from, gathered per series in chunks.
 
 use boresight_core::trial::Sample;
 
 /// Where a loaded value came from, for duplicate errors that name both places, and the
-/// row's `time_utc` in nanoseconds since 1970 (SPEC §11.1), kept exact until the epoch
+/// row's `time_utc` in nanoseconds since 1970 (method §11.1), kept exact until the epoch
 /// is known; 0 for other time formats, whose value is in the row's own `time_s`.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Origin {
@@ -18,7 +18,7 @@ pub(super) struct Origin {
 pub(super) enum Place {
     /// A text file's line and 1-based column.
     Text { line: u64, column: u32 },
-    /// The byte offset of a record in a binary file (SPEC §13), which has no lines.
+    /// The byte offset of a record in a binary file (method §13), which has no lines.
     Byte(u64),
 }
 

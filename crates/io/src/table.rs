@@ -1,4 +1,4 @@
-//! SPEC §7 number format and the one table model behind every export and the
+//! method §7 number format and the one table model behind every export and the
 //! workbench's tables: columns with their meaning, typed cells, the CSV writer.
 //! The CSV writes cells in full; the screen shortens numbers and converts angles.
 //! Both read the same cells, so they agree by construction.
@@ -45,7 +45,7 @@ pub enum Cell<'a> {
 }
 
 impl Cell<'_> {
-    /// The field as SPEC §7 writes it.
+    /// The field as method §7 writes it.
     #[must_use]
     pub fn to_csv(self) -> String {
         match self {
@@ -60,7 +60,7 @@ impl Cell<'_> {
     }
 }
 
-/// The shortest text that parses back to the same f64 (SPEC §7). Rust's `Debug`
+/// The shortest text that parses back to the same f64 (method §7). Rust's `Debug`
 /// output is shortest round-trip and switches to exponent form for tiny and huge
 /// values, so a p-value of 1e-300 stays short.
 #[must_use]

@@ -8,7 +8,7 @@ use std::io::Write;
 pub struct TableTag {
     /// The trial's name (a session's name, a manifest's `trial`, or `--trial`).
     pub trial: String,
-    /// SPEC §11.1 epoch: whole seconds since 1970 UTC, when the files carry clock time.
+    /// method §11.1 epoch: whole seconds since 1970 UTC, when the files carry clock time.
     pub epoch_unix_s: Option<i64>,
 }
 

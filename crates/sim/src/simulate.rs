@@ -1,4 +1,4 @@
-//! Seeded trial simulator (SPEC §8). It writes ordinary input files, so simulated
+//! Seeded trial simulator (method §8). It writes ordinary input files, so simulated
 //! and recorded trials take the same path.
 
 use std::f64::consts::TAU;
@@ -24,17 +24,17 @@ pub enum Scenario {
     PaperSet2,
     /// A ship at sea: attitude, lever arms, three sensors, four targets.
     ShipTrial,
-    /// The ship trial with Doppler range rates (fcr, srch) and SPEC §10's error terms:
+    /// The ship trial with Doppler range rates (fcr, srch) and method §10's error terms:
     /// a time bias on eo, a range gain and a range-rate bias on srch.
     ShipRates,
-    /// SPEC §12: the ship trial with a 2-D surveillance radar (`surv`: range and
+    /// method §12: the ship trial with a 2-D surveillance radar (`surv`: range and
     /// azimuth, the azimuth in radians) and the EO tracker's laser firing in one row of
     /// four.
     ShipPartial,
-    /// SPEC §11: a moving ship on the clock with GNSS truth as the reference, NMEA
+    /// method §11: a moving ship on the clock with GNSS truth as the reference, NMEA
     /// navigation and a radar in a foreign dialect read through an import profile.
     GeoTrial,
-    /// SPEC §10.9: the ship trial with gross errors planted at random, three in each
+    /// method §10.9: the ship trial with gross errors planted at random, three in each
     /// sensor, listed in `truth.json` (`gross_errors`).
     ShipOutliers,
 }
@@ -129,7 +129,7 @@ struct SensorPlan {
     truth: SensorTruth,
     phase_s: f64,
     is_reference: bool,
-    /// The file's columns (SPEC §12): range, azimuth, elevation.
+    /// The file's columns (method §12): range, azimuth, elevation.
     columns: [bool; 3],
     /// Range in one row of this many (a laser that fires now and then); 1: every row.
     range_every: usize,
@@ -175,7 +175,7 @@ impl SensorPlan {
     }
 }
 
-/// The ship-partial scenario (SPEC §12): the ship trial's sensors, the EO tracker's
+/// The ship-partial scenario (method §12): the ship trial's sensors, the EO tracker's
 /// laser in one row of four, and a 2-D surveillance radar.
 fn ship_partial_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
     let (mut sensors, targets) = ship_plan();
@@ -233,7 +233,7 @@ fn ship_attitude_rad(t: f64) -> Attitude {
     }
 }
 
-/// The ship-rates scenario: the ship trial's sensors with Doppler and SPEC §10's terms.
+/// The ship-rates scenario: the ship trial's sensors with Doppler and method §10's terms.
 fn ship_rates_plan() -> (Vec<SensorPlan>, Vec<TargetPlan>) {
     let (mut sensors, targets) = ship_plan();
     for sensor in &mut sensors {
@@ -496,7 +496,7 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
                 if sensor.is_reference && target.reference_gap.is_some_and(|(a, b)| t > a && t < b) {
                     continue;
                 }
-                // SPEC §10.5: stamped t, taken at t − τ.
+                // method §10.5: stamped t, taken at t − τ.
                 let taken = t - sensor.truth.time_bias_s;
                 let p = target.position(taken);
                 let (offset, offset_velocity) = match (ship_motion, sensor.truth.mount_m) {

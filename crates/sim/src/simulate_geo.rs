@@ -1,4 +1,4 @@
-//! `geo-trial` (SPEC §8 style, for §11): a synthetic flight, not a recording. A ship
+//! `geo-trial` (method §8 style, for §11): a synthetic flight, not a recording. A ship
 //! steaming north-east off the coast and rolling, with a GNSS antenna on its mast and
 //! two radars on lever arms; two aircraft whose own GNSS pod records them (the truth);
 //! every file on the clock. The ship's navigation is written as NMEA 0183, one radar in

@@ -1,4 +1,4 @@
-//! Gross errors for the `ship-outliers` scenario (SPEC §10.9's test bed): in each
+//! Gross errors for the `ship-outliers` scenario (method §10.9's test bed): in each
 //! sensor's file, a few measurements chosen at random get one coordinate moved by 30 to
 //! 60 times that coordinate's noise, and in the reference's file two more sit on a
 //! window's first and on a window's last point (at the default window length), where

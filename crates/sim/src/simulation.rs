@@ -28,9 +28,9 @@ pub struct SensorTruth {
     pub bias: [f64; 3],
     /// Body-frame mounting position (x starboard, y up, z bow), m.
     pub mount_m: Option<[f64; 3]>,
-    /// SPEC §10.5 τ: a measurement stamped t is taken at t − τ, s.
+    /// method §10.5 τ: a measurement stamped t is taken at t − τ, s.
     pub time_bias_s: f64,
-    /// SPEC §10.5 ζ: the range is stretched by ζ·10⁻⁶, ppm.
+    /// method §10.5 ζ: the range is stretched by ζ·10⁻⁶, ppm.
     pub range_gain_ppm: f64,
     /// Range-rate noise σ, m/s; `None`: the sensor reports no range rate.
     pub range_rate_noise_mps: Option<f64>,
@@ -80,7 +80,7 @@ pub struct Truth {
 #[derive(Debug, Clone)]
 pub struct Simulation {
     pub files: Vec<(String, String)>,
-    /// Binary files (SPEC §13 ASTERIX), with `--asterix`.
+    /// Binary files (method §13 ASTERIX), with `--asterix`.
     pub binary_files: Vec<(String, Vec<u8>)>,
     /// The UTC date (days since 1970) the binary files' times of day need.
     pub date_days: Option<i64>,

@@ -26,7 +26,7 @@ struct PairedOutcome {
     calibrated: Option<Outcome>,
 }
 
-/// What the error model (SPEC §10) said about one term of one sensor in one trial.
+/// What the error model (method §10) said about one term of one sensor in one trial.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct TermOutcome {
     biased: bool,
@@ -102,14 +102,14 @@ pub struct ParameterFigures {
 }
 
 impl ParameterFigures {
-    /// No trial gave this parameter a result: the sensor does not measure it (SPEC §12).
+    /// No trial gave this parameter a result: the sensor does not measure it (method §12).
     #[must_use]
     pub fn never_measured(&self) -> bool {
         self.coverage.paper.cases == 0 && self.coverage.calibrated.cases == 0
     }
 }
 
-/// Coverage, power and recovery of one error-model term of one sensor (SPEC §10).
+/// Coverage, power and recovery of one error-model term of one sensor (method §10).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TermFigures {
     pub sensor: String,
@@ -382,7 +382,7 @@ fn trial_outcome(report: &Report, models: &[SensorErrorModel], truth: &Truth) ->
         reference: report.reference.clone(),
         outcomes,
         terms,
-        // A truth reference is judged by adequacy in both modes (SPEC §11.3).
+        // A truth reference is judged by adequacy in both modes (method §11.3).
         paper_valid: report
             .truth_fit
             .as_ref()

@@ -1,4 +1,4 @@
-//! SPEC §13: one ASTERIX CAT048 record. The UAP (editions 1.15 and later) is a table of
+//! method §13: one ASTERIX CAT048 record. The UAP (editions 1.15 and later) is a table of
 //! each item's length rule, so every item is walked over by its own rule and only the
 //! four Boresight uses are read.
 

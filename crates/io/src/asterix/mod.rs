@@ -1,5 +1,5 @@
-//! SPEC §13: EUROCONTROL ASTERIX CAT048 recordings, raw or in a pcap capture, read as
-//! tracks of range and azimuth (SPEC §12). The decoder is Boresight's own and
+//! method §13: EUROCONTROL ASTERIX CAT048 recordings, raw or in a pcap capture, read as
+//! tracks of range and azimuth (method §12). The decoder is Boresight's own and
 //! table-driven (`cat048::UAP`): it walks over every item by its own length rule.
 
 pub mod cat048;
@@ -30,7 +30,7 @@ pub enum Container {
     Pcap,
 }
 
-/// SPEC §13: a file is ASTERIX by its content: the pcap magic, else a first data block
+/// method §13: a file is ASTERIX by its content: the pcap magic, else a first data block
 /// (its category not 0, which none has) whose LEN fits the file. A text file can look
 /// like that (`sen` reads as category 115 with LEN 25 966), so the first four bytes
 /// (category, LEN and the first FSPEC octet, whose first item bit is set in practice)
@@ -110,7 +110,7 @@ pub struct Plot {
 }
 
 impl Plot {
-    /// `SAC-SIC` in decimal (SPEC §13).
+    /// `SAC-SIC` in decimal (method §13).
     #[must_use]
     pub fn sensor(&self) -> String {
         format!("{}-{}", self.sac, self.sic)
@@ -311,7 +311,7 @@ struct FirstRecord {
 }
 
 /// Puts CAT048 plots on the clock and removes repeats, over all the files of a load in
-/// the order given (SPEC §13): each sensor's date starts at `date` and moves on a day
+/// the order given (method §13): each sensor's date starts at `date` and moves on a day
 /// when its time of day falls by more than 12 h.
 #[derive(Debug)]
 pub struct AsterixClock {

@@ -1,4 +1,4 @@
-//! SPEC §13: the UDP payloads of a classic pcap capture (Ethernet with or without
+//! method §13: the UDP payloads of a classic pcap capture (Ethernet with or without
 //! 802.1Q tags, Linux cooked v1 and v2, raw IPv4), each with its byte offset in the file.
 
 /// Link types (tcpdump.org/linktypes.html).
