@@ -1,7 +1,6 @@
 //! The trial report (`analyze --report`): self-contained, every number of the tables.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

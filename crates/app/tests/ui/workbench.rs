@@ -1,6 +1,4 @@
 //! The workbench driven through its real widgets, headless (egui_kittest).
-#![cfg(feature = "gui")]
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -290,7 +288,7 @@ fn exporting_the_results_writes_the_same_bytes_as_the_cli() {
             .filter(|p| p.extension().is_some_and(|e| e == "csv"))
             .map(|p| p.display().to_string()),
     );
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_boresight"))
+    let status = std::process::Command::new(crate::boresight_binary())
         .args(&args)
         .output()
         .unwrap();
@@ -948,7 +946,7 @@ fn the_workbench_report_is_the_cli_report_of_the_same_settings() {
     assert!(gui.contains("the workbench"));
 
     let cli_report = dir.path().join("cli-report.html");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_boresight"))
+    let out = std::process::Command::new(crate::boresight_binary())
         .arg("analyze")
         .args(&inputs)
         .args([
@@ -1014,7 +1012,7 @@ fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
     assert_eq!(h.state().settings.recent_sessions.len(), 1);
 
     // The CLI reproduces the workbench's table from the session alone.
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_boresight"))
+    let out = std::process::Command::new(crate::boresight_binary())
         .args(["analyze", "--session", session_path.to_str().unwrap()])
         .output()
         .unwrap();

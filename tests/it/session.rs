@@ -1,7 +1,6 @@
 //! Session files on the command line (issue 16): `--save-session` then `--session`
 //! reproduces the results to the byte, from another folder too; changed, missing and
 //! damaged sessions are refused with exit 2.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 #![allow(clippy::case_sensitive_file_extension_comparisons)] // names the simulator wrote
 
 use std::path::Path;

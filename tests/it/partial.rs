@@ -1,6 +1,5 @@
 //! Sensors that measure part of (r, θ, φ) (method §12): loading, the reference rule,
 //! per-parameter statistics and exports, and the summary.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::path::Path;
 use std::process::Command;

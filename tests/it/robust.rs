@@ -1,5 +1,4 @@
 //! method §10.9 robust statistics on the seeded ship-rates trial with outliers put in.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use boresight_core::Parameter;
 use boresight_core::robust::ReferenceRule;

@@ -1,8 +1,6 @@
 //! A seeded monkey: thousands of random clicks, drags, scrolls and keys on the
 //! workbench with the demo trial. It must keep drawing, and its state must stay
 //! consistent.
-#![cfg(feature = "gui")]
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use boresight_app::Workbench;
 use boresight_app::dialogs::FixedDialogs;

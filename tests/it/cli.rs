@@ -1,7 +1,6 @@
 //! The command line: exit statuses, messages, outputs (issue: analysis engine).
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -1,8 +1,7 @@
 //! The whole analysis on simulated trials: agreement with an independent
 //! implementation, recovery of the set biases, invariances.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
-mod common;
+use crate::common;
 
 use boresight_core::Parameter;
 use boresight_core::stats::Verdict;
@@ -20,21 +19,21 @@ fn results_agree_with_the_independent_numpy_implementation() {
             1,
             7,
             40,
-            include_str!("data/peer/ship-trial-seed1-L7-W40.csv"),
+            include_str!("../data/peer/ship-trial-seed1-L7-W40.csv"),
         ),
         (
             Scenario::ShipTrial,
             1,
             5,
             25,
-            include_str!("data/peer/ship-trial-seed1-L5-W25.csv"),
+            include_str!("../data/peer/ship-trial-seed1-L5-W25.csv"),
         ),
         (
             Scenario::ShipTrial,
             2,
             3,
             12,
-            include_str!("data/peer/ship-trial-seed2-L3-W12.csv"),
+            include_str!("../data/peer/ship-trial-seed2-L3-W12.csv"),
         ),
         // method §12: a 2-D radar (azimuth in radians) and an intermittent laser, both
         // on lever arms.
@@ -43,28 +42,28 @@ fn results_agree_with_the_independent_numpy_implementation() {
             1,
             7,
             40,
-            include_str!("data/peer/ship-partial-seed1-L7-W40.csv"),
+            include_str!("../data/peer/ship-partial-seed1-L7-W40.csv"),
         ),
         (
             Scenario::ShipPartial,
             2,
             5,
             25,
-            include_str!("data/peer/ship-partial-seed2-L5-W25.csv"),
+            include_str!("../data/peer/ship-partial-seed2-L5-W25.csv"),
         ),
         (
             Scenario::PaperSet1,
             1,
             7,
             40,
-            include_str!("data/peer/paper-set1-seed1-L7-W40.csv"),
+            include_str!("../data/peer/paper-set1-seed1-L7-W40.csv"),
         ),
         (
             Scenario::PaperSet2,
             3,
             9,
             50,
-            include_str!("data/peer/paper-set2-seed3-L9-W50.csv"),
+            include_str!("../data/peer/paper-set2-seed3-L9-W50.csv"),
         ),
     ];
     for (scenario, seed, order, window, expected) in cases {
@@ -81,7 +80,7 @@ fn results_agree_with_the_independent_numpy_implementation() {
 /// the intermittent laser (`eo`) and the 2-D radar (`surv`), empty fields included.
 #[test]
 fn partial_sensor_residuals_agree_with_the_independent_numpy_implementation() {
-    let expected = include_str!("data/peer/ship-partial-seed1-L7-W40-residuals.csv");
+    let expected = include_str!("../data/peer/ship-partial-seed1-L7-W40-residuals.csv");
     let mut out = Vec::new();
     boresight_io::export::write_residuals(&report(Scenario::ShipPartial, 1, 7, 40), &mut out).unwrap();
     let ours = String::from_utf8(out).unwrap();
@@ -446,12 +445,12 @@ fn robust_statistics_agree_with_the_independent_numpy_implementation() {
     let seed1 = robust_report(1, Some("eo"), 7, 40);
     assert_tables_agree(
         &results_csv(&seed1),
-        include_str!("data/peer/robust/ship-outliers-seed1-L7-W40-eo.csv"),
+        include_str!("../data/peer/robust/ship-outliers-seed1-L7-W40-eo.csv"),
         "ship-outliers seed 1, reference eo",
     );
     assert_tables_agree(
         &residuals_csv(&seed1),
-        include_str!("data/peer/robust/ship-outliers-seed1-L7-W40-eo-residuals.csv"),
+        include_str!("../data/peer/robust/ship-outliers-seed1-L7-W40-eo-residuals.csv"),
         "ship-outliers seed 1 residuals",
     );
     for (seed, reference, order, window_len, results, excluded) in [
@@ -460,16 +459,16 @@ fn robust_statistics_agree_with_the_independent_numpy_implementation() {
             Some("eo"),
             7,
             40,
-            include_str!("data/peer/robust/ship-outliers-seed2-L7-W40-eo.csv"),
-            include_str!("data/peer/robust/ship-outliers-seed2-L7-W40-eo-excluded.csv"),
+            include_str!("../data/peer/robust/ship-outliers-seed2-L7-W40-eo.csv"),
+            include_str!("../data/peer/robust/ship-outliers-seed2-L7-W40-eo-excluded.csv"),
         ),
         (
             3,
             None,
             5,
             25,
-            include_str!("data/peer/robust/ship-outliers-seed3-L5-W25.csv"),
-            include_str!("data/peer/robust/ship-outliers-seed3-L5-W25-excluded.csv"),
+            include_str!("../data/peer/robust/ship-outliers-seed3-L5-W25.csv"),
+            include_str!("../data/peer/robust/ship-outliers-seed3-L5-W25-excluded.csv"),
         ),
         // The scenario's own reference, with its errors on window end points.
         (
@@ -477,8 +476,8 @@ fn robust_statistics_agree_with_the_independent_numpy_implementation() {
             None,
             7,
             40,
-            include_str!("data/peer/robust/ship-outliers-seed4-L7-W40.csv"),
-            include_str!("data/peer/robust/ship-outliers-seed4-L7-W40-excluded.csv"),
+            include_str!("../data/peer/robust/ship-outliers-seed4-L7-W40.csv"),
+            include_str!("../data/peer/robust/ship-outliers-seed4-L7-W40-excluded.csv"),
         ),
     ] {
         let report = robust_report(seed, reference, order, window_len);

@@ -1,6 +1,5 @@
 //! The user documentation in `docs/` stays in step with the code: every column, export
 //! field, verdict and exit status it names is one the code has, and back.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::collections::BTreeSet;
 

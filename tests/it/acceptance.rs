@@ -1,8 +1,7 @@
 //! Acceptance against tolerances on the command line: `--limits` and `--acceptance`,
 //! the verdicts recomputed here from the calibrated table with statrs' quantiles.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

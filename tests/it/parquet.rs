@@ -1,7 +1,6 @@
 //! Parquet exports (issue 16): every table export whose path ends in `.parquet` reads
 //! back, through the parquet crate's reader, to the values of the CSV export, cell by
 //! cell, with typed columns and the `trial` and `epoch` columns first.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::path::Path;
 use std::process::{Command, Output};

@@ -1,8 +1,7 @@
 //! Real-trial inputs (method §11): clock time, GNSS truth with the ship's own position as
 //! the reference, foreign units, and every fault they bring.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

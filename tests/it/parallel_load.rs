@@ -1,6 +1,5 @@
 //! Large files are parsed in parallel parts; the trial, and the first error, must be
 //! exactly those of the streaming reader.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::fmt::Write as _;
 

@@ -1,7 +1,6 @@
 //! ASTERIX CAT048 (method §13): the decoder against Boresight's own encoder, captures,
 //! the clock, duplicates, damage, and a trial read from CAT048 against the same data
 //! written as CSV.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

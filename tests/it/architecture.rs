@@ -1,7 +1,6 @@
 //! What Cargo cannot check about the layout. The layers themselves are crates
 //! (`boresight-core` ← `boresight-io` ← `boresight-sim` ← `boresight-app` ← the
 //! binary), so an import against the grain does not compile; this checks the rest.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::path::{Path, PathBuf};
 

@@ -2,7 +2,6 @@
 //! written as Hive partitions whose results equal `analyze`'s for the same settings,
 //! the broken one is reported in the summary and does not stop the others, and a
 //! damaged manifest is refused with its line and column.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::path::Path;
 use std::process::{Command, Output};

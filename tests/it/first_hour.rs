@@ -1,7 +1,6 @@
 //! What a new user hits in the first hour: ordinary mistakes and spreadsheet files
 //! must give a warning, an error, or the same trial as the clean file (issue: no
 //! silent wrong answers).
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -1,6 +1,5 @@
 //! Numeric edge cases: each gives a correct result or a clear message, never NaN in
 //! the table and never a panic.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::fmt::Write as _;
 

@@ -1,5 +1,4 @@
 //! Property tests: the loaders never panic, and errors point inside the file.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use boresight_io::TrialLoader;
 use proptest::prelude::*;

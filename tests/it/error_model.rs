@@ -1,6 +1,5 @@
 //! method §10: the error model on hand-made geometries and on the seeded ship-rates
 //! scenario, and the §10.8 check that it reduces to method §9 when τ and ζ are dropped.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 use std::fmt::Write as _;
 

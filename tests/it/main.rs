@@ -1,0 +1,25 @@
+//! Every integration test of the command line and the library crates, as modules of one
+//! test binary: one link instead of one per file. The workbench's tests are in
+//! `crates/app/tests/`.
+#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
+
+mod acceptance;
+mod architecture;
+mod asterix;
+mod batch;
+mod cli;
+mod common;
+mod docs;
+mod edge_cases;
+mod error_model;
+mod first_hour;
+mod loader_props;
+mod parallel_load;
+mod parquet;
+mod partial;
+mod pipeline;
+mod real_trial;
+mod report;
+mod robust;
+mod session;
+mod validation;
