@@ -6,9 +6,11 @@
 
 pub mod acceptance;
 pub mod analyze;
+pub mod anderson_darling;
 pub mod calibrated;
 pub mod checks;
 pub mod clock;
+mod compensated_sum;
 pub mod distributions;
 pub mod error;
 pub mod error_model;

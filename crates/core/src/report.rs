@@ -362,12 +362,14 @@ impl Report {
             .collect();
         let reference_points: usize = robust.reference_per_window.iter().map(|(_, n)| n).sum();
         if robust.excluded.iter().all(|(_, n)| *n == 0) && robust.dropped_windows.is_empty() {
-            return Some(
-                "outliers: none found (none beyond 5 x 1.4826 x MAD of its sensor's residuals)".to_owned(),
-            );
+            return Some(format!(
+                "outliers: none found (none beyond {} of its sensor's residuals)",
+                crate::robust::outlier_rule_text()
+            ));
         }
         let mut note = format!(
-            "outliers (beyond 5 x 1.4826 x MAD of their sensor's residuals) left out of every statistic: {} measurements",
+            "outliers (beyond {} of their sensor's residuals) left out of every statistic: {} measurements",
+            crate::robust::outlier_rule_text(),
             counts.join(", ")
         );
         if reference_points > 0 {

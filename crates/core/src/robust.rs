@@ -13,8 +13,18 @@ use crate::residuals::SensorResiduals;
 use crate::stats::{self, median};
 use crate::window_analysis::{WindowAnalysis, analyze_window_keeping};
 
-/// |ξ − med| > 5 × 1.4826 × MAD is an outlier.
-const MAD_LIMIT: f64 = 5.0 * 1.4826;
+/// How many standard deviations from the median make an outlier …
+pub const OUTLIER_SIGMAS: f64 = 5.0;
+/// … with σ estimated as this many MADs (the normal distribution's σ/MAD).
+pub const SIGMA_PER_MAD: f64 = 1.4826;
+/// |ξ − med| > 5 × 1.4826 × MAD is an outlier (method §10.9).
+const MAD_LIMIT: f64 = OUTLIER_SIGMAS * SIGMA_PER_MAD;
+
+/// The rule in words, from its constants: "5 x 1.4826 x MAD".
+#[must_use]
+pub fn outlier_rule_text() -> String {
+    format!("{OUTLIER_SIGMAS} x {SIGMA_PER_MAD} x MAD")
+}
 
 /// The outlier rule of one pooled set of values.
 #[derive(Debug, Clone, Copy, PartialEq)]

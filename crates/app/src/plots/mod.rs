@@ -1,0 +1,532 @@
+//! The plot views: tracks with fits and windows, residuals, histograms, K-S, plan, one
+//! file each, and what they share (axes, sensor colours, the view cache). They draw
+//! what the analysis returns (pooled residuals, the K-S gap, histograms, window biases)
+//! and compute no statistic of their own.
+
+mod histograms;
+mod ks;
+mod plan;
+mod residuals;
+mod tracks;
+
+pub use histograms::*;
+pub use ks::*;
+pub use plan::*;
+pub use residuals::*;
+pub use tracks::*;
+
+use std::fmt::Write as _;
+
+use egui::Color32;
+use egui_plot::{
+    Bar, BarChart, GridInput, GridMark, HLine, Legend, Line, Plot, PlotPoint, PlotPoints, Points, Polygon,
+    Text, VLine,
+};
+
+use super::decimate::Decimated;
+use super::density;
+use super::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
+use super::palette;
+use super::settings::{AngleUnit, UiSettings};
+use super::window_pick;
+use boresight_core::distributions::normal_cdf;
+use boresight_core::geodesy::GeographicPlan;
+use boresight_core::geometry::{cartesian_from_polar, wrap_to_tau};
+use boresight_core::report::WindowBias;
+use boresight_core::residuals::SensorResiduals;
+use boresight_core::stats::{Histogram, ks_gap, ks_test, normalised_sorted, summarize};
+use boresight_core::window_analysis::WindowAnalysis;
+use boresight_core::{CorrectedTrial, Parameter, Report};
+
+/// Grid lines at 1-2-5 steps, the labelled ones at least 62 points apart (egui_plot
+/// hides x labels closer than 60), so that a narrow plot still gets several readable
+/// tick labels: egui_plot's default base-10 steps leave one label, "0", on a histogram
+/// a third of the window wide.
+#[must_use]
+#[allow(clippy::needless_pass_by_value)] // egui_plot's grid spacers take GridInput by value
+pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
+    // base_step_size is the data span of egui_plot's smallest grid spacing (8 points).
+    let per_point = input.base_step_size / 8.0;
+    let labelled = nice_step_at_least(LABEL_SPACING_POINTS * per_point);
+    let steps = [labelled / 10.0, labelled / 2.0, labelled];
+    let (lo, hi) = input.bounds;
+    let mut marks = Vec::new();
+    if !(lo.is_finite() && hi.is_finite() && labelled > 0.0) || (hi - lo) / steps[0] > 10_000.0 {
+        return marks;
+    }
+    let first = (lo / steps[0]).ceil() as i64;
+    let last = (hi / steps[0]).floor() as i64;
+    for k in first..=last {
+        let value = k as f64 * steps[0];
+        // The largest step this value is a multiple of sets its line's weight.
+        let step_size = if k % 10 == 0 {
+            labelled
+        } else if k % 5 == 0 {
+            steps[1]
+        } else {
+            steps[0]
+        };
+        marks.push(GridMark { value, step_size });
+    }
+    marks
+}
+
+const LABEL_SPACING_POINTS: f64 = 62.0;
+
+/// A tick label with as many decimals as its step needs (0.05 → 2, 2.5 → 1, 20 → 0):
+/// egui_plot's default rounds the step's logarithm and so prints 0.05 steps as
+/// "0.0, 0.1, 0.1".
+#[must_use]
+pub fn tick_label(mark: GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+    let decimals = (0..=9)
+        .find(|&d| {
+            let scaled = mark.step_size * 10f64.powi(d);
+            (scaled - scaled.round()).abs() < 1e-6 * scaled.max(1.0)
+        })
+        .unwrap_or(9) as usize;
+    // -0.0 would print as "-0".
+    let value = if mark.value.abs() < mark.step_size * 1e-9 {
+        0.0
+    } else {
+        mark.value
+    };
+    format!("{value:.decimals$}")
+}
+
+/// The smallest of 1, 2, 5 × 10^k that is at least `minimum`.
+fn nice_step_at_least(minimum: f64) -> f64 {
+    if !(minimum > 0.0) || !minimum.is_finite() {
+        return 0.0;
+    }
+    let decade = 10f64.powf(minimum.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|step| *step >= minimum)
+        .unwrap_or(10.0 * decade)
+}
+
+/// One colour per sensor, kept by its name from trial to trial: each name has a
+/// preferred palette slot (from a hash of the name), and a name whose slot another
+/// sensor of the trial took first (in name order) takes the next free one. The names
+/// are gathered once per plot: gathering them for each of a day's thousands of tracks
+/// was most of a frame.
+pub struct SensorColours<'a>(Vec<(&'a str, usize)>);
+
+impl<'a> SensorColours<'a> {
+    #[must_use]
+    pub fn of(corrected: &'a CorrectedTrial) -> Self {
+        Self::for_names(corrected.trial.sensors())
+    }
+
+    /// The colours of these sensor names (all of a trial's, in name order).
+    #[must_use]
+    pub fn for_names(names: Vec<&'a str>) -> Self {
+        let slots = palette::SENSORS.len();
+        let mut taken = vec![false; slots];
+        let assigned = names
+            .into_iter()
+            .map(|name| {
+                let preferred = name_slot(name, slots);
+                let slot = (0..slots)
+                    .map(|k| (preferred + k) % slots)
+                    .find(|&s| !taken[s])
+                    .unwrap_or(preferred);
+                taken[slot] = true;
+                (name, slot)
+            })
+            .collect();
+        SensorColours(assigned)
+    }
+
+    #[must_use]
+    pub fn colour(&self, sensor: &str) -> Color32 {
+        let slot = self
+            .0
+            .iter()
+            .find(|(s, _)| *s == sensor)
+            .map_or_else(|| name_slot(sensor, palette::SENSORS.len()), |(_, slot)| *slot);
+        palette::SENSORS[slot]
+    }
+}
+
+/// A name's preferred palette slot: FNV-1a of its bytes (the same on every run).
+fn name_slot(name: &str, slots: usize) -> usize {
+    let hash = name.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    });
+    (hash % slots as u64) as usize
+}
+
+#[cfg(test)]
+mod colour_tests {
+    use super::*;
+
+    #[test]
+    fn a_sensor_keeps_its_colour_in_another_trial_and_no_two_share_one() {
+        let one = SensorColours::for_names(vec!["eo", "fcr", "srch", "surv"]);
+        let other = SensorColours::for_names(vec!["fcr", "nav", "srch"]);
+        let colours: Vec<Color32> = ["eo", "fcr", "srch", "surv"]
+            .iter()
+            .map(|s| one.colour(s))
+            .collect();
+        for (i, a) in colours.iter().enumerate() {
+            assert!(colours[i + 1..].iter().all(|b| b != a), "{colours:?}");
+        }
+        // Kept by name unless another name of the trial took the slot first.
+        for name in ["fcr", "srch"] {
+            let preferred = palette::SENSORS[name_slot(name, palette::SENSORS.len())];
+            if one.colour(name) == preferred && other.colour(name) == preferred {
+                continue;
+            }
+            panic!(
+                "{name} moved: {:?} then {:?}",
+                one.colour(name),
+                other.colour(name)
+            );
+        }
+    }
+}
+
+fn parameter_of(index: usize) -> Parameter {
+    Parameter::ALL[index.min(2)]
+}
+
+/// A measured or fitted value as plotted: m, or angles in the chosen unit.
+fn shown(p: Parameter, value_si: f64, unit: AngleUnit) -> f64 {
+    match p {
+        Parameter::Range => value_si,
+        Parameter::Azimuth | Parameter::Elevation => unit.from_degrees(value_si.to_degrees()),
+    }
+}
+
+fn axis_label(p: Parameter, unit: AngleUnit) -> String {
+    match p {
+        Parameter::Range => "range (m)".into(),
+        Parameter::Azimuth => format!("azimuth ({})", unit.label()),
+        Parameter::Elevation => format!("elevation ({})", unit.label()),
+    }
+}
+
+/// The x span and pixel columns to decimate to: the plot's bounds, or the points'
+/// extent before the plot has bounds.
+fn view_of(plot_ui: &egui_plot::PlotUi<'_>, points: &[[f64; 2]]) -> (f64, f64, usize) {
+    let bounds = plot_ui.plot_bounds();
+    let columns = plot_ui.response().rect.width().max(1.0) as usize;
+    let (lo, hi) = (bounds.min()[0], bounds.max()[0]);
+    if lo.is_finite() && hi.is_finite() && hi > lo {
+        (lo, hi, columns)
+    } else {
+        (
+            points.first().map_or(0.0, |p| p[0]),
+            points.last().map_or(1.0, |p| p[0]),
+            columns,
+        )
+    }
+}
+
+fn track_value(p: Parameter, s: &boresight_core::trial::Sample, unit: AngleUnit) -> f64 {
+    match p {
+        Parameter::Range => s.range_m,
+        Parameter::Azimuth => shown(p, wrap_to_tau(s.azimuth_rad), unit),
+        Parameter::Elevation => shown(p, s.elevation_rad, unit),
+    }
+}
+
+/// The target of the measurement of `sensor` at (t, y), for the hover label.
+fn target_at(
+    corrected: &CorrectedTrial,
+    sensor: &str,
+    t: f64,
+    y: f64,
+    p: Parameter,
+    unit: AngleUnit,
+) -> Option<String> {
+    corrected
+        .series()
+        .iter()
+        .filter(|s| s.sensor == sensor)
+        .filter_map(|s| {
+            let i = s.samples.partition_point(|m| m.time_s < t);
+            let m = s.samples.get(i).filter(|m| m.time_s == t)?;
+            Some(((track_value(p, m, unit) - y).abs(), s.target.clone()))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, target)| target)
+}
+
+/// Excluded measurements where a view draws them, each with why it was excluded.
+type ExcludedPoints = Vec<([f64; 2], String)>;
+
+/// The legend entry of the measurements robust statistics excluded.
+const EXCLUDED_POINTS: &str = "excluded (outliers)";
+
+/// Why an excluded measurement was excluded: its score and the parameter that gave it.
+fn exclusion_text(e: &boresight_core::robust::Exclusion) -> String {
+    format!(
+        "excluded: {} {}, window {}, t = {:.3} s\nscore {:.2} in {} (above 1: more than 5 x 1.4826 x MAD from the median)",
+        e.sensor, e.target, e.window, e.time_s, e.score, e.parameter
+    )
+}
+
+/// The reason of the excluded point nearest (t, y) among `points`.
+fn why_excluded(points: &[([f64; 2], String)], t: f64, y: f64) -> String {
+    points
+        .iter()
+        .min_by(|a, b| {
+            let d = |p: &[f64; 2]| ((p[0] - t).abs(), (p[1] - y).abs());
+            d(&a.0).partial_cmp(&d(&b.0)).unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .map_or_else(String::new, |(_, why)| why.clone())
+}
+
+/// The measurements robust statistics excluded, where the track view draws them, with
+/// why each was excluded (the shown target only, when one is chosen).
+fn excluded_track_points(
+    corrected: &CorrectedTrial,
+    report: Option<&Report>,
+    settings: &UiSettings,
+    p: Parameter,
+    unit: AngleUnit,
+) -> ExcludedPoints {
+    let Some(robust) = report.and_then(|r| r.robust.as_ref()) else {
+        return Vec::new();
+    };
+    robust
+        .exclusions
+        .iter()
+        .filter(|e| settings.target_filter.as_deref().is_none_or(|t| t == e.target))
+        .filter_map(|e| {
+            let series = corrected.series_of(&e.sensor, &e.target)?;
+            let i = series.samples.partition_point(|m| m.time_s < e.time_s);
+            let m = series.samples.get(i).filter(|m| m.time_s == e.time_s)?;
+            let y = track_value(p, m, unit);
+            (!y.is_nan()).then(|| ([e.time_s, y], exclusion_text(e)))
+        })
+        .collect()
+}
+
+/// Picks the sensor the residual views show.
+pub fn focus_sensor_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) -> String {
+    let names: Vec<String> = report.sensors.iter().map(|s| s.sensor.clone()).collect();
+    let current = settings
+        .focus_sensor
+        .clone()
+        .filter(|s| names.contains(s))
+        .or_else(|| names.get(1).or(names.first()).cloned())
+        .unwrap_or_default();
+    let mut chosen = current.clone();
+    egui::ComboBox::from_label("Sensor")
+        .selected_text(&chosen)
+        .show_ui(ui, |ui| {
+            for name in &names {
+                ui.selectable_value(&mut chosen, name.clone(), name);
+            }
+        });
+    settings.focus_sensor = Some(chosen.clone());
+    chosen
+}
+
+/// The settings the residual and histogram views are built for: sensor, target
+/// filter, angle unit.
+pub type ViewKey = (String, Option<String>, AngleUnit);
+
+/// What a report view shows, built once per report and view settings, and its
+/// build for a new report or setting while it runs: pooling, sorting and each
+/// window's interval take a tenth of a second at a million rows and seconds at ten
+/// million, which the UI thread must not wait for.
+pub struct ViewCache<K, T> {
+    /// The report the data is for (held weakly: its address is not reused while this
+    /// lives), the view settings, the data.
+    shown: Option<(std::sync::Weak<Report>, K, T)>,
+    building: Option<Job<(usize, K), T>>,
+    /// Reports with at most this many residuals are built inline, within the frame.
+    inline_up_to: usize,
+}
+
+impl<K, T> Default for ViewCache<K, T> {
+    fn default() -> Self {
+        ViewCache {
+            shown: None,
+            building: None,
+            inline_up_to: INLINE_MEASUREMENTS,
+        }
+    }
+}
+
+impl<K: PartialEq + Clone + Send + 'static, T: Send + 'static> ViewCache<K, T> {
+    /// True while data for a new report or setting is built on a thread.
+    #[must_use]
+    pub fn is_building(&self) -> bool {
+        self.building.as_ref().is_some_and(Job::is_running)
+    }
+
+    /// The data for `report` and `key` once built by `build`; starts the build when it
+    /// is not under way, inline for a small report.
+    fn get(
+        &mut self,
+        ctx: &egui::Context,
+        report: &std::sync::Arc<Report>,
+        key: &K,
+        build: fn(&std::sync::Arc<Report>, &K) -> T,
+    ) -> Option<&mut T> {
+        let is_current = |shown: &(std::sync::Weak<Report>, K, T)| {
+            std::ptr::eq(shown.0.as_ptr(), std::sync::Arc::as_ptr(report)) && shown.1 == *key
+        };
+        if !self.shown.as_ref().is_some_and(is_current) {
+            let job_key = (std::sync::Arc::as_ptr(report) as usize, key.clone());
+            if !self.building.as_ref().is_some_and(|job| job.is_for(&job_key)) {
+                let residuals: usize = report
+                    .windows
+                    .iter()
+                    .flat_map(|w| &w.residuals)
+                    .map(SensorResiduals::len)
+                    .sum();
+                // Not shown while the build runs: its memory goes back at once.
+                if let Some(old) = self.shown.take() {
+                    drop_off_thread(old);
+                }
+                let job_report = std::sync::Arc::clone(report);
+                let view_key = key.clone();
+                self.building = Some(Job::start(
+                    job_key,
+                    residuals <= self.inline_up_to,
+                    Some(ctx),
+                    move || build(&job_report, &view_key),
+                ));
+            }
+            if let Some(((_, built_key), Some(data))) = Job::take_ended(&mut self.building) {
+                self.shown = Some((std::sync::Arc::downgrade(report), built_key, data));
+            }
+        }
+        self.shown
+            .as_mut()
+            .filter(|shown| is_current(shown))
+            .map(|(_, _, data)| data)
+    }
+}
+
+/// A spinner in place of a view whose data is being gathered.
+fn gathering_ui(ui: &mut egui::Ui, what: &str) {
+    ui.horizontal(|ui| {
+        ui.spinner();
+        ui.label(format!("gathering the {what}…"));
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_large_reports_view_data_is_built_off_the_ui_thread_and_then_shown() {
+        use boresight_sim::simulate::{Scenario, simulate};
+        let corrected = boresight_core::correct_trial(simulate(Scenario::ShipTrial, 1).load().unwrap());
+        let report = std::sync::Arc::new(
+            boresight_core::analyze(&corrected, &boresight_core::Settings::default()).unwrap(),
+        );
+        let ctx = egui::Context::default();
+        let key: ViewKey = ("eo".to_owned(), None, AngleUnit::Degrees);
+        // Every report counts as large here, so the build goes to a thread.
+        let mut cache: ViewCache<ViewKey, ResidualPoints> = ViewCache {
+            inline_up_to: 0,
+            ..ViewCache::default()
+        };
+        let wait_for = |cache: &mut ViewCache<ViewKey, ResidualPoints>, key: &ViewKey| {
+            assert!(
+                cache.get(&ctx, &report, key, ResidualPoints::build).is_none(),
+                "not waited for"
+            );
+            assert!(cache.is_building());
+            for _ in 0..2000 {
+                if let Some(points) = cache.get(&ctx, &report, key, ResidualPoints::build) {
+                    return points.per_parameter.clone();
+                }
+                std::thread::sleep(std::time::Duration::from_millis(5));
+            }
+            panic!("not built within 10 s");
+        };
+        let shown = wait_for(&mut cache, &key);
+        assert!(!cache.is_building());
+        assert_eq!(shown, ResidualPoints::build(&report, &key).per_parameter);
+        // Another sensor starts another build, and eo's points are not shown for it.
+        let other: ViewKey = ("srch".to_owned(), None, AngleUnit::Degrees);
+        let other_shown = wait_for(&mut cache, &other);
+        assert_eq!(other_shown, ResidualPoints::build(&report, &other).per_parameter);
+        assert_ne!(other_shown, shown);
+    }
+
+    #[test]
+    fn hovering_an_excluded_point_names_its_score_and_parameter() {
+        let exclusion = |t: f64, score: f64, parameter| boresight_core::robust::Exclusion {
+            sensor: "eo".into(),
+            target: "T1".into(),
+            window: 3,
+            time_s: t,
+            score,
+            parameter,
+        };
+        let points: ExcludedPoints = vec![
+            ([10.0, 5.0], exclusion_text(&exclusion(10.0, 4.25, "range"))),
+            ([11.0, -3.0], exclusion_text(&exclusion(11.0, 1.5, "azimuth"))),
+        ];
+        let why = why_excluded(&points, 10.9, -2.0);
+        assert!(
+            why.contains("score 1.50 in azimuth") && why.contains("t = 11.000 s"),
+            "{why}"
+        );
+        assert!(why_excluded(&points, 9.0, 5.0).contains("score 4.25 in range"));
+    }
+
+    /// The labelled marks of a plot `width_points` wide over `bounds`.
+    fn labelled(bounds: (f64, f64), width_points: f64) -> Vec<f64> {
+        let base_step_size = (bounds.1 - bounds.0) / width_points * 8.0;
+        let marks = nice_grid(GridInput {
+            bounds,
+            base_step_size,
+        });
+        let largest = marks.iter().map(|m| m.step_size).fold(0.0, f64::max);
+        marks
+            .into_iter()
+            .filter(|m| m.step_size == largest)
+            .map(|m| m.value)
+            .collect()
+    }
+
+    #[test]
+    fn narrow_plots_get_several_tick_labels_far_enough_apart_to_show() {
+        // The K-S plot (z from -4 to 4) and a range histogram a third of the window wide:
+        // egui_plot's base-10 spacer labelled only 0 on both.
+        for (bounds, width) in [
+            ((-4.2, 4.2), 290.0),
+            ((-41.0, 9.0), 290.0),
+            ((-0.03, 0.19), 290.0),
+        ] {
+            let labels = labelled(bounds, width);
+            assert!(labels.len() >= 3, "{bounds:?}: {labels:?}");
+            let spacing = (labels[1] - labels[0]) / (bounds.1 - bounds.0) * width;
+            assert!(spacing >= LABEL_SPACING_POINTS, "{bounds:?}: {spacing}");
+        }
+        assert_eq!(labelled((-4.0, 4.0), 290.0), vec![-4.0, -2.0, 0.0, 2.0, 4.0]);
+    }
+
+    #[test]
+    fn nice_steps_are_one_two_or_five_times_a_power_of_ten() {
+        assert_eq!(nice_step_at_least(0.7), 1.0);
+        assert_eq!(nice_step_at_least(1.3), 2.0);
+        assert_eq!(nice_step_at_least(3.0), 5.0);
+        assert_eq!(nice_step_at_least(6.0), 10.0);
+        assert!((nice_step_at_least(0.023) - 0.05).abs() < 1e-15);
+        assert_eq!(nice_step_at_least(0.0), 0.0);
+    }
+
+    #[test]
+    fn tick_labels_have_the_decimals_their_step_needs() {
+        let label = |value: f64, step_size: f64| tick_label(GridMark { value, step_size }, &(0.0..=1.0));
+        assert_eq!(label(0.15, 0.05), "0.15");
+        assert_eq!(label(0.1, 0.05), "0.10");
+        assert_eq!(label(7.5, 2.5), "7.5");
+        assert_eq!(label(-40.0, 20.0), "-40");
+        assert_eq!(label(-1e-17, 0.2), "0.0");
+    }
+}

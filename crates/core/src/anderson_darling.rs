@@ -1,0 +1,241 @@
+//! method §9: the Anderson–Darling test of the reference's studentized residuals
+//! against the normal distribution, with its p-value, accurate far into the tails.
+
+use rayon::prelude::*;
+
+use crate::compensated_sum::NeumaierSum;
+use crate::distributions::{normal_cdf, normal_sf};
+use crate::stats::{mean_and_sd, sorted};
+
+/// Anderson–Darling critical values of A*² (method §9): 5 % and 1 %.
+pub const AD_CRIT_05: f64 = 0.752;
+pub const AD_CRIT_01: f64 = 1.035;
+/// From this many values Anderson–Darling sorts and evaluates on every core.
+const AD_PARALLEL_FROM: usize = 200_000;
+/// Terms computed in parallel before they are summed in order: a few hundred
+/// kilobytes, where all of them would be as large as the values.
+const AD_BLOCK: usize = 1 << 16;
+/// Below this many studentized residuals the Anderson–Darling test is not applied.
+const AD_MIN_POINTS: usize = 8;
+
+/// Anderson–Darling on the reference's studentized residuals (method §9).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AndersonDarling {
+    pub a2: f64,
+    pub a2_star: f64,
+    pub p_value: f64,
+    pub pass: bool,
+}
+
+/// method §9: A² of the standardised values against N(0, 1), with compensated sums.
+/// `None` when n < 8 or the values do not vary. The values are standardised and
+/// sorted in place: the reference's residuals of a day are hundreds of megabytes.
+#[must_use]
+pub fn anderson_darling(mut values: Vec<f64>) -> Option<AndersonDarling> {
+    let n = values.len();
+    if n < AD_MIN_POINTS {
+        return None;
+    }
+    let (mean, sd) = mean_and_sd(&values)?;
+    if !(sd > 0.0) || !sd.is_finite() {
+        return None;
+    }
+    // Σᵢ (2i+1)·(ln Φ(z₍ᵢ₎) + ln(1 − Φ(z₍ₙ₋₁₋ᵢ₎))) regrouped by value: each z₍ⱼ₎
+    // carries both its logarithms, from one tail probability.
+    let term = |z: &[f64], j: usize| {
+        let (lower, upper) = ln_normal_cdf_and_sf(z[j]);
+        (2 * j + 1) as f64 * lower + (2 * (n - j) - 1) as f64 * upper
+    };
+    let mut sum = NeumaierSum::default();
+    if n < AD_PARALLEL_FROM {
+        for v in &mut values {
+            *v = (*v - mean) / sd;
+        }
+        let z = sorted(values);
+        for i in 0..n {
+            sum.add(term(&z, i));
+        }
+    } else {
+        // The reference's residuals of a whole trial, and only three such tasks: use
+        // every core inside each, a block of terms at a time, then sum in the same
+        // order as above.
+        values.par_iter_mut().for_each(|v| *v = (*v - mean) / sd);
+        let z = sorted(values);
+        let mut block = vec![0.0; AD_BLOCK.min(n)];
+        for start in (0..n).step_by(AD_BLOCK) {
+            let block = &mut block[..(n - start).min(AD_BLOCK)];
+            block
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(k, t)| *t = term(&z, start + k));
+            for &t in block.iter() {
+                sum.add(t);
+            }
+        }
+    }
+    let nf = n as f64;
+    let a2 = -nf - sum.total() / nf;
+    let a2_star = a2 * (1.0 + 0.75 / nf + 2.25 / (nf * nf));
+    Some(AndersonDarling {
+        a2,
+        a2_star,
+        p_value: anderson_darling_p(a2_star),
+        pass: a2_star <= AD_CRIT_01,
+    })
+}
+
+/// method §9's piecewise p-value of A*² (D'Agostino & Stephens).
+#[must_use]
+pub fn anderson_darling_p(a: f64) -> f64 {
+    if a >= 153.467 {
+        0.0
+    } else if a >= 0.6 {
+        (1.2937 - 5.709 * a + 0.0186 * a * a).exp()
+    } else if a >= 0.34 {
+        (0.9177 - 4.279 * a - 1.38 * a * a).exp()
+    } else if a >= 0.2 {
+        1.0 - (-8.318 + 42.796 * a - 59.938 * a * a).exp()
+    } else {
+        1.0 - (-13.436 + 101.14 * a - 223.73 * a * a).exp()
+    }
+}
+
+/// (ln Φ(z), ln(1 − Φ(z))) from one evaluation of the smaller tail, each accurate
+/// where its probability is tiny.
+fn ln_normal_cdf_and_sf(z: f64) -> (f64, f64) {
+    let tail = normal_sf(z.abs());
+    let ln_tail = if z.abs() < 30.0 {
+        tail.ln()
+    } else {
+        ln_normal_cdf(-z.abs())
+    };
+    let ln_rest = (-tail).ln_1p();
+    if z < 0.0 {
+        (ln_tail, ln_rest)
+    } else {
+        (ln_rest, ln_tail)
+    }
+}
+
+/// ln Φ(z), accurate far into the lower tail where Φ itself underflows.
+fn ln_normal_cdf(z: f64) -> f64 {
+    if z > -30.0 {
+        return normal_cdf(z).ln();
+    }
+    // Mills-ratio asymptotic series: Φ(z) = φ(z)/|z| · (1 − 1/z² + 3/z⁴ − 15/z⁶ + …).
+    let z2 = z * z;
+    let series = 1.0 - 1.0 / z2 + 3.0 / (z2 * z2) - 15.0 / (z2 * z2 * z2) + 105.0 / (z2 * z2 * z2 * z2);
+    -0.5 * z2 - (-z).ln() - 0.5 * (2.0 * std::f64::consts::PI).ln() + series.ln()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SAMPLE: [f64; 12] = [
+        0.31, -1.2, 0.77, 2.05, -0.4, 0.12, -0.93, 1.4, 0.05, -0.61, 0.88, -1.7,
+    ];
+
+    fn close(a: f64, b: f64, rel: f64) -> bool {
+        (a - b).abs() <= rel * b.abs().max(1e-300)
+    }
+
+    #[test]
+    fn anderson_darling_matches_scipy() {
+        // scipy 1.17: scipy.stats.anderson(SAMPLE, 'norm').statistic (ddof=1 standardising)
+        let ad = anderson_darling(SAMPLE.to_vec()).unwrap();
+        assert!(close(ad.a2, 0.105_044_334_617_437_23, 1e-12), "{}", ad.a2);
+        assert!(close(
+            ad.a2_star,
+            ad.a2 * (1.0 + 0.75 / 12.0 + 2.25 / 144.0),
+            1e-15
+        ));
+        assert!(ad.pass);
+    }
+
+    #[test]
+    fn anderson_darling_on_every_core_gives_the_sequential_bits() {
+        let values: Vec<f64> = (0..AD_PARALLEL_FROM + 17)
+            .map(|i| (f64::from(i as u32) * 0.618_033_988_75).fract() - 0.5 + 1e-3 * (i % 7) as f64)
+            .collect();
+        let parallel = anderson_darling(values.clone()).unwrap();
+        // The same sum, in order, one value at a time.
+        let (mean, sd) = mean_and_sd(&values).unwrap();
+        let z = sorted(values.iter().map(|v| (v - mean) / sd).collect());
+        let n = z.len();
+        let mut sum = NeumaierSum::default();
+        for (j, &value) in z.iter().enumerate() {
+            let (lower, upper) = ln_normal_cdf_and_sf(value);
+            sum.add((2 * j + 1) as f64 * lower + (2 * (n - j) - 1) as f64 * upper);
+        }
+        let a2 = -(n as f64) - sum.total() / n as f64;
+        assert_eq!(parallel.a2.to_bits(), a2.to_bits());
+    }
+
+    #[test]
+    fn anderson_darling_is_not_applicable_below_eight_points_or_without_spread() {
+        assert_eq!(anderson_darling(SAMPLE[..7].to_vec()), None);
+        assert!(anderson_darling(SAMPLE[..8].to_vec()).is_some());
+        assert_eq!(anderson_darling(vec![2.5; 20]), None);
+    }
+
+    #[test]
+    fn anderson_darling_p_follows_each_piece_of_the_spec_formula() {
+        assert_eq!(anderson_darling_p(153.467), 0.0);
+        assert!(close(
+            anderson_darling_p(1.0),
+            (1.2937 - 5.709 + 0.0186f64).exp(),
+            1e-15
+        ));
+        assert!(close(
+            anderson_darling_p(0.5),
+            (0.9177 - 4.279 * 0.5 - 1.38 * 0.25f64).exp(),
+            1e-15
+        ));
+        assert!(close(
+            anderson_darling_p(0.3),
+            1.0 - (-8.318 + 42.796 * 0.3 - 59.938 * 0.09f64).exp(),
+            1e-15
+        ));
+        assert!(close(
+            anderson_darling_p(0.1),
+            1.0 - (-13.436 + 10.114 - 2.2373f64).exp(),
+            1e-15
+        ));
+        // The 1 % critical value sits near p = 0.01 (Stephens' tables).
+        assert!((anderson_darling_p(AD_CRIT_01) - 0.01).abs() < 0.001);
+    }
+
+    #[test]
+    fn ln_normal_cdf_stays_accurate_where_the_cdf_underflows() {
+        // scipy.special.log_ndtr(-40.0), log_ndtr(-31.0)
+        assert!(close(ln_normal_cdf(-40.0), -804.608_442_013_753_9, 1e-13));
+        assert!(close(ln_normal_cdf(-31.0), -484.853_963_627_179_4, 1e-13));
+        assert!(close(ln_normal_cdf(-29.0), normal_cdf(-29.0).ln(), 1e-13));
+    }
+
+    #[test]
+    fn both_logarithms_from_one_tail_match_each_on_its_own() {
+        // scipy 1.17: scipy.special.log_ndtr at ±2 and ±5; the side near zero is where
+        // ln(Φ) of a rounded Φ would lose digits.
+        for (z, lower, upper) in [
+            (2.0, -0.023_012_909_328_963_476, -3.783_184_333_682_031_7),
+            (5.0, -2.866_516_129_637_629_4e-7, -15.064_998_393_988_727),
+        ] {
+            let (got_lower, got_upper) = ln_normal_cdf_and_sf(z);
+            assert!(close(got_lower, lower, 1e-14), "{z}: {got_lower}");
+            assert!(close(got_upper, upper, 1e-14), "{z}: {got_upper}");
+            assert_eq!(ln_normal_cdf_and_sf(-z), (got_upper, got_lower));
+        }
+        for z in [-45.0, -31.0, -8.5, -0.3, 0.0, 0.7, 29.5, 40.0] {
+            let (lower, upper) = ln_normal_cdf_and_sf(z);
+            let (tail, rest) = if z < 0.0 { (lower, upper) } else { (upper, lower) };
+            assert!(close(tail, ln_normal_cdf(-f64::abs(z)), 1e-13), "{z}: {tail}");
+            // The larger side: within rounding of ln Φ, never a tail's size away.
+            assert!(
+                (rest - normal_cdf(f64::abs(z)).ln()).abs() <= 1e-15,
+                "{z}: {rest}"
+            );
+        }
+    }
+}
