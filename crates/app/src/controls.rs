@@ -67,7 +67,7 @@ pub enum ShotKind {
 
 /// Text fields of the "add a manual window" form.
 #[derive(Debug, Clone, Default)]
-pub struct SpanForm {
+pub(crate) struct SpanForm {
     pub target: String,
     pub t0: String,
     pub t1: String,
@@ -129,7 +129,7 @@ fn session_ui(ui: &mut egui::Ui, recent: &[String], actions: &mut Vec<Action>) {
 }
 
 /// Files, the typed-path fallback, exports.
-pub fn files_ui(
+pub(crate) fn files_ui(
     ui: &mut egui::Ui,
     typed_paths: &mut String,
     settings: &mut UiSettings,
@@ -287,7 +287,7 @@ fn measures_text(trial: &boresight_core::trial::Trial, sensor: &str) -> (String,
 }
 
 /// What is loaded: files, sensors, targets, attitude, warnings.
-pub fn trial_ui(ui: &mut egui::Ui, session: &Session) {
+pub(crate) fn trial_ui(ui: &mut egui::Ui, session: &Session) {
     let Some(loaded) = &session.loaded else {
         ui.label("No trial loaded. Open files or load the demo.");
         return;
@@ -386,11 +386,11 @@ pub fn trial_ui(ui: &mut egui::Ui, session: &Session) {
 }
 
 /// What manual mode says until a window is picked (instead of an analysis error).
-pub const NO_MANUAL_WINDOW_YET: &str =
+pub(crate) const NO_MANUAL_WINDOW_YET: &str =
     "No window yet: drag on the track plot, or type a span below, to add a window.";
 
 /// Reference, target filter, order, window length, tiled or manual windows.
-pub fn analysis_ui(
+pub(crate) fn analysis_ui(
     ui: &mut egui::Ui,
     session: &Session,
     settings: &mut UiSettings,

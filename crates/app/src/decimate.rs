@@ -4,7 +4,7 @@
 /// highest y (in x order); outside the visible range only the first and last point,
 /// so the data's extent stays known. Input must be sorted by x.
 #[must_use]
-pub fn decimate(points: &[[f64; 2]], x_min: f64, x_max: f64, columns: usize) -> Vec<[f64; 2]> {
+pub(crate) fn decimate(points: &[[f64; 2]], x_min: f64, x_max: f64, columns: usize) -> Vec<[f64; 2]> {
     let columns = columns.max(1);
     if points.len() <= 2 * columns || !(x_max > x_min) {
         return points.to_vec();
@@ -46,7 +46,7 @@ pub fn decimate(points: &[[f64; 2]], x_min: f64, x_max: f64, columns: usize) -> 
 /// The last decimation of one point set, kept while the view's span and width stay
 /// the same: a still plot of millions of points then costs nothing per frame.
 #[derive(Debug, Default)]
-pub struct Decimated {
+pub(crate) struct Decimated {
     key: Option<(u64, u64, usize)>,
     points: Vec<[f64; 2]>,
 }

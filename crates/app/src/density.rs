@@ -10,12 +10,12 @@ use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
 use egui_plot::{MarkerShape, PlotImage, PlotPoint, PlotUi, Points};
 
 /// Points per pixel column above which the density is drawn instead of the points.
-pub const POINTS_PER_COLUMN: usize = 4;
+pub(crate) const POINTS_PER_COLUMN: usize = 4;
 
 /// Counts of `points` per cell of a `columns` x `rows` grid over `x` by `y`, row 0 at
 /// the top (the highest y). Points outside the grid are not counted.
 #[must_use]
-pub fn count_grid(
+pub(crate) fn count_grid(
     points: &[[f64; 2]],
     x: (f64, f64),
     y: (f64, f64),
@@ -42,7 +42,7 @@ pub fn count_grid(
 /// faint, and opacity grows with the logarithm of the count, so that single outliers
 /// and a bulk of thousands both stay visible.
 #[must_use]
-pub fn shade(counts: &[u32], columns: usize, colour: Color32) -> ColorImage {
+pub(crate) fn shade(counts: &[u32], columns: usize, colour: Color32) -> ColorImage {
     let rows = counts.len().checked_div(columns).unwrap_or(0);
     let max = counts.iter().copied().max().unwrap_or(0).max(1);
     let scale = (1.0 + f64::from(max)).ln();
@@ -62,7 +62,7 @@ pub fn shade(counts: &[u32], columns: usize, colour: Color32) -> ColorImage {
 
 /// One plot's density image, redrawn only when the view or its size changes.
 #[derive(Default)]
-pub struct DensityView {
+pub(crate) struct DensityView {
     key: Option<[u64; 6]>,
     texture: Option<TextureHandle>,
 }
@@ -125,7 +125,7 @@ impl DensityView {
 /// Whether `points` (sorted by x) have more points in the x span than the density
 /// threshold for `columns` pixel columns.
 #[must_use]
-pub fn too_many(points: &[[f64; 2]], x: (f64, f64), columns: usize) -> bool {
+pub(crate) fn too_many(points: &[[f64; 2]], x: (f64, f64), columns: usize) -> bool {
     let start = points.partition_point(|p| p[0] < x.0);
     let end = points.partition_point(|p| p[0] <= x.1);
     end - start > POINTS_PER_COLUMN * columns.max(1)
@@ -133,7 +133,12 @@ pub fn too_many(points: &[[f64; 2]], x: (f64, f64), columns: usize) -> bool {
 
 /// Points beyond the axis span, drawn on its edge as triangles pointing the way
 /// they lie, with their count in the legend.
-pub fn edge_outliers(plot_ui: &mut PlotUi<'_>, outliers: &[[f64; 2]], (lo, hi): (f64, f64), colour: Color32) {
+pub(crate) fn edge_outliers(
+    plot_ui: &mut PlotUi<'_>,
+    outliers: &[[f64; 2]],
+    (lo, hi): (f64, f64),
+    colour: Color32,
+) {
     if outliers.is_empty() {
         return;
     }

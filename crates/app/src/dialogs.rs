@@ -15,7 +15,7 @@ pub trait FileDialogs {
 }
 
 /// The desktop's dialogs through rfd (xdg-portal on Linux).
-pub struct RfdDialogs;
+pub(crate) struct RfdDialogs;
 
 impl FileDialogs for RfdDialogs {
     fn pick_csv_files(&self) -> Receiver<Option<Vec<PathBuf>>> {

@@ -17,7 +17,7 @@ const PLOT_POINTS: usize = 20_000;
 
 /// Plain words for a dropped term.
 #[must_use]
-pub fn dropped_explanation(term: Term, why: &str) -> String {
+pub(crate) fn dropped_explanation(term: Term, why: &str) -> String {
     let effect = match term {
         Term::TimeBias => {
             "the rates hardly change over these windows, so a clock offset looks like constant offsets; it is fixed at 0 and the offsets now contain its effect (-time bias x the mean rate)"
@@ -144,7 +144,7 @@ fn estimate_of(fit: Option<&ModelFit>, term: Term) -> f64 {
 }
 
 /// The error-model view, over the models the session computed (`None` while they are).
-pub fn error_model_ui(
+pub(crate) fn error_model_ui(
     ui: &mut egui::Ui,
     report: &Report,
     models: Option<&[SensorErrorModel]>,
@@ -278,7 +278,7 @@ pub fn error_model_ui(
 }
 
 /// "Exclude outliers": the robust-statistics setting (method §10.9), wherever it is shown.
-pub fn robust_checkbox_ui(ui: &mut egui::Ui, robust: &mut bool) {
+pub(crate) fn robust_checkbox_ui(ui: &mut egui::Ui, robust: &mut bool) {
     ui.checkbox(robust, "Exclude outliers").on_hover_text(
         "Measurements beyond 5 x 1.4826 x MAD of their sensor's residuals leave every statistic; the reference's leave its fits",
     );

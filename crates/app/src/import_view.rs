@@ -73,7 +73,7 @@ const ROLE_GROUPS: [(&str, &[&str]); 5] = [
 /// The loader's "a|b|c" lists said in words: "a time column (time_s, time_utc or
 /// time_unix_s)" when the names are one group's, else "one of a, b or c".
 #[must_use]
-pub fn in_words(message: &str) -> String {
+pub(crate) fn in_words(message: &str) -> String {
     message
         .split(' ')
         .map(|word| {
@@ -146,7 +146,7 @@ pub struct ImportDialog {
 
 /// What the user asked the dialog for.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum ImportAction {
+pub(crate) enum ImportAction {
     /// Load the file through this profile, and keep the profile.
     Apply(ImportProfile),
     /// Write the profile to a file.
@@ -314,7 +314,7 @@ fn file_facts_ui(ui: &mut egui::Ui, dialog: &mut ImportDialog) {
     });
 }
 
-pub fn import_ui(ctx: &egui::Context, dialog: &mut ImportDialog) -> Option<ImportAction> {
+pub(crate) fn import_ui(ctx: &egui::Context, dialog: &mut ImportDialog) -> Option<ImportAction> {
     let mut action = None;
     let mut reread = false;
     egui::Window::new("Import a file Boresight does not recognise")

@@ -7,17 +7,17 @@ use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
 /// Below this many measurements an analysis (or a sweep step, or the error models)
 /// finishes within a frame, so it runs inline.
-pub const INLINE_MEASUREMENTS: usize = 200_000;
+pub(crate) const INLINE_MEASUREMENTS: usize = 200_000;
 
 /// Drops `value` on a thread of its own. Freeing a replaced report of a day's trial
 /// (millions of residuals in hundreds of thousands of buffers) takes longer than a
 /// frame; the UI thread only hands it over.
-pub fn drop_off_thread<T: Send + 'static>(value: T) {
+pub(crate) fn drop_off_thread<T: Send + 'static>(value: T) {
     std::thread::spawn(move || drop(value));
 }
 
 /// One piece of work, done inline or on a thread, for the inputs `key` names.
-pub struct Job<K, T> {
+pub(crate) struct Job<K, T> {
     key: K,
     state: State<T>,
 }
@@ -29,7 +29,7 @@ enum State<T> {
 }
 
 /// What [`Job::poll`] found.
-pub enum Poll<T> {
+pub(crate) enum Poll<T> {
     Running,
     Done(T),
     /// The worker ended without a result (it panicked).
@@ -68,10 +68,6 @@ impl<K: PartialEq, T: Send + 'static> Job<K, T> {
     /// Whether this job is for these inputs.
     pub fn is_for(&self, key: &K) -> bool {
         self.key == *key
-    }
-
-    pub fn key(&self) -> &K {
-        &self.key
     }
 
     pub fn is_running(&self) -> bool {

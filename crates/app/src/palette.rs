@@ -24,28 +24,28 @@ pub const BIASED: Color32 = rgb(shared::BIASED);
 pub const UNBIASED: Color32 = rgb(shared::UNBIASED);
 /// "Undetermined", and warnings.
 pub const UNDETERMINED: Color32 = rgb(shared::UNDETERMINED);
-pub const WARNING: Color32 = ORANGE;
-pub const ERROR: Color32 = VERMILLION;
+pub(crate) const WARNING: Color32 = ORANGE;
+pub(crate) const ERROR: Color32 = VERMILLION;
 
 /// Measurements and residuals.
 pub const DATA: Color32 = rgb(shared::DATA);
 /// An estimate drawn over the data: a bias line, a fitted density, a model line.
 pub const ESTIMATE: Color32 = rgb(shared::ESTIMATE);
 /// Points left out by robust statistics, drawn as crosses: a red no sensor has.
-pub const EXCLUDED: Color32 = Color32::from_rgb(255, 40, 40);
+pub(crate) const EXCLUDED: Color32 = Color32::from_rgb(255, 40, 40);
 /// Each window's own bias and interval in the residual view.
 pub const WINDOW_BIAS: Color32 = rgb(shared::WINDOW_BIAS);
 /// Values beyond a plot's axis, drawn on its edge.
-pub const OUTLIER: Color32 = GREY;
+pub(crate) const OUTLIER: Color32 = GREY;
 /// A theoretical curve or zero line the data is compared with.
 pub const THEORY: Color32 = rgb(shared::THEORY);
 /// The reference fit drawn over the tracks.
 pub const FIT: Color32 = Color32::WHITE;
 /// The window the user selected and a window being picked: magenta, a hue no
 /// sensor, verdict or estimate has.
-pub const SELECTED: Color32 = Color32::from_rgb(255, 64, 255);
+pub(crate) const SELECTED: Color32 = Color32::from_rgb(255, 64, 255);
 /// The shading of the reference fit's windows on their track.
-pub const WINDOW: Color32 = Color32::from_rgb(170, 190, 230);
+pub(crate) const WINDOW: Color32 = Color32::from_rgb(170, 190, 230);
 
 /// The 95 % interval of an estimate, dashed: a hue apart from the estimate's, so the
 /// bias line and its bounds are not taken for one another.

@@ -48,13 +48,13 @@ fn measure(value: f64, decimals: usize) -> String {
 
 /// One cell as shown: its text, and what it is, for its colour.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ShownCell {
+pub(crate) struct ShownCell {
     pub text: String,
     pub kind: ShownKind,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ShownKind {
+pub(crate) enum ShownKind {
     Plain,
     Verdict(Verdict),
     Pass(bool),
@@ -98,7 +98,7 @@ impl ShownCell {
 }
 
 /// One method's full table as shown: its columns and rows.
-pub struct ShownTable {
+pub(crate) struct ShownTable {
     pub columns: &'static [Column],
     pub rows: Vec<Vec<ShownCell>>,
 }
@@ -173,7 +173,7 @@ impl ShownTable {
 
 /// Tab-separated text of one method's shown table, header first.
 #[must_use]
-pub fn table_as_tsv(report: &Report, method: Method, unit: AngleUnit) -> String {
+pub(crate) fn table_as_tsv(report: &Report, method: Method, unit: AngleUnit) -> String {
     ShownTable::of(report, method, unit).to_tsv()
 }
 
@@ -188,14 +188,14 @@ fn banner_ui(ui: &mut egui::Ui, colour: Color32, text: String) {
 
 /// Every notice of the analysis as a banner coloured by its severity: the list the CLI
 /// summary and the report show, in the same order and words.
-pub fn notices_ui(ui: &mut egui::Ui, notices: &[Notice]) {
+pub(crate) fn notices_ui(ui: &mut egui::Ui, notices: &[Notice]) {
     for notice in notices {
         banner_ui(ui, severity_colour(notice.status), notice.sentence());
     }
 }
 
 /// Above the plots: only the notices that fail or warn, one line each.
-pub fn warnings_ui(ui: &mut egui::Ui, notices: &[Notice]) {
+pub(crate) fn warnings_ui(ui: &mut egui::Ui, notices: &[Notice]) {
     for notice in notices
         .iter()
         .filter(|n| matches!(n.status, Severity::Bad | Severity::Warning))
@@ -214,11 +214,11 @@ fn severity_colour(severity: Severity) -> Color32 {
 }
 
 /// Why the two methods can disagree.
-pub const METHOD_HELP: &str = "Paper: the paper's t-test of each sensor's mean residual against the reference's. It ignores that all residuals of a window share the reference fit's error, so it says \"biased\" too often and its interval is too narrow. Calibrated: that error is propagated into each bias (se_fit), so the 95 % interval covers the true bias 95 % of the time and false \"biased\" stays below 1 % per trial (boresight validate).";
+pub(crate) const METHOD_HELP: &str = "Paper: the paper's t-test of each sensor's mean residual against the reference's. It ignores that all residuals of a window share the reference fit's error, so it says \"biased\" too often and its interval is too narrow. Calibrated: that error is propagated into each bias (se_fit), so the 95 % interval covers the true bias 95 % of the time and false \"biased\" stays below 1 % per trial (boresight validate).";
 
 /// Paper / Calibrated: which verdict leads.
 /// Returns true when the user asked to pick a limits file.
-pub fn method_switch_ui(ui: &mut egui::Ui, method: &mut Method, limits: Option<&Limits>) -> bool {
+pub(crate) fn method_switch_ui(ui: &mut egui::Ui, method: &mut Method, limits: Option<&Limits>) -> bool {
     let mut pick_limits = false;
     ui.horizontal(|ui| {
         ui.label("Verdicts first:");
@@ -240,14 +240,14 @@ pub fn method_switch_ui(ui: &mut egui::Ui, method: &mut Method, limits: Option<&
 
 /// What the user asked of the results view.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct ResultsAsk {
+pub(crate) struct ResultsAsk {
     pub copy_table: bool,
     pub pick_limits: bool,
 }
 
 /// What a side-by-side row says beyond the verdicts.
 #[must_use]
-pub fn row_note(paper: Verdict, calibrated: Option<&CalibratedParam>) -> String {
+pub(crate) fn row_note(paper: Verdict, calibrated: Option<&CalibratedParam>) -> String {
     let mut notes = Vec::new();
     if let Some(c) = calibrated
         && c.verdict != paper
@@ -463,7 +463,7 @@ fn full_table_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: Angle
 
 /// The results view with the analysis' `notices`, judged against `limits` when a
 /// limits file is loaded.
-pub fn results_ui(
+pub(crate) fn results_ui(
     ui: &mut egui::Ui,
     report: &Report,
     notices: &[Notice],

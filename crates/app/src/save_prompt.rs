@@ -30,7 +30,7 @@ pub struct SavePrompt<T> {
 
 /// What the user answered.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Answer {
+pub(crate) enum Answer {
     /// Write to this path (asking again if it exists).
     Save(PathBuf),
     /// Write to this path, replacing the file there.
@@ -54,7 +54,7 @@ impl<T> SavePrompt<T> {
 /// The first of `name`, `name-2`, `name-3`, … in `folder` that names no file: a
 /// suggestion that replaces nothing.
 #[must_use]
-pub fn suggested_path(folder: &Path, name: &str) -> PathBuf {
+pub(crate) fn suggested_path(folder: &Path, name: &str) -> PathBuf {
     let (stem, extension) = split_name(name);
     (1..1000)
         .map(|k| {
@@ -78,7 +78,7 @@ fn split_name(name: &str) -> (&str, &str) {
 }
 
 /// Draws the prompt; returns the user's answer once given.
-pub fn prompt_ui<T>(ctx: &egui::Context, prompt: &mut SavePrompt<T>) -> Option<Answer> {
+pub(crate) fn prompt_ui<T>(ctx: &egui::Context, prompt: &mut SavePrompt<T>) -> Option<Answer> {
     let mut answer = None;
     egui::Window::new(format!("Save {}", prompt.what))
         .collapsible(false)

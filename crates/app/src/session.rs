@@ -97,7 +97,7 @@ impl Loaded {
 }
 
 /// Progress of a background load: bytes read out of all, and the flag that stops it.
-pub struct LoadProgress {
+pub(crate) struct LoadProgress {
     pub done: Arc<AtomicU64>,
     pub total: u64,
     pub cancel: Arc<AtomicBool>,

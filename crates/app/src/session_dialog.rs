@@ -13,12 +13,12 @@ use boresight_core::WindowMode;
 use boresight_io::session_file::{InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder};
 
 /// How many sessions the *Recent* menu keeps.
-pub const RECENT_SESSIONS: usize = 8;
+pub(crate) const RECENT_SESSIONS: usize = 8;
 
 /// The part of the view a session keeps: where the engineer was looking.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default)]
-pub struct SessionView {
+pub(crate) struct SessionView {
     pub view: View,
     pub angle_unit: AngleUnit,
     pub target_filter: Option<String>,
@@ -133,7 +133,7 @@ impl OpeningSession {
 }
 
 /// Puts the session's settings and view into the workbench's settings.
-pub fn apply_settings(opening: &OpeningSession, settings: &mut UiSettings) {
+pub(crate) fn apply_settings(opening: &OpeningSession, settings: &mut UiSettings) {
     let saved = &opening.file.settings;
     settings.reference.clone_from(&saved.reference);
     settings.order = saved.order;
@@ -173,7 +173,7 @@ pub fn apply_settings(opening: &OpeningSession, settings: &mut UiSettings) {
 }
 
 /// Puts `path` first in the recent sessions, without repeats.
-pub fn remember(recent: &mut Vec<String>, path: &Path) {
+pub(crate) fn remember(recent: &mut Vec<String>, path: &Path) {
     let text = std::path::absolute(path)
         .unwrap_or_else(|_| path.to_path_buf())
         .display()
@@ -185,14 +185,14 @@ pub fn remember(recent: &mut Vec<String>, path: &Path) {
 
 /// What the user chose in the dialog.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OpeningAction {
+pub(crate) enum OpeningAction {
     Open,
     Cancel,
 }
 
 /// The dialog of a session whose inputs moved or changed: each input with what became
 /// of it and its path, which can be edited to re-point it.
-pub fn opening_ui(ctx: &egui::Context, opening: &mut OpeningSession) -> Option<OpeningAction> {
+pub(crate) fn opening_ui(ctx: &egui::Context, opening: &mut OpeningSession) -> Option<OpeningAction> {
     let mut action = None;
     egui::Window::new("Open session")
         .collapsible(false)

@@ -42,7 +42,7 @@ fn validity_row(ui: &mut egui::Ui, sweep: &Sweep, label: &str, of: impl Fn(&Repo
 
 /// The sweep: the recommended order, a plot of each sensor's bias and precision
 /// against L per parameter, and the table. Returns the order the user chose to use.
-pub fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) -> Option<usize> {
+pub(crate) fn sweep_ui(ui: &mut egui::Ui, sweep: &Sweep, unit: AngleUnit) -> Option<usize> {
     let mut chosen = None;
     ui.label("Bias and precision per order (residuals against each order's reference fit).");
     match sweep.recommended {

@@ -18,7 +18,7 @@ const EDGE_GRAB_POINTS: f32 = 6.0;
 
 /// A drag under way on the track plot.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Pick {
+pub(crate) enum Pick {
     /// A new window of `target`, from the press time to the pointer.
     New {
         target: String,
@@ -76,7 +76,7 @@ impl Pick {
 
 /// A span snapped to the reference points it holds.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Snapped {
+pub(crate) struct Snapped {
     /// The span from the first to the last reference point inside.
     pub span: ManualSpan,
     pub points: usize,
@@ -85,7 +85,7 @@ pub struct Snapped {
 /// `span` shrunk to the first and last reference point of `series` inside it; `None`
 /// when it holds none.
 #[must_use]
-pub fn snap(series: &Series, span: &ManualSpan) -> Option<Snapped> {
+pub(crate) fn snap(series: &Series, span: &ManualSpan) -> Option<Snapped> {
     let range = series.index_range(span.t0, span.t1);
     if range.is_empty() {
         return None;
@@ -103,7 +103,7 @@ pub fn snap(series: &Series, span: &ManualSpan) -> Option<Snapped> {
 /// The manual span whose edge is within grab distance of `press_x` (screen), and
 /// whether it is the start edge.
 #[must_use]
-pub fn edge_under(
+pub(crate) fn edge_under(
     spans: &[ManualSpan],
     shown: impl Fn(&str) -> bool,
     press_x: f32,
@@ -123,7 +123,7 @@ pub fn edge_under(
 /// The lowest and highest plotted value of the reference points `first..=last`, padded
 /// so a flat track still gets a visible box.
 #[must_use]
-pub fn track_box(
+pub(crate) fn track_box(
     series: &Series,
     first: usize,
     last: usize,
@@ -146,7 +146,7 @@ pub fn track_box(
 }
 
 /// A filled box over [t0, t1] x [lo, hi], outlined in `stroke`.
-pub fn shade_box(
+pub(crate) fn shade_box(
     plot_ui: &mut PlotUi<'_>,
     (t0, t1): (f64, f64),
     (lo, hi): (f64, f64),
@@ -164,7 +164,7 @@ pub fn shade_box(
 
 /// The rubber band of a drag: the snapped window over its target's track, and what
 /// it holds. Too few points for the order is said in the error colour.
-pub fn draw_band(
+pub(crate) fn draw_band(
     plot_ui: &mut PlotUi<'_>,
     series: &Series,
     snapped: &Snapped,
@@ -208,7 +208,10 @@ pub fn draw_band(
 /// The order the analysis numbers manual windows in (target, then time), which the
 /// side panel lists them in.
 #[must_use]
-pub fn span_order(a: &boresight_core::ManualSpan, b: &boresight_core::ManualSpan) -> std::cmp::Ordering {
+pub(crate) fn span_order(
+    a: &boresight_core::ManualSpan,
+    b: &boresight_core::ManualSpan,
+) -> std::cmp::Ordering {
     a.target
         .cmp(&b.target)
         .then(a.t0.total_cmp(&b.t0))

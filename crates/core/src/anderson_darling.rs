@@ -86,7 +86,7 @@ pub fn anderson_darling(mut values: Vec<f64>) -> Option<AndersonDarling> {
 
 /// method §9's piecewise p-value of A*² (D'Agostino & Stephens).
 #[must_use]
-pub fn anderson_darling_p(a: f64) -> f64 {
+pub(crate) fn anderson_darling_p(a: f64) -> f64 {
     if a >= 153.467 {
         0.0
     } else if a >= 0.6 {

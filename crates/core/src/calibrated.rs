@@ -246,12 +246,12 @@ pub fn calibrated_stats(windows: &[CalibrationInput<'_>], sensors: &[&str]) -> V
 
 /// A sensor's n, mean and standard deviation of each parameter's residuals over the
 /// windows, when already computed (`pooled::pooled_moments`).
-pub type KnownMoments<'a> = (&'a str, [Option<Moments>; 3]);
+pub(crate) type KnownMoments<'a> = (&'a str, [Option<Moments>; 3]);
 
 /// [`calibrated_stats`], taking the moments of the sensors in `known` from there
 /// rather than from another pass over their residuals.
 #[must_use]
-pub fn calibrated_stats_with(
+pub(crate) fn calibrated_stats_with(
     windows: &[CalibrationInput<'_>],
     sensors: &[&str],
     known: &[KnownMoments<'_>],
@@ -480,7 +480,10 @@ fn sensor_param(all_covered: &[Covered<'_>], p: Parameter, known: Given) -> Cali
 /// biases does not show (they were nearly all of its time). `None` when the window
 /// does not cover `sensor`; the reference's own entries are `None` (it has no test).
 #[must_use]
-pub fn window_interval(input: CalibrationInput<'_>, sensor: &str) -> Option<[Option<(f64, f64, f64)>; 3]> {
+pub(crate) fn window_interval(
+    input: CalibrationInput<'_>,
+    sensor: &str,
+) -> Option<[Option<(f64, f64, f64)>; 3]> {
     let index = input.residuals.iter().position(|r| r.sensor == sensor)?;
     if index == 0 {
         return Some([None; 3]);

@@ -12,10 +12,10 @@ use crate::trial::{LoadNote, Sample, Series, Trial};
 
 /// A step between consecutive rows of one series is a jump when the position moves by
 /// more than this much …
-pub const JUMP_MIN_M: f64 = 500.0;
+pub(crate) const JUMP_MIN_M: f64 = 500.0;
 /// … faster than this: no aircraft or missile a ship tracks moves at 3 km/s, while two
 /// tracks merged into one series alternate between places kilometres apart.
-pub const JUMP_SPEED_MPS: f64 = 3000.0;
+pub(crate) const JUMP_SPEED_MPS: f64 = 3000.0;
 
 /// Something the user must be told about a trial that loaded.
 #[derive(Debug, Clone, PartialEq)]
@@ -140,7 +140,7 @@ fn merged_track(series: &Series) -> Option<TrialWarning> {
 /// Why some sensors have no results row: their targets and the reference's, and that
 /// ids must match. `None` when every sensor is covered.
 #[must_use]
-pub fn coverage_warning(trial: &Trial, report: &Report) -> Option<String> {
+pub(crate) fn coverage_warning(trial: &Trial, report: &Report) -> Option<String> {
     if report.uncovered.is_empty() {
         return None;
     }

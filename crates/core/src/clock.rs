@@ -120,7 +120,7 @@ pub fn epoch_text(epoch_unix_s: i64) -> String {
 
 /// `12:00:00Z`: the time of day of a time on the trial's clock (seconds rounded down).
 #[must_use]
-pub fn clock_of_day(epoch_unix_s: i64, time_s: f64) -> String {
+pub(crate) fn clock_of_day(epoch_unix_s: i64, time_s: f64) -> String {
     let of_day = (epoch_unix_s + time_s.floor() as i64).rem_euclid(86_400);
     format!(
         "{:02}:{:02}:{:02}Z",

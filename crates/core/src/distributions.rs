@@ -19,19 +19,19 @@ pub fn normal_cdf(z: f64) -> f64 {
 
 /// φ(z), the standard normal density.
 #[must_use]
-pub fn normal_pdf(z: f64) -> f64 {
+pub(crate) fn normal_pdf(z: f64) -> f64 {
     (-0.5 * z * z).exp() / (2.0 * std::f64::consts::PI).sqrt()
 }
 
 /// 1 − Φ(z) without cancellation.
 #[must_use]
-pub fn normal_sf(z: f64) -> f64 {
+pub(crate) fn normal_sf(z: f64) -> f64 {
     0.5 * libm::erfc(z / std::f64::consts::SQRT_2)
 }
 
 /// Φ⁻¹(p), polished against Φ.
 #[must_use]
-pub fn normal_quantile(p: f64) -> f64 {
+pub(crate) fn normal_quantile(p: f64) -> f64 {
     let normal = standard_normal();
     polish(normal.inverse_cdf(p), p, normal_cdf, |x| normal.pdf(x))
 }
@@ -45,7 +45,7 @@ fn students_t(dof: f64) -> Option<StudentsT> {
 /// Memoised per thread: a tiled analysis asks for the same few (p, ν) pairs in every
 /// window, and each costs several incomplete-beta evaluations.
 #[must_use]
-pub fn t_quantile(p: f64, dof: f64) -> f64 {
+pub(crate) fn t_quantile(p: f64, dof: f64) -> f64 {
     thread_local! {
         static CACHE: std::cell::RefCell<std::collections::HashMap<(u64, u64), f64>> =
             std::cell::RefCell::new(std::collections::HashMap::new());
@@ -107,7 +107,7 @@ fn t_quantile_uncached(p: f64, dof: f64) -> f64 {
 /// Two-sided p-value 2·sf(|t|; ν), computed from the survival function so that
 /// tiny p-values keep their relative precision.
 #[must_use]
-pub fn t_two_sided_p(t_stat: f64, dof: f64) -> f64 {
+pub(crate) fn t_two_sided_p(t_stat: f64, dof: f64) -> f64 {
     if dof.is_infinite() {
         return 2.0 * normal_sf(t_stat.abs());
     }
@@ -130,7 +130,7 @@ pub fn t_two_sided_p(t_stat: f64, dof: f64) -> f64 {
 
 /// The chi-square quantile χ²_{p}(k).
 #[must_use]
-pub fn chi2_quantile(p: f64, dof: f64) -> f64 {
+pub(crate) fn chi2_quantile(p: f64, dof: f64) -> f64 {
     let Ok(chi2) = ChiSquared::new(dof) else {
         return f64::NAN;
     };
@@ -139,7 +139,7 @@ pub fn chi2_quantile(p: f64, dof: f64) -> f64 {
 
 /// Survival function of χ²(k).
 #[must_use]
-pub fn chi2_sf(x: f64, dof: f64) -> f64 {
+pub(crate) fn chi2_sf(x: f64, dof: f64) -> f64 {
     ChiSquared::new(dof).map_or(f64::NAN, |c| c.sf(x))
 }
 

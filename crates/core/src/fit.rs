@@ -529,12 +529,13 @@ fn design_row(u: f64, terms: usize) -> [f64; MAX_TERMS] {
 
 /// Coefficients a fit can have: order 20 (the highest allowed) refitted at L + 2 for
 /// the lack-of-fit test, with room to spare.
-pub const MAX_TERMS: usize = 24;
+pub(crate) const MAX_TERMS: usize = 24;
 
 /// method §4 (paper §2.2.1, simplified): each azimuth moved by a multiple of 2π to lie
 /// within π of the previous, already moved one.
 #[must_use]
-pub fn unwrap_azimuths(azimuths_rad: &[f64]) -> Vec<f64> {
+#[cfg(test)]
+fn unwrap_azimuths(azimuths_rad: &[f64]) -> Vec<f64> {
     let mut unwrapper = AzimuthUnwrapper::default();
     azimuths_rad.iter().map(|&a| unwrapper.next(a)).collect()
 }

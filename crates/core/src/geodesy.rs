@@ -10,9 +10,9 @@ pub use crate::trial::GeodeticPosition;
 use crate::trial::{OwnshipSample, Sample};
 
 /// WGS-84 semi-major axis, m.
-pub const WGS84_A: f64 = 6_378_137.0;
+pub(crate) const WGS84_A: f64 = 6_378_137.0;
 /// WGS-84 flattening.
-pub const WGS84_F: f64 = 1.0 / 298.257_223_563;
+pub(crate) const WGS84_F: f64 = 1.0 / 298.257_223_563;
 
 fn eccentricity_squared() -> f64 {
     WGS84_F * (2.0 - WGS84_F)
@@ -35,7 +35,7 @@ pub fn ecef_from_geodetic(p: GeodeticPosition) -> Vec3 {
 /// The inverse of [`ecef_from_geodetic`] by fixed-point iteration on the latitude
 /// (converges to 1e-12 rad in a handful of steps away from the Earth's centre).
 #[must_use]
-pub fn geodetic_from_ecef(q: Vec3) -> GeodeticPosition {
+pub(crate) fn geodetic_from_ecef(q: Vec3) -> GeodeticPosition {
     let e2 = eccentricity_squared();
     let [x, y, z] = q;
     let p = x.hypot(y);
@@ -75,7 +75,7 @@ pub fn enu_from_ecef_difference(d: Vec3, at: GeodeticPosition) -> [f64; 3] {
 /// The inverse of [`enu_from_ecef_difference`]: east, north, up at `at` as an ECEF
 /// difference (the rotation's transpose).
 #[must_use]
-pub fn ecef_difference_from_enu(enu: [f64; 3], at: GeodeticPosition) -> Vec3 {
+pub(crate) fn ecef_difference_from_enu(enu: [f64; 3], at: GeodeticPosition) -> Vec3 {
     let (sin_lat, cos_lat) = at.latitude_deg.to_radians().sin_cos();
     let (sin_lon, cos_lon) = at.longitude_deg.to_radians().sin_cos();
     let [e, n, u] = enu;

@@ -8,7 +8,7 @@ use std::f64::consts::TAU;
 use crate::trial::{AttitudeSample, MountBody, Sample, Series, Trial};
 
 pub type Vec3 = [f64; 3];
-pub type Mat3 = [[f64; 3]; 3];
+pub(crate) type Mat3 = [[f64; 3]; 3];
 
 /// method §2: polar (r, θ from north clockwise, φ up) to inertial Cartesian.
 #[must_use]
@@ -42,7 +42,7 @@ pub fn wrap_to_tau(angle_rad: f64) -> f64 {
 
 /// Wraps an angle difference into (−π, π].
 #[must_use]
-pub fn wrap_to_pi(angle_rad: f64) -> f64 {
+pub(crate) fn wrap_to_pi(angle_rad: f64) -> f64 {
     // Residuals are nearly always in range already: no rounding call for them.
     if angle_rad > -std::f64::consts::PI && angle_rad <= std::f64::consts::PI {
         return angle_rad;
@@ -69,7 +69,7 @@ pub(crate) fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
 
 /// Row vector times matrix.
 #[must_use]
-pub fn row_times(v: Vec3, m: &Mat3) -> Vec3 {
+pub(crate) fn row_times(v: Vec3, m: &Mat3) -> Vec3 {
     let mut out = [0.0; 3];
     for (j, cell) in out.iter_mut().enumerate() {
         *cell = v[0] * m[0][j] + v[1] * m[1][j] + v[2] * m[2][j];
@@ -79,7 +79,7 @@ pub fn row_times(v: Vec3, m: &Mat3) -> Vec3 {
 
 /// method §2: `M = B·P·H`, taking body row vectors to the inertial frame.
 #[must_use]
-pub fn inertial_from_body(heading_rad: f64, pitch_rad: f64, roll_rad: f64) -> Mat3 {
+pub(crate) fn inertial_from_body(heading_rad: f64, pitch_rad: f64, roll_rad: f64) -> Mat3 {
     let [b, p, h] = rotation_factors(heading_rad, pitch_rad, roll_rad);
     mat_mul(&mat_mul(&b, &p), &h)
 }
@@ -117,7 +117,7 @@ pub fn attitude_at(series: &[AttitudeSample], time_s: f64) -> (Attitude, bool) {
 /// search starts where the last one ended, so a day's recording is not a binary search
 /// per measurement. The same attitude, to the bit.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct AttitudeCursor {
+pub(crate) struct AttitudeCursor {
     upper: usize,
 }
 
@@ -311,7 +311,7 @@ pub fn offset_in_inertial(mount_body: Vec3, attitude: Attitude) -> Vec3 {
 /// method §12: how a mounted sensor's incomplete rows are completed and corrected in a
 /// window, from the target the window's fit predicts.
 #[derive(Debug, Clone, Copy)]
-pub struct Completion<'a> {
+pub(crate) struct Completion<'a> {
     pub mount: MountBody,
     pub attitude: &'a [AttitudeSample],
 }

@@ -15,7 +15,7 @@ pub struct AttitudeRate {
 /// The slopes of method §2's interpolation at `time_s`: 0 outside the series' span,
 /// with fewer than two samples, or without attitude.
 #[must_use]
-pub fn attitude_rate_at(series: &[AttitudeSample], time_s: f64) -> AttitudeRate {
+pub(crate) fn attitude_rate_at(series: &[AttitudeSample], time_s: f64) -> AttitudeRate {
     let n = series.len();
     if n < 2 || time_s < series[0].time_s || time_s > series[n - 1].time_s {
         return AttitudeRate::default();
@@ -45,7 +45,7 @@ fn scaled_sum(terms: [(&Mat3, f64); 3]) -> Mat3 {
 
 /// Ṁ = B'·P·H·ḃ + B·P'·H·ṗ + B·P·H'·ḣ (method §10.2).
 #[must_use]
-pub fn inertial_from_body_rate(attitude: Attitude, rate: AttitudeRate) -> Mat3 {
+pub(crate) fn inertial_from_body_rate(attitude: Attitude, rate: AttitudeRate) -> Mat3 {
     let [b, p, h] = rotation_factors(attitude.heading_rad, attitude.pitch_rad, attitude.roll_rad);
     let (sb, cb) = attitude.roll_rad.sin_cos();
     let (sp, cp) = attitude.pitch_rad.sin_cos();

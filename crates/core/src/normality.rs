@@ -11,7 +11,7 @@
 use crate::distributions::normal_cdf;
 
 /// Below this many values a plain sort is as fast.
-pub const BUCKETED_FROM: usize = 100_000;
+pub(crate) const BUCKETED_FROM: usize = 100_000;
 
 /// Room for Φ as computed to step back by rounding where the true Φ rises.
 const BOUND_MARGIN: f64 = 1e-12;
@@ -22,7 +22,7 @@ const GRID_HALF_WIDTH: f64 = 6.0;
 /// The K-S distance D of `z` (any order) and the counts of `bin_edges`' bins (a value
 /// on an edge counted in the upper bin), from two passes over the values.
 #[must_use]
-pub fn ks_distance_and_bins(z: &[f64], bin_edges: &[f64]) -> (f64, Vec<usize>) {
+pub(crate) fn ks_distance_and_bins(z: &[f64], bin_edges: &[f64]) -> (f64, Vec<usize>) {
     let n = z.len();
     // Buckets of equal width in z: within one, Φ rises by at most φ(0)·width, well
     // below the K-S distance of order 1/√n a normal sample shows.

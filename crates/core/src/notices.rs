@@ -49,7 +49,7 @@ const SKIPPED_NAMED: usize = 5;
 
 /// The reference fit's notices, in the order they are shown.
 #[must_use]
-pub fn fit_notices(report: &Report) -> Vec<Notice> {
+pub(crate) fn fit_notices(report: &Report) -> Vec<Notice> {
     if let Some(truth_fit) = &report.truth_fit {
         let judged = if truth_fit.adequate {
             notice(

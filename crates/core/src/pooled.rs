@@ -54,7 +54,7 @@ impl SensorStats {
 /// Each named sensor's residual sets in `windows`, in the given order; the names no
 /// window covers come back separately.
 #[must_use]
-pub fn sets_by_sensor<'a>(
+pub(crate) fn sets_by_sensor<'a>(
     windows: &[&'a WindowAnalysis],
     sensors: &[&str],
 ) -> (Vec<SensorSets<'a>>, Vec<String>) {
@@ -108,7 +108,7 @@ impl SensorSets<'_> {
 /// Statistics for residual sets ordered reference first; the first is the reference.
 /// `rates` says how range-rate rows are tested (method §10.4).
 #[must_use]
-pub fn stats_against_reference(residuals: &[SensorResiduals], rates: RateMode) -> Vec<SensorStats> {
+pub(crate) fn stats_against_reference(residuals: &[SensorResiduals], rates: RateMode) -> Vec<SensorStats> {
     let sensors: Vec<SensorSets<'_>> = residuals
         .iter()
         .map(|r| SensorSets {
@@ -122,7 +122,7 @@ pub fn stats_against_reference(residuals: &[SensorResiduals], rates: RateMode) -
 /// Each sensor's n, mean and standard deviation per parameter, in `sensors`' order:
 /// the paper's statistics and the calibrated ones both start from these.
 #[must_use]
-pub fn pooled_moments(sensors: &[SensorSets<'_>]) -> Vec<[Option<Moments>; 3]> {
+pub(crate) fn pooled_moments(sensors: &[SensorSets<'_>]) -> Vec<[Option<Moments>; 3]> {
     let moments: Vec<Option<Moments>> = (0..sensors.len() * 3)
         .into_par_iter()
         .map(|task| Moments::of(sensors[task / 3].values(Parameter::ALL[task % 3])))
@@ -132,13 +132,13 @@ pub fn pooled_moments(sensors: &[SensorSets<'_>]) -> Vec<[Option<Moments>; 3]> {
 
 /// method §6 statistics of each sensor over all its sets, reference first.
 #[must_use]
-pub fn pooled_stats(sensors: &[SensorSets<'_>], rates: RateMode) -> Vec<SensorStats> {
+pub(crate) fn pooled_stats(sensors: &[SensorSets<'_>], rates: RateMode) -> Vec<SensorStats> {
     pooled_stats_with(sensors, rates, &pooled_moments(sensors))
 }
 
 /// [`pooled_stats`] with the sensors' [`pooled_moments`] already at hand.
 #[must_use]
-pub fn pooled_stats_with(
+pub(crate) fn pooled_stats_with(
     sensors: &[SensorSets<'_>],
     rates: RateMode,
     moments: &[[Option<Moments>; 3]],

@@ -10,7 +10,7 @@ use crate::window::Window;
 
 /// The reference fit's state at one instant (method §10.3): position and rates.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FitState {
+pub(crate) struct FitState {
     pub range_m: f64,
     pub azimuth_rad: f64,
     pub elevation_rad: f64,
@@ -71,7 +71,7 @@ pub fn dot(a: Vec3, b: Vec3) -> f64 {
 
 /// Where a sensor's centre is and how it moves at one instant (§2, §10.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LeverArm {
+pub(crate) struct LeverArm {
     pub offset: Vec3,
     pub velocity: Vec3,
 }
@@ -98,14 +98,14 @@ impl LeverArm {
 /// ρ_i = (ṙ_i + u_R·ȯ_R − u_R·V⊥) / (u_R·e_r): the reference's range rate referred to
 /// the ship's reference point.
 #[must_use]
-pub fn rate_at_reference_point(measured: f64, state: &FitState, arm: &LeverArm) -> f64 {
+pub(crate) fn rate_at_reference_point(measured: f64, state: &FitState, arm: &LeverArm) -> f64 {
     let u = state.line_of_sight_from(arm.offset);
     (measured + dot(u, arm.velocity) - dot(u, state.v_perp())) / dot(u, state.e_r())
 }
 
 /// ρ̂_s(t) = u_s·(ρ̂(t)·e_r + V⊥ − ȯ_s(t)): the range rate sensor s should see.
 #[must_use]
-pub fn predicted_rate(state: &FitState, rho_hat: f64, arm: &LeverArm) -> f64 {
+pub(crate) fn predicted_rate(state: &FitState, rho_hat: f64, arm: &LeverArm) -> f64 {
     let u = state.line_of_sight_from(arm.offset);
     let e_r = state.e_r();
     let v_perp = state.v_perp();
@@ -196,13 +196,13 @@ impl FittedRate {
 
 /// ρ̂(t): the fitted rate when there is one, else dr̂/dt of the range fit.
 #[must_use]
-pub fn rho_hat(fit: &WindowFit, fitted: Option<&FittedRate>, time_s: f64) -> f64 {
+pub(crate) fn rho_hat(fit: &WindowFit, fitted: Option<&FittedRate>, time_s: f64) -> f64 {
     fitted.map_or_else(|| fit.range_m.rate(time_s), |f| f.polynomial.value(time_s))
 }
 
 /// ξ_ṙ = ṙ_s − ρ̂_s(t) for each sample that carries a range rate; NaN for the others.
 #[must_use]
-pub fn range_rate_residuals(
+pub(crate) fn range_rate_residuals(
     corrected: &CorrectedTrial,
     sensor: &str,
     covered: &[Sample],

@@ -58,7 +58,7 @@ pub struct Report {
 
 /// method §11.3: a truth reference's fit is adequate when, per parameter, the RMS of its
 /// residuals is at most this share of the smallest precision of the other sensors.
-pub const TRUTH_RMS_SHARE: f64 = 0.1;
+pub(crate) const TRUTH_RMS_SHARE: f64 = 0.1;
 
 /// Whether a truth reference's fit is adequate (method §11.3), and if not, why.
 #[derive(Debug, Clone, PartialEq)]

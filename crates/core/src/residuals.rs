@@ -143,7 +143,7 @@ fn measured_only<'a>(by: &[f64], of: &'a [f64]) -> Cow<'a, [f64]> {
 /// method §5: residuals of every measurement of `series` with t_a ≤ t ≤ t_b; method §12:
 /// incomplete rows are first corrected with `completion`, when the sensor is mounted.
 #[must_use]
-pub fn residuals_in_window(
+pub(crate) fn residuals_in_window(
     series: &Series,
     window: &Window,
     fit: &WindowFit,
@@ -219,7 +219,7 @@ fn each_residual(covered: &[Sample], fit: &WindowFit, mut f: impl FnMut(&Sample,
 /// Σ ξ² per parameter of [`residuals_of`]'s residuals, from the same values summed in
 /// the same order, without keeping them: the lack-of-fit refit needs only these.
 #[must_use]
-pub fn squared_residual_sums(covered: &[Sample], fit: &WindowFit) -> [f64; 3] {
+pub(crate) fn squared_residual_sums(covered: &[Sample], fit: &WindowFit) -> [f64; 3] {
     // From −0.0, as `Iterator::sum` starts, so the bits are those of summing the columns.
     let mut sums = [-0.0; 3];
     each_residual(covered, fit, |_, values| {

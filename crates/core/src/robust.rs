@@ -14,21 +14,21 @@ use crate::stats::{self, median};
 use crate::window_analysis::{WindowAnalysis, analyze_window_keeping};
 
 /// How many standard deviations from the median make an outlier …
-pub const OUTLIER_SIGMAS: f64 = 5.0;
+pub(crate) const OUTLIER_SIGMAS: f64 = 5.0;
 /// … with σ estimated as this many MADs (the normal distribution's σ/MAD).
-pub const SIGMA_PER_MAD: f64 = 1.4826;
+pub(crate) const SIGMA_PER_MAD: f64 = 1.4826;
 /// |ξ − med| > 5 × 1.4826 × MAD is an outlier (method §10.9).
 const MAD_LIMIT: f64 = OUTLIER_SIGMAS * SIGMA_PER_MAD;
 
 /// The rule in words, from its constants: "5 x 1.4826 x MAD".
 #[must_use]
-pub fn outlier_rule_text() -> String {
+pub(crate) fn outlier_rule_text() -> String {
     format!("{OUTLIER_SIGMAS} x {SIGMA_PER_MAD} x MAD")
 }
 
 /// The outlier rule of one pooled set of values.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct OutlierRule {
+pub(crate) struct OutlierRule {
     pub median: f64,
     pub limit: f64,
 }
@@ -153,7 +153,7 @@ impl ReferenceRule {
 
 /// A point whose 1 − ℓ is at most this has no studentized residual: the fit passes
 /// through it whatever its value, so its residual says nothing about it.
-pub const LEVERAGE_GAP_MIN: f64 = 1e-12;
+pub(crate) const LEVERAGE_GAP_MIN: f64 = 1e-12;
 
 /// One measurement robust statistics excluded, and why (shown on hover).
 #[derive(Debug, Clone, PartialEq)]
@@ -371,7 +371,7 @@ fn all_at_once(
 ///
 /// # Errors
 /// A refit whose normal equations do not factor.
-pub fn robust_windows(
+pub(crate) fn robust_windows(
     corrected: &CorrectedTrial,
     reference: &str,
     order: usize,

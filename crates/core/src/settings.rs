@@ -10,7 +10,7 @@ pub const DEFAULT_ORDER: usize = 7;
 pub const DEFAULT_WINDOW: usize = 40;
 /// The highest order the analysis accepts: above it the normal equations of a short
 /// window are too ill-conditioned to trust.
-pub const MAX_ORDER: usize = 20;
+pub(crate) const MAX_ORDER: usize = 20;
 /// The orders offered interactively and swept when recommending one (method §9).
 pub const SWEEP_ORDERS: std::ops::RangeInclusive<usize> = 1..=12;
 

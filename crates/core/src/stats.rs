@@ -103,7 +103,7 @@ impl ParamStats {
 /// The median of sorted values; for an even count the mean of the two middle ones.
 /// `None` when there are none.
 #[must_use]
-pub fn median_of_sorted(sorted: &[f64]) -> Option<f64> {
+pub(crate) fn median_of_sorted(sorted: &[f64]) -> Option<f64> {
     let n = sorted.len();
     match n {
         0 => None,
@@ -217,7 +217,7 @@ pub fn normalised_sorted(values: &[f64], summary: &Summary) -> Vec<f64> {
 /// K-S and chi-square of normalised values in any order: sorted when few, else from
 /// buckets without a sort (`normality.rs`), with the same numbers.
 #[must_use]
-pub fn ks_and_chi2(z: Vec<f64>) -> (KsTest, Option<Chi2Test>) {
+pub(crate) fn ks_and_chi2(z: Vec<f64>) -> (KsTest, Option<Chi2Test>) {
     let n = z.len();
     if n < crate::normality::BUCKETED_FROM {
         let z = sorted(z);
@@ -419,7 +419,7 @@ fn equiprobable_edges(k: usize) -> Vec<f64> {
 
 /// method §6: k = min(20, ⌊n/5⌋) equiprobable bins; `None` below n = 20.
 #[must_use]
-pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
+pub(crate) fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
     let n = sorted_z.len();
     if n < 20 {
         return None;
@@ -441,7 +441,7 @@ pub fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
 
 /// The statistic of [`chi2_test`] from its bins' counts (k = their number) over n values.
 #[must_use]
-pub fn chi2_from_counts(observed: &[usize], n: usize) -> Chi2Test {
+pub(crate) fn chi2_from_counts(observed: &[usize], n: usize) -> Chi2Test {
     let k = observed.len();
     let expected = n as f64 / k as f64;
     let statistic = observed
@@ -470,7 +470,7 @@ pub fn t_test(sensor: &[f64], reference: &[f64]) -> Option<TTest> {
 
 /// [`t_test`] from the two sides' moments.
 #[must_use]
-pub fn t_test_of_moments(sensor: Moments, reference: Moments) -> Option<TTest> {
+pub(crate) fn t_test_of_moments(sensor: Moments, reference: Moments) -> Option<TTest> {
     let (mean1, sd1, mean2, sd2) = (sensor.mean, sensor.sd, reference.mean, reference.sd);
     let (n1, n2) = (sensor.n as f64, reference.n as f64);
     let dof = sensor.n + reference.n - 2;
@@ -488,17 +488,6 @@ pub fn t_test_of_moments(sensor: Moments, reference: Moments) -> Option<TTest> {
         crit_001: t_quantile(1.0 - 0.0005, nu),
         p_value: t_two_sided_p(t, nu),
     })
-}
-
-/// What a row's t-test compares against.
-#[derive(Debug, Clone, Copy)]
-pub enum Comparison<'a> {
-    /// The row is the reference's own: no test.
-    Reference,
-    /// method §6: two samples, against the reference's residuals.
-    TwoSample(&'a [f64]),
-    /// method §10.4 without a range-rate reference: t = ξ̄/(σ/√n), ν = n − 1.
-    OneSample,
 }
 
 fn one_sample_t_test_of(moments: Moments) -> Option<TTest> {
@@ -520,27 +509,17 @@ fn one_sample_t_test_of(moments: Moments) -> Option<TTest> {
 
 /// Every method §6 statistic of one (sensor, parameter). `reference` is `None` for the
 /// reference sensor itself.
-#[must_use]
-pub fn param_stats(values: &[f64], reference: Option<&[f64]>) -> ParamStats {
-    param_stats_against(
-        values,
-        reference.map_or(Comparison::Reference, Comparison::TwoSample),
-    )
-}
-
-/// [`param_stats`] with the t-test chosen by `against`.
-#[must_use]
-pub fn param_stats_against(values: &[f64], against: Comparison<'_>) -> ParamStats {
-    let against = match against {
-        Comparison::Reference => Against::Reference,
-        Comparison::TwoSample(reference) => Against::TwoSample(Moments::of(reference.iter().copied())),
-        Comparison::OneSample => Against::OneSample,
-    };
+#[cfg(test)]
+fn param_stats(values: &[f64], reference: Option<&[f64]>) -> ParamStats {
+    let against = reference.map_or(Against::Reference, |r| {
+        Against::TwoSample(Moments::of(r.iter().copied()))
+    });
     param_stats_of(values.to_vec(), against)
 }
 
-/// [`Comparison`] with the reference's side reduced to its moments (`None` when it
-/// has fewer than 2 values).
+/// What a row's t-test compares against: nothing (the reference's own row), the
+/// reference's moments (`None` when it has fewer than 2 values), or zero (method §10.4
+/// without a range-rate reference).
 #[derive(Debug, Clone, Copy)]
 pub enum Against {
     Reference,
@@ -548,10 +527,10 @@ pub enum Against {
     OneSample,
 }
 
-/// [`param_stats_against`] on values it may reorder: they are normalised and sorted
+/// The method §6 statistics of values it may reorder: they are normalised and sorted
 /// in place for K-S and chi-square, so a million residuals need no second copy.
 #[must_use]
-pub fn param_stats_of(mut values: Vec<f64>, against: Against) -> ParamStats {
+pub(crate) fn param_stats_of(mut values: Vec<f64>, against: Against) -> ParamStats {
     let n = values.len();
     let own = Moments::of(values.iter().copied());
     let summary = own.map(Summary::of_moments);
@@ -571,7 +550,7 @@ pub fn param_stats_of(mut values: Vec<f64>, against: Against) -> ParamStats {
 /// known (shared with the calibrated statistics): they are read once, normalised as
 /// they are gathered for K-S and chi-square.
 #[must_use]
-pub fn param_stats_with(
+pub(crate) fn param_stats_with(
     values: impl Iterator<Item = f64>,
     at_most: usize,
     own: Option<Moments>,

@@ -126,7 +126,7 @@ impl Series {
 }
 
 /// A sensor's centre in the body frame (x starboard, y up, z bow), metres.
-pub type MountBody = [f64; 3];
+pub(crate) type MountBody = [f64; 3];
 
 /// One attitude sample, angles in degrees as in the file.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -46,7 +46,7 @@ pub struct SkippedWindow {
 
 /// The windows in use and the ones skipped.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct WindowPlan {
+pub(crate) struct WindowPlan {
     pub windows: Vec<Window>,
     pub skipped: Vec<SkippedWindow>,
 }
@@ -54,7 +54,7 @@ pub struct WindowPlan {
 /// method §3: cuts a time series at gaps (> 5 × median step) into segments,
 /// returned as inclusive index ranges.
 #[must_use]
-pub fn segments(times: &[f64]) -> Vec<(usize, usize)> {
+pub(crate) fn segments(times: &[f64]) -> Vec<(usize, usize)> {
     if times.is_empty() {
         return Vec::new();
     }
@@ -77,7 +77,7 @@ pub fn segments(times: &[f64]) -> Vec<(usize, usize)> {
 
 /// method §3 tiling of one reference series. Returns windows (numbers unset, 0) and skips.
 #[must_use]
-pub fn tile_series(series: &Series, window_len: usize, order: usize) -> WindowPlan {
+pub(crate) fn tile_series(series: &Series, window_len: usize, order: usize) -> WindowPlan {
     let times: Vec<f64> = series.samples.iter().map(|s| s.time_s).collect();
     let needed = order + 2;
     let mut plan = WindowPlan::default();
@@ -131,7 +131,11 @@ pub fn tile_series(series: &Series, window_len: usize, order: usize) -> WindowPl
 ///
 /// # Errors
 /// Reversed span, or fewer than L + 2 points.
-pub fn manual_window(series: &Series, span: &ManualSpan, order: usize) -> Result<Window, AnalysisError> {
+pub(crate) fn manual_window(
+    series: &Series,
+    span: &ManualSpan,
+    order: usize,
+) -> Result<Window, AnalysisError> {
     if span.t0 > span.t1 || span.t0.is_nan() || span.t1.is_nan() {
         return Err(AnalysisError::ManualWindowReversed {
             target: span.target.clone(),
@@ -162,7 +166,7 @@ pub fn manual_window(series: &Series, span: &ManualSpan, order: usize) -> Result
 }
 
 /// Numbers windows 1, 2, … by target (byte-wise), then time (method §3).
-pub fn number_windows(windows: &mut [Window]) {
+pub(crate) fn number_windows(windows: &mut [Window]) {
     windows.sort_by(|a, b| {
         a.target
             .cmp(&b.target)
@@ -176,7 +180,7 @@ pub fn number_windows(windows: &mut [Window]) {
 
 /// Sensor names with the reference first, the rest in byte-wise order.
 #[must_use]
-pub fn reference_first<'a>(reference: &'a str, sensors: &[&'a str]) -> Vec<&'a str> {
+pub(crate) fn reference_first<'a>(reference: &'a str, sensors: &[&'a str]) -> Vec<&'a str> {
     let mut out = vec![reference];
     out.extend(sensors.iter().copied().filter(|s| *s != reference));
     out
@@ -186,7 +190,10 @@ pub fn reference_first<'a>(reference: &'a str, sensors: &[&'a str]) -> Vec<&'a s
 ///
 /// # Errors
 /// An unknown or partial (method §12) sensor named, an empty trial, or no complete sensor.
-pub fn choose_reference(corrected: &CorrectedTrial, settings: &Settings) -> Result<String, AnalysisError> {
+pub(crate) fn choose_reference(
+    corrected: &CorrectedTrial,
+    settings: &Settings,
+) -> Result<String, AnalysisError> {
     let trial = &corrected.trial;
     match &settings.reference {
         Some(name) => {
@@ -218,7 +225,7 @@ pub fn choose_reference(corrected: &CorrectedTrial, settings: &Settings) -> Resu
 ///
 /// # Errors
 /// Bad settings, an unknown target, a manual window too small, or no usable window.
-pub fn plan_windows(
+pub(crate) fn plan_windows(
     corrected: &CorrectedTrial,
     reference: &str,
     settings: &Settings,

@@ -72,7 +72,7 @@ pub fn analyze_window(
 ///
 /// # Errors
 /// The normal equations do not factor.
-pub fn analyze_window_keeping(
+pub(crate) fn analyze_window_keeping(
     corrected: &CorrectedTrial,
     reference: &str,
     window: &Window,

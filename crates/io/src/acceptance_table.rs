@@ -7,7 +7,7 @@ use std::io::Write;
 use super::table::{format_number, write_table};
 use boresight_core::acceptance::{AcceptanceRow, Tolerance};
 
-pub const ACCEPTANCE_COLUMNS: [&str; 14] = [
+pub(crate) const ACCEPTANCE_COLUMNS: [&str; 14] = [
     "sensor",
     "parameter",
     "unit",
@@ -34,7 +34,7 @@ fn verdict(value: Option<Tolerance>) -> String {
 
 /// The cells of one row, as the CSV writes them.
 #[must_use]
-pub fn acceptance_cells(row: &AcceptanceRow) -> Vec<String> {
+pub(crate) fn acceptance_cells(row: &AcceptanceRow) -> Vec<String> {
     vec![
         row.sensor.clone(),
         row.kind.name().to_owned(),

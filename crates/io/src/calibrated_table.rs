@@ -137,7 +137,7 @@ pub fn calibrated_cells<'a>(sensor: &'a str, parameter: Parameter, row: &Calibra
 
 /// All calibrated-table rows in method §7's order.
 #[must_use]
-pub fn calibrated_rows(report: &Report) -> Vec<Vec<String>> {
+pub(crate) fn calibrated_rows(report: &Report) -> Vec<Vec<String>> {
     report
         .calibrated
         .iter()

@@ -112,12 +112,12 @@ fn each_position_of(byte: u8, bytes: &[u8], found: &mut impl FnMut(usize)) {
 }
 
 /// The longest physical line accepted, in bytes; longer is an error, not a memory blow-up.
-pub const MAX_LINE_BYTES: usize = 1 << 20;
+pub(crate) const MAX_LINE_BYTES: usize = 1 << 20;
 /// The largest magnitude of any number in a file (after unit conversion for ranges):
 /// squares and sums of such values stay finite, so no statistic can overflow.
-pub const MAX_MAGNITUDE: f64 = 1e15;
+pub(crate) const MAX_MAGNITUDE: f64 = 1e15;
 /// The most fields accepted on one line.
-pub const MAX_COLUMNS: usize = 1024;
+pub(crate) const MAX_COLUMNS: usize = 1024;
 
 /// Reads method §1 CSV line by line from any buffered reader: `#` comments in the first
 /// column, blank lines and lines of only empty fields skipped, a UTF-8 byte-order mark
@@ -125,7 +125,7 @@ pub const MAX_COLUMNS: usize = 1024;
 /// quote must close on its own line). The delimiter is `,` unless the first row has
 /// none and has `;` or else a tab (method §11.4). Memory is bounded by the longest line,
 /// not the file size.
-pub struct CsvRows<'a, R> {
+pub(crate) struct CsvRows<'a, R> {
     file: &'a str,
     input: R,
     line_number: u64,
@@ -339,7 +339,10 @@ fn too_many_fields(file: &str, line: u64) -> LoadError {
 /// a spreadsheet's "Unicode text") decoded to UTF-8, and CR-only line ends (a
 /// spreadsheet's "CSV (Macintosh)") turned into LF (method §11.4). Line numbers stay
 /// those of the file.
-pub fn spreadsheet_bytes<'a>(name: &str, bytes: &'a [u8]) -> Result<std::borrow::Cow<'a, [u8]>, LoadError> {
+pub(crate) fn spreadsheet_bytes<'a>(
+    name: &str,
+    bytes: &'a [u8],
+) -> Result<std::borrow::Cow<'a, [u8]>, LoadError> {
     use std::borrow::Cow;
     let utf16 = match bytes {
         [0xFF, 0xFE, rest @ ..] => Some((rest, u16::from_le_bytes as fn([u8; 2]) -> u16)),
@@ -451,7 +454,7 @@ const POWERS_OF_TEN: [f64; EXACT_DIGITS + 1] = [
 ];
 
 /// Field access for one row with method §1's error rules.
-pub struct RowReader<'a> {
+pub(crate) struct RowReader<'a> {
     pub file: &'a str,
     pub row: &'a Row,
     pub header: &'a [String],

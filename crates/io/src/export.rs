@@ -130,7 +130,7 @@ pub fn results_cells<'a>(sensor: &'a str, parameter: RowKind, stats: &ParamStats
 
 /// One results-table row for a (sensor, parameter), formatted as method §7 says.
 #[must_use]
-pub fn results_row(sensor: &str, parameter: RowKind, stats: &ParamStats) -> Vec<String> {
+pub(crate) fn results_row(sensor: &str, parameter: RowKind, stats: &ParamStats) -> Vec<String> {
     results_cells(sensor, parameter, stats)
         .into_iter()
         .map(Cell::to_csv)
@@ -139,7 +139,7 @@ pub fn results_row(sensor: &str, parameter: RowKind, stats: &ParamStats) -> Vec<
 
 /// All results-table rows (method §7 order: reference first, then name order).
 #[must_use]
-pub fn results_rows(report: &Report) -> Vec<Vec<String>> {
+pub(crate) fn results_rows(report: &Report) -> Vec<Vec<String>> {
     report
         .sensors
         .iter()
@@ -187,7 +187,7 @@ pub fn write_window_stats<W: Write>(report: &Report, out: W) -> std::io::Result<
 ///
 /// # Errors
 /// The writer fails.
-pub fn write_per_target<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
+pub(crate) fn write_per_target<W: Write>(report: &Report, out: W) -> std::io::Result<()> {
     let header: Vec<&str> = std::iter::once("target")
         .chain(column_names(&RESULTS_COLUMNS))
         .collect();

@@ -307,7 +307,7 @@ impl Found {
 }
 
 /// Detects the file kind from normalised (trimmed, lower-case) header names.
-pub fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind, LoadError> {
+pub(crate) fn detect_kind(file: &str, line: u64, header: &[String]) -> Result<FileKind, LoadError> {
     let found = Found {
         quantities: header
             .iter()

@@ -57,7 +57,7 @@ pub fn read_limits(path: &Path) -> Result<Limits, LoadError> {
 ///
 /// # Errors
 /// As [`read_limits`].
-pub fn limits_from_bytes(name: &str, bytes: &[u8]) -> Result<Limits, LoadError> {
+pub(crate) fn limits_from_bytes(name: &str, bytes: &[u8]) -> Result<Limits, LoadError> {
     let bytes = spreadsheet_bytes(name, bytes)?;
     let mut rows = CsvRows::new(name, &bytes[..]);
     let Some(header_row) = rows.next_row()? else {

@@ -59,7 +59,11 @@ pub fn read_manifest(path: &Path) -> Result<Vec<ManifestTrial>, LoadError> {
 ///
 /// # Errors
 /// As [`read_manifest`].
-pub fn parse_manifest(name: &str, bytes: &[u8], folder: &Path) -> Result<Vec<ManifestTrial>, LoadError> {
+pub(crate) fn parse_manifest(
+    name: &str,
+    bytes: &[u8],
+    folder: &Path,
+) -> Result<Vec<ManifestTrial>, LoadError> {
     let bytes = spreadsheet_bytes(name, bytes)?;
     let mut rows = CsvRows::new(name, &bytes[..]);
     let Some(header) = rows.next_row()? else {

@@ -42,7 +42,7 @@ const LINES_BEFORE_A_SENTENCE: usize = 16;
 /// Whether `bytes` are an NMEA log: one of its first non-blank lines is a sentence
 /// (`$` or `!`, an address and a comma), after an optional logger time stamp.
 #[must_use]
-pub fn looks_like_nmea(bytes: &[u8]) -> bool {
+pub(crate) fn looks_like_nmea(bytes: &[u8]) -> bool {
     bytes
         .split(|&b| b == b'\n')
         .map(<[u8]>::trim_ascii)

@@ -56,6 +56,7 @@ pub mod on_light {
 
 /// `rgb` as CSS `#rrggbb`.
 #[must_use]
-pub fn css(rgb: Rgb) -> String {
+#[cfg(feature = "report")]
+pub(crate) fn css(rgb: Rgb) -> String {
     format!("#{:02x}{:02x}{:02x}", rgb[0], rgb[1], rgb[2])
 }

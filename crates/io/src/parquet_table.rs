@@ -21,7 +21,7 @@ const ROW_GROUP_ROWS: usize = 1 << 20;
 
 /// A column's Parquet type.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ColumnKind {
+pub(crate) enum ColumnKind {
     Double,
     Integer,
     Boolean,
@@ -32,7 +32,7 @@ pub enum ColumnKind {
 /// the first row (`excluded` is a flag in the residual export and a count in the
 /// error-model table).
 #[must_use]
-pub fn column_kind(name: &str, first: &str) -> ColumnKind {
+pub(crate) fn column_kind(name: &str, first: &str) -> ColumnKind {
     match name {
         "sensor" | "target" | "parameter" | "unit" | "verdict" | "verdict_cal" | "dropped"
         | "dropped_why" => ColumnKind::Text,
@@ -350,7 +350,7 @@ impl<W: Write + Send> Write for CsvToParquet<W> {
 ///
 /// # Errors
 /// Writing fails, or the table has a value not of its column's type.
-pub fn write_parquet<W: Write + Send>(
+pub(crate) fn write_parquet<W: Write + Send>(
     out: W,
     tag: &TableTag,
     write_csv: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,

@@ -103,7 +103,7 @@ fn text_rows(bytes: &[u8]) -> u64 {
 /// The current time as RFC 3339 UTC, or `SOURCE_DATE_EPOCH`'s when it is set (the
 /// reproducible-builds convention: a report made twice is then the same bytes).
 #[must_use]
-pub fn generated_now() -> String {
+pub(crate) fn generated_now() -> String {
     let seconds = std::env::var("SOURCE_DATE_EPOCH")
         .ok()
         .and_then(|s| s.trim().parse::<i64>().ok());

@@ -13,10 +13,10 @@ use boresight_core::stats::{Histogram, summarize};
 const WINDOWS_DRAWN: usize = 300;
 
 /// One plot's size in the report: two side by side fit an A4 portrait page.
-pub const PLOT_SIZE: (u32, u32) = (420, 280);
+pub(crate) const PLOT_SIZE: (u32, u32) = (420, 280);
 
 /// The series of one sensor's and parameter's two plots (residuals, histogram).
-pub struct ResidualPlots {
+pub(crate) struct ResidualPlots {
     pub residuals: Vec<Series>,
     pub histogram: Vec<Series>,
     /// Axis label: "residual (m)".
@@ -26,7 +26,7 @@ pub struct ResidualPlots {
 /// The plots of `sensor`'s `p` residuals (deg for angles), with the tolerance ±`limit`
 /// in the same unit; `None` when it has fewer than two residuals.
 #[must_use]
-pub fn residual_plots(
+pub(crate) fn residual_plots(
     report: &Report,
     sensor: &str,
     p: Parameter,

@@ -4,10 +4,10 @@
 use plotters::prelude::*;
 
 /// Points of one series drawn at most: a report's plot is a few hundred pixels wide.
-pub const MAX_POINTS: usize = 1500;
+pub(crate) const MAX_POINTS: usize = 1500;
 
 /// Plots narrower than this (pixels) draw no legend: the page around them gives the key.
-pub const LEGEND_MIN_WIDTH: u32 = 600;
+pub(crate) const LEGEND_MIN_WIDTH: u32 = 600;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,7 +84,7 @@ pub mod colours {
 
 /// A tick label with the decimals a tick step over `span` needs, never "-0.0".
 #[must_use]
-pub fn tick_text(value: f64, span: f64) -> String {
+pub(crate) fn tick_text(value: f64, span: f64) -> String {
     // plotters puts about ten ticks on an axis: the step is near a tenth of the span.
     let step = (span / 10.0).abs();
     let decimals = if step > 0.0 && step.is_finite() {
@@ -122,7 +122,7 @@ pub struct Panel<'a> {
 /// Several panels one above the other in one SVG of `size` (a file to paste into a
 /// report), under a heading; a short note instead when nothing can be drawn.
 #[must_use]
-pub fn stacked(heading: &str, panels: &[Panel<'_>], size: (u32, u32)) -> String {
+pub(crate) fn stacked(heading: &str, panels: &[Panel<'_>], size: (u32, u32)) -> String {
     let mut svg = String::new();
     let drawn = (|| -> Result<(), String> {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();

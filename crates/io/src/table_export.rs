@@ -14,7 +14,7 @@ pub struct TableTag {
 
 /// Whether `path` asks for Parquet (it ends in `.parquet`, in any case).
 #[must_use]
-pub fn is_parquet_path(path: &std::path::Path) -> bool {
+pub(crate) fn is_parquet_path(path: &std::path::Path) -> bool {
     path.extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("parquet"))
 }

@@ -6,7 +6,7 @@
 use boresight_core::clock::{duration_text, span_text};
 
 /// A truth sensor whose rows lie mostly (more than half) outside the ownship span.
-pub struct TruthOffClock<'a> {
+pub(crate) struct TruthOffClock<'a> {
     pub sensor: &'a str,
     pub outside: usize,
     pub rows: usize,

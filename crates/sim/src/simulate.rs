@@ -436,7 +436,7 @@ fn csv_line(fields: &[String]) -> String {
 /// With `asterix`: trial time 0 is 2026-05-01T10:00:00Z.
 pub const ASTERIX_EPOCH_S: i64 = 1_777_629_600;
 /// The 2-D radar's ASTERIX data source (SAC, SIC) and its first track number.
-pub const ASTERIX_SOURCE: (u8, u8) = (25, 201);
+pub(crate) const ASTERIX_SOURCE: (u8, u8) = (25, 201);
 const ASTERIX_FIRST_TRACK: u16 = 3561;
 
 /// Simulates a scenario with a seed; the same inputs always give the same files.

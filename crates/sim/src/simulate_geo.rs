@@ -142,7 +142,7 @@ fn time_of_day(t: f64) -> String {
 
 /// The geo trial's files; `options.biases` false makes every radar unbiased.
 #[must_use]
-pub fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation {
+pub(crate) fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut noise = move || -> f64 { StandardNormal.sample(&mut rng) };
     let radars = radars(options.biases);

@@ -34,7 +34,7 @@ const PARAMETERS: [&str; 3] = ["range", "azimuth", "elevation"];
 
 /// One sensor the errors are planted in: its name, noise σ (range m, azimuth and
 /// elevation deg) and whether it is the trial's reference.
-pub struct Planted<'a> {
+pub(crate) struct Planted<'a> {
     pub name: &'a str,
     pub noise: [f64; 3],
     pub is_reference: bool,
@@ -86,7 +86,7 @@ fn window_end_rows(lines: &[String], window_len: usize, rng: &mut ChaCha8Rng) ->
 /// time_s,range_m,azimuth_deg,elevation_deg`), at distinct rows, and
 /// [`END_POINT_ERRORS`] more on window end points of the reference at `window_len`,
 /// and lists them.
-pub fn plant_gross_errors(
+pub(crate) fn plant_gross_errors(
     files: &mut [(String, String)],
     sensors: &[Planted<'_>],
     window_len: usize,

@@ -20,7 +20,7 @@ pub(super) struct HistogramPlot {
 
 /// What the histogram view shows per parameter, built once per report, sensor, target
 /// filter and unit: pooling a million residuals takes longer than a frame.
-pub struct HistogramData {
+pub(crate) struct HistogramData {
     /// Per parameter: the plot, or the line shown instead of it.
     pub(super) per_parameter: [Result<HistogramPlot, Option<String>>; 3],
 }
@@ -56,7 +56,7 @@ impl HistogramData {
     }
 }
 
-pub fn histograms_ui(
+pub(crate) fn histograms_ui(
     ui: &mut egui::Ui,
     report: &std::sync::Arc<Report>,
     settings: &mut UiSettings,

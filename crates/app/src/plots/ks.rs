@@ -15,7 +15,7 @@ pub(super) struct KsPlot {
 
 /// What the K-S view shows per parameter, built once per report, sensor and target
 /// filter: normalising and sorting a million residuals takes longer than a frame.
-pub struct KsData {
+pub(crate) struct KsData {
     pub(super) per_parameter: [Result<KsPlot, String>; 3],
 }
 
@@ -51,7 +51,7 @@ impl KsData {
 }
 
 /// Empirical CDF of the normalised residuals against Φ, with D marked where it lies.
-pub fn ks_ui(
+pub(crate) fn ks_ui(
     ui: &mut egui::Ui,
     report: &std::sync::Arc<Report>,
     settings: &mut UiSettings,

@@ -9,11 +9,11 @@ mod plan;
 mod residuals;
 mod tracks;
 
-pub use histograms::*;
-pub use ks::*;
-pub use plan::*;
-pub use residuals::*;
-pub use tracks::*;
+pub(crate) use histograms::*;
+pub(crate) use ks::*;
+pub(crate) use plan::*;
+pub(crate) use residuals::*;
+pub(crate) use tracks::*;
 
 use std::fmt::Write as _;
 
@@ -44,7 +44,7 @@ use boresight_core::{CorrectedTrial, Parameter, Report};
 /// a third of the window wide.
 #[must_use]
 #[allow(clippy::needless_pass_by_value)] // egui_plot's grid spacers take GridInput by value
-pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
+pub(crate) fn nice_grid(input: GridInput) -> Vec<GridMark> {
     // base_step_size is the data span of egui_plot's smallest grid spacing (8 points).
     let per_point = input.base_step_size / 8.0;
     let labelled = nice_step_at_least(LABEL_SPACING_POINTS * per_point);
@@ -77,7 +77,7 @@ const LABEL_SPACING_POINTS: f64 = 62.0;
 /// egui_plot's default rounds the step's logarithm and so prints 0.05 steps as
 /// "0.0, 0.1, 0.1".
 #[must_use]
-pub fn tick_label(mark: GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+pub(crate) fn tick_label(mark: GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
     let decimals = (0..=9)
         .find(|&d| {
             let scaled = mark.step_size * 10f64.powi(d);
@@ -111,7 +111,7 @@ fn nice_step_at_least(minimum: f64) -> f64 {
 /// sensor of the trial took first (in name order) takes the next free one. The names
 /// are gathered once per plot: gathering them for each of a day's thousands of tracks
 /// was most of a frame.
-pub struct SensorColours<'a>(Vec<(&'a str, usize)>);
+pub(crate) struct SensorColours<'a>(Vec<(&'a str, usize)>);
 
 impl<'a> SensorColours<'a> {
     #[must_use]
@@ -307,7 +307,7 @@ fn excluded_track_points(
 }
 
 /// Picks the sensor the residual views show.
-pub fn focus_sensor_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) -> String {
+pub(crate) fn focus_sensor_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSettings) -> String {
     let names: Vec<String> = report.sensors.iter().map(|s| s.sensor.clone()).collect();
     let current = settings
         .focus_sensor
@@ -329,13 +329,13 @@ pub fn focus_sensor_ui(ui: &mut egui::Ui, report: &Report, settings: &mut UiSett
 
 /// The settings the residual and histogram views are built for: sensor, target
 /// filter, angle unit.
-pub type ViewKey = (String, Option<String>, AngleUnit);
+pub(crate) type ViewKey = (String, Option<String>, AngleUnit);
 
 /// What a report view shows, built once per report and view settings, and its
 /// build for a new report or setting while it runs: pooling, sorting and each
 /// window's interval take a tenth of a second at a million rows and seconds at ten
 /// million, which the UI thread must not wait for.
-pub struct ViewCache<K, T> {
+pub(crate) struct ViewCache<K, T> {
     /// The report the data is for (held weakly: its address is not reused while this
     /// lives), the view settings, the data.
     shown: Option<(std::sync::Weak<Report>, K, T)>,

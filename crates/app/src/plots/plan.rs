@@ -10,7 +10,7 @@ pub(super) const PLAN_POINTS: usize = 60_000;
 
 /// The geographic plan: the ship's own track and the measurements, east and north of
 /// the first ship position, latitude and longitude on hover.
-pub fn geographic_plan_ui(
+pub(crate) fn geographic_plan_ui(
     ui: &mut egui::Ui,
     plan: &std::sync::Arc<GeographicPlan>,
     corrected: &CorrectedTrial,
@@ -60,7 +60,7 @@ pub fn geographic_plan_ui(
 }
 
 /// The plan view's points, one set per sensor, built once per trial and target filter.
-pub struct PlanPoints {
+pub(crate) struct PlanPoints {
     pub(super) trial: std::sync::Weak<CorrectedTrial>,
     pub(super) filter: Option<String>,
     pub(super) per_sensor: Vec<(String, Vec<[f64; 2]>)>,
@@ -114,7 +114,7 @@ impl PlanPoints {
 }
 
 /// The corrected tracks from above, east and north around the ship.
-pub fn plan_ui(
+pub(crate) fn plan_ui(
     ui: &mut egui::Ui,
     corrected: &std::sync::Arc<CorrectedTrial>,
     settings: &UiSettings,

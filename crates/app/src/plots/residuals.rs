@@ -6,7 +6,7 @@ use super::*;
 /// The residual view's points sorted by time and each window's calibrated bias, built
 /// once per report, sensor, target filter and unit: pooling and sorting a million
 /// residuals takes longer than a frame.
-pub struct ResidualPoints {
+pub(crate) struct ResidualPoints {
     pub(super) per_parameter: [Vec<[f64; 2]>; 3],
     /// The sensor's excluded measurements per parameter, with why each was excluded.
     pub(super) excluded: [std::sync::Arc<ExcludedPoints>; 3],
@@ -96,7 +96,7 @@ impl ResidualPoints {
 
 /// Residuals against time for one sensor, each parameter: the points, the pooled bias
 /// with its calibrated interval, and each window's own bias and interval over its span.
-pub fn residuals_ui(
+pub(crate) fn residuals_ui(
     ui: &mut egui::Ui,
     report: &std::sync::Arc<Report>,
     settings: &mut UiSettings,

@@ -10,7 +10,7 @@ use super::{
 
 /// The track view's points, built once per trial, parameter and unit rather than
 /// on every frame (a million points take tens of milliseconds to gather).
-pub struct TrackPoints {
+pub(crate) struct TrackPoints {
     pub(super) trial: std::sync::Weak<CorrectedTrial>,
     pub(super) parameter: Parameter,
     pub(super) unit: AngleUnit,
@@ -59,7 +59,7 @@ impl TrackPoints {
 /// The track view's points for the trial, parameter and unit shown, gathered on a
 /// thread for a large trial (1.1 M points took 76 ms, a frame and a half).
 #[derive(Default)]
-pub struct TrackCache {
+pub(crate) struct TrackCache {
     pub(super) shown: Option<TrackPoints>,
     pub(super) building: Option<Job<(usize, Parameter, AngleUnit), TrackPoints>>,
 }
@@ -128,7 +128,7 @@ pub(super) fn markers_at_most(points: &[[f64; 2]], x_lo: f64, x_hi: f64, columns
 /// Track view: the tracks, the reference fit and its windows; in manual mode a drag
 /// adds a window or moves a window's edge (see `window_pick`). Returns the plot's
 /// transform, so a caller (or a test) can tell which time a screen point shows.
-pub fn tracks_ui(
+pub(crate) fn tracks_ui(
     ui: &mut egui::Ui,
     corrected: &std::sync::Arc<CorrectedTrial>,
     report: Option<&Report>,

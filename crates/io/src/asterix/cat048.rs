@@ -4,7 +4,7 @@
 
 /// How an item's length is found (ASTERIX part 1, §4.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Rule {
+pub(crate) enum Rule {
     /// Always this many octets.
     Fixed(usize),
     /// Octets until one whose last bit (FX) is 0.
@@ -19,7 +19,7 @@ pub enum Rule {
 
 /// One UAP entry: the item's name and its length rule.
 #[derive(Debug, Clone, Copy)]
-pub struct UapItem {
+pub(crate) struct UapItem {
     pub name: &'static str,
     pub rule: Rule,
 }
@@ -34,7 +34,7 @@ const PLOT_CHARACTERISTICS: &[Rule] = &[Rule::Fixed(1); 7];
 const DOPPLER_SPEED: &[Rule] = &[Rule::Fixed(2), Rule::Repetitive(6)];
 
 /// The CAT048 UAP, by field reference number (FRN 1 first).
-pub const UAP: [UapItem; 28] = [
+pub(crate) const UAP: [UapItem; 28] = [
     item("I048/010", Rule::Fixed(2)),
     item("I048/140", Rule::Fixed(3)),
     item("I048/020", Rule::Extended),

@@ -84,7 +84,7 @@ pub fn why_not_asterix(bytes: &[u8]) -> String {
 
 /// File names that promise an ASTERIX recording, so a damaged one is reported as such.
 #[must_use]
-pub fn named_like_asterix(name: &str) -> bool {
+pub(crate) fn named_like_asterix(name: &str) -> bool {
     std::path::Path::new(name)
         .extension()
         .and_then(|e| e.to_str())

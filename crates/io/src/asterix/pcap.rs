@@ -15,7 +15,7 @@ const IP_PROTOCOL_UDP: u8 = 17;
 
 /// Whether the bytes start with a pcap file header (either byte order, µs or ns).
 #[must_use]
-pub fn is_pcap(bytes: &[u8]) -> bool {
+pub(crate) fn is_pcap(bytes: &[u8]) -> bool {
     byte_order(bytes).is_some()
 }
 
@@ -30,7 +30,7 @@ fn byte_order(bytes: &[u8]) -> Option<bool> {
 
 /// One UDP datagram of a capture.
 #[derive(Debug, Clone, Copy)]
-pub struct Datagram<'a> {
+pub(crate) struct Datagram<'a> {
     /// The payload's byte offset in the file.
     pub offset: u64,
     pub destination_port: u16,
@@ -39,7 +39,7 @@ pub struct Datagram<'a> {
 
 /// A capture's UDP payloads, and how many packets carried something else.
 #[derive(Debug, Default)]
-pub struct Payloads<'a> {
+pub(crate) struct Payloads<'a> {
     pub udp: Vec<Datagram<'a>>,
     /// Packets that are not IPv4/UDP, or are IP fragments, skipped.
     pub other_packets: usize,
@@ -47,7 +47,7 @@ pub struct Payloads<'a> {
 
 /// A damaged capture: the offset of the packet record and what is wrong.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct CaptureError {
+pub(crate) struct CaptureError {
     pub offset: u64,
     pub message: String,
 }
@@ -56,7 +56,7 @@ pub struct CaptureError {
 ///
 /// # Errors
 /// A truncated header or packet, or a link type other than the ones above.
-pub fn udp_payloads(bytes: &[u8]) -> Result<Payloads<'_>, CaptureError> {
+pub(crate) fn udp_payloads(bytes: &[u8]) -> Result<Payloads<'_>, CaptureError> {
     let error = |offset: usize, message: String| CaptureError {
         offset: offset as u64,
         message,
