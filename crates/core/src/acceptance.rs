@@ -11,9 +11,9 @@
 //!   most π, *exceeds* when its lower end is above π, otherwise *not shown*.
 
 use crate::calibrated::CalibratedParam;
-use crate::distributions::{chi2_quantile, t_quantile};
 use crate::quantity::RowKind;
 use crate::report::Report;
+use crate::stats::distributions::{chi2_quantile, t_quantile};
 
 /// What a tolerance test shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

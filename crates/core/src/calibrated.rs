@@ -1,20 +1,20 @@
 //! method §9: the calibrated mode. The reference fit's error is propagated into each
 //! sensor's bias through the window's Cholesky factor; the reference fit is checked
-//! by Anderson–Darling on studentized residuals (`anderson_darling.rs`), with a
+//! by Anderson–Darling on studentized residuals (`stats/anderson_darling.rs`), with a
 //! lack-of-fit warning.
 
 use rayon::prelude::*;
 
-use crate::anderson_darling::{AndersonDarling, anderson_darling};
-use crate::compensated_sum::NeumaierSum;
-use crate::distributions::{chi2_sf, t_quantile, t_two_sided_p};
 use crate::fit::MAX_TERMS;
 use crate::fit::{TimeScale, WindowFit};
 use crate::quantity::Parameter;
 use crate::residuals::SensorResiduals;
+use crate::stats::anderson_darling::{AndersonDarling, anderson_darling};
+use crate::stats::compensated_sum::NeumaierSum;
+use crate::stats::distributions::{chi2_sf, t_quantile, t_two_sided_p};
 use crate::stats::{Moments, Verdict};
 
-pub use crate::anderson_darling::{AD_CRIT_01, AD_CRIT_05};
+pub use crate::stats::anderson_darling::{AD_CRIT_01, AD_CRIT_05};
 
 /// se_windows this many times SE_cal suggests correlated errors (a filtered track, a
 /// time bias): the residuals are not independent, so intervals built on them are too

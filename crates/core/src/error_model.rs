@@ -6,7 +6,6 @@
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 
-use crate::distributions::{t_quantile, t_two_sided_p};
 use crate::fit::{MAX_TERMS, NormalSystem, Whitener};
 use crate::geometry::CorrectedTrial;
 use crate::quantity::Parameter;
@@ -14,6 +13,7 @@ use crate::rangerate::{FitState, LeverArm, RateMode, dot, rho_hat};
 use crate::report::Report;
 use crate::residuals::SensorResiduals;
 use crate::stats::Verdict;
+use crate::stats::distributions::{t_quantile, t_two_sided_p};
 use crate::window_analysis::WindowAnalysis;
 
 /// The model's terms, in method §10.10's order.

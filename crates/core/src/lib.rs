@@ -6,12 +6,9 @@
 
 pub mod acceptance;
 pub mod analyze;
-pub mod anderson_darling;
 pub mod calibrated;
 pub mod checks;
 pub mod clock;
-mod compensated_sum;
-pub mod distributions;
 pub mod error;
 pub mod error_model;
 pub mod fit;
@@ -20,7 +17,6 @@ pub mod geometry;
 pub mod input_match;
 pub mod load_context;
 pub mod motion;
-pub mod normality;
 pub mod notices;
 pub mod pooled;
 pub mod quantity;

@@ -1,6 +1,13 @@
-//! Bias, precision, K-S, chi-square and the two-sample t-test (method §6).
+//! Bias, precision, K-S, chi-square and the two-sample t-test (method §6), with the
+//! distributions, the large-sample normality checks, Anderson–Darling (method §9) and
+//! compensated sums beside them.
 
-use crate::distributions::{
+pub mod anderson_darling;
+pub(crate) mod compensated_sum;
+pub mod distributions;
+pub mod normality;
+
+use crate::stats::distributions::{
     chi2_quantile, normal_cdf, normal_pdf, normal_quantile, t_quantile, t_two_sided_p,
 };
 
@@ -219,12 +226,12 @@ pub fn normalised_sorted(values: &[f64], summary: &Summary) -> Vec<f64> {
 #[must_use]
 pub(crate) fn ks_and_chi2(z: Vec<f64>) -> (KsTest, Option<Chi2Test>) {
     let n = z.len();
-    if n < crate::normality::BUCKETED_FROM {
+    if n < crate::stats::normality::BUCKETED_FROM {
         let z = sorted(z);
         return (ks_test(&z), chi2_test(&z));
     }
     let edges = equiprobable_edges((n / 5).min(20));
-    let (d, bins) = crate::normality::ks_distance_and_bins(&z, &edges);
+    let (d, bins) = crate::stats::normality::ks_distance_and_bins(&z, &edges);
     (ks_of_distance(d, n), Some(chi2_from_counts(&bins, n)))
 }
 
@@ -661,7 +668,7 @@ mod tests {
             ),
         ];
         for (name, z) in samples {
-            assert!(z.len() >= crate::normality::BUCKETED_FROM);
+            assert!(z.len() >= crate::stats::normality::BUCKETED_FROM);
             let (ks, chi2) = ks_and_chi2(z.clone());
             let mut sorted_z = z;
             sorted_z.sort_unstable_by(f64::total_cmp);

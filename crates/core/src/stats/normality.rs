@@ -8,7 +8,7 @@
 //! reaches the largest of those terms, which are sorted and evaluated. For a sample
 //! anywhere near normal that is a few hundred values out of millions.
 
-use crate::distributions::normal_cdf;
+use crate::stats::distributions::normal_cdf;
 
 /// Below this many values a plain sort is as fast.
 pub(crate) const BUCKETED_FROM: usize = 100_000;

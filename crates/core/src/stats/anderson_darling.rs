@@ -3,8 +3,8 @@
 
 use rayon::prelude::*;
 
-use crate::compensated_sum::NeumaierSum;
-use crate::distributions::{normal_cdf, normal_sf};
+use crate::stats::compensated_sum::NeumaierSum;
+use crate::stats::distributions::{normal_cdf, normal_sf};
 use crate::stats::{mean_and_sd, sorted};
 
 /// Anderson–Darling critical values of A*² (method §9): 5 % and 1 %.
