@@ -1,5 +1,5 @@
 //! One CAT048 record on arbitrary bytes: never a panic; a decoded record consumes at
-//! least its FSPEC and no more than it was given.
+//! least its field specification and no more than it was given.
 #![no_main]
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {

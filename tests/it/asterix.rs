@@ -68,7 +68,7 @@ proptest! {
         prop_assert_eq!(recognise(&capture), Some(Container::Pcap));
         let (from_capture, _) = read_plots("p.pcap", &capture).unwrap();
         prop_assert_eq!(without_offsets(&from_capture), plots);
-        // Offsets point at each record's FSPEC in the file.
+        // Offsets point at each record's field specification in the file.
         for p in &from_capture {
             prop_assert!(capture[p.offset as usize] & 0x80 != 0, "FRN 1 set at @{}", p.offset);
         }

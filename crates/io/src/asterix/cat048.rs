@@ -178,10 +178,10 @@ fn item_len(bytes: &[u8], at: usize, rule: Rule, what: &str) -> Result<usize, Re
 /// its length.
 ///
 /// # Errors
-/// An FSPEC or item that runs past the block, an FRN beyond the UAP, or a malformed
+/// A field specification or item that runs past the block, an FRN beyond the UAP, or a malformed
 /// explicit or compound item.
 pub fn decode_record(bytes: &[u8]) -> Result<(Record, usize), RecordError> {
-    let fspec_len = extended_len(bytes, 0, "the FSPEC")?;
+    let fspec_len = extended_len(bytes, 0, "the field specification")?;
     let mut record = Record::default();
     let mut at = fspec_len;
     for (octet_index, &octet) in bytes[..fspec_len].iter().enumerate() {
@@ -193,7 +193,10 @@ pub fn decode_record(bytes: &[u8]) -> Result<(Record, usize), RecordError> {
             let Some(uap) = UAP.get(frn - 1) else {
                 return Err(RecordError {
                     at: octet_index,
-                    message: format!("the FSPEC announces FRN {frn}; CAT048 has {}", UAP.len()),
+                    message: format!(
+                        "the field specification announces FRN {frn}; CAT048 has {}",
+                        UAP.len()
+                    ),
                 });
             };
             let len = item_len(bytes, at, uap.rule, uap.name)?;
@@ -226,10 +229,10 @@ mod tests {
 
     #[test]
     fn a_record_of_the_four_items_with_a_two_octet_fspec() {
-        // FSPEC octet 1: FRN 1 (010), 2 (140), 4 (040), FX → 1101_0001 = 0xD1.
-        // FSPEC octet 2: FRN 11 (161) is bit 4 of octet 2 (FRN 8 = bit 8) → 0001_0000.
+        // field-specification octet 1: FRN 1 (010), 2 (140), 4 (040), FX → 1101_0001 = 0xD1.
+        // field-specification octet 2: FRN 11 (161) is bit 4 of octet 2 (FRN 8 = bit 8) → 0001_0000.
         let bytes = [
-            0xD1, 0x10, // FSPEC
+            0xD1, 0x10, // field specification
             0x19, 0xC9, // 010: SAC 25, SIC 201
             0x46, 0x50, 0x40, // 140: 0x465040 = 4 608 064 /128 s = 36 000.5 s (10:00:00.5)
             0x0A, 0x00, 0x40, 0x00, // 040: RHO 2560/256 = 10 NM, THETA 0x4000 → 90°
@@ -247,9 +250,9 @@ mod tests {
 
     #[test]
     fn an_extended_020_and_a_compound_130_are_skipped_by_their_own_lengths() {
-        // FSPEC: FRN 1, 3 (020), 4, 7 (130), FX; octet 2: FRN 11; → 1011_0011, 0001_0000.
+        // field specification: FRN 1, 3 (020), 4, 7 (130), FX; octet 2: FRN 11; → 1011_0011, 0001_0000.
         let bytes = [
-            0xB3, 0x10, // FSPEC
+            0xB3, 0x10, // field specification
             0x01, 0x02, // 010: SAC 1, SIC 2
             0xA1, 0x40, // 020: TYP = single PSR, FX = 1; first extension, FX = 0
             0x12, 0x34, 0x56, 0x78, // 040
@@ -267,12 +270,12 @@ mod tests {
 
     #[test]
     fn repetitive_explicit_and_compound_with_repetition_are_walked_over() {
-        // FSPEC octet 1: FRN 1 (010), FX; octet 2: FRN 10 (250), 11 (161), FX;
+        // field-specification octet 1: FRN 1 (010), FX; octet 2: FRN 10 (250), 11 (161), FX;
         // octet 3: FRN 20 (120), FX; octet 4: FRN 27 (SP), no FX.
         // octet 1: 1000_0001; octet 2: FRN 8 9 10 11 → bits 8..5: 0011_0001;
         // octet 3: FRN 15..21 → FRN 20 is bit 3: 0000_0101; octet 4: FRN 27 = bit 3: 0000_0100.
         let bytes = [
-            0x81, 0x31, 0x05, 0x04, // FSPEC
+            0x81, 0x31, 0x05, 0x04, // field specification
             0x19, 0xC9, // 010
             0x02, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, // 250: REP 2 × 8
             0x0D, 0xEB, // 161
@@ -289,7 +292,7 @@ mod tests {
     fn damaged_records_are_errors_not_panics() {
         // An item that runs past the block.
         assert!(decode_record(&[0x80, 0x19]).is_err());
-        // FX set on the last octet: the FSPEC never ends.
+        // FX set on the last octet: the field specification never ends.
         assert!(decode_record(&[0x81]).is_err());
         // FRN 29 and beyond do not exist: octet 5's first bit.
         let error = decode_record(&[0x01, 0x01, 0x01, 0x01, 0x80]).unwrap_err();

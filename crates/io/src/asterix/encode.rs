@@ -19,7 +19,7 @@ impl Extras {
     /// I048/200 (fixed) and I048/170 (extended).
     pub const TRACK_STATUS: u8 = 8;
     /// An SP item (explicit).
-    pub const SPECIAL_PURPOSE: u8 = 16;
+    pub const SP_ITEM: u8 = 16;
 
     /// A different mix for each record number, so a file holds all of them.
     #[must_use]
@@ -29,7 +29,7 @@ impl Extras {
             (2, Self::DESCRIPTOR_EXTENSION),
             (3, Self::PLOT_CHARACTERISTICS),
             (5, Self::MODE_S),
-            (7, Self::SPECIAL_PURPOSE),
+            (7, Self::SP_ITEM),
         ] {
             if index.is_multiple_of(divisor) {
                 flags |= flag;
@@ -46,7 +46,7 @@ impl Extras {
     }
 }
 
-/// One CAT048 record: its FSPEC and items in FRN order.
+/// One CAT048 record: its field specification and items in FRN order.
 #[must_use]
 pub fn record(plot: &Plot, extras: Extras) -> Vec<u8> {
     let mut present = [false; 28];
@@ -83,7 +83,7 @@ pub fn record(plot: &Plot, extras: Extras) -> Vec<u8> {
         put(13, vec![0x01, 0x20, 0x40, 0x00]);
         put(14, vec![0x41, 0x10]);
     }
-    if extras.has(Extras::SPECIAL_PURPOSE) {
+    if extras.has(Extras::SP_ITEM) {
         put(27, vec![0x04, 0xAB, 0xCD, 0xEF]);
     }
     items.sort_by_key(|(frn, _)| *frn);

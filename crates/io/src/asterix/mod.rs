@@ -33,7 +33,7 @@ pub enum Container {
 /// method §13: a file is ASTERIX by its content: the pcap magic, else a first data block
 /// (its category not 0, which none has) whose LEN fits the file. A text file can look
 /// like that (`sen` reads as category 115 with LEN 25 966), so the first four bytes
-/// (category, LEN and the first FSPEC octet, whose first item bit is set in practice)
+/// (category, LEN and the first field-specification octet, whose first item bit is set in practice)
 /// must not all be text either.
 #[must_use]
 pub fn recognise(bytes: &[u8]) -> Option<Container> {
