@@ -4,7 +4,9 @@
 # For a simulated trial of ROWS measurements: each analysis step timed (boresight
 # bench), the workbench's frame time in each view and its peak memory (headless), and
 # Boresight against the vectorised pandas/numpy/scipy peer end to end on the same
-# files, wall time and peak memory side by side, with their tables compared. When ROWS
+# files, wall time and peak memory side by side, with their tables compared. The peer
+# is PEER (default ../shared/bench/peer_fast.py, the one to beat; without it the
+# repository's bench/peer/analyze_fast.py), run single-threaded in BLAS. When ROWS
 # is not 1 000 000 the 1 M-row figures (end to end and the interactive steps) are
 # measured too, in the same run. The last table puts every figure beside its target.
 set -euo pipefail
@@ -14,6 +16,13 @@ trap 'rm -rf "$dir"' EXIT
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
 bin=target/release/boresight
+peer="${PEER:-../shared/bench/peer_fast.py}"
+if [ -f "$peer" ]; then
+    peer_cmd=(env OPENBLAS_NUM_THREADS=1 python3 "$peer" analyze)
+else
+    echo "note: $peer not found; using bench/peer/analyze_fast.py" >&2
+    peer_cmd=(python3 bench/peer/analyze_fast.py)
+fi
 summary="$dir/summary.csv"
 echo "figure,Boresight,peer,target" >"$summary"
 
@@ -51,7 +60,11 @@ run_size() {
     echo "== end to end, side by side (seconds, peak KB)"
     local ours theirs
     ours=$(measure boresight "$bin" analyze "${files[@]}" --results "$dir/ours-$n.csv" 2>/dev/null)
-    theirs=$(measure peer sh -c "python3 bench/peer/analyze_fast.py $(printf '%q ' "${files[@]}") >'$dir/theirs-$n.csv' 2>/dev/null")
+    if [ "${peer_cmd[-1]}" = analyze ]; then
+        theirs=$(measure peer "${peer_cmd[@]}" "${files[@]}" --order 7 --window 40 --quiet --results "$dir/theirs-$n.csv" 2>/dev/null)
+    else
+        theirs=$(measure peer sh -c "$(printf '%q ' "${peer_cmd[@]}" "${files[@]}") >'$dir/theirs-$n.csv' 2>/dev/null")
+    fi
     echo "$ours"
     echo "$theirs"
     python3 bench/peer/compare_tables.py "$dir/ours-$n.csv" "$dir/theirs-$n.csv"
