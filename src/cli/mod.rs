@@ -489,7 +489,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         summary(&corrected, &report, &notices, &plan.context(), models.as_deref())
     );
     if let (Some(limits), Some(rows)) = (&limits, &acceptance) {
-        eprint!("{}", acceptance_summary(limits, rows));
+        eprint!("{}", acceptance_summary(limits, rows, &report.reference));
     }
     // The process ends next and hands its memory back at once; freeing a day's trial
     // and report block by block first took 0.18 s of a 10 s run at 17 M rows.
@@ -503,6 +503,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
 fn acceptance_summary(
     limits: &boresight_core::acceptance::Limits,
     rows: &[boresight_core::acceptance::AcceptanceRow],
+    reference: &str,
 ) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
@@ -514,7 +515,7 @@ fn acceptance_summary(
     if rows.is_empty() {
         let _ = writeln!(s, "  no sensor of the trial has a limit");
     }
-    for line in summary::acceptance_lines(rows) {
+    for line in summary::acceptance_lines(rows, reference) {
         let _ = writeln!(s, "  {line}");
     }
     s

@@ -43,9 +43,17 @@ fn plain(value: f64) -> String {
 }
 
 /// One line per sensor with limits: each parameter's bias and precision verdict with
-/// the interval behind it.
+/// the interval behind it. The `reference` is the standard the others are judged
+/// against: a limit naming it has no verdict, and the line says why.
 #[must_use]
-pub fn acceptance_lines(rows: &[AcceptanceRow]) -> Vec<String> {
+pub fn acceptance_lines(rows: &[AcceptanceRow], reference: &str) -> Vec<String> {
+    let no_verdict = |sensor: &str| {
+        if sensor == reference {
+            "not judged: it is the reference the others are measured against"
+        } else {
+            "no calibrated row"
+        }
+    };
     let mut lines: Vec<(String, Vec<String>)> = Vec::new();
     for row in rows {
         let unit = row.kind.unit();
@@ -68,7 +76,11 @@ pub fn acceptance_lines(rows: &[AcceptanceRow]) -> Vec<String> {
                 written(limit),
                 interval(ci)
             )),
-            (_, _, Some(limit)) => parts.push(format!("bias: no calibrated row (limit ±{})", written(limit))),
+            (_, _, Some(limit)) => parts.push(format!(
+                "bias: {} (limit ±{})",
+                no_verdict(&row.sensor),
+                written(limit)
+            )),
             _ => {}
         }
         match (row.precision_verdict, row.precision_95, row.precision_limit) {
@@ -84,7 +96,11 @@ pub fn acceptance_lines(rows: &[AcceptanceRow]) -> Vec<String> {
                 }
             )),
             (_, _, Some(limit)) => {
-                parts.push(format!("precision: no calibrated row (limit {})", written(limit)));
+                parts.push(format!(
+                    "precision: {} (limit {})",
+                    no_verdict(&row.sensor),
+                    written(limit)
+                ));
             }
             _ => {}
         }

@@ -295,3 +295,41 @@ fn a_session_keeps_the_limits_file_with_its_hash() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn a_limit_naming_the_reference_is_not_judged_and_the_summary_says_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = trial(dir.path());
+    let limits = write(
+        dir.path(),
+        "limits.csv",
+        "sensor,parameter,unit,bias_limit,precision_limit\nfcr,range,m,10,10\n*,range,m,100,\n",
+    );
+    let accepted = dir.path().join("acc.csv");
+    let mut args: Vec<&str> = vec!["analyze"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend([
+        "--limits",
+        limits.to_str().unwrap(),
+        "--acceptance",
+        accepted.to_str().unwrap(),
+        "--results",
+        "/dev/null",
+    ]);
+    let out = boresight(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary = String::from_utf8_lossy(&out.stderr);
+    let line = summary.lines().find(|l| l.starts_with("  fcr: ")).unwrap();
+    assert!(
+        line.contains("bias: not judged: it is the reference the others are measured against"),
+        "{line}"
+    );
+    // The reference's row has a limit but no verdict; the other sensors are judged.
+    let rows = records(&accepted);
+    let reference = rows.iter().find(|r| r["sensor"] == "fcr").unwrap();
+    assert_eq!(reference["bias_verdict"], "");
+    assert!(
+        rows.iter()
+            .any(|r| r["sensor"] != "fcr" && !r["bias_verdict"].is_empty())
+    );
+}
