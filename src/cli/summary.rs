@@ -156,7 +156,7 @@ pub fn summary(
         report.skipped.len()
     );
     for notice in notices {
-        let _ = writeln!(s, "{}{}", notice.status.prefix(), notice.text);
+        let _ = writeln!(s, "{}{}", notice.severity.prefix(), notice.text);
     }
     let _ = writeln!(s, "verdicts (paper / calibrated):");
     for sensor in report.sensors.iter().skip(1) {

@@ -190,7 +190,7 @@ fn banner_ui(ui: &mut egui::Ui, colour: Color32, text: String) {
 /// summary and the report show, in the same order and words.
 pub(crate) fn notices_ui(ui: &mut egui::Ui, notices: &[Notice]) {
     for notice in notices {
-        banner_ui(ui, severity_colour(notice.status), notice.sentence());
+        banner_ui(ui, severity_colour(notice.severity), notice.sentence());
     }
 }
 
@@ -198,9 +198,9 @@ pub(crate) fn notices_ui(ui: &mut egui::Ui, notices: &[Notice]) {
 pub(crate) fn warnings_ui(ui: &mut egui::Ui, notices: &[Notice]) {
     for notice in notices
         .iter()
-        .filter(|n| matches!(n.status, Severity::Bad | Severity::Warning))
+        .filter(|n| matches!(n.severity, Severity::Bad | Severity::Warning))
     {
-        ui.colored_label(severity_colour(notice.status), notice.sentence());
+        ui.colored_label(severity_colour(notice.severity), notice.sentence());
     }
 }
 

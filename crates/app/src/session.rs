@@ -9,7 +9,7 @@ use super::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
 use boresight_core::checks::{TrialWarning, trial_warnings};
 use boresight_core::error_model::{SensorErrorModel, error_models};
 use boresight_core::geodesy::GeographicPlan;
-use boresight_core::notices::{Notice, notices};
+use boresight_core::notices::{Notice, result_notices, trial_notices_with};
 use boresight_core::sweep::{Sweep, compute_sweep};
 use boresight_core::{CorrectedTrial, LoadError, Report, Settings, WindowMode, correct_trial, reanalyze};
 use boresight_io::profile::ImportProfile;
@@ -83,6 +83,9 @@ pub struct Loaded {
     /// Each sensor's median data rate, in name order: the median of every time step,
     /// found once on the loading thread rather than on every frame.
     pub data_rates: Vec<(String, Option<f64>)>,
+    /// What the trial itself must warn about, found on the loading thread (the first
+    /// part of every result's notices).
+    pub trial_notices: Vec<Notice>,
 }
 
 impl Loaded {
@@ -163,20 +166,24 @@ struct LoadedParts {
     corrected: CorrectedTrial,
     warnings: Vec<String>,
     mismatches: Vec<String>,
+    trial_notices: Vec<Notice>,
     plan: Option<GeographicPlan>,
     data_rates: Vec<(String, Option<f64>)>,
 }
 
 impl LoadedParts {
     fn of(sources: Vec<Source>, corrected: CorrectedTrial) -> Self {
+        let all = trial_warnings(&corrected);
+        let trial_notices = trial_notices_with(&corrected, &all);
         // Mismatched inputs go above every view; the other warnings to the side panel.
-        let (mismatches, warnings): (Vec<_>, Vec<_>) = trial_warnings(&corrected)
+        let (mismatches, warnings): (Vec<_>, Vec<_>) = all
             .into_iter()
             .partition(|w| matches!(w, TrialWarning::Mismatch(_)));
         let text = |list: Vec<TrialWarning>| list.iter().map(ToString::to_string).collect();
         LoadedParts {
             warnings: text(warnings),
             mismatches: text(mismatches),
+            trial_notices,
             plan: GeographicPlan::of(&corrected),
             data_rates: corrected
                 .trial
@@ -253,14 +260,21 @@ fn report_key(report: &Arc<Report>) -> usize {
 
 impl Session {
     /// What the user must be told about `report` on `corrected` with the current limits
-    /// (the list the CLI summary and the report show), found once per report and limits.
+    /// (the list the CLI summary and the report show): the trial's notices, found at
+    /// load, then the result's, found once per report and limits.
     pub fn notices(&mut self, corrected: &CorrectedTrial, report: &Arc<Report>) -> Arc<Vec<Notice>> {
         let limits = self.limits.as_ref().map_or(0, |l| Arc::as_ptr(l) as usize);
         let key = (report_key(report), limits);
         match &self.notices {
             Some((cached, notices)) if *cached == key => Arc::clone(notices),
             _ => {
-                let notices = Arc::new(notices(corrected, report, self.limits.as_deref()));
+                let mut all = self
+                    .loaded
+                    .as_ref()
+                    .map(|loaded| loaded.trial_notices.clone())
+                    .unwrap_or_default();
+                all.extend(result_notices(corrected, report, self.limits.as_deref()));
+                let notices = Arc::new(all);
                 self.notices = Some((key, Arc::clone(&notices)));
                 notices
             }
@@ -388,6 +402,7 @@ impl Session {
                 corrected,
                 warnings,
                 mismatches,
+                trial_notices,
                 plan,
                 data_rates,
             }) => {
@@ -407,12 +422,15 @@ impl Session {
                 });
                 self.load_warnings = warnings;
                 self.mismatches = mismatches;
+                // A new trial's notices start with its own, whatever report comes next.
+                self.notices = None;
                 self.geographic_plan = plan.map(Arc::new);
                 let replaced = self.loaded.replace(Loaded {
                     sources,
                     corrected: Arc::new(corrected),
                     is_demo,
                     data_rates,
+                    trial_notices,
                 });
                 self.analysed = None;
                 drop_off_thread((

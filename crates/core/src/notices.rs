@@ -10,7 +10,7 @@
 
 use crate::acceptance::Limits;
 use crate::calibrated::AD_CRIT_01;
-use crate::checks::{coverage_warning, trial_warnings};
+use crate::checks::{TrialWarning, coverage_warning, trial_warnings};
 use crate::geometry::CorrectedTrial;
 use crate::report::{Report, TRUTH_RMS_SHARE};
 
@@ -25,7 +25,7 @@ pub enum Severity {
 
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Notice {
-    pub status: Severity,
+    pub severity: Severity,
     pub text: String,
 }
 
@@ -40,8 +40,8 @@ impl Notice {
     }
 }
 
-fn notice(status: Severity, text: String) -> Notice {
-    Notice { status, text }
+fn notice(severity: Severity, text: String) -> Notice {
+    Notice { severity, text }
 }
 
 /// How many skipped windows a notice names before it counts the rest.
@@ -121,18 +121,32 @@ pub(crate) fn fit_notices(report: &Report) -> Vec<Notice> {
 /// Whether no notice says the fit fails: the rule the order sweep marks each order by.
 #[must_use]
 pub fn fit_holds(report: &Report) -> bool {
-    fit_notices(report).iter().all(|n| n.status != Severity::Bad)
+    fit_notices(report).iter().all(|n| n.severity != Severity::Bad)
 }
 
-/// Every notice of `report` on `corrected`, in the order they are shown: inputs that do
-/// not fit together, load and check warnings, partial sensors, uncovered sensors,
-/// skipped windows, the reference fit, the method's notes, and limits for sensors the
-/// trial lacks.
+/// Every notice of `report` on `corrected`, in the order they are shown: the trial's
+/// own ([`trial_notices`]), then the result's ([`result_notices`]).
 #[must_use]
 pub fn notices(corrected: &CorrectedTrial, report: &Report, limits: Option<&Limits>) -> Vec<Notice> {
+    let mut out = trial_notices(corrected);
+    out.extend(result_notices(corrected, report, limits));
+    out
+}
+
+/// What a loaded trial says whatever is analysed on it: inputs that do not fit
+/// together, load and check warnings, ASTERIX counts and partial sensors. The workbench
+/// finds these once per load (the merged-track check reads every row).
+#[must_use]
+pub fn trial_notices(corrected: &CorrectedTrial) -> Vec<Notice> {
+    trial_notices_with(corrected, &trial_warnings(corrected))
+}
+
+/// [`trial_notices`] with the trial's warnings already found.
+#[must_use]
+pub fn trial_notices_with(corrected: &CorrectedTrial, warnings: &[TrialWarning]) -> Vec<Notice> {
     let trial = &corrected.trial;
-    let mut out: Vec<Notice> = trial_warnings(corrected)
-        .into_iter()
+    let mut out: Vec<Notice> = warnings
+        .iter()
         // Mismatched inputs are a warning once allowed (the CLI refuses them otherwise;
         // the workbench also shows them in red above every view).
         .map(|warning| notice(Severity::Warning, warning.to_string()))
@@ -149,7 +163,18 @@ pub fn notices(corrected: &CorrectedTrial, report: &Report, limits: Option<&Limi
             .into_iter()
             .map(|line| notice(Severity::Note, format!("partial sensor {line}"))),
     );
-    out.extend(coverage_warning(trial, report).map(|text| notice(Severity::Warning, text)));
+    out
+}
+
+/// What one analysis adds: uncovered sensors, skipped windows, the reference fit, the
+/// method's notes, and limits for sensors the trial lacks.
+#[must_use]
+pub fn result_notices(corrected: &CorrectedTrial, report: &Report, limits: Option<&Limits>) -> Vec<Notice> {
+    let trial = &corrected.trial;
+    let mut out: Vec<Notice> = coverage_warning(trial, report)
+        .map(|text| notice(Severity::Warning, text))
+        .into_iter()
+        .collect();
     out.extend(skipped_notice(report));
     out.extend(fit_notices(report));
     out.extend(

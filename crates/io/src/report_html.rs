@@ -441,7 +441,7 @@ fn trial_table(corrected: &CorrectedTrial, report: &Report, provenance: &Provena
 fn notices_list(notices: &[Notice]) -> Markup {
     html! {
         @for notice in notices {
-            div.notice.(match notice.status {
+            div.notice.(match notice.severity {
                 Severity::Good => "good",
                 Severity::Bad => "bad",
                 Severity::Warning => "warning",
