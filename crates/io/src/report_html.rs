@@ -11,7 +11,7 @@ use maud::{DOCTYPE, Markup, PreEscaped, html};
 use crate::calibrated_table::{CALIBRATED_COLUMNS, calibrated_rows};
 use crate::export::{RESULTS_COLUMNS, results_rows};
 use crate::palette::{self, css};
-use crate::report_plots::{PLOT_SIZE, ResidualPlots, residual_plots};
+use crate::report_plots::{PLOT_SIZE, ResidualPlots, sensor_residual_plots};
 use crate::report_svg::{Mark, Series, colours, plot, thinned};
 use crate::table::column_names;
 use boresight_core::acceptance::{AcceptanceRow, Limits, Tolerance, precision_interval};
@@ -564,10 +564,8 @@ fn plots_section(
         @for sensor in report.sensors.iter().skip(1) {
             h3 { "Residuals of " (sensor.sensor) " against the reference fit" }
             (residual_key(acceptance.is_some()))
-            @for p in Parameter::ALL {
-                @if let Some(plots) = residual_plots(report, &sensor.sensor, p, limit_of(acceptance, &sensor.sensor, p)) {
-                    (sensor_plot_pair(&plots, &sensor.sensor, p))
-                }
+            @for (p, plots) in sensor_residual_plots(report, &sensor.sensor, Parameter::ALL.map(|p| limit_of(acceptance, &sensor.sensor, p))) {
+                (sensor_plot_pair(&plots, &sensor.sensor, p))
             }
         }
         @if truth {

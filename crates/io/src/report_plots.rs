@@ -6,7 +6,8 @@
 
 use crate::report_svg::{Mark, Panel, Series, colours, plot, stacked, thinned};
 use boresight_core::quantity::Parameter;
-use boresight_core::report::Report;
+use boresight_core::report::{Report, WindowBias};
+use boresight_core::residuals::SensorResiduals;
 use boresight_core::stats::{Histogram, summarize};
 
 /// Windows drawn one by one at most: beyond this many, bars a pixel wide say nothing.
@@ -23,16 +24,35 @@ pub(crate) struct ResidualPlots {
     pub y_label: String,
 }
 
-/// The plots of `sensor`'s `p` residuals (deg for angles), with the tolerance ±`limit`
-/// in the same unit; `None` when it has fewer than two residuals.
+/// The plots of every parameter `sensor` has at least two residuals of (deg for
+/// angles), each with the tolerance ±`limits[p]` in the same unit. Its residuals are
+/// pooled and its windows' biases found once for all three.
 #[must_use]
-pub(crate) fn residual_plots(
+pub(crate) fn sensor_residual_plots(
     report: &Report,
     sensor: &str,
+    limits: [Option<f64>; 3],
+) -> Vec<(Parameter, ResidualPlots)> {
+    let pooled = report.pooled_residuals(sensor, None);
+    let windows = report.window_biases(sensor, None);
+    Parameter::ALL
+        .into_iter()
+        .filter_map(|p| {
+            residual_plots(report, &pooled, &windows, p, limits[p as usize]).map(|plots| (p, plots))
+        })
+        .collect()
+}
+
+/// One parameter's plots from the sensor's pooled residuals and window biases; `None`
+/// with fewer than two residuals.
+fn residual_plots(
+    report: &Report,
+    pooled: &SensorResiduals,
+    windows: &[WindowBias],
     p: Parameter,
     limit: Option<f64>,
 ) -> Option<ResidualPlots> {
-    let pooled = report.pooled_residuals(sensor, None);
+    let sensor = pooled.sensor.as_str();
     let values = pooled.values(p);
     let summary = summarize(&values)?;
     let mut points: Vec<(f64, f64)> = pooled
@@ -50,11 +70,10 @@ pub(crate) fn residual_plots(
         Mark::Dots,
         thinned(&points),
     )];
-    let windows = report.window_biases(sensor, None);
     if windows.len() <= WINDOWS_DRAWN {
         let mut bars = Vec::new();
         let mut boxes = Vec::new();
-        for w in &windows {
+        for w in windows {
             if let Some((mean, low, high)) = w.per_parameter[p as usize] {
                 bars.extend([(w.t_start, mean), (w.t_end, mean)]);
                 boxes.extend([(w.t_start, low), (w.t_end, high)]);
@@ -197,10 +216,7 @@ pub fn sensor_plots_svg(
     kind: PlotKind,
     limits: [Option<f64>; 3],
 ) -> String {
-    let plots: Vec<(Parameter, ResidualPlots)> = Parameter::ALL
-        .into_iter()
-        .filter_map(|p| residual_plots(report, sensor, p, limits[p as usize]).map(|plots| (p, plots)))
-        .collect();
+    let plots = sensor_residual_plots(report, sensor, limits);
     let panels: Vec<Panel<'_>> = plots
         .iter()
         .map(|(p, plots)| match kind {
