@@ -2,6 +2,7 @@
 //! one trial (method §1). The file kinds' rows are in `kinds.rs`, recordings that are
 //! not tables in `recordings.rs`, and the trial's assembly in `finish.rs`.
 
+mod file_bytes;
 mod finish;
 mod kinds;
 mod recordings;
@@ -23,6 +24,7 @@ use boresight_core::geodesy::{GeodeticPosition, truth_measurement};
 use boresight_core::geometry::attitude_at;
 use boresight_core::quantity::Parameter;
 use boresight_core::trial::{AttitudeSample, Coverage, LoadNote, OwnshipSample, Sample, Series, Trial};
+use file_bytes::FileBytes;
 
 pub use crate::csv_rows::parse_plain_decimal;
 pub use crate::header::ACCEPTED_COLUMNS;
@@ -141,15 +143,10 @@ pub fn load_paths_with<P: AsRef<Path>>(paths: &[P], options: LoadOptions) -> Res
 /// Files at least this large are parsed in parallel parts (they are in memory anyway).
 const PARALLEL_MIN_BYTES: usize = 4 << 20;
 
-/// Larger files are read and parsed this much at a time, so a file's bytes are never
-/// all held at once (a large trial's reference file is hundreds of megabytes).
+/// Larger files are parsed this much at a time, and each block's pages handed back
+/// once parsed, so a file's bytes never all count against the process's memory (a
+/// large trial's reference file is hundreds of megabytes).
 const BLOCK_BYTES: usize = 32 << 20;
-
-/// Appends up to `block` more bytes of `file` to `buffer` (none at its end).
-fn read_block(file: &mut std::fs::File, buffer: &mut Vec<u8>, block: usize) -> std::io::Result<()> {
-    use std::io::Read;
-    file.take(block as u64).read_to_end(buffer).map(|_| ())
-}
 
 /// What every part of one file's data lines is parsed with.
 struct PartsOf<'a> {
@@ -347,16 +344,16 @@ impl TrialLoader {
             .file_stem()
             .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
         let mut file = std::fs::File::open(path).map_err(cannot_read)?;
-        let mut bytes = Vec::new();
-        read_block(&mut file, &mut bytes, self.block_bytes()).map_err(cannot_read)?;
-        let whole = bytes.len() < self.block_bytes();
-        if !whole && rayon::current_num_threads() >= 2 && Self::plain_csv_start(&name, &bytes) {
-            return self.add_file_in_blocks(&name, &stem, bytes, &mut file);
+        let contents = FileBytes::of(&mut file).map_err(cannot_read)?;
+        let bytes = contents.bytes();
+        let block = self.block_bytes();
+        if bytes.len() > block
+            && rayon::current_num_threads() >= 2
+            && Self::plain_csv_start(&name, &bytes[..block])
+        {
+            return self.add_file_in_blocks(&name, &stem, &contents);
         }
-        if !whole {
-            std::io::Read::read_to_end(&mut file, &mut bytes).map_err(cannot_read)?;
-        }
-        self.add_bytes(&name, &stem, &bytes)
+        self.add_bytes(&name, &stem, bytes)
     }
 
     /// Whether a file starting with `first` is a text tracks or attitude file that can
@@ -371,24 +368,18 @@ impl TrialLoader {
             && !crate::nmea::looks_like_nmea(first)
     }
 
-    /// A file too large to hold at once, read and parsed a block at a time:
-    /// each block's complete lines in parallel parts, the rows exactly those of
-    /// [`TrialLoader::add_reader`] (the errors too, the first in file order).
-    fn add_file_in_blocks(
-        &mut self,
-        name: &str,
-        stem: &str,
-        mut buffer: Vec<u8>,
-        file: &mut std::fs::File,
-    ) -> Result<(), LoadError> {
+    /// A large file parsed a block at a time: each block's complete lines in parallel
+    /// parts, the rows exactly those of [`TrialLoader::add_reader`] (the errors too,
+    /// the first in file order). A block's pages are handed back once parsed.
+    fn add_file_in_blocks(&mut self, name: &str, stem: &str, contents: &FileBytes) -> Result<(), LoadError> {
+        let bytes = contents.bytes();
         let file_index = self.files.len();
-        let mut rows = CsvRows::new(name, &buffer[..]).preferring(self.preferred_delimiter());
+        let mut rows = CsvRows::new(name, bytes).preferring(self.preferred_delimiter());
         let (header, header_line, kind, names) = read_header(name, stem, &mut rows, &self.profiles)?;
         let delimiter = rows.delimiter();
         let mut empty_rows = rows.empty_rows();
         if matches!(kind, FileKind::Sensors(_)) {
-            std::io::Read::read_to_end(file, &mut buffer).map_err(|e| cannot_read(name, &e))?;
-            return self.add_reader(name, stem, &buffer[..]);
+            return self.add_reader(name, stem, bytes);
         }
         let context = PartsOf {
             name,
@@ -398,33 +389,26 @@ impl TrialLoader {
             delimiter,
             file_index,
         };
-        let data_start = line_start(&buffer, header_line + 1);
-        self.count_progress(data_start);
-        buffer.drain(..data_start);
-        let (mut line, mut data_rows, mut at_end) = (header_line + 1, 0, false);
-        loop {
-            // Whole lines only, but for the file's last line.
-            let complete = if at_end {
-                buffer.len()
+        let mut start = line_start(bytes, header_line + 1);
+        self.count_progress(start);
+        let (mut line, mut data_rows) = (header_line + 1, 0);
+        while start < bytes.len() {
+            // Whole lines only, but for the file's last line; a line longer than a
+            // block makes its block longer.
+            let block_end = (start + self.block_bytes()).min(bytes.len());
+            let end = if block_end == bytes.len() {
+                block_end
             } else {
-                buffer
-                    .iter()
-                    .rposition(|&b| b == b'\n')
-                    .map_or(0, |last| last + 1)
+                memchr::memrchr(b'\n', &bytes[start..block_end])
+                    .or_else(|| memchr::memchr(b'\n', &bytes[block_end..]).map(|i| i + block_end - start))
+                    .map_or(bytes.len(), |i| start + i + 1)
             };
-            if complete > 0 {
-                let parsed = self.parse_in_parts(&context, &buffer[..complete], line)?;
-                data_rows += parsed.data_rows;
-                empty_rows += parsed.empty_rows;
-                line += parsed.lines;
-                buffer.drain(..complete);
-            }
-            if at_end {
-                break;
-            }
-            let before = buffer.len();
-            read_block(file, &mut buffer, self.block_bytes()).map_err(|e| cannot_read(name, &e))?;
-            at_end = buffer.len() == before;
+            let parsed = self.parse_in_parts(&context, &bytes[start..end], line)?;
+            data_rows += parsed.data_rows;
+            empty_rows += parsed.empty_rows;
+            line += parsed.lines;
+            contents.done_with(start..end);
+            start = end;
         }
         self.note_file(name, kind, &header, &names, empty_rows);
         self.current_kind = Some(kind);
