@@ -140,8 +140,10 @@ pub fn load_paths_with<P: AsRef<Path>>(paths: &[P], options: LoadOptions) -> Res
     loader.finish()
 }
 
-/// Files at least this large are parsed in parallel parts (they are in memory anyway).
-const PARALLEL_MIN_BYTES: usize = 4 << 20;
+/// Files at least this large are parsed in parallel parts (they are mapped anyway): a
+/// trial's attitude and navigation files of a few megabytes were parsed on one core
+/// while the other waited.
+const PARALLEL_MIN_BYTES: usize = 256 << 10;
 
 /// Larger files are parsed this much at a time, and each block's pages handed back
 /// once parsed, so a file's bytes never all count against the process's memory (a
