@@ -30,10 +30,10 @@ impl FileBytes {
     pub fn of(file: &mut File) -> std::io::Result<Self> {
         let metadata = file.metadata()?;
         if metadata.is_file() && metadata.len() > 0 {
-            // SAFETY: the map is read-only and private, and the loader only reads it.
-            // Another program truncating the file while it loads would make reads
-            // past the new end fault (SIGBUS); that is the same contract every tool
-            // that maps its inputs (ripgrep, linkers) accepts for a file being read.
+            // SAFETY: the map is read-only, and the loader only reads it. Another
+            // program truncating the file while it loads would make reads past the
+            // new end fault (SIGBUS); that is the same contract every tool that maps
+            // its inputs (ripgrep, linkers) accepts for a file being read.
             if let Ok(map) = unsafe { memmap2::Mmap::map(&*file) } {
                 #[cfg(unix)]
                 let _ = map.advise(memmap2::Advice::Sequential);
@@ -60,9 +60,10 @@ impl FileBytes {
             let start = range.start.next_multiple_of(PAGE_BYTES);
             let end = range.end.min(map.len()) / PAGE_BYTES * PAGE_BYTES;
             if end > start {
-                // SAFETY: dropping pages of a private read-only file mapping only
-                // makes the next read of them fault them in again from the file, with
-                // the same contents; nothing here holds a reference into them.
+                // SAFETY: dropping pages of a read-only shared file mapping only makes
+                // the next read of them fault them in again from the file cache, with
+                // the file's contents, which are what the map showed before; slices
+                // into these pages stay valid.
                 let _ = unsafe {
                     map.unchecked_advise_range(memmap2::UncheckedAdvice::DontNeed, start, end - start)
                 };
