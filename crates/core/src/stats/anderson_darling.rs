@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use crate::stats::compensated_sum::NeumaierSum;
-use crate::stats::distributions::{normal_cdf, normal_sf};
+use crate::stats::tail_logs::TailLogs;
 use crate::stats::{mean_and_sd, sorted};
 
 /// Anderson–Darling critical values of A*² (method §9): 5 % and 1 %.
@@ -15,6 +15,8 @@ const AD_PARALLEL_FROM: usize = 200_000;
 /// Terms computed in parallel before they are summed in order: a few hundred
 /// kilobytes, where all of them would be as large as the values.
 const AD_BLOCK: usize = 1 << 16;
+/// Terms one core computes in a row, reusing the expansion of the values before.
+const AD_CHUNK: usize = 1 << 12;
 /// Below this many studentized residuals the Anderson–Darling test is not applied.
 const AD_MIN_POINTS: usize = 8;
 
@@ -42,8 +44,8 @@ pub fn anderson_darling(mut values: Vec<f64>) -> Option<AndersonDarling> {
     }
     // Σᵢ (2i+1)·(ln Φ(z₍ᵢ₎) + ln(1 − Φ(z₍ₙ₋₁₋ᵢ₎))) regrouped by value: each z₍ⱼ₎
     // carries both its logarithms, from one tail probability.
-    let term = |z: &[f64], j: usize| {
-        let (lower, upper) = ln_normal_cdf_and_sf(z[j]);
+    let term = |logs: &mut TailLogs, z: f64, j: usize| {
+        let (lower, upper) = logs.at(z);
         (2 * j + 1) as f64 * lower + (2 * (n - j) - 1) as f64 * upper
     };
     let mut sum = NeumaierSum::default();
@@ -52,8 +54,9 @@ pub fn anderson_darling(mut values: Vec<f64>) -> Option<AndersonDarling> {
             *v = (*v - mean) / sd;
         }
         let z = sorted(values);
-        for i in 0..n {
-            sum.add(term(&z, i));
+        let mut logs = TailLogs::default();
+        for (j, &value) in z.iter().enumerate() {
+            sum.add(term(&mut logs, value, j));
         }
     } else {
         // The reference's residuals of a whole trial, and only three such tasks: use
@@ -64,10 +67,15 @@ pub fn anderson_darling(mut values: Vec<f64>) -> Option<AndersonDarling> {
         let mut block = vec![0.0; AD_BLOCK.min(n)];
         for start in (0..n).step_by(AD_BLOCK) {
             let block = &mut block[..(n - start).min(AD_BLOCK)];
-            block
-                .par_iter_mut()
-                .enumerate()
-                .for_each(|(k, t)| *t = term(&z, start + k));
+            // Each value's logarithms depend on the value alone, so how the block is
+            // cut among the cores does not change a bit.
+            block.par_chunks_mut(AD_CHUNK).enumerate().for_each(|(c, chunk)| {
+                let mut logs = TailLogs::default();
+                for (k, t) in chunk.iter_mut().enumerate() {
+                    let j = start + c * AD_CHUNK + k;
+                    *t = term(&mut logs, z[j], j);
+                }
+            });
             for &t in block.iter() {
                 sum.add(t);
             }
@@ -98,34 +106,6 @@ pub(crate) fn anderson_darling_p(a: f64) -> f64 {
     } else {
         1.0 - (-13.436 + 101.14 * a - 223.73 * a * a).exp()
     }
-}
-
-/// (ln Φ(z), ln(1 − Φ(z))) from one evaluation of the smaller tail, each accurate
-/// where its probability is tiny.
-fn ln_normal_cdf_and_sf(z: f64) -> (f64, f64) {
-    let tail = normal_sf(z.abs());
-    let ln_tail = if z.abs() < 30.0 {
-        tail.ln()
-    } else {
-        ln_normal_cdf(-z.abs())
-    };
-    let ln_rest = (-tail).ln_1p();
-    if z < 0.0 {
-        (ln_tail, ln_rest)
-    } else {
-        (ln_rest, ln_tail)
-    }
-}
-
-/// ln Φ(z), accurate far into the lower tail where Φ itself underflows.
-fn ln_normal_cdf(z: f64) -> f64 {
-    if z > -30.0 {
-        return normal_cdf(z).ln();
-    }
-    // Mills-ratio asymptotic series: Φ(z) = φ(z)/|z| · (1 − 1/z² + 3/z⁴ − 15/z⁶ + …).
-    let z2 = z * z;
-    let series = 1.0 - 1.0 / z2 + 3.0 / (z2 * z2) - 15.0 / (z2 * z2 * z2) + 105.0 / (z2 * z2 * z2 * z2);
-    -0.5 * z2 - (-z).ln() - 0.5 * (2.0 * std::f64::consts::PI).ln() + series.ln()
 }
 
 #[cfg(test)]
@@ -164,12 +144,49 @@ mod tests {
         let z = sorted(values.iter().map(|v| (v - mean) / sd).collect());
         let n = z.len();
         let mut sum = NeumaierSum::default();
+        let mut logs = TailLogs::default();
         for (j, &value) in z.iter().enumerate() {
-            let (lower, upper) = ln_normal_cdf_and_sf(value);
+            let (lower, upper) = logs.at(value);
             sum.add((2 * j + 1) as f64 * lower + (2 * (n - j) - 1) as f64 * upper);
         }
         let a2 = -(n as f64) - sum.total() / n as f64;
         assert_eq!(parallel.a2.to_bits(), a2.to_bits());
+    }
+
+    #[test]
+    fn anderson_darling_from_expansions_is_the_direct_sum_within_rounding() {
+        use rand::SeedableRng;
+        use rand_distr::Distribution;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let normal = rand_distr::Normal::new(0.0, 1.0).unwrap();
+        let samples: [Vec<f64>; 3] = [
+            (0..300_000).map(|_| normal.sample(&mut rng)).collect(),
+            // Heavy tails: some standardised values far beyond the expansions' end.
+            (0..50_000)
+                .map(|i| normal.sample(&mut rng) * if i % 997 == 0 { 40.0 } else { 1.0 })
+                .collect(),
+            SAMPLE.to_vec(),
+        ];
+        for values in samples {
+            let (mean, sd) = mean_and_sd(&values).unwrap();
+            let z = sorted(values.iter().map(|v| (v - mean) / sd).collect());
+            let n = z.len();
+            let (mut direct, mut magnitude) = (NeumaierSum::default(), 0.0);
+            for (j, &value) in z.iter().enumerate() {
+                let (lower, upper) = crate::stats::tail_logs::ln_normal_cdf_and_sf(value);
+                direct.add((2 * j + 1) as f64 * lower + (2 * (n - j) - 1) as f64 * upper);
+                magnitude += lower.abs() + upper.abs();
+            }
+            let direct_a2 = -(n as f64) - direct.total() / n as f64;
+            // Each logarithm within 8 units in the last place of the direct one, each
+            // weighted by at most 2n, the sum divided by n.
+            let bound = 16.0 * f64::EPSILON * magnitude;
+            let got = anderson_darling(values).unwrap().a2;
+            assert!(
+                (got - direct_a2).abs() <= bound,
+                "{n}: {got} against {direct_a2} (bound {bound:e})"
+            );
+        }
     }
 
     #[test]
@@ -204,38 +221,5 @@ mod tests {
         ));
         // The 1 % critical value sits near p = 0.01 (Stephens' tables).
         assert!((anderson_darling_p(AD_CRIT_01) - 0.01).abs() < 0.001);
-    }
-
-    #[test]
-    fn ln_normal_cdf_stays_accurate_where_the_cdf_underflows() {
-        // scipy.special.log_ndtr(-40.0), log_ndtr(-31.0)
-        assert!(close(ln_normal_cdf(-40.0), -804.608_442_013_753_9, 1e-13));
-        assert!(close(ln_normal_cdf(-31.0), -484.853_963_627_179_4, 1e-13));
-        assert!(close(ln_normal_cdf(-29.0), normal_cdf(-29.0).ln(), 1e-13));
-    }
-
-    #[test]
-    fn both_logarithms_from_one_tail_match_each_on_its_own() {
-        // scipy 1.17: scipy.special.log_ndtr at ±2 and ±5; the side near zero is where
-        // ln(Φ) of a rounded Φ would lose digits.
-        for (z, lower, upper) in [
-            (2.0, -0.023_012_909_328_963_476, -3.783_184_333_682_031_7),
-            (5.0, -2.866_516_129_637_629_4e-7, -15.064_998_393_988_727),
-        ] {
-            let (got_lower, got_upper) = ln_normal_cdf_and_sf(z);
-            assert!(close(got_lower, lower, 1e-14), "{z}: {got_lower}");
-            assert!(close(got_upper, upper, 1e-14), "{z}: {got_upper}");
-            assert_eq!(ln_normal_cdf_and_sf(-z), (got_upper, got_lower));
-        }
-        for z in [-45.0, -31.0, -8.5, -0.3, 0.0, 0.7, 29.5, 40.0] {
-            let (lower, upper) = ln_normal_cdf_and_sf(z);
-            let (tail, rest) = if z < 0.0 { (lower, upper) } else { (upper, lower) };
-            assert!(close(tail, ln_normal_cdf(-f64::abs(z)), 1e-13), "{z}: {tail}");
-            // The larger side: within rounding of ln Φ, never a tail's size away.
-            assert!(
-                (rest - normal_cdf(f64::abs(z)).ln()).abs() <= 1e-15,
-                "{z}: {rest}"
-            );
-        }
     }
 }

@@ -6,6 +6,7 @@ pub mod anderson_darling;
 pub(crate) mod compensated_sum;
 pub mod distributions;
 pub mod normality;
+mod tail_logs;
 
 use crate::stats::distributions::{
     chi2_quantile, normal_cdf, normal_pdf, normal_quantile, t_quantile, t_two_sided_p,
