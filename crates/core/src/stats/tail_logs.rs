@@ -76,7 +76,9 @@ impl TailLogs {
         if !(z.abs() < EXPANDED_UP_TO) {
             return ln_normal_cdf_and_sf(z);
         }
-        let point = (z * GRID_PER_UNIT).round() as i32;
+        // Half away from zero, by truncation: `f64::round` is a library call here.
+        let scaled = z * GRID_PER_UNIT;
+        let point = (scaled + 0.5_f64.copysign(scaled)) as i32;
         let expansion = match self.last {
             Some(e) if e.point == point => e,
             _ => *self.last.insert(Expansion::at(point)),
