@@ -43,7 +43,7 @@ pub fn anderson_darling(mut values: Vec<f64>) -> Option<AndersonDarling> {
         return None;
     }
     // Σᵢ (2i+1)·(ln Φ(z₍ᵢ₎) + ln(1 − Φ(z₍ₙ₋₁₋ᵢ₎))) regrouped by value: each z₍ⱼ₎
-    // carries both its logarithms, from one tail probability.
+    // carries both its logarithms, from one expansion (`tail_logs.rs`).
     let term = |logs: &mut TailLogs, z: f64, j: usize| {
         let (lower, upper) = logs.at(z);
         (2 * j + 1) as f64 * lower + (2 * (n - j) - 1) as f64 * upper

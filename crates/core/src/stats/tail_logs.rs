@@ -3,8 +3,8 @@
 //! expansion at the nearest point of a grid 1/1024 apart, whose coefficients come from
 //! one evaluation of the tail probability there. Sorted values share their grid
 //! points, so a trial's millions of values cost a few thousand evaluations and a short
-//! polynomial each, where a tail probability and two logarithms per value were a third
-//! of an order change.
+//! polynomial each, where a tail probability and two logarithms per value were most
+//! of the time of pooling a trial's residuals.
 //!
 //! A value's result depends on that value alone, never on which values came before.
 
