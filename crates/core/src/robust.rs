@@ -110,13 +110,27 @@ fn exclude(
 
 /// The outlier rules of a pooled set of residual sets: range, azimuth, elevation and
 /// range rate (step 1).
-fn outlier_rules<'a>(sets: impl Iterator<Item = &'a SensorResiduals> + Clone) -> [Option<OutlierRule>; 4] {
-    [
-        OutlierRule::of(sets.clone().flat_map(|s| s.range_m.iter().copied())),
-        OutlierRule::of(sets.clone().flat_map(|s| s.azimuth_deg.iter().copied())),
-        OutlierRule::of(sets.clone().flat_map(|s| s.elevation_deg.iter().copied())),
-        OutlierRule::of(sets.flat_map(|s| s.range_rate_mps.iter().copied())),
-    ]
+fn outlier_rules(sets: &[&SensorResiduals]) -> [Option<OutlierRule>; 4] {
+    let column = |i: usize| {
+        move || {
+            OutlierRule::of(sets.iter().flat_map(move |s| {
+                match i {
+                    0 => &s.range_m,
+                    1 => &s.azimuth_deg,
+                    2 => &s.elevation_deg,
+                    _ => &s.range_rate_mps,
+                }
+                .iter()
+                .copied()
+            }))
+        }
+    };
+    // Each rule gathers its own column and takes two medians of it: on every core.
+    let ((range, azimuth), (elevation, rate)) = rayon::join(
+        || rayon::join(column(0), column(1)),
+        || rayon::join(column(2), column(3)),
+    );
+    [range, azimuth, elevation, rate]
 }
 
 fn is_outlier_in_any(rules: &[Option<OutlierRule>; 4], set: &SensorResiduals, i: usize) -> bool {
@@ -234,7 +248,11 @@ fn reference_rules(first: &[WindowAnalysis], studentized: bool) -> [Option<Outli
             }
         }
     }
-    pools.map(|pool| OutlierRule::of(pool.into_iter()))
+    let rules: Vec<Option<OutlierRule>> = pools
+        .into_par_iter()
+        .map(|pool| OutlierRule::of(pool.into_iter()))
+        .collect();
+    [rules[0], rules[1], rules[2], rules[3]]
 }
 
 /// How one window's reference came out of step 3.
@@ -415,8 +433,8 @@ pub(crate) fn robust_windows(
     // Step 5: every other sensor by its own residuals from the final fits.
     let sensors = corrected.sensors();
     for sensor in sensors.into_iter().filter(|s| *s != reference) {
-        let sets = windows.iter().filter_map(|w| w.residuals_of(sensor));
-        let rules = outlier_rules(sets);
+        let sets: Vec<&SensorResiduals> = windows.iter().filter_map(|w| w.residuals_of(sensor)).collect();
+        let rules = outlier_rules(&sets);
         let mut count = 0;
         for w in &mut windows {
             let number = w.window.number;

@@ -108,18 +108,6 @@ impl ParamStats {
     }
 }
 
-/// The median of sorted values; for an even count the mean of the two middle ones.
-/// `None` when there are none.
-#[must_use]
-pub(crate) fn median_of_sorted(sorted: &[f64]) -> Option<f64> {
-    let n = sorted.len();
-    match n {
-        0 => None,
-        _ if n % 2 == 1 => Some(sorted[n / 2]),
-        _ => Some(f64::midpoint(sorted[n / 2 - 1], sorted[n / 2])),
-    }
-}
-
 /// `values` in ascending [`f64::total_cmp`] order. Sorted as integers: each value's
 /// bits mapped to a key whose unsigned order is that order, which sorts a quarter
 /// faster than comparing floats, in the same buffer (the collects are in place).
@@ -139,11 +127,24 @@ pub fn sorted(values: Vec<f64>) -> Vec<f64> {
         .collect()
 }
 
-/// The median of `values`, which it sorts.
+/// The median of `values` (for an even count the mean of the two middle ones), which
+/// it reorders. Found by selection, not by sorting: the same order statistics, so the
+/// same bits, in linear time (robust statistics take two medians of every sensor's
+/// residuals, and sorting them was a third of that analysis).
 #[must_use]
 pub fn median(values: &mut [f64]) -> Option<f64> {
-    values.sort_unstable_by(f64::total_cmp);
-    median_of_sorted(values)
+    let n = values.len();
+    if n == 0 {
+        return None;
+    }
+    let (below, &mut upper, _) = values.select_nth_unstable_by(n / 2, f64::total_cmp);
+    if n % 2 == 1 {
+        return Some(upper);
+    }
+    // The values below the upper middle one are the smaller half: their largest is the
+    // lower middle one.
+    let lower = below.iter().copied().max_by(f64::total_cmp)?;
+    Some(f64::midpoint(lower, upper))
 }
 
 /// Sample mean and standard deviation (divisor n − 1); `None` when n < 2.
@@ -611,6 +612,7 @@ fn param_stats_from(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::strategy::Strategy as _;
 
     #[test]
     fn the_blocked_ks_distance_is_the_distance_over_every_value() {
@@ -708,7 +710,41 @@ mod tests {
     fn median_even_and_odd() {
         assert_eq!(median(&mut [3.0, 1.0, 2.0]), Some(2.0));
         assert_eq!(median(&mut [4.0, 1.0, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(&mut [7.0]), Some(7.0));
         assert_eq!(median(&mut []), None);
+    }
+
+    /// The median as defined: the middle of the sorted values, or the mean of the two.
+    fn median_of_sorted(sorted: &[f64]) -> Option<f64> {
+        let n = sorted.len();
+        match n {
+            0 => None,
+            _ if n % 2 == 1 => Some(sorted[n / 2]),
+            _ => Some(f64::midpoint(sorted[n / 2 - 1], sorted[n / 2])),
+        }
+    }
+
+    proptest::proptest! {
+        /// Selection finds the middle of the sorted values, ties, signed zeros and
+        /// infinities included, to the bit.
+        #[test]
+        fn median_by_selection_is_the_middle_of_the_sorted_values(
+            mut values in proptest::collection::vec(
+                proptest::prop_oneof![
+                    (-4i32..4).prop_map(f64::from),
+                    proptest::num::f64::NORMAL,
+                    proptest::strategy::Just(-0.0),
+                    proptest::strategy::Just(f64::INFINITY),
+                    proptest::strategy::Just(f64::NEG_INFINITY),
+                ],
+                1..200,
+            )
+        ) {
+            let mut sorted_values = values.clone();
+            sorted_values.sort_unstable_by(f64::total_cmp);
+            let expected = median_of_sorted(&sorted_values).map(f64::to_bits);
+            proptest::prop_assert_eq!(median(&mut values).map(f64::to_bits), expected);
+        }
     }
 
     const SAMPLE: [f64; 24] = [
