@@ -3,8 +3,11 @@
 //! `cargo bench --bench gui_frames [-- ROWS | DIR]`: a simulated trial of ROWS
 //! measurements (default 1 000 000), or the CSV files of DIR. Each frame runs the real
 //! UI code (layout, plots with their per-pixel decimation) and tessellates its shapes
-//! as a window would; only the GPU upload is missing. The last line is the process's
-//! peak memory, the workbench's with the trial loaded and analysed.
+//! as a window would; only the GPU upload is missing. Lines starting `workbench` follow
+//! the views, each with the slowest frame meanwhile: the load until results are on
+//! screen, each view's points until drawn, the click on *Exclude outliers* until its
+//! results are, the report export; then the CLI's `analyze` of the same files, and
+//! last the process's peak memory.
 
 use std::time::{Duration, Instant};
 
@@ -39,6 +42,8 @@ fn main() {
         .collect();
     paths.sort();
     println!("view,frames,mean_ms,slowest_ms,fps");
+    // Printed after the views' table, which `scripts/bench.sh` reads line by line.
+    let mut timed_lines = Vec::new();
     for view in [
         View::Tracks,
         View::Residuals,
@@ -83,31 +88,24 @@ fn main() {
             std::thread::sleep(Duration::from_millis(5));
         }
         if view == View::Tracks {
-            eprintln!(
-                "load to results on screen: {:.2} s, {} frames meanwhile, slowest {:.1} ms",
-                loaded.elapsed().as_secs_f64(),
-                load_frames.len(),
-                load_frames.iter().copied().fold(0.0, f64::max)
-            );
+            timed_lines.push(timed_line(
+                "load to results on screen",
+                loaded.elapsed(),
+                &load_frames,
+            ));
         }
         // Warm the caches (decimated points, fonts) as the first frames on screen would.
         harness.run_steps(5);
         // A view whose points are gathered on a thread shows a spinner until then:
         // time its frames once they are drawn, and say how long that took.
         let shown = Instant::now();
-        while harness.state().preparing_view() {
-            assert!(shown.elapsed() < Duration::from_mins(10), "view never ready");
-            harness.step();
-            std::thread::sleep(Duration::from_millis(5));
-        }
+        let preparing = frames_until(&mut harness, "the view's points", |app| !app.preparing_view());
+        timed_lines.push(timed_line(
+            &format!("{} points ready after the report", view.label()),
+            shown.elapsed(),
+            &preparing,
+        ));
         harness.run_steps(2);
-        if shown.elapsed() > Duration::from_millis(50) {
-            eprintln!(
-                "{}: points ready {:.2} s after the report",
-                view.label(),
-                shown.elapsed().as_secs_f64()
-            );
-        }
         let points: usize = harness
             .state()
             .session
@@ -133,16 +131,66 @@ fn main() {
             view.label(),
             1e3 / mean
         );
+        if view == View::Tracks {
+            timed_lines.push(exclude_outliers(&mut harness));
+        }
     }
-    report_export_frames(&paths);
+    timed_lines.extend(report_export_frames(&paths));
+    for line in timed_lines {
+        println!("{line}");
+    }
     if let Some(peak) = peak_memory_kb() {
         println!("workbench peak memory,{:.0} MB", peak as f64 / 1024.0);
     }
 }
 
+/// `workbench WHAT,SECONDS,SLOWEST_FRAME_MS`: how long `what` took and its slowest frame.
+fn timed_line(what: &str, took: Duration, frames: &[f64]) -> String {
+    format!(
+        "workbench {what},{:.3},{:.1}",
+        took.as_secs_f64(),
+        frames.iter().copied().fold(0.0, f64::max)
+    )
+}
+
+/// Steps `harness` until `done`, sleeping between frames as an idle window would; the
+/// frames' times in ms.
+fn frames_until(
+    harness: &mut Harness<'_, Workbench>,
+    what: &str,
+    done: impl Fn(&Workbench) -> bool,
+) -> Vec<f64> {
+    let started = Instant::now();
+    let mut frames = Vec::new();
+    while !done(harness.state()) {
+        assert!(started.elapsed() < Duration::from_mins(10), "{what} never ended");
+        let frame = Instant::now();
+        harness.step();
+        frames.push(frame.elapsed().as_secs_f64() * 1e3);
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    frames
+}
+
+/// A click on *Exclude outliers* (the side panel's checkbox) until the robust results
+/// are on screen, as the user waits for them.
+fn exclude_outliers(harness: &mut Harness<'_, Workbench>) -> String {
+    harness.get_by_label("Exclude outliers").click();
+    let clicked = Instant::now();
+    let frames = frames_until(harness, "the robust re-analysis", |app| {
+        let session = &app.session;
+        !session.analysing() && session.report.as_ref().is_some_and(|r| r.settings.robust)
+    });
+    timed_line(
+        "exclude outliers to results on screen",
+        clicked.elapsed(),
+        &frames,
+    )
+}
+
 /// Frames while the trial report is exported (the export runs on a thread), and the
 /// CLI's time for the same analysis, to set beside the workbench's load.
-fn report_export_frames(paths: &[std::path::PathBuf]) {
+fn report_export_frames(paths: &[std::path::PathBuf]) -> [String; 2] {
     let out = tempfile::tempdir().expect("temporary folder");
     let report = out.path().join("report.html");
     let mut app = Workbench::with(
@@ -162,22 +210,11 @@ fn report_export_frames(paths: &[std::path::PathBuf]) {
     }
     harness.get_by_label("report").click();
     let started = Instant::now();
-    let mut frames = Vec::new();
     harness.step();
     harness.step();
-    while harness.state().export.is_some() {
-        let frame = Instant::now();
-        harness.step();
-        frames.push(frame.elapsed().as_secs_f64() * 1e3);
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    let frames = frames_until(&mut harness, "the report export", |app| app.export.is_none());
     assert!(report.exists(), "{:?}", harness.state().notice);
-    eprintln!(
-        "report export: {:.2} s, {} frames meanwhile, slowest {:.1} ms",
-        started.elapsed().as_secs_f64(),
-        frames.len(),
-        frames.iter().copied().fold(0.0, f64::max)
-    );
+    let export = timed_line("report export", started.elapsed(), &frames);
     let cli = Instant::now();
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_boresight"))
         .arg("analyze")
@@ -186,7 +223,13 @@ fn report_export_frames(paths: &[std::path::PathBuf]) {
         .output()
         .expect("the CLI runs");
     assert!(status.status.success());
-    eprintln!("CLI analyze, same files: {:.2} s", cli.elapsed().as_secs_f64());
+    [
+        export,
+        format!(
+            "workbench CLI analyze of the same files,{:.3},",
+            cli.elapsed().as_secs_f64()
+        ),
+    ]
 }
 
 /// The process's peak resident memory (Linux), in KB.

@@ -67,7 +67,11 @@ run_size() {
     fi
     echo "$ours"
     echo "$theirs"
-    python3 bench/peer/compare_tables.py "$dir/ours-$n.csv" "$dir/theirs-$n.csv"
+    local agreement
+    # A disagreement is a result, not a reason to stop: it goes beside the figures.
+    agreement=$(python3 bench/peer/compare_tables.py "$dir/ours-$n.csv" "$dir/theirs-$n.csv" 2>&1) || true
+    echo "$agreement"
+    echo "$n rows: the results table beside the peer's,${agreement//,/;},,the same table (1e-9 relative + 1e-9 absolute)" >>"$summary"
     ours_s=$(echo "$ours" | cut -d, -f2)
     ours_kb=$(echo "$ours" | cut -d, -f3)
     peer_s=$(echo "$theirs" | cut -d, -f2)
@@ -82,19 +86,37 @@ echo "$rows rows: analyze wall,$ours_s s,$peer_s s,<= 2 s and >= 5x the peer at 
 echo "$rows rows: analyze peak memory,$(mb "$ours_kb"),$(mb "$peer_kb"),<= 1.2 GB at 16 M" >>"$summary"
 cli_kb="$ours_kb"
 
-echo
-echo "== workbench with the $rows-row trial (headless; 60 frames per view)"
-cargo bench --quiet --bench gui_frames -- "$dir/trial-$rows" 2>/dev/null | grep -v '^$' | tee "$dir/gui.csv"
-while IFS=, read -r view _ _ _ fps; do
-    echo "$rows rows: workbench $view,$fps fps,,>= 30 fps" >>"$summary"
-done < <(grep -v '^view,\|^workbench' "$dir/gui.csv")
-gui_mb=$(grep "^workbench peak memory" "$dir/gui.csv" | cut -d, -f2 | cut -d' ' -f1)
-if [ -n "$gui_mb" ] && [ -n "$cli_kb" ]; then
-    echo "$rows rows: workbench peak memory,$gui_mb MB ($(ratio "$gui_mb" "$((cli_kb / 1024))") the CLI's),,<= 1.5x the CLI's" >>"$summary"
-fi
+# rows: the workbench headless on the trial run_size made for rows (its views, load,
+# Exclude outliers and report export), beside the CLI's peak memory cli_kb.
+run_gui() {
+    local n="$1" cli_kb="$2" gui="$dir/gui-$1.csv"
+    echo
+    echo "== workbench with the $n-row trial (headless; 60 frames per view)"
+    cargo bench --quiet --bench gui_frames -- "$dir/trial-$n" 2>/dev/null | grep -v '^$' | tee "$gui"
+    while IFS=, read -r view _ _ _ fps; do
+        echo "$n rows: workbench $view,$fps fps,,>= 30 fps" >>"$summary"
+    done < <(grep -v '^view,\|^workbench' "$gui")
+    local gui_mb load_s cli_s outliers_s slowest
+    gui_mb=$(grep "^workbench peak memory" "$gui" | cut -d, -f2 | cut -d' ' -f1)
+    if [ -n "$gui_mb" ] && [ -n "$cli_kb" ]; then
+        echo "$n rows: workbench peak memory,$gui_mb MB ($(ratio "$gui_mb" "$((cli_kb / 1024))") the CLI's),,<= 1.5x the CLI's" >>"$summary"
+    fi
+    load_s=$(grep "^workbench load to results" "$gui" | cut -d, -f2)
+    cli_s=$(grep "^workbench CLI analyze" "$gui" | cut -d, -f2)
+    outliers_s=$(grep "^workbench exclude outliers" "$gui" | cut -d, -f2)
+    # Every frame timed: the views' slowest and those during the load, the click and
+    # the export.
+    slowest=$(awk -F, '/^view,|^workbench (CLI|peak)/ {next} {v = /^workbench/ ? $3 : $4} v + 0 > m {m = v + 0} END {print m}' "$gui")
+    echo "$n rows: workbench load to results on screen,$load_s s ($(ratio "$load_s" "$cli_s") the CLI's $cli_s s),,<= 1.3x the CLI's at 1 M" >>"$summary"
+    echo "$n rows: workbench Exclude outliers to results on screen,$outliers_s s,,<= 0.5 s at 1 M" >>"$summary"
+    echo "$n rows: workbench slowest frame (views; load; the click; report export),$slowest ms,,<= 50 ms at 1 M" >>"$summary"
+}
+
+run_gui "$rows" "$cli_kb"
 
 if [ "$rows" != 1000000 ]; then
     run_size 1000000
+    run_gui 1000000 "$ours_kb"
 fi
 steps1="$dir/steps-1000000.csv"
 echo "1 M rows: analyze wall,$ours_s s,$peer_s s,>= 20x the peer ($(ratio "$peer_s" "$ours_s") now)" >>"$summary"
