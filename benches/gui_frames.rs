@@ -163,7 +163,12 @@ fn frames_until(
     let started = Instant::now();
     let mut frames = Vec::new();
     while !done(harness.state()) {
-        assert!(started.elapsed() < Duration::from_mins(10), "{what} never ended");
+        assert!(
+            started.elapsed() < Duration::from_mins(10),
+            "{what} never ended: notice {:?}, analysis error {:?}",
+            harness.state().notice,
+            harness.state().session.analysis_error
+        );
         let frame = Instant::now();
         harness.step();
         frames.push(frame.elapsed().as_secs_f64() * 1e3);
@@ -175,12 +180,22 @@ fn frames_until(
 /// A click on *Exclude outliers* (the side panel's checkbox) until the robust results
 /// are on screen, as the user waits for them.
 fn exclude_outliers(harness: &mut Harness<'_, Workbench>) -> String {
+    let checkbox = harness.get_by_label("Exclude outliers").rect();
     harness.get_by_label("Exclude outliers").click();
     let clicked = Instant::now();
+    harness.step();
+    assert!(
+        harness.state().settings.robust,
+        "the click missed Exclude outliers at {checkbox:?}: off screen?"
+    );
     let frames = frames_until(harness, "the robust re-analysis", |app| {
         let session = &app.session;
-        !session.analysing() && session.report.as_ref().is_some_and(|r| r.settings.robust)
+        !session.analysing()
+            && (session.analysis_error.is_some()
+                || session.report.as_ref().is_some_and(|r| r.settings.robust))
     });
+    let session = &harness.state().session;
+    assert!(session.analysis_error.is_none(), "{:?}", session.analysis_error);
     timed_line(
         "exclude outliers to results on screen",
         clicked.elapsed(),

@@ -2,6 +2,7 @@
 
 use super::error_view::robust_checkbox_ui;
 use super::history::History;
+use super::long_list::long_list_ui;
 use super::palette;
 use super::session::Session;
 use super::settings::{AngleUnit, UiSettings};
@@ -380,9 +381,12 @@ pub(crate) fn trial_ui(ui: &mut egui::Ui, session: &Session) {
     for counts in &trial.asterix {
         ui.label(counts.to_string());
     }
-    for warning in &session.load_warnings {
-        ui.colored_label(palette::WARNING, format!("Warning: {warning}"));
-    }
+    let warnings: Vec<String> = session
+        .load_warnings
+        .iter()
+        .map(|warning| format!("Warning: {warning}"))
+        .collect();
+    long_list_ui(ui, "load-warnings", "warnings", palette::WARNING, &warnings);
 }
 
 /// What manual mode says until a window is picked (instead of an analysis error).

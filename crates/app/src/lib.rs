@@ -10,6 +10,7 @@ pub mod export_job;
 pub mod history;
 pub mod import_view;
 pub mod job;
+mod long_list;
 pub mod palette;
 pub mod plots;
 pub mod results_view;
@@ -1145,13 +1146,17 @@ impl Workbench {
             }
             View::ErrorModel => {
                 self.session.ensure_error_models();
-                let models = self
-                    .session
-                    .error_models
-                    .as_ref()
-                    .filter(|m| std::sync::Arc::ptr_eq(&m.report, &report))
-                    .map(|m| m.models.as_slice());
-                error_view::error_model_ui(ui, &report, models, &mut self.settings);
+                if let Some(why) = self.session.error_models_failure(&report) {
+                    ui.colored_label(palette::ERROR, format!("Error model: {why}"));
+                } else {
+                    let models = self
+                        .session
+                        .error_models
+                        .as_ref()
+                        .filter(|m| std::sync::Arc::ptr_eq(&m.report, &report))
+                        .map(|m| m.models.as_slice());
+                    error_view::error_model_ui(ui, &report, models, &mut self.settings);
+                }
             }
             View::Tracks | View::Plan => {}
         }

@@ -3,6 +3,7 @@
 
 use egui::{Color32, RichText};
 
+use super::long_list::long_list_ui;
 use super::palette::{self, BIASED, UNBIASED, UNDETERMINED};
 use super::settings::{AngleUnit, Method, UiSettings};
 use boresight_core::acceptance::{AcceptanceRow, Limits, Tolerance, acceptance};
@@ -196,11 +197,15 @@ pub(crate) fn notices_ui(ui: &mut egui::Ui, notices: &[Notice]) {
 
 /// Above the plots: only the notices that fail or warn, one line each.
 pub(crate) fn warnings_ui(ui: &mut egui::Ui, notices: &[Notice]) {
-    for notice in notices
-        .iter()
-        .filter(|n| matches!(n.severity, Severity::Bad | Severity::Warning))
-    {
-        ui.colored_label(severity_colour(notice.severity), notice.sentence());
+    // The bad first, each kind in one list that folds when long: a recording with a
+    // warning per target would otherwise push the view off the window.
+    for (severity, what) in [(Severity::Bad, "problems"), (Severity::Warning, "warnings")] {
+        let lines: Vec<String> = notices
+            .iter()
+            .filter(|n| n.severity == severity)
+            .map(Notice::sentence)
+            .collect();
+        long_list_ui(ui, what, what, severity_colour(severity), &lines);
     }
 }
 

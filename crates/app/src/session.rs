@@ -10,7 +10,8 @@ use boresight_core::checks::{TrialWarning, trial_warnings};
 use boresight_core::error_model::{SensorErrorModel, error_models};
 use boresight_core::geodesy::GeographicPlan;
 use boresight_core::notices::{Notice, result_notices, trial_notices_with};
-use boresight_core::sweep::{Sweep, compute_sweep};
+use boresight_core::settings::SWEEP_ORDERS;
+use boresight_core::sweep::{Sweep, SweepColumn, compute_sweep};
 use boresight_core::{CorrectedTrial, LoadError, Report, Settings, WindowMode, correct_trial, reanalyze};
 use boresight_io::profile::ImportProfile;
 use boresight_io::rename::Renames;
@@ -224,6 +225,8 @@ pub struct Session {
     pub sweep: Option<Arc<Sweep>>,
     /// The error models of `report`, once computed.
     pub error_models: Option<ErrorModels>,
+    /// Why the error models of the report with this key could not be computed.
+    models_error: Option<(usize, String)>,
     /// The trial on the map, when it has an ownship series.
     pub geographic_plan: Option<Arc<GeographicPlan>>,
     /// Import profiles every load tries (the workbench keeps them in its settings).
@@ -248,6 +251,34 @@ pub struct Session {
     waker: Option<egui::Context>,
     /// The notices of the last report with the limits of the time, keyed by both.
     notices: Option<(NoticesKey, Arc<Vec<Notice>>)>,
+}
+
+/// What a job that panicked leaves on screen in place of its result.
+fn stopped(what: &str) -> String {
+    format!(
+        "{what} stopped on an internal error (a fault in Boresight, not in the files; \
+         please report it with them); the results shown are the last complete ones"
+    )
+}
+
+/// The sweep of `settings` when its job panicked: every order says so.
+fn failed_sweep(settings: Settings) -> Sweep {
+    let mut orders: Vec<usize> = SWEEP_ORDERS.collect();
+    if !orders.contains(&settings.order) {
+        orders.push(settings.order);
+        orders.sort_unstable();
+    }
+    Sweep {
+        columns: orders
+            .into_iter()
+            .map(|order| SweepColumn {
+                order,
+                outcome: Err(stopped("the order sweep")),
+            })
+            .collect(),
+        settings,
+        recommended: None,
+    }
 }
 
 /// A report and a limits file (0 for none), each by its address.
@@ -433,6 +464,7 @@ impl Session {
                     trial_notices,
                 });
                 self.analysed = None;
+                self.models_error = None;
                 drop_off_thread((
                     replaced,
                     self.report.take(),
@@ -520,25 +552,45 @@ impl Session {
     /// Collects finished background work; call once per frame.
     pub fn poll(&mut self) {
         self.poll_load();
-        if let Some((settings, Some(outcome))) = Job::take_ended(&mut self.analysing) {
+        // A job that ends without a result panicked: it is said, and kept as that
+        // inputs' outcome, so it is not started again every frame.
+        if let Some((settings, outcome)) = Job::take_ended(&mut self.analysing) {
+            let outcome = outcome.unwrap_or_else(|| Err(stopped("the analysis")));
             self.finish_analysis(outcome, settings);
         }
-        if let Some((_, Some(sweep))) = Job::take_ended(&mut self.sweeping) {
+        if let Some((settings, sweep)) = Job::take_ended(&mut self.sweeping) {
+            let sweep = sweep.unwrap_or_else(|| failed_sweep(settings));
             self.sweep = Some(Arc::new(sweep));
         }
-        if let Some((key, Some(models))) = Job::take_ended(&mut self.modelling)
-            && let Some(report) = self.report.as_ref().filter(|r| report_key(r) == key)
-        {
-            self.error_models = Some(ErrorModels {
-                report: Arc::clone(report),
-                models: Arc::new(models),
-            });
+        if let Some((key, models)) = Job::take_ended(&mut self.modelling) {
+            match (models, self.report.as_ref().filter(|r| report_key(r) == key)) {
+                (Some(models), Some(report)) => {
+                    self.error_models = Some(ErrorModels {
+                        report: Arc::clone(report),
+                        models: Arc::new(models),
+                    });
+                }
+                (None, _) => self.models_error = Some((key, stopped("the error models"))),
+                (Some(_), None) => {}
+            }
         }
+    }
+
+    /// Why the error models of `report` could not be computed, if they could not.
+    #[must_use]
+    pub fn error_models_failure(&self, report: &Arc<Report>) -> Option<&str> {
+        self.models_error
+            .as_ref()
+            .filter(|(key, _)| *key == report_key(report))
+            .map(|(_, why)| why.as_str())
     }
 
     fn finish_analysis(&mut self, outcome: Result<Report, String>, settings: Settings) {
         match outcome {
             Ok(report) => {
+                // The failure was keyed by the old report's address, which the new
+                // report may come to have.
+                self.models_error = None;
                 if let Some(old) = self.report.replace(Arc::new(report)) {
                     drop_off_thread(old);
                 }
@@ -608,7 +660,7 @@ impl Session {
             .as_ref()
             .is_some_and(|m| Arc::ptr_eq(&m.report, report));
         let under_way = self.modelling.as_ref().is_some_and(|job| job.is_for(&key));
-        if current || under_way {
+        if current || under_way || self.error_models_failure(report).is_some() {
             return;
         }
         let corrected = Arc::clone(&loaded.corrected);
@@ -620,5 +672,79 @@ impl Session {
             move || error_models(&corrected, &job_report),
         ));
         self.poll();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Polls until no job of `running` is left, as frames would.
+    fn poll_until(session: &mut Session, running: impl Fn(&Session) -> bool) {
+        for _ in 0..1000 {
+            session.poll();
+            if !running(session) {
+                return;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        panic!("the job never ended");
+    }
+
+    #[test]
+    fn a_job_that_panics_is_said_and_not_started_again_every_frame() {
+        let mut session = Session::demo();
+        let shown = Settings::default();
+        session.ensure_analysis(&shown);
+        poll_until(&mut session, Session::analysing);
+        let last_good = Arc::clone(session.report.as_ref().expect("the demo analysed"));
+        let asked = Settings {
+            order: 5,
+            ..shown.clone()
+        };
+        session.analysing = Some(Job::start(
+            asked.clone(),
+            false,
+            None,
+            || -> Result<Report, String> { panic!("a fault in the analysis") },
+        ));
+        poll_until(&mut session, Session::analysing);
+        let error = session.analysis_error.clone().unwrap_or_default();
+        assert!(error.contains("internal error"), "{error}");
+        assert!(
+            session
+                .report
+                .as_ref()
+                .is_some_and(|r| Arc::ptr_eq(r, &last_good)),
+            "the last good results stay"
+        );
+        session.ensure_analysis(&asked);
+        assert!(!session.analysing(), "the same settings are not analysed again");
+
+        session.sweeping = Some(Job::start(asked.clone(), false, None, || -> Sweep {
+            panic!("a fault in the sweep")
+        }));
+        poll_until(&mut session, Session::sweeping);
+        let sweep = session.sweep.clone().expect("the failed sweep is shown");
+        assert!(sweep.columns.iter().all(|c| c.outcome.is_err()));
+        assert!(sweep.columns.iter().any(|c| c.order == asked.order));
+        session.ensure_sweep(&asked);
+        assert!(!session.sweeping(), "the sweep is not started again");
+
+        let report = Arc::clone(&last_good);
+        session.modelling = Some(Job::start(
+            report_key(&report),
+            false,
+            None,
+            || -> Vec<SensorErrorModel> { panic!("a fault in the error models") },
+        ));
+        poll_until(&mut session, Session::modelling);
+        assert!(
+            session
+                .error_models_failure(&report)
+                .is_some_and(|why| why.contains("internal error"))
+        );
+        session.ensure_error_models();
+        assert!(!session.modelling(), "the error models are not started again");
     }
 }
