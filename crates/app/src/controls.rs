@@ -386,7 +386,7 @@ pub(crate) fn trial_ui(ui: &mut egui::Ui, session: &Session) {
         .iter()
         .map(|warning| format!("Warning: {warning}"))
         .collect();
-    long_list_ui(ui, "load-warnings", "warnings", palette::WARNING, &warnings);
+    long_list_ui(ui, "load-warnings", "warning", palette::WARNING, &warnings);
 }
 
 /// What manual mode says until a window is picked (instead of an analysis error).

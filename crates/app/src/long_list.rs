@@ -10,28 +10,42 @@ pub(crate) const SHOWN_IN_FULL: usize = 3;
 /// Height of the scroll area holding the rest, in points.
 const REST_HEIGHT: f32 = 160.0;
 
-/// `lines` in `colour`: the first [`SHOWN_IN_FULL`], then "N more `what`" (open to see
-/// them). `id` tells this list apart from others on screen.
+/// `lines` in `colour`: the first [`SHOWN_IN_FULL`], then "N more `what`s" (open to
+/// see them). `id` tells this list apart from others on screen; `what` is singular.
 pub(crate) fn long_list_ui(ui: &mut egui::Ui, id: &str, what: &str, colour: Color32, lines: &[String]) {
     let (first, rest) = lines.split_at(lines.len().min(SHOWN_IN_FULL));
     for line in first {
         ui.colored_label(colour, line);
     }
-    if rest.is_empty() {
+    folded_ui(ui, id, what, colour, rest.len(), |ui| {
+        for line in rest {
+            ui.colored_label(colour, line);
+        }
+    });
+}
+
+/// The `count` items past the first few, drawn by `add_rest` inside a header saying how
+/// many (closed at first) and a scroll area of their own; nothing when there are none.
+pub(crate) fn folded_ui(
+    ui: &mut egui::Ui,
+    id: &str,
+    what: &str,
+    colour: Color32,
+    count: usize,
+    add_rest: impl FnOnce(&mut egui::Ui),
+) {
+    if count == 0 {
         return;
     }
-    egui::CollapsingHeader::new(egui::RichText::new(format!("{} more {what}", rest.len())).color(colour))
+    let plural = if count == 1 { "" } else { "s" };
+    egui::CollapsingHeader::new(egui::RichText::new(format!("{count} more {what}{plural}")).color(colour))
         .id_salt(id)
         .default_open(false)
         .show(ui, |ui| {
             egui::ScrollArea::vertical()
                 .id_salt((id, "scroll"))
                 .max_height(REST_HEIGHT)
-                .show(ui, |ui| {
-                    for line in rest {
-                        ui.colored_label(colour, line);
-                    }
-                });
+                .show(ui, add_rest);
         });
 }
 
@@ -47,7 +61,7 @@ mod tests {
         let mut harness = Harness::builder()
             .with_size(egui::vec2(400.0, 300.0))
             .build_ui(|ui| {
-                long_list_ui(ui, "test", "warnings", Color32::YELLOW, &lines);
+                long_list_ui(ui, "test", "warning", Color32::YELLOW, &lines);
                 let _ = ui.button("the control below");
             });
         harness.run();
@@ -65,12 +79,21 @@ mod tests {
     }
 
     #[test]
+    fn one_folded_line_is_said_in_the_singular() {
+        let lines: Vec<String> = (0..=SHOWN_IN_FULL).map(|i| format!("warning {i}")).collect();
+        let mut harness =
+            Harness::builder().build_ui(|ui| long_list_ui(ui, "test", "warning", Color32::YELLOW, &lines));
+        harness.run();
+        assert!(harness.query_by_label("1 more warning").is_some());
+    }
+
+    #[test]
     fn a_short_list_is_shown_whole() {
         let lines = vec!["one".to_owned(), "two".to_owned()];
         let mut harness =
-            Harness::builder().build_ui(|ui| long_list_ui(ui, "test", "warnings", Color32::YELLOW, &lines));
+            Harness::builder().build_ui(|ui| long_list_ui(ui, "test", "warning", Color32::YELLOW, &lines));
         harness.run();
         assert!(harness.query_by_label("two").is_some());
-        assert!(harness.query_by_label_contains("more warnings").is_none());
+        assert!(harness.query_by_label_contains("more warning").is_none());
     }
 }

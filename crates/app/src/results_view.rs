@@ -3,7 +3,7 @@
 
 use egui::{Color32, RichText};
 
-use super::long_list::long_list_ui;
+use super::long_list::{SHOWN_IN_FULL, folded_ui, long_list_ui};
 use super::palette::{self, BIASED, UNBIASED, UNDETERMINED};
 use super::settings::{AngleUnit, Method, UiSettings};
 use boresight_core::acceptance::{AcceptanceRow, Limits, Tolerance, acceptance};
@@ -188,9 +188,34 @@ fn banner_ui(ui: &mut egui::Ui, colour: Color32, text: String) {
 }
 
 /// Every notice of the analysis as a banner coloured by its severity: the list the CLI
-/// summary and the report show, in the same order and words.
+/// summary and the report show, in the same order and words. Past the first few
+/// warnings the rest fold where the next would be, so a recording with a warning per
+/// target cannot push whether the reference fit holds, or the table, off the window.
 pub(crate) fn notices_ui(ui: &mut egui::Ui, notices: &[Notice]) {
+    let is_warning = |n: &&Notice| n.severity == Severity::Warning;
+    let folded: Vec<&Notice> = notices.iter().filter(is_warning).skip(SHOWN_IN_FULL).collect();
+    let mut warnings = 0;
     for notice in notices {
+        if is_warning(&notice) {
+            warnings += 1;
+            if warnings == SHOWN_IN_FULL + 1 {
+                folded_ui(
+                    ui,
+                    "notices",
+                    "warning",
+                    severity_colour(Severity::Warning),
+                    folded.len(),
+                    |ui| {
+                        for notice in &folded {
+                            banner_ui(ui, severity_colour(notice.severity), notice.sentence());
+                        }
+                    },
+                );
+            }
+            if warnings > SHOWN_IN_FULL {
+                continue;
+            }
+        }
         banner_ui(ui, severity_colour(notice.severity), notice.sentence());
     }
 }
@@ -199,7 +224,7 @@ pub(crate) fn notices_ui(ui: &mut egui::Ui, notices: &[Notice]) {
 pub(crate) fn warnings_ui(ui: &mut egui::Ui, notices: &[Notice]) {
     // The bad first, each kind in one list that folds when long: a recording with a
     // warning per target would otherwise push the view off the window.
-    for (severity, what) in [(Severity::Bad, "problems"), (Severity::Warning, "warnings")] {
+    for (severity, what) in [(Severity::Bad, "problem"), (Severity::Warning, "warning")] {
         let lines: Vec<String> = notices
             .iter()
             .filter(|n| n.severity == severity)
@@ -518,6 +543,41 @@ pub(crate) fn results_ui(
 mod tests {
     use super::*;
     use boresight_core::calibrated::CalibratedTest;
+    use egui_kittest::Harness;
+    use egui_kittest::kittest::Queryable as _;
+
+    #[test]
+    fn many_warnings_fold_and_leave_the_fit_verdict_on_screen() {
+        let mut notices: Vec<Notice> = (0..60)
+            .map(|i| Notice {
+                severity: Severity::Warning,
+                text: format!("target T{i:04} jumps"),
+            })
+            .collect();
+        notices.push(Notice {
+            severity: Severity::Good,
+            text: "reference fit: valid".into(),
+        });
+        let mut harness = Harness::builder()
+            .with_size(egui::vec2(800.0, 400.0))
+            .build_ui(|ui| notices_ui(ui, &notices));
+        harness.run();
+        assert!(harness.query_by_label("Target T0002 jumps").is_some());
+        assert!(harness.query_by_label("Target T0003 jumps").is_none(), "folded");
+        let verdict = harness.get_by_label("Reference fit: valid").rect();
+        assert!(
+            verdict.max.y < 400.0,
+            "the fit's verdict on screen at {verdict:?}"
+        );
+        harness.get_by_label("57 more warnings").click();
+        harness.run();
+        assert!(harness.query_by_label("Target T0003 jumps").is_some(), "opened");
+        let verdict = harness.get_by_label("Reference fit: valid").rect();
+        assert!(
+            verdict.max.y < 400.0,
+            "still on screen when opened, at {verdict:?}"
+        );
+    }
 
     fn row(verdict: Verdict, se: f64, se_windows: f64) -> CalibratedParam {
         CalibratedParam {
