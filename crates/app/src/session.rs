@@ -11,7 +11,7 @@ use boresight_core::error_model::{SensorErrorModel, error_models};
 use boresight_core::geodesy::GeographicPlan;
 use boresight_core::notices::{Notice, result_notices, trial_notices_with};
 use boresight_core::settings::SWEEP_ORDERS;
-use boresight_core::sweep::{Sweep, SweepColumn, compute_sweep};
+use boresight_core::sweep::{Sweep, SweepColumn, compute_sweep, orders_with_current};
 use boresight_core::{CorrectedTrial, LoadError, Report, Settings, WindowMode, correct_trial, reanalyze};
 use boresight_io::profile::ImportProfile;
 use boresight_io::rename::Renames;
@@ -263,13 +263,8 @@ fn stopped(what: &str) -> String {
 
 /// The sweep of `settings` when its job panicked: every order says so.
 fn failed_sweep(settings: Settings) -> Sweep {
-    let mut orders: Vec<usize> = SWEEP_ORDERS.collect();
-    if !orders.contains(&settings.order) {
-        orders.push(settings.order);
-        orders.sort_unstable();
-    }
     Sweep {
-        columns: orders
+        columns: orders_with_current(&settings, SWEEP_ORDERS)
             .into_iter()
             .map(|order| SweepColumn {
                 order,

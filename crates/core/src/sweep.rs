@@ -40,6 +40,17 @@ pub fn compute_sweep(
     sweep_over(corrected, settings, SWEEP_ORDERS, current)
 }
 
+/// `orders` and the order of `settings`, ascending: the columns of a sweep.
+#[must_use]
+pub fn orders_with_current(settings: &Settings, orders: impl IntoIterator<Item = usize>) -> Vec<usize> {
+    let mut orders: Vec<usize> = orders.into_iter().collect();
+    if !orders.contains(&settings.order) {
+        orders.push(settings.order);
+        orders.sort_unstable();
+    }
+    orders
+}
+
 /// [`compute_sweep`] over the given orders (and the current one).
 #[must_use]
 pub fn sweep_over(
@@ -48,11 +59,7 @@ pub fn sweep_over(
     orders: impl IntoIterator<Item = usize>,
     current: Option<&Arc<Report>>,
 ) -> Sweep {
-    let mut orders: Vec<usize> = orders.into_iter().collect();
-    if !orders.contains(&settings.order) {
-        orders.push(settings.order);
-        orders.sort_unstable();
-    }
+    let orders = orders_with_current(settings, orders);
     let column = |order: usize| {
         let mut s = settings.clone();
         s.order = order;
