@@ -73,19 +73,12 @@ fn main() {
                 && session.report.is_some()
                 && !session.analysing()
         };
-        let mut load_frames = Vec::new();
-        while !ready(harness.state()) {
-            let frame = Instant::now();
-            if let Some(notice) = harness.state().notice.as_ref().filter(|n| n.is_error) {
-                panic!("load failed: {}", notice.text);
-            }
-            assert!(
-                loaded.elapsed() < Duration::from_mins(10),
-                "trial never finished loading"
-            );
-            harness.step();
-            load_frames.push(frame.elapsed().as_secs_f64() * 1e3);
-            std::thread::sleep(Duration::from_millis(5));
+        let failed = |app: &Workbench| app.notice.as_ref().filter(|n| n.is_error).map(|n| n.text.clone());
+        let load_frames = frames_until(&mut harness, "the load", |app| {
+            ready(app) || failed(app).is_some()
+        });
+        if let Some(error) = failed(harness.state()) {
+            panic!("load failed: {error}");
         }
         if view == View::Tracks {
             timed_lines.push(timed_line(
@@ -219,10 +212,9 @@ fn report_export_frames(paths: &[std::path::PathBuf]) -> [String; 2] {
     let mut harness = Harness::builder()
         .with_size(egui::vec2(1600.0, 1000.0))
         .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
-    while !(harness.state().idle() && harness.state().session.report.is_some()) {
-        harness.step();
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    frames_until(&mut harness, "the load before the export", |app| {
+        app.idle() && app.session.report.is_some()
+    });
     harness.get_by_label("report").click();
     let started = Instant::now();
     harness.step();

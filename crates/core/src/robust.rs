@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use crate::calibrated::WindowCalibration;
 use crate::error::AnalysisError;
 use crate::geometry::CorrectedTrial;
+use crate::quantity::Parameter;
 use crate::rangerate::RateMode;
 use crate::residuals::SensorResiduals;
 use crate::stats::{self, median};
@@ -111,26 +112,18 @@ fn exclude(
 /// The outlier rules of a pooled set of residual sets: range, azimuth, elevation and
 /// range rate (step 1).
 fn outlier_rules(sets: &[&SensorResiduals]) -> [Option<OutlierRule>; 4] {
-    let column = |i: usize| {
-        move || {
-            OutlierRule::of(sets.iter().flat_map(move |s| {
-                match i {
-                    0 => &s.range_m,
-                    1 => &s.azimuth_deg,
-                    2 => &s.elevation_deg,
-                    _ => &s.range_rate_mps,
-                }
-                .iter()
-                .copied()
-            }))
+    fn column(set: &SensorResiduals, i: usize) -> &[f64] {
+        match Parameter::ALL.get(i) {
+            Some(&p) => set.column(p),
+            None => &set.range_rate_mps,
         }
-    };
+    }
     // Each rule gathers its own column and takes two medians of it: on every core.
-    let ((range, azimuth), (elevation, rate)) = rayon::join(
-        || rayon::join(column(0), column(1)),
-        || rayon::join(column(2), column(3)),
-    );
-    [range, azimuth, elevation, rate]
+    let rules: Vec<Option<OutlierRule>> = (0..4)
+        .into_par_iter()
+        .map(|i| OutlierRule::of(sets.iter().flat_map(|s| column(s, i).iter().copied())))
+        .collect();
+    [rules[0], rules[1], rules[2], rules[3]]
 }
 
 fn is_outlier_in_any(rules: &[Option<OutlierRule>; 4], set: &SensorResiduals, i: usize) -> bool {
