@@ -6,8 +6,10 @@
 //! as a window would; only the GPU upload is missing. Lines starting `workbench` follow
 //! the views, each with the slowest frame meanwhile: the load until results are on
 //! screen, each view's points until drawn, the click on *Exclude outliers* until its
-//! results are, the report export; then the CLI's `analyze` of the same files, and
-//! last the process's peak memory.
+//! results are, the report export, a session's save and open; then the CLI's
+//! `analyze` of the same files, and last the process's peak memory. With
+//! `--sessions-only`, only the session's save and open are timed (a 17 M-row trial
+//! loads once instead of once per view).
 
 use std::time::{Duration, Instant};
 
@@ -41,6 +43,12 @@ fn main() {
         .filter(|p| p.extension().is_some_and(|e| e == "csv"))
         .collect();
     paths.sort();
+    if std::env::args().any(|a| a == "--sessions-only") {
+        for line in session_frames(&paths) {
+            println!("{line}");
+        }
+        return;
+    }
     println!("view,frames,mean_ms,slowest_ms,fps");
     // Printed after the views' table, which `scripts/bench.sh` reads line by line.
     let mut timed_lines = Vec::new();
@@ -68,12 +76,12 @@ fn main() {
             .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
         let loaded = Instant::now();
         let ready = |app: &Workbench| {
-            let session = &app.session;
+            let session = &app.trial;
             session.loaded.as_ref().is_some_and(|l| !l.is_demo)
                 && session.report.is_some()
                 && !session.analysing()
         };
-        let failed = |app: &Workbench| app.notice.as_ref().filter(|n| n.is_error).map(|n| n.text.clone());
+        let failed = |app: &Workbench| app.status.as_ref().filter(|n| n.is_error).map(|n| n.text.clone());
         let load_frames = frames_until(&mut harness, "the load", |app| {
             ready(app) || failed(app).is_some()
         });
@@ -101,7 +109,7 @@ fn main() {
         harness.run_steps(2);
         let points: usize = harness
             .state()
-            .session
+            .trial
             .loaded
             .as_ref()
             .map_or(0, |l| l.corrected.measurement_count());
@@ -129,6 +137,7 @@ fn main() {
         }
     }
     timed_lines.extend(report_export_frames(&paths));
+    timed_lines.extend(session_frames(&paths));
     for line in timed_lines {
         println!("{line}");
     }
@@ -159,8 +168,8 @@ fn frames_until(
         assert!(
             started.elapsed() < Duration::from_mins(10),
             "{what} never ended: notice {:?}, analysis error {:?}",
-            harness.state().notice,
-            harness.state().session.analysis_error
+            harness.state().status,
+            harness.state().trial.analysis_error
         );
         let frame = Instant::now();
         harness.step();
@@ -182,12 +191,12 @@ fn exclude_outliers(harness: &mut Harness<'_, Workbench>) -> String {
         "the click missed Exclude outliers at {checkbox:?}: off screen?"
     );
     let frames = frames_until(harness, "the robust re-analysis", |app| {
-        let session = &app.session;
+        let session = &app.trial;
         !session.analysing()
             && (session.analysis_error.is_some()
                 || session.report.as_ref().is_some_and(|r| r.settings.robust))
     });
-    let session = &harness.state().session;
+    let session = &harness.state().trial;
     assert!(session.analysis_error.is_none(), "{:?}", session.analysis_error);
     timed_line(
         "exclude outliers to results on screen",
@@ -213,14 +222,16 @@ fn report_export_frames(paths: &[std::path::PathBuf]) -> [String; 2] {
         .with_size(egui::vec2(1600.0, 1000.0))
         .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
     frames_until(&mut harness, "the load before the export", |app| {
-        app.idle() && app.session.report.is_some()
+        app.idle() && app.trial.report.is_some()
     });
     harness.get_by_label("report").click();
     let started = Instant::now();
     harness.step();
     harness.step();
-    let frames = frames_until(&mut harness, "the report export", |app| app.export.is_none());
-    assert!(report.exists(), "{:?}", harness.state().notice);
+    let frames = frames_until(&mut harness, "the report export", |app| {
+        app.saving.export.is_none()
+    });
+    assert!(report.exists(), "{:?}", harness.state().status);
     let export = timed_line("report export", started.elapsed(), &frames);
     let cli = Instant::now();
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_boresight"))
@@ -237,6 +248,52 @@ fn report_export_frames(paths: &[std::path::PathBuf]) -> [String; 2] {
             cli.elapsed().as_secs_f64()
         ),
     ]
+}
+
+/// Frames while a session of the loaded trial is saved (every input hashed), then
+/// while it is opened again in a workbench on the demo (hashed again, then loaded).
+fn session_frames(paths: &[std::path::PathBuf]) -> [String; 2] {
+    let out = tempfile::tempdir().expect("temporary folder");
+    let session = out.path().join("bench.boresight.json");
+    let mut app = Workbench::with(
+        UiSettings::default(),
+        Box::new(FixedDialogs {
+            open: None,
+            save: Some(session.clone()),
+        }),
+    );
+    app.open_paths(paths.to_vec());
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    frames_until(&mut harness, "the load before the session save", |app| {
+        app.idle() && app.trial.report.is_some()
+    });
+    harness.get_by_label("Save session…").click();
+    let started = Instant::now();
+    let mut frames = frames_until(&mut harness, "the session save", Workbench::idle);
+    assert!(session.exists(), "{:?}", harness.state().status);
+    let save = timed_line("session save", started.elapsed(), &frames);
+
+    let mut app = Workbench::with(
+        UiSettings::default(),
+        Box::new(FixedDialogs {
+            open: Some(vec![session.clone()]),
+            save: None,
+        }),
+    );
+    app.refresh();
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    harness.run_steps(3);
+    harness.get_by_label("Open session…").click();
+    let started = Instant::now();
+    frames = frames_until(&mut harness, "the session open", |app| {
+        app.idle() && app.trial.loaded.as_ref().is_some_and(|l| !l.is_demo) && app.trial.report.is_some()
+    });
+    let open = timed_line("session open to results on screen", started.elapsed(), &frames);
+    [save, open]
 }
 
 /// The process's peak resident memory (Linux), in KB.

@@ -11,7 +11,7 @@ use boresight_core::settings::Method;
 use boresight_core::{CorrectedTrial, Settings, correct_trial};
 use boresight_io::profile::ImportProfile;
 use boresight_io::rename::Renames;
-use boresight_io::session_file::{InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder};
+use boresight_io::session_file::{InputState, SessionFile, SessionInput, SessionParts, session_folder};
 use boresight_io::{LoadOptions, load_paths_with};
 
 /// Everything one analysis runs on.
@@ -200,24 +200,20 @@ fn checked(session_path: &Path, folder: &Path, input: &SessionInput) -> Result<P
 /// # Errors
 /// An input cannot be read for its hash (exit 2).
 pub fn session_of(path: &Path, plan: &Plan) -> Result<SessionFile, CliError> {
-    let folder = session_folder(path);
-    let input = |file: &Path| {
-        SessionInput::of(file, &folder).map_err(|e| {
-            CliError::load(&LoadError::file(
-                &file.display().to_string(),
-                format!("cannot read for the session's hash: {e}"),
-            ))
-        })
-    };
-    Ok(SessionFile {
-        schema_version: SCHEMA_VERSION,
-        inputs: plan.files.iter().map(|f| input(f)).collect::<Result<_, _>>()?,
+    let parts = SessionParts {
+        inputs: plan.files.clone(),
         settings: plan.settings.clone(),
         method: plan.method,
         profiles: plan.profiles.clone(),
-        renames: plan.rename.as_deref().map(input).transpose()?,
-        limits: plan.limits.as_deref().map(input).transpose()?,
+        renames: plan.rename.clone(),
+        limits: plan.limits.clone(),
         date: plan.date,
         view: serde_json::Value::Null,
+    };
+    SessionFile::of(path, parts, |_, _| {}).map_err(|unreadable| {
+        CliError::load(&LoadError::file(
+            &unreadable.path.display().to_string(),
+            format!("cannot read for the session's hash: {}", unreadable.error),
+        ))
     })
 }

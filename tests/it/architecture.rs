@@ -75,3 +75,55 @@ fn the_core_depends_on_no_format_or_interface_crate() {
         );
     }
 }
+
+/// ARCHITECTURE.md, and the paths it names (`crates/…/x.rs`, `src/…/`).
+fn architecture_paths() -> (String, Vec<String>) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
+    let mut paths: Vec<String> = text
+        .split(|c: char| c == '`' || c.is_whitespace() || c == '(' || c == ')' || c == ',')
+        .filter(|word| (word.starts_with("crates/") || word.starts_with("src/")) && word.len() > 4)
+        .map(|word| word.trim_end_matches([':', ';', '.']).to_owned())
+        .filter(|word| Path::new(word).extension().is_some_and(|e| e == "rs") || word.ends_with('/'))
+        .collect();
+    paths.sort();
+    paths.dedup();
+    (text, paths)
+}
+
+#[test]
+fn every_path_architecture_names_exists() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (_, paths) = architecture_paths();
+    assert!(paths.len() > 40, "{} paths named", paths.len());
+    for path in paths {
+        assert!(
+            root.join(&path).exists(),
+            "ARCHITECTURE.md names {path}, which does not exist"
+        );
+    }
+}
+
+/// A source file is named by its path, or by its folder's path with the file's own
+/// name beside it (`crates/io/src/asterix/`: `cat048.rs`, …).
+#[test]
+fn architecture_names_every_source_file() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (text, paths) = architecture_paths();
+    let mut missing = Vec::new();
+    for file in source_files() {
+        let relative = file
+            .strip_prefix(root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
+        let name = file.file_name().unwrap().to_string_lossy().into_owned();
+        let folder = relative[..relative.len() - name.len()].to_owned();
+        let named =
+            paths.contains(&relative) || (paths.contains(&folder) && text.contains(&format!("`{name}`")));
+        if !named {
+            missing.push(relative);
+        }
+    }
+    assert!(missing.is_empty(), "ARCHITECTURE.md does not name: {missing:#?}");
+}

@@ -105,24 +105,37 @@ fn the_readme_links_every_docs_page_and_every_link_resolves() {
     assert!(readme.contains("docs/README.md"));
     let index = doc("README.md");
     for entry in std::fs::read_dir(format!("{root}/docs")).unwrap() {
-        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        let entry = entry.unwrap();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        // A folder (docs/dev/) is linked through a page inside it.
+        let link = if entry.path().is_dir() {
+            format!("]({name}/")
+        } else {
+            format!("]({name})")
+        };
         if name != "README.md" {
-            assert!(
-                index.contains(&format!("]({name})")),
-                "docs/README.md does not link {name}"
-            );
+            assert!(index.contains(&link), "docs/README.md does not link {name}");
         }
     }
-    // Every relative link in the docs points to a file that exists.
-    for entry in std::fs::read_dir(format!("{root}/docs")).unwrap() {
-        let text = std::fs::read_to_string(entry.unwrap().path()).unwrap();
-        for link in text.split("](").skip(1) {
-            let target = link.split(')').next().unwrap().split('#').next().unwrap();
-            if !target.is_empty() && !target.starts_with("http") {
-                assert!(
-                    std::path::Path::new(&format!("{root}/docs/{target}")).exists(),
-                    "broken link {target}"
-                );
+    // Every relative link in the docs (docs/dev/ too) points to a file that exists.
+    let docs = std::path::Path::new(root).join("docs");
+    let dev = docs.join("dev");
+    for folder in [&docs, &dev] {
+        for entry in std::fs::read_dir(folder).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            for link in text.split("](").skip(1) {
+                let target = link.split(')').next().unwrap().split('#').next().unwrap();
+                if !target.is_empty() && !target.starts_with("http") {
+                    assert!(
+                        folder.join(target).exists(),
+                        "{}: broken link {target}",
+                        path.display()
+                    );
+                }
             }
         }
     }

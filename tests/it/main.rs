@@ -1,6 +1,7 @@
 //! Every integration test of the command line and the library crates, as modules of one
 //! test binary: one link instead of one per file. The workbench's tests are in
-//! `crates/app/tests/`.
+//! `crates/app/tests/`, but for the three that compare it with the command line
+//! (`workbench_parity.rs`).
 #![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
 
 mod acceptance;
@@ -23,3 +24,5 @@ mod report;
 mod robust;
 mod session;
 mod validation;
+#[cfg(feature = "gui")]
+mod workbench_parity;

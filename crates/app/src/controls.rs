@@ -1,70 +1,16 @@
 //! The side panel: the trial, files, analysis settings and manual windows.
 
-use super::error_view::robust_checkbox_ui;
-use super::history::History;
-use super::long_list::long_list_ui;
-use super::palette;
-use super::session::Session;
-use super::settings::{AngleUnit, UiSettings};
-use super::window_pick::seconds;
+use crate::action::{Action, EXPORTED_TABLES, ShotKind};
+
+use crate::history::History;
+use crate::live_trial::LiveTrial;
+use crate::long_list::long_list_ui;
+use crate::palette;
+use crate::settings::{AngleUnit, UiSettings};
+use crate::widgets::robust_checkbox_ui;
+use crate::window_pick::seconds;
 use boresight_core::ManualSpan;
 use boresight_core::settings::SWEEP_ORDERS;
-
-/// What the user asked for; carried out by the workbench outside the drawing code.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Action {
-    OpenDialog,
-    OpenTypedPaths,
-    /// Pick the rename file with the file dialog.
-    PickRenames,
-    /// Pick the limits file of acceptance against tolerances.
-    PickLimits,
-    /// Load the last files again with the date and renames now given.
-    Reload,
-    LoadDemo,
-    ClearTrial,
-    Export(ExportKind),
-    /// The shown sensor's residual plots (histograms in that view) as an SVG file.
-    ExportSvg,
-    Screenshot(ShotKind),
-    SaveSession,
-    /// Pick a session file with the file dialog.
-    OpenSessionDialog,
-    /// Open this entry of the recent sessions.
-    OpenRecentSession(usize),
-    /// Go one edit back or forward (windows and analysis settings).
-    Undo,
-    Redo,
-    /// Remove the selected manual window.
-    DeleteSelectedWindow,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ExportKind {
-    Results,
-    Residuals,
-    Fit,
-    /// The trial report (HTML).
-    Report,
-}
-
-impl ExportKind {
-    #[must_use]
-    pub fn default_name(self) -> &'static str {
-        match self {
-            ExportKind::Results => "results.csv",
-            ExportKind::Residuals => "residuals.csv",
-            ExportKind::Fit => "fit.csv",
-            ExportKind::Report => "report.html",
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ShotKind {
-    Window,
-    Plot,
-}
 
 /// Text fields of the "add a manual window" form.
 #[derive(Debug, Clone, Default)]
@@ -214,17 +160,13 @@ pub(crate) fn files_ui(
     });
     ui.horizontal_wrapped(|ui| {
         ui.label("Export:");
-        for (label, kind) in [
-            ("results", ExportKind::Results),
-            ("residuals", ExportKind::Residuals),
-            ("fit", ExportKind::Fit),
-        ] {
+        for (label, kind) in EXPORTED_TABLES {
             if ui
                 .button(label)
                 .on_hover_text(format!("Write the {label} CSV"))
                 .clicked()
             {
-                actions.push(Action::Export(kind));
+                actions.push(Action::ExportTable(kind));
             }
         }
         if ui
@@ -232,7 +174,7 @@ pub(crate) fn files_ui(
             .on_hover_text("Write the trial report: one HTML file with the verdicts, both tables, the plots, the settings and where the numbers came from (it prints to PDF from a browser)")
             .clicked()
         {
-            actions.push(Action::Export(ExportKind::Report));
+            actions.push(Action::ExportReport);
         }
         if ui
             .button("SVG plots")
@@ -288,7 +230,7 @@ fn measures_text(trial: &boresight_core::trial::Trial, sensor: &str) -> (String,
 }
 
 /// What is loaded: files, sensors, targets, attitude, warnings.
-pub(crate) fn trial_ui(ui: &mut egui::Ui, session: &Session) {
+pub(crate) fn trial_ui(ui: &mut egui::Ui, session: &LiveTrial) {
     let Some(loaded) = &session.loaded else {
         ui.label("No trial loaded. Open files or load the demo.");
         return;
@@ -396,7 +338,7 @@ pub(crate) const NO_MANUAL_WINDOW_YET: &str =
 /// Reference, target filter, order, window length, tiled or manual windows.
 pub(crate) fn analysis_ui(
     ui: &mut egui::Ui,
-    session: &Session,
+    session: &LiveTrial,
     settings: &mut UiSettings,
     form: &mut SpanForm,
     history: &History,

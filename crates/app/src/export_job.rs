@@ -8,18 +8,17 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU8, Ordering};
 use std::time::Instant;
 
-use super::controls::ExportKind;
-use super::job::Job;
-use super::session::Source;
+use crate::job::Job;
+use crate::live_trial::Source;
 use boresight_core::error_model::SensorErrorModel;
 use boresight_core::load_context::LoadContext;
 use boresight_core::quantity::{Parameter, RowKind};
 use boresight_core::settings::Method;
 use boresight_core::sweep::Sweep;
 use boresight_core::{CorrectedTrial, Report};
-use boresight_io::export::{write_fit, write_residuals, write_results};
 use boresight_io::report_plots::{PlotKind, sensor_plots_svg};
 use boresight_io::table_export::{TableTag, write_table_export};
+use boresight_io::table_kind::TableKind;
 
 /// Everything a trial report is made from, shared with the workbench.
 pub struct ReportWork {
@@ -48,7 +47,7 @@ pub enum Work {
     },
     Table {
         report: Arc<Report>,
-        kind: ExportKind,
+        kind: TableKind,
         tag: TableTag,
     },
 }
@@ -118,9 +117,9 @@ impl ExportJob {
     /// The written path, or the message why not, once the export has ended.
     pub fn poll(&mut self) -> Option<Result<PathBuf, String>> {
         match self.job.poll() {
-            super::job::Poll::Running => None,
-            super::job::Poll::Done(outcome) => Some(outcome),
-            super::job::Poll::Lost => Some(Err(format!(
+            crate::job::Poll::Running => None,
+            crate::job::Poll::Done(outcome) => Some(outcome),
+            crate::job::Poll::Lost => Some(Err(format!(
                 "Could not write {}: the export stopped unexpectedly",
                 self.path.display()
             ))),
@@ -139,11 +138,10 @@ fn background_pool() -> Option<rayon::ThreadPool> {
 
 fn write(path: &std::path::Path, work: Work, stage: &AtomicU8) -> std::io::Result<()> {
     match work {
-        Work::Table { report, kind, tag } => write_table_export(path, &tag, |out| match kind {
-            ExportKind::Residuals => write_residuals(&report, out),
-            ExportKind::Fit => write_fit(&report, out),
-            ExportKind::Results | ExportKind::Report => write_results(&report, out),
-        }),
+        // The workbench offers no error-model table, the one table that needs the models.
+        Work::Table { report, kind, tag } => {
+            write_table_export(path, &tag, |out| kind.write(&report, &[], out))
+        }
         Work::Svg {
             report,
             trial,

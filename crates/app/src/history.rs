@@ -3,7 +3,7 @@
 //! A change becomes one step once it settles (no mouse button held), so dragging a
 //! slider across ten orders is undone in one step.
 
-use super::settings::UiSettings;
+use crate::settings::UiSettings;
 use boresight_core::ManualSpan;
 
 /// Steps kept; older ones are forgotten.

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::palette;
+use crate::palette;
 
 /// What a save prompt is asking.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

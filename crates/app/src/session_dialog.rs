@@ -6,11 +6,11 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::palette;
-use super::session::{Session, Source};
-use super::settings::{AngleUnit, PlanView, UiSettings, View};
+use crate::live_trial::{LiveTrial, Source};
+use crate::palette;
+use crate::settings::{AngleUnit, PlanView, UiSettings, View};
 use boresight_core::WindowMode;
-use boresight_io::session_file::{InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder};
+use boresight_io::session_file::{InputState, SessionFile, SessionInput, SessionParts, session_folder};
 
 /// How many sessions the *Recent* menu keeps.
 pub(crate) const RECENT_SESSIONS: usize = 8;
@@ -27,27 +27,15 @@ pub(crate) struct SessionView {
     pub plan_view: PlanView,
 }
 
-/// The session file of what the workbench shows now, its paths relative to `path`.
+/// What a session file of the workbench's state is made of: the loaded trial's files,
+/// the settings, the profiles, renames, limits and date it loaded with, and the view.
 ///
 /// # Errors
-/// No trial from files is loaded (the demo has none), or an input cannot be read.
-pub fn session_of(settings: &UiSettings, session: &Session, path: &Path) -> Result<SessionFile, String> {
-    let Some(loaded) = session.loaded.as_ref().filter(|l| !l.is_demo) else {
+/// No trial from files is loaded (the demo has none).
+pub(crate) fn session_parts(settings: &UiSettings, trial: &LiveTrial) -> Result<SessionParts, String> {
+    let Some(loaded) = trial.loaded.as_ref().filter(|l| !l.is_demo) else {
         return Err("no trial from files is loaded: a session refers to its input files".into());
     };
-    let folder = session_folder(path);
-    let input = |file: &Path| {
-        SessionInput::of(file, &folder)
-            .map_err(|e| format!("cannot read {} for its hash: {e}", file.display()))
-    };
-    let inputs = loaded
-        .sources
-        .iter()
-        .filter_map(|source| match source {
-            Source::File(file) => Some(input(file)),
-            Source::Memory { .. } => None,
-        })
-        .collect::<Result<Vec<_>, _>>()?;
     let rename = settings.load.rename.trim();
     let view = SessionView {
         view: settings.view,
@@ -57,21 +45,19 @@ pub fn session_of(settings: &UiSettings, session: &Session, path: &Path) -> Resu
         track_parameter: settings.track_parameter,
         plan_view: settings.plan_view,
     };
-    Ok(SessionFile {
-        schema_version: SCHEMA_VERSION,
-        inputs,
+    Ok(SessionParts {
+        inputs: loaded
+            .sources
+            .iter()
+            .filter_map(Source::path)
+            .map(Path::to_path_buf)
+            .collect(),
         settings: settings.analysis(),
         method: settings.method,
-        profiles: session.profiles.clone(),
-        renames: (!rename.is_empty())
-            .then(|| input(Path::new(rename)))
-            .transpose()?,
-        limits: session
-            .limits
-            .as_ref()
-            .map(|limits| input(Path::new(&limits.file)))
-            .transpose()?,
-        date: session.date,
+        profiles: trial.profiles.clone(),
+        renames: (!rename.is_empty()).then(|| PathBuf::from(rename)),
+        limits: trial.limits.as_ref().map(|limits| PathBuf::from(&limits.file)),
+        date: trial.date,
         view: serde_json::to_value(view).unwrap_or_default(),
     })
 }
@@ -93,15 +79,23 @@ pub struct OpeningSession {
     pub inputs: Vec<PendingInput>,
     /// The renames file, when the session has one.
     pub renames: Option<PendingInput>,
+    /// The limits file, when the session has one (used once the files load, if unchanged).
+    pub limits: Option<PendingInput>,
 }
 
 impl OpeningSession {
-    /// Resolves the session's inputs against its folder.
+    /// Resolves the session's inputs against its folder, reading each for its hash;
+    /// `hashed` is told how many of how many files are done.
     #[must_use]
-    pub fn of(path: PathBuf, file: SessionFile) -> Self {
+    pub fn of(path: PathBuf, file: SessionFile, mut hashed: impl FnMut(usize, usize)) -> Self {
         let folder = session_folder(&path);
-        let pending = |input: &SessionInput| {
+        let total =
+            file.inputs.len() + usize::from(file.renames.is_some()) + usize::from(file.limits.is_some());
+        let mut done = 0;
+        let mut pending = |input: &SessionInput| {
             let resolved = input.resolve(&folder);
+            done += 1;
+            hashed(done, total);
             PendingInput {
                 saved_as: input.path.clone(),
                 state: resolved.state,
@@ -109,8 +103,9 @@ impl OpeningSession {
             }
         };
         OpeningSession {
-            inputs: file.inputs.iter().map(pending).collect(),
-            renames: file.renames.as_ref().map(pending),
+            inputs: file.inputs.iter().map(&mut pending).collect(),
+            renames: file.renames.as_ref().map(&mut pending),
+            limits: file.limits.as_ref().map(&mut pending),
             path,
             file,
         }

@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use egui::Color32;
 use egui_plot::{PlotPoint, PlotPoints, PlotUi, Polygon, Text};
 
-use super::palette;
+use crate::palette;
 use boresight_core::ManualSpan;
 use boresight_core::trial::Series;
 

@@ -134,7 +134,67 @@ pub fn session_name(path: &Path) -> String {
     name[..name.len() - cut].to_owned()
 }
 
+/// What a session file is made of, with every path as the caller has it; the session
+/// file names them relative to where it is written.
+#[derive(Debug, Clone, Default)]
+pub struct SessionParts {
+    pub inputs: Vec<PathBuf>,
+    pub settings: Settings,
+    pub method: Method,
+    pub profiles: Vec<ImportProfile>,
+    pub renames: Option<PathBuf>,
+    pub limits: Option<PathBuf>,
+    pub date: Option<i64>,
+    /// The workbench's view; `Null` from the command line.
+    pub view: serde_json::Value,
+}
+
+/// A file a session names could not be read for its hash.
+#[derive(Debug)]
+pub struct UnreadableInput {
+    pub path: PathBuf,
+    pub error: std::io::Error,
+}
+
 impl SessionFile {
+    /// The session file of `parts` to be written at `session_path`: each file named
+    /// relative to it and hashed. `hashed` is called after each file, with how many of
+    /// how many are done, so a caller on a thread can show progress (a day's recordings
+    /// take seconds to hash).
+    ///
+    /// # Errors
+    /// A file cannot be read.
+    pub fn of(
+        session_path: &Path,
+        parts: SessionParts,
+        mut hashed: impl FnMut(usize, usize),
+    ) -> Result<Self, UnreadableInput> {
+        let folder = session_folder(session_path);
+        let total =
+            parts.inputs.len() + usize::from(parts.renames.is_some()) + usize::from(parts.limits.is_some());
+        let mut done = 0;
+        let mut input = |path: &Path| {
+            let named = SessionInput::of(path, &folder).map_err(|error| UnreadableInput {
+                path: path.to_path_buf(),
+                error,
+            });
+            done += 1;
+            hashed(done, total);
+            named
+        };
+        Ok(SessionFile {
+            schema_version: SCHEMA_VERSION,
+            inputs: parts.inputs.iter().map(|p| input(p)).collect::<Result<_, _>>()?,
+            renames: parts.renames.as_deref().map(&mut input).transpose()?,
+            limits: parts.limits.as_deref().map(&mut input).transpose()?,
+            settings: parts.settings,
+            method: parts.method,
+            profiles: parts.profiles,
+            date: parts.date,
+            view: parts.view,
+        })
+    }
+
     /// Reads a session file, migrating older schemas.
     ///
     /// # Errors

@@ -46,6 +46,26 @@ impl TableKind {
         }
     }
 
+    /// The name a save of this table suggests: its partition name as a CSV file.
+    #[must_use]
+    pub fn file_name(self) -> String {
+        format!("{}.csv", self.partition_name())
+    }
+
+    /// The table in words, for a save's title ("the residuals").
+    #[must_use]
+    pub fn description(self) -> &'static str {
+        match self {
+            TableKind::Results => "the results table",
+            TableKind::Calibrated => "the calibrated table",
+            TableKind::PerTarget => "the per-target table",
+            TableKind::WindowStats => "the window statistics",
+            TableKind::Residuals => "the residuals",
+            TableKind::Fit => "the reference fit",
+            TableKind::ErrorModel => "the error-model table",
+        }
+    }
+
     /// Writes the table as CSV; `models` is only read by the error-model table.
     ///
     /// # Errors

@@ -39,7 +39,7 @@ fn check_consistent(app: &Workbench) {
     let s = &app.settings;
     assert!(s.order <= 12, "order {}", s.order);
     assert!((3..=200).contains(&s.window_len), "window {}", s.window_len);
-    if let (Some(report), Some(loaded)) = (&app.session.report, &app.session.loaded) {
+    if let (Some(report), Some(loaded)) = (&app.trial.report, &app.trial.loaded) {
         let sensors = loaded.corrected.trial.sensors();
         assert!(sensors.contains(&report.reference.as_str()));
         assert!(
@@ -153,13 +153,13 @@ fn thousands_of_random_inputs_never_panic_and_keep_the_state_consistent() {
     // Still drawing and still answering: reload the demo and see the results again.
     h.key_press(egui::Key::Escape);
     h.run_steps(2);
-    h.state_mut().session.load_demo();
+    h.state_mut().trial.load_demo();
     h.state_mut().settings = UiSettings::default();
     h.run_steps(3);
     assert!(
-        h.state().session.report.is_some(),
+        h.state().trial.report.is_some(),
         "{:?}",
-        h.state().session.analysis_error
+        h.state().trial.analysis_error
     );
     assert!(h.query_all_by_label_contains("Reference fit").count() >= 1);
 }

@@ -62,7 +62,7 @@ fn hashes(paths: &[PathBuf]) -> Vec<String> {
 
 fn stats(h: &Harness<'_, Workbench>, sensor: &str, p: Parameter) -> boresight_core::stats::ParamStats {
     h.state()
-        .session
+        .trial
         .report
         .as_ref()
         .unwrap()
@@ -87,7 +87,7 @@ fn demo_trial_shows_the_results_table_with_its_verdicts() {
             assert_eq!(verdict(&h, sensor, p), Verdict::Biased, "{sensor} {}", p.name());
         }
     }
-    let report = h.state().session.report.clone().unwrap();
+    let report = h.state().trial.report.clone().unwrap();
     for sensor in ["eo", "srch", "surv"] {
         let calibrated = report.calibrated.iter().find(|c| c.sensor == sensor).unwrap();
         for p in calibrated.parameters() {
@@ -159,7 +159,7 @@ fn moving_the_order_slider_changes_the_table() {
     h.get_by_role_and_label(Role::Slider, "Order L")
         .set_value_accesskit(4.0);
     h.run();
-    let report = h.state().session.report.clone().unwrap();
+    let report = h.state().trial.report.clone().unwrap();
     assert_eq!(report.settings.order, 4);
     assert_ne!(bias(&h, "eo", Parameter::Range), before);
 }
@@ -172,14 +172,14 @@ fn choosing_another_reference_changes_the_reference_row() {
     // eo's laser fires now and then: it cannot be the reference, and is not offered.
     h.get_by_role_and_label(Role::Button, "eo").click();
     h.run();
-    assert_eq!(h.state().session.report.clone().unwrap().reference, "fcr");
+    assert_eq!(h.state().trial.report.clone().unwrap().reference, "fcr");
     if h.query_by_role_and_label(Role::Button, "srch").is_none() {
         h.get_by_role_and_label(Role::ComboBox, "Reference").click();
         h.run();
     }
     h.get_by_role_and_label(Role::Button, "srch").click();
     h.run();
-    let report = h.state().session.report.clone().unwrap();
+    let report = h.state().trial.report.clone().unwrap();
     assert_eq!(report.reference, "srch");
     assert_eq!(report.sensors[0].sensor, "srch");
     assert_eq!(verdict(&h, "srch", Parameter::Range), Verdict::Reference);
@@ -190,7 +190,7 @@ fn typing_a_manual_window_changes_n() {
     let mut h = harness(workbench(None, None));
     let tiled_n = h
         .state()
-        .session
+        .trial
         .report
         .as_ref()
         .unwrap()
@@ -207,7 +207,7 @@ fn typing_a_manual_window_changes_n() {
     }
     h.get_by_label("Add window").click();
     h.run();
-    let report = h.state().session.report.clone().unwrap();
+    let report = h.state().trial.report.clone().unwrap();
     assert_eq!(report.windows.len(), 1);
     let window = &report.windows[0].window;
     assert!(window.t_start >= 20.0 && window.t_end <= 40.0);
@@ -226,18 +226,10 @@ fn a_malformed_file_shows_the_error_and_keeps_the_trial() {
     )
     .unwrap();
     let mut h = harness(workbench(Some(vec![bad.clone()]), None));
-    let before = h
-        .state()
-        .session
-        .loaded
-        .as_ref()
-        .unwrap()
-        .corrected
-        .series()
-        .len();
+    let before = h.state().trial.loaded.as_ref().unwrap().corrected.series().len();
     h.get_by_label("Open…").click();
     h.run();
-    let notice = h.state().notice.clone().unwrap();
+    let notice = h.state().status.clone().unwrap();
     assert!(notice.is_error);
     assert!(
         notice.text.contains(&format!("{}:3:2:", bad.display())),
@@ -249,55 +241,10 @@ fn a_malformed_file_shows_the_error_and_keeps_the_trial() {
         "the message is on screen"
     );
     assert_eq!(
-        h.state()
-            .session
-            .loaded
-            .as_ref()
-            .unwrap()
-            .corrected
-            .series()
-            .len(),
+        h.state().trial.loaded.as_ref().unwrap().corrected.series().len(),
         before
     );
-    assert!(h.state().session.report.is_some(), "results stay");
-}
-
-#[test]
-fn exporting_the_results_writes_the_same_bytes_as_the_cli() {
-    let dir = tempfile::tempdir().unwrap();
-    let exported = dir.path().join("gui-results.csv");
-    let mut h = harness(workbench(None, Some(exported.clone())));
-    h.get_by_label("results").click();
-    finish_jobs(&mut h);
-    let gui_bytes = std::fs::read(&exported).unwrap();
-
-    let simulation = boresight_sim::simulate::simulate(
-        boresight_sim::simulate::Scenario::ShipPartial,
-        boresight_app::DEMO_SEED,
-    );
-    let inputs = simulation.write_to(&dir.path().join("inputs")).unwrap();
-    let cli_results = dir.path().join("cli-results.csv");
-    let mut args = vec![
-        "analyze".to_owned(),
-        "--results".to_owned(),
-        cli_results.display().to_string(),
-    ];
-    args.extend(
-        inputs
-            .iter()
-            .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-            .map(|p| p.display().to_string()),
-    );
-    let status = std::process::Command::new(crate::boresight_binary())
-        .args(&args)
-        .output()
-        .unwrap();
-    assert!(
-        status.status.success(),
-        "{}",
-        String::from_utf8_lossy(&status.stderr)
-    );
-    assert_eq!(gui_bytes, std::fs::read(&cli_results).unwrap());
+    assert!(h.state().trial.report.is_some(), "results stay");
 }
 
 #[test]
@@ -342,7 +289,7 @@ fn dragging_across_the_track_plot_adds_a_manual_window() {
     let spans = h.state().settings.manual_spans.clone();
     assert_eq!(spans.len(), 1, "{spans:?}");
     assert!(spans[0].t0 < spans[0].t1);
-    let report = h.state().session.report.clone().unwrap();
+    let report = h.state().trial.report.clone().unwrap();
     assert_eq!(report.windows.len(), 1);
     assert_eq!(report.windows[0].window.target, spans[0].target);
 }
@@ -360,7 +307,7 @@ fn the_order_sweep_shows_each_order_with_its_validity() {
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     let recommended = loop {
-        if let Some(sweep) = &h.state().session.sweep {
+        if let Some(sweep) = &h.state().trial.sweep {
             break sweep.recommended.unwrap();
         }
         h.step();
@@ -399,15 +346,15 @@ fn loading_reports_progress_in_bytes() {
     let total: u64 = paths.iter().map(|p| std::fs::metadata(p).unwrap().len()).sum();
     let sources: Vec<_> = paths
         .into_iter()
-        .map(boresight_app::session::Source::File)
+        .map(boresight_app::live_trial::Source::File)
         .collect();
     let read = Arc::new(AtomicU64::new(0));
     let cancel = Arc::new(std::sync::atomic::AtomicBool::new(false));
     let options = boresight_io::LoadOptions::default();
-    boresight_app::session::load_sources(&sources, &read, &cancel, &options).unwrap();
+    boresight_app::live_trial::load_sources(&sources, &read, &cancel, &options).unwrap();
     assert_eq!(read.load(Ordering::Relaxed), total);
     cancel.store(true, Ordering::Relaxed);
-    let cancelled = boresight_app::session::load_sources(&sources, &read, &cancel, &options);
+    let cancelled = boresight_app::live_trial::load_sources(&sources, &read, &cancel, &options);
     assert_eq!(cancelled.unwrap_err(), boresight_core::LoadError::Cancelled);
 }
 
@@ -419,7 +366,7 @@ fn cancelling_a_load_keeps_the_trial_already_loaded() {
     let mut h = harness(workbench(Some(paths), None));
     let before = h
         .state()
-        .session
+        .trial
         .loaded
         .as_ref()
         .unwrap()
@@ -429,37 +376,37 @@ fn cancelling_a_load_keeps_the_trial_already_loaded() {
     // The dialog answers on a later frame, then the load starts.
     for _ in 0..10 {
         h.step();
-        if h.state().session.load_progress().is_some() {
+        if h.state().trial.load_progress().is_some() {
             break;
         }
     }
     assert!(
-        h.state().session.load_progress().is_some(),
+        h.state().trial.load_progress().is_some(),
         "the load runs on a thread"
     );
     h.get_by_label("Cancel").click();
     for _ in 0..500 {
         h.step();
-        if !h.state().session.busy() {
+        if !h.state().trial.busy() {
             break;
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     h.step();
-    let notice = h.state().notice.clone().unwrap();
+    let notice = h.state().status.clone().unwrap();
     assert!(!notice.is_error);
     assert_eq!(notice.text, "Loading cancelled. The trial already loaded stays.");
     assert!(h.query_by_label_contains("Loading cancelled").is_some());
     let after = h
         .state()
-        .session
+        .trial
         .loaded
         .as_ref()
         .unwrap()
         .corrected
         .measurement_count();
     assert_eq!(after, before, "the demo trial stays");
-    assert!(h.state().session.report.is_some(), "and its results");
+    assert!(h.state().trial.report.is_some(), "and its results");
 }
 
 /// Opens files through the typed-path-free dialog stub and waits for the results.
@@ -513,7 +460,7 @@ fn the_error_model_view_shows_each_term_and_the_robust_toggle_marks_outliers() {
     h.get_by_label("Exclude outliers").click();
     h.run();
     assert!(h.state().settings.robust);
-    let report = h.state().session.report.clone().unwrap();
+    let report = h.state().trial.report.clone().unwrap();
     let robust = report.robust.as_ref().expect("robust statistics ran");
     assert_eq!(robust.excluded_of("srch"), 3);
     let shown = h
@@ -598,7 +545,7 @@ fn a_mounting_position_under_another_name_shows_in_red_above_the_results() {
     let h = open_trial(paths);
     let label = "Inputs do not fit together: mounting position for `FCR-1` matches no sensor; `fcr` has none";
     assert!(h.query_by_label_contains(label).is_some());
-    assert!(h.state().session.report.is_some(), "the results are still shown");
+    assert!(h.state().trial.report.is_some(), "the results are still shown");
     // The demo's names match: no such line.
     let demo = harness(workbench(None, None));
     assert!(
@@ -623,11 +570,11 @@ fn limits_put_a_tolerance_verdict_beside_each_row_and_a_damaged_file_keeps_them(
     h.get_by_label("Limits…").click();
     h.run();
     h.run();
-    let shown = h.state().session.limits.clone().expect("the limits were read");
+    let shown = h.state().trial.limits.clone().expect("the limits were read");
     assert_eq!(shown.rows.len(), 2);
     assert!(h.query_all_by_label_contains("Tolerances from").count() >= 1);
     // Every sensor's range is within a kilometre; no azimuth is within a microradian.
-    let report = h.state().session.report.clone().unwrap();
+    let report = h.state().trial.report.clone().unwrap();
     let rows = boresight_core::acceptance::acceptance(&report, &shown);
     assert!(
         rows.iter()
@@ -651,7 +598,7 @@ fn limits_put_a_tolerance_verdict_beside_each_row_and_a_damaged_file_keeps_them(
     h.run();
     assert!(h.query_by_label_contains("Limits not read:").is_some());
     assert!(h.query_by_label_contains("limits.csv:2:3").is_some());
-    assert_eq!(h.state().session.limits.as_ref().map(|l| l.rows.len()), Some(2));
+    assert_eq!(h.state().trial.limits.as_ref().map(|l| l.rows.len()), Some(2));
 }
 
 #[test]
@@ -675,7 +622,7 @@ fn the_shown_sensors_plots_export_as_svg_with_the_trial_sensor_and_tolerance() {
     let svg = std::fs::read_to_string(&residuals).unwrap();
     assert!(svg.starts_with("<svg"), "{}", &svg[..80.min(svg.len())]);
     let sensor = h.state().settings.focus_sensor.clone().unwrap();
-    let report = h.state().session.report.clone().unwrap();
+    let report = h.state().trial.report.clone().unwrap();
     assert!(
         svg.contains(&format!(
             ": {sensor}, residuals against the reference fit (reference {})",
@@ -736,7 +683,7 @@ fn a_trial_with_ownship_shows_its_epoch_truth_and_the_map() {
         h.state().settings.plan_view,
         boresight_app::settings::PlanView::Map
     );
-    assert!(h.state().session.geographic_plan.is_some());
+    assert!(h.state().trial.geographic_plan.is_some());
 }
 
 #[test]
@@ -768,7 +715,7 @@ fn a_file_with_foreign_column_names_opens_through_the_import_dialog() {
     assert!(h.state().import.is_none());
     let loaded = h
         .state()
-        .session
+        .trial
         .loaded
         .as_ref()
         .expect("the file loaded through the profile");
@@ -816,7 +763,7 @@ fn the_import_dialog_names_the_sensor_and_the_utc_offset_a_file_does_not_give() 
     h.run();
     let loaded = h
         .state()
-        .session
+        .trial
         .loaded
         .as_ref()
         .expect("loaded through the profile");
@@ -851,17 +798,14 @@ fn a_cat048_recording_loads_with_the_date_and_renames_from_the_side_panel() {
         .filter(|p| p.extension().is_some_and(|e| e == "csv" || e == "ast"))
         .collect();
     let mut h = open_trial(paths);
-    let notice = h.state().notice.clone().unwrap();
+    let notice = h.state().status.clone().unwrap();
     assert!(
         notice.is_error && notice.text.contains("surv.ast"),
         "{}",
         notice.text
     );
     assert!(notice.text.contains("date"), "{}", notice.text);
-    assert!(
-        h.state().session.loaded.as_ref().unwrap().is_demo,
-        "the demo stays"
-    );
+    assert!(h.state().trial.loaded.as_ref().unwrap().is_demo, "the demo stays");
     let rename = dir.path().join("surv-rename.txt").display().to_string();
     for (field, value) in [("Date", "2026-05-01"), ("Renames", rename.as_str())] {
         h.get_by_role_and_label(Role::TextInput, field).focus();
@@ -872,8 +816,8 @@ fn a_cat048_recording_loads_with_the_date_and_renames_from_the_side_panel() {
     h.get_by_label("Reload").click();
     h.run();
     let state = h.state();
-    let loaded = state.session.loaded.as_ref().unwrap();
-    assert!(!loaded.is_demo, "{:?}", state.notice);
+    let loaded = state.trial.loaded.as_ref().unwrap();
+    assert!(!loaded.is_demo, "{:?}", state.status);
     let trial = &loaded.corrected.trial;
     assert!(
         trial.sensors().contains(&"surv"),
@@ -904,150 +848,6 @@ fn a_cat048_recording_loads_with_the_date_and_renames_from_the_side_panel() {
     assert!(h.query_by_label("elevation: not measured by surv").is_some());
 }
 
-/// A report with its two run-specific fields (when, and by what) blanked.
-fn report_without_run_fields(html: &str) -> String {
-    let mut out = html.to_owned();
-    for marker in [
-        "Generated ",
-        "<th class=\"text\">generated</th><td class=\"text\">",
-    ] {
-        if let Some(at) = out.find(marker) {
-            let start = at + marker.len();
-            out.replace_range(start..start + "2026-01-01T00:00:00Z".len(), "WHEN");
-        }
-    }
-    let marker = "<th class=\"text\">produced by</th><td class=\"text\"><code>";
-    let start = out.find(marker).unwrap() + marker.len();
-    let end = start + out[start..].find("</code>").unwrap();
-    out.replace_range(start..end, "WHO");
-    out
-}
-
-#[test]
-fn the_workbench_report_is_the_cli_report_of_the_same_settings() {
-    let dir = tempfile::tempdir().unwrap();
-    let simulation = boresight_sim::simulate::simulate(
-        boresight_sim::simulate::Scenario::ShipPartial,
-        boresight_app::DEMO_SEED,
-    );
-    let inputs: Vec<PathBuf> = simulation
-        .write_to(&dir.path().join("inputs"))
-        .unwrap()
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .collect();
-    let exported = dir.path().join("gui-report.html");
-    let mut h = harness(workbench(Some(inputs.clone()), Some(exported.clone())));
-    h.get_by_label("Open…").click();
-    h.run();
-    h.get_by_label("report").click();
-    finish_jobs(&mut h);
-    let gui = std::fs::read_to_string(&exported).unwrap();
-    assert!(gui.contains("the workbench"));
-
-    let cli_report = dir.path().join("cli-report.html");
-    let out = std::process::Command::new(crate::boresight_binary())
-        .arg("analyze")
-        .args(&inputs)
-        .args([
-            "--method",
-            "paper",
-            "--results",
-            dir.path().join("r.csv").to_str().unwrap(),
-        ])
-        .args(["--report", cli_report.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let cli = std::fs::read_to_string(&cli_report).unwrap();
-    assert_eq!(report_without_run_fields(&gui), report_without_run_fields(&cli));
-}
-
-fn results_csv(report: &boresight_core::Report) -> String {
-    let mut out = Vec::new();
-    boresight_io::export::write_results(report, &mut out).unwrap();
-    String::from_utf8(out).unwrap()
-}
-
-#[test]
-fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
-    let dir = tempfile::tempdir().unwrap();
-    let simulation = boresight_sim::simulate::simulate(
-        boresight_sim::simulate::Scenario::ShipPartial,
-        boresight_app::DEMO_SEED,
-    );
-    let inputs: Vec<PathBuf> = simulation
-        .write_to(&dir.path().join("inputs"))
-        .unwrap()
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .collect();
-    let session_path = dir.path().join("s.boresight.json");
-    let mut h = harness(workbench(Some(inputs.clone()), Some(session_path.clone())));
-    h.get_by_label("Open…").click();
-    h.run();
-    h.state_mut().settings.order = 5;
-    h.get_by_label("Manual").click();
-    h.run();
-    for (field, value) in [("from", "20"), ("to", "140")] {
-        h.get_by_role_and_label(Role::TextInput, field).focus();
-        h.run();
-        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
-        h.run();
-    }
-    h.get_by_label("Add window").click();
-    h.run();
-    h.get_by_label("Histograms").click();
-    h.run();
-    h.get_by_label("Save session…").click();
-    h.run();
-    let saved = h.state().session.report.clone().unwrap();
-    assert_eq!(saved.settings.order, 5);
-    assert!(matches!(
-        saved.settings.windows,
-        boresight_core::WindowMode::Manual(_)
-    ));
-    let saved_csv = results_csv(&saved);
-    assert!(session_path.exists(), "{:?}", h.state().notice);
-    assert_eq!(h.state().settings.recent_sessions.len(), 1);
-
-    // The CLI reproduces the workbench's table from the session alone.
-    let out = std::process::Command::new(crate::boresight_binary())
-        .args(["analyze", "--session", session_path.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_eq!(String::from_utf8(out.stdout).unwrap(), saved_csv);
-
-    // Another workbench (on the demo) opens it: the same settings, view and table.
-    let mut h = harness(workbench(Some(vec![session_path.clone()]), None));
-    h.get_by_label("Open session…").click();
-    h.run();
-    let settings = &h.state().settings;
-    assert_eq!((settings.order, settings.manual_windows), (5, true));
-    assert_eq!(settings.view, boresight_app::settings::View::Histograms);
-    assert_eq!(results_csv(&h.state().session.report.clone().unwrap()), saved_csv);
-
-    // A changed input: the dialog says so, and the session opens with it on request.
-    let changed = &inputs[inputs.len() - 1];
-    let mut text = std::fs::read_to_string(changed).unwrap();
-    text.push('\n');
-    std::fs::write(changed, text).unwrap();
-    let mut h = harness(workbench(Some(vec![session_path]), None));
-    h.get_by_label("Open session…").click();
-    h.run();
-    assert!(h.state().opening.is_some());
-    assert!(h.query_by_label("changed").is_some());
-    assert!(
-        h.state().session.loaded.as_ref().unwrap().is_demo,
-        "nothing loads before the user says"
-    );
-    h.get_by_label("Open with these files").click();
-    h.run();
-    assert!(h.state().opening.is_none());
-    assert_eq!(results_csv(&h.state().session.report.clone().unwrap()), saved_csv);
-}
-
 #[test]
 fn excluded_outliers_show_in_the_track_and_residual_views() {
     let dir = tempfile::tempdir().unwrap();
@@ -1067,7 +867,7 @@ fn excluded_outliers_show_in_the_track_and_residual_views() {
     );
     h.get_by_label("Exclude outliers").click();
     h.run();
-    let report = h.state().session.report.clone().unwrap();
+    let report = h.state().trial.report.clone().unwrap();
     let covered = simulation
         .truth
         .gross_errors
@@ -1115,7 +915,7 @@ fn no_save_button_writes_over_an_input() {
     ] {
         h.get_by_label(button).click();
         finish_jobs(&mut h);
-        let notice = h.state().notice.clone().unwrap();
+        let notice = h.state().status.clone().unwrap();
         assert!(notice.is_error, "{button}: {notice:?}");
         assert!(
             notice.text.contains("would write over the input"),
@@ -1125,7 +925,7 @@ fn no_save_button_writes_over_an_input() {
         assert!(h.get_all_by_label_contains("would write over the input").count() >= 1);
         h.get_by_label("Cancel").click();
         h.run();
-        assert!(h.state().save_prompt.is_none());
+        assert!(h.state().saving.prompt.is_none());
         assert_eq!(hashes(&inputs), before, "{button}");
     }
     // Typed into the save prompt (no dialog here): refused the same way.
@@ -1134,7 +934,7 @@ fn no_save_button_writes_over_an_input() {
     finish_jobs(&mut h);
     h.get_by_label("results").click();
     h.run();
-    let suggested = PathBuf::from(h.state().save_prompt.as_ref().unwrap().path.clone());
+    let suggested = PathBuf::from(h.state().saving.prompt.as_ref().unwrap().path.clone());
     assert!(
         !suggested.exists(),
         "the suggestion replaces nothing: {}",
@@ -1146,12 +946,13 @@ fn no_save_button_writes_over_an_input() {
         .unwrap()
         .join(".")
         .join(inputs[0].file_name().unwrap());
-    h.state_mut().save_prompt.as_mut().unwrap().path = through_dots.display().to_string();
+    h.state_mut().saving.prompt.as_mut().unwrap().path = through_dots.display().to_string();
     h.get_by_label("Save").click();
     h.run();
     assert!(
         h.state()
-            .save_prompt
+            .saving
+            .prompt
             .as_ref()
             .unwrap()
             .error
@@ -1159,13 +960,13 @@ fn no_save_button_writes_over_an_input() {
             .unwrap()
             .contains("would write over the input"),
         "{:?}",
-        h.state().save_prompt.as_ref().map(|p| p.error.clone())
+        h.state().saving.prompt.as_ref().map(|p| p.error.clone())
     );
     assert_eq!(hashes(&inputs), before);
     // An existing file that is not an input is replaced only when the user says so.
     let existing = dir.path().join("old-results.csv");
     std::fs::write(&existing, "keep me").unwrap();
-    h.state_mut().save_prompt.as_mut().unwrap().path = existing.display().to_string();
+    h.state_mut().saving.prompt.as_mut().unwrap().path = existing.display().to_string();
     h.get_by_label("Save").click();
     h.run();
     assert!(h.query_by_label_contains("already exists").is_some());
@@ -1203,9 +1004,9 @@ fn clear_demo_and_a_new_load_start_a_new_trial_clean() {
         assert_eq!(settings.target_filter, None, "{what}: target filter");
         assert!(!h.state().history.can_undo(), "{what}: history");
         assert!(
-            h.state().session.analysis_error.is_none(),
+            h.state().trial.analysis_error.is_none(),
             "{what}: {:?}",
-            h.state().session.analysis_error
+            h.state().trial.analysis_error
         );
     };
     leave_state(&mut h);
@@ -1224,8 +1025,8 @@ fn clear_demo_and_a_new_load_start_a_new_trial_clean() {
     h.get_by_label("Open…").click();
     finish_jobs(&mut h);
     assert_clean(&h, "a new load");
-    assert!(!h.state().session.loaded.as_ref().unwrap().is_demo);
-    assert!(h.state().session.report.is_some());
+    assert!(!h.state().trial.loaded.as_ref().unwrap().is_demo);
+    assert!(h.state().trial.report.is_some());
 }
 
 /// The demo on the track plot, manual windows picked by dragging.
@@ -1264,13 +1065,13 @@ fn drag(h: &mut Harness<'_, Workbench>, from: egui::Pos2, to: egui::Pos2) {
 fn a_drag_starts_the_window_at_the_first_reference_point_after_the_press() {
     let mut h = picking_harness();
     let (from, to) = (egui::pos2(640.0, 500.0), egui::pos2(860.0, 500.0));
-    let transform = h.state().track_transform.unwrap();
+    let transform = h.state().views.track_transform.unwrap();
     let t_press = transform.value_from_position(from).x;
     let t_release = transform.value_from_position(to).x;
     drag(&mut h, from, to);
     let spans = h.state().settings.manual_spans.clone();
     assert_eq!(spans.len(), 1, "{spans:?}");
-    let loaded = h.state().session.loaded.as_ref().unwrap();
+    let loaded = h.state().trial.loaded.as_ref().unwrap();
     let reference = loaded.corrected.trial.default_reference().unwrap().to_owned();
     let series = loaded.corrected.series_of(&reference, "T1").unwrap();
     let first_after = series
@@ -1289,7 +1090,7 @@ fn a_drag_starts_the_window_at_the_first_reference_point_after_the_press() {
     assert_eq!(spans[0].target, "T1");
     assert_eq!(spans[0].t0, first_after, "pressed at {t_press}");
     assert_eq!(spans[0].t1, last_before, "released at {t_release}");
-    let report = h.state().session.report.clone().unwrap();
+    let report = h.state().trial.report.clone().unwrap();
     assert_eq!(report.windows.len(), 1);
     assert_eq!(report.windows[0].window.t_start, first_after);
     // The new window is selected, under the number the side panel lists it by.
@@ -1348,25 +1149,28 @@ fn the_report_export_runs_as_a_job_while_the_window_keeps_drawing() {
     h.get_by_label("report").click();
     // A frame for the click, one for the dialog's answer: then the export is running.
     for _ in 0..3 {
-        if h.state().export.is_some() {
+        if h.state().saving.export.is_some() {
             break;
         }
         h.step();
     }
-    assert!(h.state().export.is_some(), "the export runs off the UI thread");
+    assert!(
+        h.state().saving.export.is_some(),
+        "the export runs off the UI thread"
+    );
     let mut frames = 0;
     let mut saw_status = false;
-    while h.state().export.is_some() && frames < 20_000 {
+    while h.state().saving.export.is_some() && frames < 20_000 {
         saw_status |= h.query_by_label_contains("exporting").is_some();
         h.step();
         frames += 1;
         std::thread::sleep(std::time::Duration::from_millis(1));
     }
-    assert!(h.state().export.is_none(), "the export ended");
+    assert!(h.state().saving.export.is_none(), "the export ended");
     assert!(frames >= 1, "frames were drawn while it ran");
     assert!(saw_status || frames == 1, "the status bar said what it was doing");
     assert!(std::fs::read_to_string(&path).unwrap().contains("the workbench"));
-    assert!(h.state().notice.as_ref().unwrap().text.contains("Wrote"));
+    assert!(h.state().status.as_ref().unwrap().text.contains("Wrote"));
 }
 
 #[test]
@@ -1401,15 +1205,7 @@ fn the_import_dialog_loads_the_other_files_of_the_same_open_and_says_what_is_mis
     h.get_by_label("Open with this mapping").click();
     finish_jobs(&mut h);
     assert!(h.state().import.is_none());
-    let sensors = h
-        .state()
-        .session
-        .loaded
-        .as_ref()
-        .unwrap()
-        .corrected
-        .trial
-        .sensors();
+    let sensors = h.state().trial.loaded.as_ref().unwrap().corrected.trial.sensors();
     assert_eq!(
         sensors,
         vec!["laser", "radar-export"],

@@ -1,7 +1,12 @@
 //! The residual view: each parameter's residuals against time with the pooled bias,
 //! its interval, and each window's bias and interval.
 
-use super::*;
+use super::{
+    AngleUnit, EXCLUDED_POINTS, ExcludedPoints, HLine, Line, Parameter, Plot, Points, Polygon, Report,
+    UiSettings, ViewCache, ViewKey, WindowBias, density, exclusion_text, focus_sensor_ui, gathering_ui,
+    nice_grid, palette, tick_label, view_of, why_excluded,
+};
+use std::fmt::Write as _;
 
 /// The residual view's points sorted by time and each window's calibrated bias, built
 /// once per report, sensor, target filter and unit: pooling and sorting a million

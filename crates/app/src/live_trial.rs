@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-use super::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
+use crate::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
 use boresight_core::checks::{TrialWarning, trial_warnings};
 use boresight_core::error_model::{SensorErrorModel, error_models};
 use boresight_core::geodesy::GeographicPlan;
@@ -60,6 +60,15 @@ pub enum Source {
 }
 
 impl Source {
+    /// The file's path, for a source read from a file.
+    #[must_use]
+    pub fn path(&self) -> Option<&std::path::Path> {
+        match self {
+            Source::File(path) => Some(path),
+            Source::Memory { .. } => None,
+        }
+    }
+
     #[must_use]
     pub fn name(&self) -> String {
         match self {
@@ -206,7 +215,7 @@ pub struct ErrorModels {
 
 /// The trial, every result derived from it, and the jobs computing them.
 #[derive(Default)]
-pub struct Session {
+pub struct LiveTrial {
     pub loaded: Option<Loaded>,
     /// The last report; stays on screen until a new one replaces it.
     pub report: Option<Arc<Report>>,
@@ -237,7 +246,7 @@ pub struct Session {
     pub date: Option<i64>,
     /// Sensor and target renames for every load.
     pub renames: Option<Renames>,
-    /// The files of the last load asked for, loaded or not, for [`Session::reload`].
+    /// The files of the last load asked for, loaded or not, for [`LiveTrial::reload`].
     last_sources: Vec<Source>,
     /// Keyed by whether it loads the demo.
     loading: Option<Job<bool, LoadOutcome>>,
@@ -284,7 +293,7 @@ fn report_key(report: &Arc<Report>) -> usize {
     Arc::as_ptr(report) as usize
 }
 
-impl Session {
+impl LiveTrial {
     /// What the user must be told about `report` on `corrected` with the current limits
     /// (the list the CLI summary and the report show): the trial's notices, found at
     /// load, then the result's, found once per report and limits.
@@ -310,7 +319,7 @@ impl Session {
     /// A session on the built-in simulated ship trial.
     #[must_use]
     pub fn demo() -> Self {
-        let mut session = Session::default();
+        let mut session = LiveTrial::default();
         session.load_demo();
         session
     }
@@ -350,12 +359,12 @@ impl Session {
         let waker = self.waker.take();
         let profiles = std::mem::take(&mut self.profiles);
         let (date, renames) = (self.date, self.renames.take());
-        *self = Session {
+        *self = LiveTrial {
             profiles,
             date,
             renames,
             waker,
-            ..Session::default()
+            ..LiveTrial::default()
         };
     }
 
@@ -675,7 +684,7 @@ mod tests {
     use super::*;
 
     /// Polls until no job of `running` is left, as frames would.
-    fn poll_until(session: &mut Session, running: impl Fn(&Session) -> bool) {
+    fn poll_until(session: &mut LiveTrial, running: impl Fn(&LiveTrial) -> bool) {
         for _ in 0..1000 {
             session.poll();
             if !running(session) {
@@ -688,10 +697,10 @@ mod tests {
 
     #[test]
     fn a_job_that_panics_is_said_and_not_started_again_every_frame() {
-        let mut session = Session::demo();
+        let mut session = LiveTrial::demo();
         let shown = Settings::default();
         session.ensure_analysis(&shown);
-        poll_until(&mut session, Session::analysing);
+        poll_until(&mut session, LiveTrial::analysing);
         let last_good = Arc::clone(session.report.as_ref().expect("the demo analysed"));
         let asked = Settings {
             order: 5,
@@ -703,7 +712,7 @@ mod tests {
             None,
             || -> Result<Report, String> { panic!("a fault in the analysis") },
         ));
-        poll_until(&mut session, Session::analysing);
+        poll_until(&mut session, LiveTrial::analysing);
         let error = session.analysis_error.clone().unwrap_or_default();
         assert!(error.contains("internal error"), "{error}");
         assert!(
@@ -719,7 +728,7 @@ mod tests {
         session.sweeping = Some(Job::start(asked.clone(), false, None, || -> Sweep {
             panic!("a fault in the sweep")
         }));
-        poll_until(&mut session, Session::sweeping);
+        poll_until(&mut session, LiveTrial::sweeping);
         let sweep = session.sweep.clone().expect("the failed sweep is shown");
         assert!(sweep.columns.iter().all(|c| c.outcome.is_err()));
         assert!(sweep.columns.iter().any(|c| c.order == asked.order));
@@ -733,7 +742,7 @@ mod tests {
             None,
             || -> Vec<SensorErrorModel> { panic!("a fault in the error models") },
         ));
-        poll_until(&mut session, Session::modelling);
+        poll_until(&mut session, LiveTrial::modelling);
         assert!(
             session
                 .error_models_failure(&report)

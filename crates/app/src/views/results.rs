@@ -3,9 +3,10 @@
 
 use egui::{Color32, RichText};
 
-use super::long_list::{SHOWN_IN_FULL, folded_ui, long_list_ui};
-use super::palette::{self, BIASED, UNBIASED, UNDETERMINED};
-use super::settings::{AngleUnit, Method, UiSettings};
+use crate::action::Action;
+use crate::long_list::{SHOWN_IN_FULL, folded_ui, long_list_ui};
+use crate::palette::{self, BIASED, UNBIASED, UNDETERMINED};
+use crate::settings::{AngleUnit, Method, UiSettings};
 use boresight_core::acceptance::{AcceptanceRow, Limits, Tolerance, acceptance};
 use boresight_core::calibrated::{CORRELATED_RATIO, CalibratedParam};
 use boresight_core::notices::{Notice, Severity};
@@ -246,33 +247,31 @@ fn severity_colour(severity: Severity) -> Color32 {
 /// Why the two methods can disagree.
 pub(crate) const METHOD_HELP: &str = "Paper: the paper's t-test of each sensor's mean residual against the reference's. It ignores that all residuals of a window share the reference fit's error, so it says \"biased\" too often and its interval is too narrow. Calibrated: that error is propagated into each bias (se_fit), so the 95 % interval covers the true bias 95 % of the time and false \"biased\" stays below 1 % per trial (boresight validate).";
 
-/// Paper / Calibrated: which verdict leads.
-/// Returns true when the user asked to pick a limits file.
-pub(crate) fn method_switch_ui(ui: &mut egui::Ui, method: &mut Method, limits: Option<&Limits>) -> bool {
-    let mut pick_limits = false;
+/// Paper / Calibrated: which verdict leads, and the limits file's button.
+fn method_switch_ui(
+    ui: &mut egui::Ui,
+    method: &mut Method,
+    limits: Option<&Limits>,
+    actions: &mut Vec<Action>,
+) {
     ui.horizontal(|ui| {
         ui.label("Verdicts first:");
         for m in [Method::Paper, Method::Calibrated] {
             ui.selectable_value(method, m, m.label());
         }
         ui.separator();
-        pick_limits = ui
+        if ui
             .button("Limits…")
             .on_hover_text("Pick a limits CSV (sensor,parameter,unit,bias_limit,precision_limit): each sensor's bias and precision are then judged within, exceeds or not shown against its tolerance")
-            .clicked();
+            .clicked()
+        {
+            actions.push(Action::PickLimits);
+        }
         if let Some(limits) = limits {
             ui.label(format!("Tolerances from {}", limits.file));
         }
     });
     ui.label(RichText::new(METHOD_HELP).small());
-    pick_limits
-}
-
-/// What the user asked of the results view.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub(crate) struct ResultsAsk {
-    pub copy_table: bool,
-    pub pick_limits: bool,
 }
 
 /// What a side-by-side row says beyond the verdicts.
@@ -499,22 +498,25 @@ pub(crate) fn results_ui(
     notices: &[Notice],
     settings: &mut UiSettings,
     limits: Option<&Limits>,
-) -> ResultsAsk {
+    actions: &mut Vec<Action>,
+) {
     let unit = settings.angle_unit;
-    let pick_limits = method_switch_ui(ui, &mut settings.method, limits);
+    method_switch_ui(ui, &mut settings.method, limits, actions);
     let method = settings.method;
     notices_ui(ui, notices);
-    let mut copy = false;
     egui::ScrollArea::vertical()
         .id_salt("results-scroll")
         .show(ui, |ui| {
             ui.horizontal(|ui| {
-                copy = ui
-                .button("Copy table")
-                .on_hover_text(
-                    "Copy the leading method's full table as tab-separated text (pastes into a spreadsheet)",
-                )
-                .clicked();
+                if ui
+                    .button("Copy table")
+                    .on_hover_text(
+                        "Copy the leading method's full table as tab-separated text (pastes into a spreadsheet)",
+                    )
+                    .clicked()
+                {
+                    actions.push(Action::CopyResultsTable);
+                }
                 ui.label(format!(
                     "{} windows, reference `{}`, order {}",
                     report.windows.len(),
@@ -533,10 +535,6 @@ pub(crate) fn results_ui(
                 .default_open(false)
                 .show(ui, |ui| full_table_ui(ui, report, method.other(), unit));
         });
-    ResultsAsk {
-        copy_table: copy,
-        pick_limits,
-    }
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use super::palette;
+use crate::palette;
 use boresight_io::ACCEPTED_COLUMNS;
 use boresight_io::profile::{ImportProfile, Preview};
 use boresight_io::time_style::{TIME_FORMATS, TimeStyle};

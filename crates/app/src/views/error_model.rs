@@ -6,9 +6,9 @@
 use egui::RichText;
 use egui_plot::{Legend, Line, Plot, Points};
 
-use super::palette::{self, BIASED, UNDETERMINED};
-use super::plots::{focus_sensor_ui, nice_grid, tick_label};
-use super::settings::{AngleUnit, UiSettings};
+use crate::palette::{self, BIASED, UNDETERMINED};
+use crate::settings::{AngleUnit, UiSettings};
+use crate::views::plots::{focus_sensor_ui, nice_grid, tick_label};
 use boresight_core::Report;
 use boresight_core::error_model::{ModelFit, RegressorRow, SensorErrorModel, Term, regressor_rows};
 
@@ -275,13 +275,6 @@ pub(crate) fn error_model_ui(
             width,
         );
     });
-}
-
-/// "Exclude outliers": the robust-statistics setting (method §10.9), wherever it is shown.
-pub(crate) fn robust_checkbox_ui(ui: &mut egui::Ui, robust: &mut bool) {
-    ui.checkbox(robust, "Exclude outliers").on_hover_text(
-        "Measurements beyond 5 x 1.4826 x MAD of their sensor's residuals leave every statistic; the reference's leave its fits",
-    );
 }
 
 fn short(value: Option<f64>) -> String {

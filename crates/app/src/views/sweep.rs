@@ -2,8 +2,8 @@
 //! each order side by side, both methods' fit validity, the lack-of-fit p-value and
 //! the recommended order.
 
-use super::palette::{BIASED, UNBIASED, UNDETERMINED};
-use super::settings::AngleUnit;
+use crate::palette::{BIASED, UNBIASED, UNDETERMINED};
+use crate::settings::AngleUnit;
 use boresight_core::Report;
 use boresight_core::settings::SWEEP_ORDERS;
 use boresight_core::sweep::Sweep;
@@ -166,15 +166,15 @@ fn sweep_plots(ui: &mut egui::Ui, sweep: &Sweep, first: &Report, unit: AngleUnit
     let width = (ui.available_width() / 3.0 - 8.0).max(160.0);
     let mut names: Vec<&str> = first.sensors.iter().map(|s| s.sensor.as_str()).collect();
     names.sort_unstable();
-    let colours = super::plots::SensorColours::for_names(names);
+    let colours = crate::views::plots::SensorColours::for_names(names);
     // The key once above the plots: their own legends covered the lines.
     ui.horizontal_wrapped(|ui| {
         for sensor in first.sensors.iter().filter(|s| s.sensor != first.reference) {
             ui.colored_label(colours.colour(&sensor.sensor), &sensor.sensor);
         }
         ui.label("— precision solid, bias dashed;");
-        ui.colored_label(super::palette::THEORY, "current L");
-        ui.colored_label(super::palette::UNBIASED, "recommended L (dashed)");
+        ui.colored_label(crate::palette::THEORY, "current L");
+        ui.colored_label(crate::palette::UNBIASED, "recommended L (dashed)");
     });
     ui.horizontal(|ui| {
         for p in boresight_core::Parameter::ALL {
@@ -183,9 +183,9 @@ fn sweep_plots(ui: &mut egui::Ui, sweep: &Sweep, first: &Report, unit: AngleUnit
                 .height(220.0)
                 .x_axis_label("order L")
                 .y_axis_label(format!("{} ({})", p.name(), unit.unit_of(p)))
-                .x_grid_spacer(super::plots::nice_grid)
-                .x_axis_formatter(super::plots::tick_label)
-                .y_axis_formatter(super::plots::tick_label)
+                .x_grid_spacer(crate::views::plots::nice_grid)
+                .x_axis_formatter(crate::views::plots::tick_label)
+                .y_axis_formatter(crate::views::plots::tick_label)
                 .show(ui, |plot_ui| {
                     for sensor in first
                         .sensors
@@ -216,12 +216,12 @@ fn sweep_plots(ui: &mut egui::Ui, sweep: &Sweep, first: &Report, unit: AngleUnit
                         );
                     }
                     plot_ui.vline(
-                        VLine::new("current L", sweep.settings.order as f64).color(super::palette::THEORY),
+                        VLine::new("current L", sweep.settings.order as f64).color(crate::palette::THEORY),
                     );
                     if let Some(order) = sweep.recommended {
                         plot_ui.vline(
                             VLine::new("recommended L", order as f64)
-                                .color(super::palette::UNBIASED)
+                                .color(crate::palette::UNBIASED)
                                 .style(LineStyle::dashed_loose()),
                         );
                     }

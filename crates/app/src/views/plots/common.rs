@@ -1,42 +1,26 @@
-//! The plot views: tracks with fits and windows, residuals, histograms, K-S, plan, one
-//! file each, and what they share (axes, sensor colours, the view cache). They draw
-//! what the analysis returns (pooled residuals, the K-S gap, histograms, window biases)
-//! and compute no statistic of their own.
+//! What the plot views share: axes and tick labels, the focus-sensor picker, the
+//! view cache that gathers a view's points off the UI thread, and the sensor colours.
 
-mod histograms;
-mod ks;
-mod plan;
-mod residuals;
-mod tracks;
-
-pub(crate) use histograms::*;
-pub(crate) use ks::*;
-pub(crate) use plan::*;
-pub(crate) use residuals::*;
-pub(crate) use tracks::*;
-
-use std::fmt::Write as _;
-
-use egui::Color32;
-use egui_plot::{
+pub(super) use egui::Color32;
+pub(super) use egui_plot::{
     Bar, BarChart, GridInput, GridMark, HLine, Legend, Line, Plot, PlotPoint, PlotPoints, Points, Polygon,
     Text, VLine,
 };
 
-use super::decimate::Decimated;
-use super::density;
-use super::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
-use super::palette;
-use super::settings::{AngleUnit, UiSettings};
-use super::window_pick;
-use boresight_core::geodesy::GeographicPlan;
-use boresight_core::geometry::{cartesian_from_polar, wrap_to_tau};
-use boresight_core::report::WindowBias;
-use boresight_core::residuals::SensorResiduals;
-use boresight_core::stats::distributions::normal_cdf;
-use boresight_core::stats::{Histogram, ks_gap, ks_test, normalised_sorted, summarize};
-use boresight_core::window_analysis::WindowAnalysis;
-use boresight_core::{CorrectedTrial, Parameter, Report};
+pub(super) use crate::decimate::Decimated;
+pub(super) use crate::density;
+pub(super) use crate::job::{INLINE_MEASUREMENTS, Job, drop_off_thread};
+pub(super) use crate::palette;
+pub(super) use crate::settings::{AngleUnit, UiSettings};
+pub(super) use crate::window_pick;
+pub(super) use boresight_core::geodesy::GeographicPlan;
+pub(super) use boresight_core::geometry::{cartesian_from_polar, wrap_to_tau};
+pub(super) use boresight_core::report::WindowBias;
+pub(super) use boresight_core::residuals::SensorResiduals;
+pub(super) use boresight_core::stats::distributions::normal_cdf;
+pub(super) use boresight_core::stats::{Histogram, ks_gap, ks_test, normalised_sorted, summarize};
+pub(super) use boresight_core::window_analysis::WindowAnalysis;
+pub(super) use boresight_core::{CorrectedTrial, Parameter, Report};
 
 /// Grid lines at 1-2-5 steps, the labelled ones at least 62 points apart (egui_plot
 /// hides x labels closer than 60), so that a narrow plot still gets several readable
@@ -71,7 +55,7 @@ pub(crate) fn nice_grid(input: GridInput) -> Vec<GridMark> {
     marks
 }
 
-const LABEL_SPACING_POINTS: f64 = 62.0;
+pub(super) const LABEL_SPACING_POINTS: f64 = 62.0;
 
 /// A tick label with as many decimals as its step needs (0.05 → 2, 2.5 → 1, 20 → 0):
 /// egui_plot's default rounds the step's logarithm and so prints 0.05 steps as
@@ -94,7 +78,7 @@ pub(crate) fn tick_label(mark: GridMark, _range: &std::ops::RangeInclusive<f64>)
 }
 
 /// The smallest of 1, 2, 5 × 10^k that is at least `minimum`.
-fn nice_step_at_least(minimum: f64) -> f64 {
+pub(super) fn nice_step_at_least(minimum: f64) -> f64 {
     if !(minimum > 0.0) || !minimum.is_finite() {
         return 0.0;
     }
@@ -151,7 +135,7 @@ impl<'a> SensorColours<'a> {
 }
 
 /// A name's preferred palette slot: FNV-1a of its bytes (the same on every run).
-fn name_slot(name: &str, slots: usize) -> usize {
+pub(super) fn name_slot(name: &str, slots: usize) -> usize {
     let hash = name.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
         (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
     });
@@ -188,19 +172,19 @@ mod colour_tests {
     }
 }
 
-fn parameter_of(index: usize) -> Parameter {
+pub(super) fn parameter_of(index: usize) -> Parameter {
     Parameter::ALL[index.min(2)]
 }
 
 /// A measured or fitted value as plotted: m, or angles in the chosen unit.
-fn shown(p: Parameter, value_si: f64, unit: AngleUnit) -> f64 {
+pub(super) fn shown(p: Parameter, value_si: f64, unit: AngleUnit) -> f64 {
     match p {
         Parameter::Range => value_si,
         Parameter::Azimuth | Parameter::Elevation => unit.from_degrees(value_si.to_degrees()),
     }
 }
 
-fn axis_label(p: Parameter, unit: AngleUnit) -> String {
+pub(super) fn axis_label(p: Parameter, unit: AngleUnit) -> String {
     match p {
         Parameter::Range => "range (m)".into(),
         Parameter::Azimuth => format!("azimuth ({})", unit.label()),
@@ -210,7 +194,7 @@ fn axis_label(p: Parameter, unit: AngleUnit) -> String {
 
 /// The x span and pixel columns to decimate to: the plot's bounds, or the points'
 /// extent before the plot has bounds.
-fn view_of(plot_ui: &egui_plot::PlotUi<'_>, points: &[[f64; 2]]) -> (f64, f64, usize) {
+pub(super) fn view_of(plot_ui: &egui_plot::PlotUi<'_>, points: &[[f64; 2]]) -> (f64, f64, usize) {
     let bounds = plot_ui.plot_bounds();
     let columns = plot_ui.response().rect.width().max(1.0) as usize;
     let (lo, hi) = (bounds.min()[0], bounds.max()[0]);
@@ -225,7 +209,7 @@ fn view_of(plot_ui: &egui_plot::PlotUi<'_>, points: &[[f64; 2]]) -> (f64, f64, u
     }
 }
 
-fn track_value(p: Parameter, s: &boresight_core::trial::Sample, unit: AngleUnit) -> f64 {
+pub(super) fn track_value(p: Parameter, s: &boresight_core::trial::Sample, unit: AngleUnit) -> f64 {
     match p {
         Parameter::Range => s.range_m,
         Parameter::Azimuth => shown(p, wrap_to_tau(s.azimuth_rad), unit),
@@ -234,7 +218,7 @@ fn track_value(p: Parameter, s: &boresight_core::trial::Sample, unit: AngleUnit)
 }
 
 /// The target of the measurement of `sensor` at (t, y), for the hover label.
-fn target_at(
+pub(super) fn target_at(
     corrected: &CorrectedTrial,
     sensor: &str,
     t: f64,
@@ -256,13 +240,13 @@ fn target_at(
 }
 
 /// Excluded measurements where a view draws them, each with why it was excluded.
-type ExcludedPoints = Vec<([f64; 2], String)>;
+pub(super) type ExcludedPoints = Vec<([f64; 2], String)>;
 
 /// The legend entry of the measurements robust statistics excluded.
-const EXCLUDED_POINTS: &str = "excluded (outliers)";
+pub(super) const EXCLUDED_POINTS: &str = "excluded (outliers)";
 
 /// Why an excluded measurement was excluded: its score and the parameter that gave it.
-fn exclusion_text(e: &boresight_core::robust::Exclusion) -> String {
+pub(super) fn exclusion_text(e: &boresight_core::robust::Exclusion) -> String {
     format!(
         "excluded: {} {}, window {}, t = {:.3} s\nscore {:.2} in {} (above 1: more than 5 x 1.4826 x MAD from the median)",
         e.sensor, e.target, e.window, e.time_s, e.score, e.parameter
@@ -270,7 +254,7 @@ fn exclusion_text(e: &boresight_core::robust::Exclusion) -> String {
 }
 
 /// The reason of the excluded point nearest (t, y) among `points`.
-fn why_excluded(points: &[([f64; 2], String)], t: f64, y: f64) -> String {
+pub(super) fn why_excluded(points: &[([f64; 2], String)], t: f64, y: f64) -> String {
     points
         .iter()
         .min_by(|a, b| {
@@ -282,7 +266,7 @@ fn why_excluded(points: &[([f64; 2], String)], t: f64, y: f64) -> String {
 
 /// The measurements robust statistics excluded, where the track view draws them, with
 /// why each was excluded (the shown target only, when one is chosen).
-fn excluded_track_points(
+pub(super) fn excluded_track_points(
     corrected: &CorrectedTrial,
     report: Option<&Report>,
     settings: &UiSettings,
@@ -363,7 +347,7 @@ impl<K: PartialEq + Clone + Send + 'static, T: Send + 'static> ViewCache<K, T> {
 
     /// The data for `report` and `key` once built by `build`; starts the build when it
     /// is not under way, inline for a small report.
-    fn get(
+    pub(super) fn get(
         &mut self,
         ctx: &egui::Context,
         report: &std::sync::Arc<Report>,
@@ -407,7 +391,7 @@ impl<K: PartialEq + Clone + Send + 'static, T: Send + 'static> ViewCache<K, T> {
 }
 
 /// A spinner in place of a view whose data is being gathered.
-fn gathering_ui(ui: &mut egui::Ui, what: &str) {
+pub(super) fn gathering_ui(ui: &mut egui::Ui, what: &str) {
     ui.horizontal(|ui| {
         ui.spinner();
         ui.label(format!("gathering the {what}…"));
@@ -417,6 +401,7 @@ fn gathering_ui(ui: &mut egui::Ui, what: &str) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::views::plots::ResidualPoints;
 
     #[test]
     fn a_large_reports_view_data_is_built_off_the_ui_thread_and_then_shown() {
