@@ -1,16 +1,23 @@
-//! Bias, precision, K-S, chi-square and the two-sample t-test (method §6), with the
-//! distributions, the large-sample normality checks, Anderson–Darling (method §9) and
-//! compensated sums beside them.
+//! Bias, precision, the two-sample t-test and the verdicts of method §6, with every
+//! statistic of one (sensor, parameter) gathered. K-S, chi-square, the large-sample
+//! normality checks, histograms, the distributions, Anderson–Darling (method §9) and
+//! compensated sums are beside them.
 
 pub mod anderson_darling;
+mod chi_square;
 pub(crate) mod compensated_sum;
 pub mod distributions;
+mod histogram;
+mod ks;
 pub mod normality;
 mod tail_logs;
 
-use crate::stats::distributions::{
-    chi2_quantile, normal_cdf, normal_pdf, normal_quantile, t_quantile, t_two_sided_p,
-};
+pub use chi_square::Chi2Test;
+pub use histogram::{Histogram, plot_range};
+pub use ks::{KsGap, KsTest, ks_gap, ks_test};
+pub(crate) use normality::ks_and_chi2;
+
+use crate::stats::distributions::{t_quantile, t_two_sided_p};
 
 /// The per-parameter verdict of method §6 / §7.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,23 +63,6 @@ pub struct Summary {
     pub std_error: f64,
     pub ci95_low: f64,
     pub ci95_high: f64,
-}
-
-/// Kolmogorov–Smirnov normality check (method §6, Eq. 15).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct KsTest {
-    pub d: f64,
-    pub threshold: f64,
-    pub pass: bool,
-}
-
-/// Chi-square normality check with equiprobable bins (method §6, Eq. 16).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Chi2Test {
-    pub statistic: f64,
-    pub dof: usize,
-    pub threshold: f64,
-    pub pass: bool,
 }
 
 /// Two-sample pooled Student t against the reference (method §6, Eq. 17).
@@ -223,250 +213,6 @@ pub fn normalised_sorted(values: &[f64], summary: &Summary) -> Vec<f64> {
     )
 }
 
-/// K-S and chi-square of normalised values in any order: sorted when few, else from
-/// buckets without a sort (`normality.rs`), with the same numbers.
-#[must_use]
-pub(crate) fn ks_and_chi2(z: Vec<f64>) -> (KsTest, Option<Chi2Test>) {
-    let n = z.len();
-    if n < crate::stats::normality::BUCKETED_FROM {
-        let z = sorted(z);
-        return (ks_test(&z), chi2_test(&z));
-    }
-    let edges = equiprobable_edges((n / 5).min(20));
-    let (d, bins) = crate::stats::normality::ks_distance_and_bins(&z, &edges);
-    (ks_of_distance(d, n), Some(chi2_from_counts(&bins, n)))
-}
-
-fn ks_of_distance(d: f64, n: usize) -> KsTest {
-    let threshold = 1.36 / (n as f64 - 1.0).sqrt();
-    KsTest {
-        d,
-        threshold,
-        pass: d <= threshold,
-    }
-}
-
-/// method §6: D = max_i max(i/n − Φ(z_(i)), Φ(z_(i)) − (i−1)/n), threshold 1.36/√(n−1).
-#[must_use]
-pub fn ks_test(sorted_z: &[f64]) -> KsTest {
-    let n = sorted_z.len() as f64;
-    let gap = |i: usize, cdf: f64| {
-        let i = i as f64 + 1.0;
-        (i / n - cdf).max(cdf - (i - 1.0) / n)
-    };
-    // Φ rises with z, so across a block of sorted values the gap is bounded by Φ at
-    // the block's ends. A block whose bound stays below the largest gap so far cannot
-    // hold D and is skipped: D is the same number, from a fraction of the Φ evaluations.
-    let mut d: f64 = 0.0;
-    for start in (0..sorted_z.len()).step_by(KS_BLOCK) {
-        let end = (start + KS_BLOCK).min(sorted_z.len()) - 1;
-        let (low, high) = (normal_cdf(sorted_z[start]), normal_cdf(sorted_z[end]));
-        let bound = ((end + 1) as f64 / n - low).max(high - start as f64 / n);
-        if bound + KS_BOUND_MARGIN < d {
-            continue;
-        }
-        for (i, &z) in sorted_z.iter().enumerate().take(end + 1).skip(start) {
-            d = d.max(gap(i, normal_cdf(z)));
-        }
-    }
-    ks_of_distance(d, sorted_z.len())
-}
-
-/// Values per block of [`ks_test`]'s bound.
-const KS_BLOCK: usize = 64;
-/// Room for Φ as computed to step back by rounding where the true Φ rises.
-const KS_BOUND_MARGIN: f64 = 1e-12;
-
-/// Where the K-S distance lies (for the K-S plot): at `z`, the empirical CDF `edf`
-/// against Φ(z) = `cdf`; `d` = |edf − cdf| is the D of [`ks_test`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct KsGap {
-    pub d: f64,
-    pub z: f64,
-    pub edf: f64,
-    pub cdf: f64,
-}
-
-/// The largest gap between the empirical CDF of `sorted_z` (both sides of each step)
-/// and Φ, the first one where several are equal; `None` for no values.
-#[must_use]
-pub fn ks_gap(sorted_z: &[f64]) -> Option<KsGap> {
-    let n = sorted_z.len() as f64;
-    let mut worst: Option<KsGap> = None;
-    for (i, &z) in sorted_z.iter().enumerate() {
-        let cdf = normal_cdf(z);
-        for edf in [i as f64 / n, (i as f64 + 1.0) / n] {
-            let d = (edf - cdf).abs();
-            if worst.is_none_or(|w| d > w.d) {
-                worst = Some(KsGap { d, z, edf, cdf });
-            }
-        }
-    }
-    worst
-}
-
-/// Counts of `values` in `bins` equal bins from the smallest to the largest value
-/// (the largest in the last bin), for histograms.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Histogram {
-    pub low: f64,
-    pub bin_width: f64,
-    pub counts: Vec<usize>,
-}
-
-/// Share of the values a plot's axis leaves out at each end: a handful of wild
-/// values then no longer squeeze the bulk of a million into a line.
-const PLOT_TAIL_SHARE: f64 = 0.001;
-
-/// The span a plot's axis gives `values`: from the 0.1 % to the 99.9 % quantile, widened
-/// to hold `also` (zero, the bias) and padded by a tenth. `None` for no finite value.
-#[must_use]
-pub fn plot_range(values: &[f64], also: &[f64]) -> Option<(f64, f64)> {
-    let mut finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
-    if finite.is_empty() {
-        return None;
-    }
-    let n = finite.len();
-    let lo_rank = ((n as f64 - 1.0) * PLOT_TAIL_SHARE).floor() as usize;
-    let hi_rank = ((n as f64 - 1.0) * (1.0 - PLOT_TAIL_SHARE)).ceil() as usize;
-    let (_, &mut lo, _) = finite.select_nth_unstable_by(lo_rank, f64::total_cmp);
-    let (_, &mut hi, _) = finite.select_nth_unstable_by(hi_rank.min(n - 1), f64::total_cmp);
-    let (lo, hi) = also
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold((lo, hi), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-    let pad = ((hi - lo) * 0.1).max(hi.abs().max(lo.abs()).max(1e-9) * 1e-3);
-    Some((lo - pad, hi + pad))
-}
-
-impl Histogram {
-    /// The histogram a plot draws: √n bins (5 to 40) over the plot's axis span (see
-    /// [`plot_range`]), and how many values lie beyond it.
-    #[must_use]
-    pub fn for_plot(values: &[f64]) -> Option<(Self, usize)> {
-        let bins = ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 40);
-        plot_range(values, &[0.0]).and_then(|range| Histogram::over(values, bins, range))
-    }
-
-    /// `None` for no values or no bins.
-    #[must_use]
-    pub fn of(values: &[f64], bins: usize) -> Option<Self> {
-        if values.is_empty() || bins == 0 {
-            return None;
-        }
-        let (low, high) = values
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                (a.min(v), b.max(v))
-            });
-        let bin_width = ((high - low) / bins as f64).max(f64::MIN_POSITIVE);
-        let mut counts = vec![0usize; bins];
-        for v in values {
-            counts[(((v - low) / bin_width) as usize).min(bins - 1)] += 1;
-        }
-        Some(Histogram {
-            low,
-            bin_width,
-            counts,
-        })
-    }
-
-    /// `bins` equal bins over [low, high] (a plot's axis range), and how many values
-    /// fell outside it and are in no bin. `None` for no bins or an empty range.
-    #[must_use]
-    pub fn over(values: &[f64], bins: usize, (low, high): (f64, f64)) -> Option<(Self, usize)> {
-        if bins == 0 || !(high > low) {
-            return None;
-        }
-        let bin_width = (high - low) / bins as f64;
-        let mut counts = vec![0usize; bins];
-        let mut outside = 0;
-        for &v in values {
-            if v >= low && v <= high {
-                counts[(((v - low) / bin_width) as usize).min(bins - 1)] += 1;
-            } else {
-                outside += 1;
-            }
-        }
-        Some((
-            Histogram {
-                low,
-                bin_width,
-                counts,
-            },
-            outside,
-        ))
-    }
-
-    /// The right edge of the last bin.
-    #[must_use]
-    pub fn high(&self) -> f64 {
-        self.low + self.bin_width * self.counts.len() as f64
-    }
-
-    /// The count a normal N(mean, sd²) of the same total predicts per bin at `x`: the
-    /// fitted density scaled to the histogram.
-    #[must_use]
-    pub fn expected_count(&self, x: f64, mean: f64, sd: f64) -> f64 {
-        let total: usize = self.counts.iter().sum();
-        total as f64 * self.bin_width * normal_pdf((x - mean) / sd) / sd
-    }
-}
-
-thread_local! {
-    /// Bin edges Φ⁻¹(j/k) for k = 0..=20 (empty below 4): the same in every window.
-    static EDGES: Vec<Vec<f64>> = (0..=20usize)
-        .map(|k| if k < 4 { Vec::new() } else { (1..k).map(|j| normal_quantile(j as f64 / k as f64)).collect() })
-        .collect();
-    /// χ²₀.₉₉(dof) for dof = 0..=17 (0 unused).
-    static CHI2_THRESHOLDS: Vec<f64> = (0..=17usize).map(|dof| if dof == 0 { f64::NAN } else { chi2_quantile(0.99, dof as f64) }).collect();
-}
-
-fn equiprobable_edges(k: usize) -> Vec<f64> {
-    EDGES.with(|e| e[k].clone())
-}
-
-/// method §6: k = min(20, ⌊n/5⌋) equiprobable bins; `None` below n = 20.
-#[must_use]
-pub(crate) fn chi2_test(sorted_z: &[f64]) -> Option<Chi2Test> {
-    let n = sorted_z.len();
-    if n < 20 {
-        return None;
-    }
-    let k = (n / 5).min(20);
-    let edges = equiprobable_edges(k);
-    // The values are sorted, so each bin is a run: its end is where the next edge starts.
-    // A value equal to an edge falls in the upper bin.
-    let mut observed = Vec::with_capacity(k);
-    let mut start = 0;
-    for &edge in &edges {
-        let end = start + sorted_z[start..].partition_point(|&z| z < edge);
-        observed.push(end - start);
-        start = end;
-    }
-    observed.push(n - start);
-    Some(chi2_from_counts(&observed, n))
-}
-
-/// The statistic of [`chi2_test`] from its bins' counts (k = their number) over n values.
-#[must_use]
-pub(crate) fn chi2_from_counts(observed: &[usize], n: usize) -> Chi2Test {
-    let k = observed.len();
-    let expected = n as f64 / k as f64;
-    let statistic = observed
-        .iter()
-        .map(|&o| (o as f64 - expected).powi(2) / expected)
-        .sum();
-    let dof = k - 3;
-    let threshold = CHI2_THRESHOLDS.with(|t| t[dof]);
-    Chi2Test {
-        statistic,
-        dof,
-        threshold,
-        pass: statistic < threshold,
-    }
-}
-
 /// method §6 (Eq. 17): sensor 1 against the reference (sensor 2). `None` when either
 /// has fewer than 2 values or the pooled variance is 0.
 #[must_use]
@@ -615,73 +361,6 @@ mod tests {
     use proptest::strategy::Strategy as _;
 
     #[test]
-    fn the_blocked_ks_distance_is_the_distance_over_every_value() {
-        use rand::SeedableRng;
-        use rand_distr::Distribution;
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        for (n, shape) in [
-            (10, 1.0),
-            (65, 1.0),
-            (1000, 1.0),
-            (20_000, 1.0),
-            (20_000, 1.3),
-            (5000, 0.5),
-        ] {
-            let normal = rand_distr::Normal::new(0.0, shape).unwrap();
-            let mut z: Vec<f64> = (0..n).map(|_| normal.sample(&mut rng)).collect();
-            z.sort_unstable_by(f64::total_cmp);
-            let nf = z.len() as f64;
-            let every = z
-                .iter()
-                .enumerate()
-                .map(|(i, &v)| {
-                    let cdf = normal_cdf(v);
-                    let i = i as f64 + 1.0;
-                    (i / nf - cdf).max(cdf - (i - 1.0) / nf)
-                })
-                .fold(0.0, f64::max);
-            assert_eq!(ks_test(&z).d.to_bits(), every.to_bits(), "n = {n}, sd = {shape}");
-        }
-    }
-
-    #[test]
-    fn bucketed_tests_give_the_sorted_tests_numbers() {
-        use rand::SeedableRng;
-        use rand_distr::Distribution;
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-        let normal = rand_distr::Normal::new(0.0, 1.0).unwrap();
-        let samples: Vec<(&str, Vec<f64>)> = vec![
-            ("normal", (0..300_000).map(|_| normal.sample(&mut rng)).collect()),
-            (
-                "too wide",
-                (0..150_000).map(|_| 1.4 * normal.sample(&mut rng)).collect(),
-            ),
-            (
-                "two humps",
-                (0..200_000)
-                    .map(|i| normal.sample(&mut rng) * 0.4 + if i % 2 == 0 { 1.0 } else { -1.0 })
-                    .collect(),
-            ),
-            // Coarsely rounded: long runs of equal values, some on bucket edges.
-            (
-                "rounded",
-                (0..120_000)
-                    .map(|_| (normal.sample(&mut rng) * 20.0).round() / 20.0)
-                    .collect(),
-            ),
-        ];
-        for (name, z) in samples {
-            assert!(z.len() >= crate::stats::normality::BUCKETED_FROM);
-            let (ks, chi2) = ks_and_chi2(z.clone());
-            let mut sorted_z = z;
-            sorted_z.sort_unstable_by(f64::total_cmp);
-            assert_eq!(ks.d.to_bits(), ks_test(&sorted_z).d.to_bits(), "{name}");
-            assert_eq!(ks, ks_test(&sorted_z), "{name}");
-            assert_eq!(chi2, chi2_test(&sorted_z), "{name}");
-        }
-    }
-
-    #[test]
     fn integer_keys_sort_like_total_cmp() {
         let mut values = vec![
             3.5,
@@ -747,7 +426,7 @@ mod tests {
         }
     }
 
-    const SAMPLE: [f64; 24] = [
+    pub(crate) const SAMPLE: [f64; 24] = [
         0.3, -1.2, 0.8, 2.1, -0.4, 0.0, 1.5, -2.2, 0.9, -0.7, 0.2, 1.1, -1.6, 0.6, -0.1, 0.4, -0.9, 1.8,
         -0.3, 0.7, -1.1, 0.5, 1.3, -0.5,
     ];
@@ -760,74 +439,6 @@ mod tests {
         assert!((s.precision - 1.084_943_062_688_251).abs() < 1e-14);
         let half = 2.068_657_610_419_048_6 * 1.084_943_062_688_251 / 24f64.sqrt();
         assert!((s.ci95_high - (s.bias + half)).abs() < 1e-12);
-    }
-
-    #[test]
-    fn ks_matches_scipy() {
-        let s = summarize(&SAMPLE).unwrap();
-        let z = normalised_sorted(&SAMPLE, &s);
-        // scipy.stats.kstest((x - x.mean()) / x.std(ddof=1), "norm").statistic
-        let ks = ks_test(&z);
-        assert!((ks.d - 0.066_165_117_935_758_8).abs() < 1e-12, "{}", ks.d);
-        assert!((ks.threshold - 1.36 / 23f64.sqrt()).abs() < 1e-15);
-        assert!(ks.pass);
-    }
-
-    #[test]
-    fn the_ks_gap_is_the_ks_distance_and_lies_on_the_empirical_cdf() {
-        let s = summarize(&SAMPLE).unwrap();
-        let z = normalised_sorted(&SAMPLE, &s);
-        let gap = ks_gap(&z).unwrap();
-        assert_eq!(gap.d, ks_test(&z).d);
-        assert_eq!(gap.cdf, normal_cdf(gap.z));
-        let i = z.iter().position(|&v| v == gap.z).unwrap() as f64;
-        let n = z.len() as f64;
-        assert!(gap.edf == i / n || gap.edf == (i + 1.0) / n, "{gap:?}");
-        assert_eq!(ks_gap(&[]), None);
-    }
-
-    #[test]
-    fn the_range_leaves_a_few_wild_values_out_and_keeps_zero() {
-        // 10 000 values in [5, 6] and 5 wild ones at 1000: the axis spans the bulk.
-        let mut values: Vec<f64> = (0..10_000).map(|i| 5.0 + f64::from(i) / 10_000.0).collect();
-        values.extend([1000.0; 5]);
-        let (lo, hi) = plot_range(&values, &[0.0]).expect("values");
-        assert!(lo < 0.0 && lo > -1.0, "{lo}");
-        assert!(hi > 6.0 && hi < 7.0, "{hi}");
-        assert_eq!(plot_range(&[f64::NAN], &[]), None);
-    }
-
-    #[test]
-    fn histogram_counts_every_value_and_scales_the_density_to_the_counts() {
-        let h = Histogram::of(&SAMPLE, 6).unwrap();
-        assert_eq!(h.counts.iter().sum::<usize>(), SAMPLE.len());
-        let max = SAMPLE.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        assert!(
-            (h.high() - max).abs() < 1e-12,
-            "the largest value closes the last bin"
-        );
-        // At the mean, N · w · φ(0) / σ.
-        let expected = 24.0 * h.bin_width / (2.0 * std::f64::consts::PI).sqrt() / 2.0;
-        assert!((h.expected_count(1.0, 1.0, 2.0) - expected).abs() < 1e-12);
-        assert_eq!(Histogram::of(&[], 5), None);
-    }
-
-    #[test]
-    fn chi2_bins_and_threshold() {
-        let s = summarize(&SAMPLE).unwrap();
-        let z = normalised_sorted(&SAMPLE, &s);
-        let chi2 = chi2_test(&z).unwrap();
-        // n = 24: k = 4 bins, edges norm.ppf([.25, .5, .75]); dof 1; chi2.ppf(0.99, 1).
-        assert_eq!(chi2.dof, 1);
-        assert!((chi2.threshold - 6.634_896_601_021_214_5).abs() < 1e-12);
-        // Counts per bin computed by hand from z: see the python below.
-        // np.histogram(z, [-inf, -0.6745, 0, 0.6745, inf]) -> [6, 5, 7, 6]; E = 6
-        assert!(
-            (chi2.statistic - (0.0 + 1.0 + 1.0 + 0.0) / 6.0).abs() < 1e-12,
-            "{}",
-            chi2.statistic
-        );
-        assert!(chi2_test(&z[..19]).is_none());
     }
 
     #[test]

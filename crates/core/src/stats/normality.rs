@@ -1,5 +1,6 @@
 //! method §6's K-S distance and chi-square counts of a large sample without sorting it:
-//! the same numbers as `stats::ks_test` and `stats::chi2_test` give on the sorted sample.
+//! the same numbers as `stats::ks_test` and `stats::chi2_test` give on the sorted sample,
+//! and [`ks_and_chi2`], which takes one way or the other by the sample's size.
 //!
 //! One pass puts each value in a bucket of a fixed z grid and keeps each bucket's
 //! count, smallest and largest value. The counts give each bucket's ranks, and Φ at
@@ -8,7 +9,10 @@
 //! reaches the largest of those terms, which are sorted and evaluated. For a sample
 //! anywhere near normal that is a few hundred values out of millions.
 
+use crate::stats::chi_square::{Chi2Test, chi2_from_counts, chi2_test, equiprobable_edges};
 use crate::stats::distributions::normal_cdf;
+use crate::stats::ks::{KsTest, ks_of_distance, ks_test};
+use crate::stats::sorted;
 
 /// Below this many values a plain sort is as fast.
 pub(crate) const BUCKETED_FROM: usize = 100_000;
@@ -163,6 +167,20 @@ fn ks_of_buckets(z: &[f64], spans: &[Span], grid: &Grid) -> f64 {
     d
 }
 
+/// K-S and chi-square of normalised values in any order: sorted when few, else from
+/// buckets without a sort ([`ks_distance_and_bins`]), with the same numbers.
+#[must_use]
+pub(crate) fn ks_and_chi2(z: Vec<f64>) -> (KsTest, Option<Chi2Test>) {
+    let n = z.len();
+    if n < BUCKETED_FROM {
+        let z = sorted(z);
+        return (ks_test(&z), chi2_test(&z));
+    }
+    let edges = equiprobable_edges((n / 5).min(20));
+    let (d, bins) = ks_distance_and_bins(&z, &edges);
+    (ks_of_distance(d, n), Some(chi2_from_counts(&bins, n)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -175,6 +193,43 @@ mod tests {
         assert_eq!(buckets, vec![0, 0, 0, 599, 600, 600, 1199, 1199, 1199]);
         for (&v, &b) in values.iter().zip(&buckets) {
             assert!(grid.below(b) < v, "{v} in bucket {b}");
+        }
+    }
+
+    #[test]
+    fn bucketed_tests_give_the_sorted_tests_numbers() {
+        use rand::SeedableRng;
+        use rand_distr::Distribution;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let normal = rand_distr::Normal::new(0.0, 1.0).unwrap();
+        let samples: Vec<(&str, Vec<f64>)> = vec![
+            ("normal", (0..300_000).map(|_| normal.sample(&mut rng)).collect()),
+            (
+                "too wide",
+                (0..150_000).map(|_| 1.4 * normal.sample(&mut rng)).collect(),
+            ),
+            (
+                "two humps",
+                (0..200_000)
+                    .map(|i| normal.sample(&mut rng) * 0.4 + if i % 2 == 0 { 1.0 } else { -1.0 })
+                    .collect(),
+            ),
+            // Coarsely rounded: long runs of equal values, some on bucket edges.
+            (
+                "rounded",
+                (0..120_000)
+                    .map(|_| (normal.sample(&mut rng) * 20.0).round() / 20.0)
+                    .collect(),
+            ),
+        ];
+        for (name, z) in samples {
+            assert!(z.len() >= BUCKETED_FROM);
+            let (ks, chi2) = ks_and_chi2(z.clone());
+            let mut sorted_z = z;
+            sorted_z.sort_unstable_by(f64::total_cmp);
+            assert_eq!(ks.d.to_bits(), ks_test(&sorted_z).d.to_bits(), "{name}");
+            assert_eq!(ks, ks_test(&sorted_z), "{name}");
+            assert_eq!(chi2, chi2_test(&sorted_z), "{name}");
         }
     }
 }
