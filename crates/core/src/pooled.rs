@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use crate::quantity::{Parameter, RowKind};
 use crate::rangerate::RateMode;
 use crate::residuals::SensorResiduals;
-use crate::stats::{Against, Moments, ParamStats, param_stats_of, param_stats_with};
+use crate::stats::{Against, Moments, ParamStats, param_stats_of_values, param_stats_with_moments};
 use crate::window_analysis::WindowAnalysis;
 
 /// method §6 statistics of one sensor, for range, azimuth and elevation.
@@ -158,7 +158,7 @@ pub(crate) fn pooled_stats_with(
             } else {
                 Against::TwoSample(moments[0][p as usize])
             };
-            param_stats_with(
+            param_stats_with_moments(
                 sensors[i].values(p),
                 sensors[i].measurements(),
                 moments[i][p as usize],
@@ -205,7 +205,7 @@ fn range_rate_stats(
     } else {
         Against::OneSample
     };
-    Some(param_stats_of(values, against))
+    Some(param_stats_of_values(values, against))
 }
 
 impl WindowAnalysis {

@@ -262,14 +262,14 @@ fn one_sample_t_test_of(moments: Moments) -> Option<TTest> {
     })
 }
 
-/// Every method §6 statistic of one (sensor, parameter). `reference` is `None` for the
-/// reference sensor itself.
+/// Every method §6 statistic of one (sensor, parameter) from slices of its values and
+/// of the reference's. `reference` is `None` for the reference sensor itself.
 #[cfg(test)]
-fn param_stats(values: &[f64], reference: Option<&[f64]>) -> ParamStats {
+fn param_stats_of_slices(values: &[f64], reference: Option<&[f64]>) -> ParamStats {
     let against = reference.map_or(Against::Reference, |r| {
         Against::TwoSample(Moments::of(r.iter().copied()))
     });
-    param_stats_of(values.to_vec(), against)
+    param_stats_of_values(values.to_vec(), against)
 }
 
 /// What a row's t-test compares against: nothing (the reference's own row), the
@@ -285,7 +285,7 @@ pub enum Against {
 /// The method §6 statistics of values it may reorder: they are normalised and sorted
 /// in place for K-S and chi-square, so a million residuals need no second copy.
 #[must_use]
-pub(crate) fn param_stats_of(mut values: Vec<f64>, against: Against) -> ParamStats {
+pub(crate) fn param_stats_of_values(mut values: Vec<f64>, against: Against) -> ParamStats {
     let n = values.len();
     let own = Moments::of(values.iter().copied());
     let summary = own.map(Summary::of_moments);
@@ -298,14 +298,14 @@ pub(crate) fn param_stats_of(mut values: Vec<f64>, against: Against) -> ParamSta
         }
         _ => None,
     };
-    param_stats_from(n, own, summary, normality, against)
+    param_stats_of_parts(n, own, summary, normality, against)
 }
 
-/// [`param_stats_of`] of `values` (at most `at_most` of them) whose moments `own` are
+/// [`param_stats_of_values`] of `values` (at most `at_most` of them) whose moments `own` are
 /// known (shared with the calibrated statistics): they are read once, normalised as
 /// they are gathered for K-S and chi-square.
 #[must_use]
-pub(crate) fn param_stats_with(
+pub(crate) fn param_stats_with_moments(
     values: impl Iterator<Item = f64>,
     at_most: usize,
     own: Option<Moments>,
@@ -324,10 +324,12 @@ pub(crate) fn param_stats_with(
         }
         (Some(moments), Some(_)) => (moments.n, None),
     };
-    param_stats_from(n, own, summary, normality, against)
+    param_stats_of_parts(n, own, summary, normality, against)
 }
 
-fn param_stats_from(
+/// A parameter's statistics from its parts: the count, its moments and summary, its
+/// K-S and chi-square, and what its t-test compares against.
+fn param_stats_of_parts(
     n: usize,
     own: Option<Moments>,
     summary: Option<Summary>,
@@ -463,11 +465,11 @@ mod tests {
 
     #[test]
     fn degenerate_inputs() {
-        let one = param_stats(&[1.0], Some(&SAMPLE));
+        let one = param_stats_of_slices(&[1.0], Some(&SAMPLE));
         assert_eq!(one.n, 1);
         assert!(one.summary.is_none() && one.t_test.is_none());
         assert_eq!(one.verdict, Verdict::Undetermined);
-        let constant = param_stats(&[2.0; 30], Some(&[2.0; 30]));
+        let constant = param_stats_of_slices(&[2.0; 30], Some(&[2.0; 30]));
         assert_eq!(constant.summary.unwrap().precision, 0.0);
         assert!(constant.ks.is_none() && constant.chi2.is_none() && constant.t_test.is_none());
         assert_eq!(constant.verdict, Verdict::Undetermined);
