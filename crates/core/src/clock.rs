@@ -1,7 +1,26 @@
 //! method §11.1 absolute time: RFC 3339 date-times to exact nanoseconds, and the epoch
 //! shown to the user. Calendar rules (month lengths, leap years, offsets) are jiff's;
 //! the shape is checked here first, because jiff also accepts ISO 8601 forms that RFC
-//! 3339 does not (`20260501T100000Z`, a missing seconds field).
+//! 3339 does not (`20260501T100000Z`, a missing seconds field). The one count of
+//! nanoseconds in a second and the one reading of a fraction of a second are here too,
+//! for every format that writes times of day.
+
+/// Nanoseconds in a second.
+pub const NS_PER_S: i64 = 1_000_000_000;
+
+/// The digits after the decimal point of a number of seconds (`"123456"` of
+/// `12.123456`) as exact nanoseconds: 0 for no digits, `None` for more than 9 digits or
+/// anything but ASCII digits.
+#[must_use]
+pub fn fraction_ns(digits: &str) -> Option<i64> {
+    if digits.len() > 9 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    if digits.is_empty() {
+        return Some(0);
+    }
+    Some(digits.parse::<i64>().ok()? * 10i64.pow(9 - digits.len() as u32))
+}
 
 /// Nanoseconds since 1970-01-01T00:00:00Z of an RFC 3339 date-time: `T`, `t` or one
 /// space between date and time, a fraction of 1–9 digits, and a required offset `Z`,
@@ -167,6 +186,19 @@ pub fn duration_text(seconds: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fractions_of_a_second_are_exact_nanoseconds_of_up_to_nine_digits() {
+        assert_eq!(fraction_ns(""), Some(0));
+        assert_eq!(fraction_ns("5"), Some(500_000_000));
+        assert_eq!(fraction_ns("123456"), Some(123_456_000));
+        assert_eq!(fraction_ns("000000001"), Some(1));
+        assert_eq!(fraction_ns("999999999"), Some(999_999_999));
+        assert_eq!(fraction_ns("1234567890"), None);
+        assert_eq!(fraction_ns("12a"), None);
+        assert_eq!(fraction_ns("-1"), None);
+        assert_eq!(fraction_ns(" 1"), None);
+    }
 
     #[test]
     fn rfc3339_times_parse_to_exact_nanoseconds() {

@@ -30,11 +30,11 @@
 //! sentence (a logger's banner, a comment) are skipped and counted; a file with no
 //! sentence at all is a load error.
 
-use boresight_core::clock::{days_from_civil, parse_rfc3339_ns};
+use boresight_core::clock::{NS_PER_S, days_from_civil, parse_rfc3339_ns};
 use boresight_core::error::LoadError;
 use boresight_core::trial::GeodeticPosition;
 
-const NS_PER_DAY: i64 = 86_400_000_000_000;
+const NS_PER_DAY: i64 = 86_400 * NS_PER_S;
 
 /// Lines looked at for a first sentence: a logger may write a banner or comments first.
 const LINES_BEFORE_A_SENTENCE: usize = 16;
@@ -446,23 +446,16 @@ fn number(fields: &[&str], index: usize) -> Option<f64> {
 /// `hhmmss[.ss…]` to nanoseconds since midnight.
 fn time_of_day_ns(text: &str) -> Option<i64> {
     let (whole, fraction) = text.split_once('.').unwrap_or((text, ""));
-    if whole.len() != 6
-        || !whole.bytes().all(|b| b.is_ascii_digit())
-        || !fraction.bytes().all(|b| b.is_ascii_digit())
-    {
+    if whole.len() != 6 || !whole.bytes().all(|b| b.is_ascii_digit()) {
         return None;
     }
     let field = |r: std::ops::Range<usize>| whole[r].parse::<i64>().ok();
     let (h, m, s) = (field(0..2)?, field(2..4)?, field(4..6)?);
-    if h > 23 || m > 59 || s > 60 || fraction.len() > 9 {
+    if h > 23 || m > 59 || s > 60 {
         return None;
     }
-    let fraction_ns = if fraction.is_empty() {
-        0
-    } else {
-        fraction.parse::<i64>().ok()? * 10i64.pow(9 - fraction.len() as u32)
-    };
-    Some(((h * 60 + m) * 60 + s) * 1_000_000_000 + fraction_ns)
+    let fraction_ns = boresight_core::clock::fraction_ns(fraction)?;
+    Some(((h * 60 + m) * 60 + s) * NS_PER_S + fraction_ns)
 }
 
 fn zda_date(fields: &[&str]) -> Option<i64> {

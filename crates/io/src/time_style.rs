@@ -5,7 +5,7 @@
 
 use boresight_core::clock::{days_from_civil, parse_date_days, parse_rfc3339_ns};
 
-const NS_PER_S: i64 = 1_000_000_000;
+use boresight_core::clock::NS_PER_S;
 
 /// The layouts a profile may name in `time_format`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -203,19 +203,10 @@ fn clock_ns(text: &str) -> Result<i64, String> {
 /// digits).
 fn decimal_seconds_ns(text: &str) -> Option<i64> {
     let (whole, fraction) = text.split_once('.').unwrap_or((text, ""));
-    if whole.is_empty()
-        || whole.len() > 6
-        || fraction.len() > 9
-        || !whole.bytes().all(|b| b.is_ascii_digit())
-        || !fraction.bytes().all(|b| b.is_ascii_digit())
-    {
+    if whole.is_empty() || whole.len() > 6 || !whole.bytes().all(|b| b.is_ascii_digit()) {
         return None;
     }
-    let fraction_ns = if fraction.is_empty() {
-        0
-    } else {
-        fraction.parse::<i64>().ok()? * 10i64.pow(9 - fraction.len() as u32)
-    };
+    let fraction_ns = boresight_core::clock::fraction_ns(fraction)?;
     Some(whole.parse::<i64>().ok()? * NS_PER_S + fraction_ns)
 }
 

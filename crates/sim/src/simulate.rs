@@ -7,6 +7,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+use boresight_core::clock::NS_PER_S;
 use boresight_core::geometry::{Attitude, Vec3, offset_in_inertial, polar_from_cartesian};
 use boresight_core::motion::{AttitudeRate, offset_rate};
 use boresight_io::table::format_number;
@@ -475,7 +476,7 @@ pub fn simulate_with(scenario: Scenario, seed: u64, options: SimulationOptions) 
     let time_column = if asterix { "time_utc" } else { "time_s" };
     let time_text = |t: f64| {
         if asterix {
-            boresight_core::clock::utc_text(ASTERIX_EPOCH_S * 1_000_000_000 + (t * 1e9).round() as i64)
+            boresight_core::clock::utc_text(ASTERIX_EPOCH_S * NS_PER_S + (t * NS_PER_S as f64).round() as i64)
         } else {
             format_number(t)
         }

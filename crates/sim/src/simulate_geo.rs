@@ -11,6 +11,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::simulation::{SensorTruth, Simulation, SimulationOptions, TargetTruth, Truth};
+use boresight_core::clock::NS_PER_S;
 use boresight_core::geodesy::{offset_geodetic, truth_measurement};
 use boresight_core::geometry::{Attitude, cartesian_from_polar, offset_in_inertial, polar_from_cartesian};
 use boresight_core::trial::{GeodeticPosition, OwnshipSample};
@@ -32,9 +33,9 @@ const SPEED_MPS: f64 = 7.0;
 const END_S: f64 = 150.0;
 
 fn rfc3339(t: f64) -> String {
-    let ns = (t * 1e9).round() as i64;
-    let seconds = START_UNIX_S + ns.div_euclid(1_000_000_000);
-    let fraction = ns.rem_euclid(1_000_000_000);
+    let ns = (t * NS_PER_S as f64).round() as i64;
+    let seconds = START_UNIX_S + ns.div_euclid(NS_PER_S);
+    let fraction = ns.rem_euclid(NS_PER_S);
     let base = jiff::Timestamp::from_second(seconds).map_or_else(|_| String::new(), |ts| ts.to_string());
     // `…:05Z` → `…:05.250000000Z`
     format!("{}.{fraction:09}Z", base.trim_end_matches('Z'))

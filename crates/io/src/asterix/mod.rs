@@ -8,6 +8,7 @@ pub mod pcap;
 
 use std::collections::HashMap;
 
+use boresight_core::clock::NS_PER_S;
 use boresight_core::error::LoadError;
 
 /// CAT048: monoradar target reports.
@@ -19,7 +20,7 @@ const DEGREES_PER_THETA: f64 = 360.0 / 65_536.0;
 /// Time of day counts 1/128 s: 7 812 500 ns exactly.
 const NS_PER_TICK: i64 = 7_812_500;
 const TICKS_PER_DAY: u32 = 86_400 * 128;
-const NS_PER_DAY: i64 = 86_400 * 1_000_000_000;
+const NS_PER_DAY: i64 = 86_400 * NS_PER_S;
 
 /// How a file holds its blocks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

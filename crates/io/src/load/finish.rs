@@ -1,6 +1,8 @@
 //! The rows read turned into one trial: renames applied, the clock's epoch, truth in
 //! the ship frame, sorting, and every check across files (method §1, §11).
 
+use boresight_core::clock::NS_PER_S;
+
 use super::{
     BTreeMap, Coverage, FileTimes, LoadError, LoadNote, Origin, OwnshipSample, Parameter, Place, Renames,
     Rows, Series, TimeFormat, Trial, TrialLoader, TruthRow, attitude_at, truth_measurement,
@@ -47,7 +49,9 @@ impl TrialLoader {
                 .and_then(|t| t.format)
             {
                 // Exact integer nanoseconds from the epoch, then one rounding.
-                Some(TimeFormat::Utc) => *time_s = (origin.utc_ns - epoch * 1_000_000_000) as f64 / 1e9,
+                Some(TimeFormat::Utc) => {
+                    *time_s = (origin.utc_ns - epoch * NS_PER_S) as f64 / NS_PER_S as f64
+                }
                 Some(TimeFormat::Unix) => *time_s -= epoch as f64,
                 _ => {}
             };
@@ -346,7 +350,7 @@ fn clock_epoch(
     }
     let whole_second = |time_s: f64, origin: &Origin| -> i64 {
         match file_times.get(origin.file).and_then(|t| t.format) {
-            Some(TimeFormat::Utc) => origin.utc_ns.div_euclid(1_000_000_000),
+            Some(TimeFormat::Utc) => origin.utc_ns.div_euclid(NS_PER_S),
             _ => time_s.floor() as i64,
         }
     };
