@@ -575,10 +575,7 @@ mod tests {
     use super::*;
     use crate::fit::NormalSystem;
     use crate::residuals::SensorResiduals;
-
-    fn close(a: f64, b: f64, rel: f64) -> bool {
-        (a - b).abs() <= rel * b.abs().max(1e-300)
-    }
+    use crate::test_support::close;
 
     fn times() -> Vec<f64> {
         vec![0.0, 1.0, 2.5, 3.0, 4.2, 5.0, 6.0, 7.5, 8.0, 10.0]

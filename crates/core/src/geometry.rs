@@ -372,10 +372,11 @@ fn correct_sample(sample: &Sample, mount_body: Vec3, attitude: Attitude) -> Samp
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::within;
     use proptest::prelude::*;
 
     fn close(a: Vec3, b: Vec3) -> bool {
-        a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12)
+        a.iter().zip(b).all(|(&x, y)| within(x, y, 1e-12))
     }
 
     #[test]

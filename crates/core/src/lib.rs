@@ -27,6 +27,8 @@ pub mod robust;
 pub mod settings;
 pub mod stats;
 pub mod sweep;
+#[cfg(test)]
+pub(crate) mod test_support;
 pub mod trial;
 pub mod window;
 pub mod window_analysis;

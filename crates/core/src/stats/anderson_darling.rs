@@ -111,14 +111,11 @@ pub(crate) fn anderson_darling_p(a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::close;
 
     const SAMPLE: [f64; 12] = [
         0.31, -1.2, 0.77, 2.05, -0.4, 0.12, -0.93, 1.4, 0.05, -0.61, 0.88, -1.7,
     ];
-
-    fn close(a: f64, b: f64, rel: f64) -> bool {
-        (a - b).abs() <= rel * b.abs().max(1e-300)
-    }
 
     #[test]
     fn anderson_darling_matches_scipy() {

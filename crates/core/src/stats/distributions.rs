@@ -168,10 +168,7 @@ fn polish(start: f64, p: f64, cdf: impl Fn(f64) -> f64, pdf: impl Fn(f64) -> f64
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn rel(a: f64, b: f64) -> f64 {
-        (a - b).abs() / b.abs().max(1e-300)
-    }
+    use crate::test_support::rel;
 
     #[test]
     fn t_at_real_satterthwaite_dof_matches_scipy() {

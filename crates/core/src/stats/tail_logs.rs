@@ -118,10 +118,7 @@ fn ln_normal_cdf(z: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn close(a: f64, b: f64, rel: f64) -> bool {
-        (a - b).abs() <= rel * b.abs().max(1e-300)
-    }
+    use crate::test_support::close;
 
     #[test]
     fn expansions_give_the_direct_logarithms_within_rounding() {
