@@ -194,29 +194,61 @@ mod tests {
     }
 
     #[test]
-    fn anderson_darling_p_follows_each_piece_of_the_spec_formula() {
+    fn anderson_darling_p_at_scipys_critical_values_is_their_significance_level() {
+        // scipy 1.17.1 (numpy 2.4.6), the normal case with mean and variance estimated:
+        //   r = scipy.stats.anderson(numpy.random.default_rng(0).normal(size=10**6), 'norm')
+        //   r.critical_values    -> [0.561, 0.631, 0.752, 0.873, 1.035]
+        //   r.significance_level -> [15.0, 10.0, 5.0, 2.5, 1.0]
+        // Stephens' table of A² (1 + 0.75/n + 2.25/n²) at n = 10⁶, where scipy's size
+        // correction (1 + 4/n − 25/n²) and A*²'s are both below 10⁻⁵. The p-value
+        // formula of D'Agostino & Stephens fits that table to 2.0 % of the level (at
+        // 15 %; ≤ 1.3 % at the others), and the values' three decimals move p by at most
+        // 0.3 %: within 2.5 %.
+        let n = 1e6;
+        let star = 1.0 + 0.75 / n + 2.25 / (n * n);
+        for (critical, level) in [
+            (0.561, 0.15),
+            (0.631, 0.10),
+            (0.752, 0.05),
+            (0.873, 0.025),
+            (1.035, 0.01),
+        ] {
+            let p = anderson_darling_p(critical * star);
+            assert!(close(p, level, 0.025), "p({critical}) = {p}, not {level}");
+        }
+        assert!(close(anderson_darling_p(AD_CRIT_05), 0.05, 0.025));
+        assert!(close(anderson_darling_p(AD_CRIT_01), 0.01, 0.025));
+        // Past 153.467 the formula would rise again: the p-value is 0 there.
         assert_eq!(anderson_darling_p(153.467), 0.0);
-        assert!(close(
-            anderson_darling_p(1.0),
-            (1.2937 - 5.709 + 0.0186f64).exp(),
-            1e-15
-        ));
-        assert!(close(
-            anderson_darling_p(0.5),
-            (0.9177 - 4.279 * 0.5 - 1.38 * 0.25f64).exp(),
-            1e-15
-        ));
-        assert!(close(
-            anderson_darling_p(0.3),
-            1.0 - (-8.318 + 42.796 * 0.3 - 59.938 * 0.09f64).exp(),
-            1e-15
-        ));
-        assert!(close(
-            anderson_darling_p(0.1),
-            1.0 - (-13.436 + 10.114 - 2.2373f64).exp(),
-            1e-15
-        ));
-        // The 1 % critical value sits near p = 0.01 (Stephens' tables).
-        assert!((anderson_darling_p(AD_CRIT_01) - 0.01).abs() < 0.001);
+    }
+
+    #[test]
+    fn anderson_darling_p_below_the_critical_values_is_the_simulated_tail() {
+        // P(A*² > a) for n = 100 normal values standardised with ddof = 1, from 2·10⁶
+        // samples, scipy 1.17.1 and numpy 2.4.6 (the statistic checked against
+        // scipy.stats.anderson(x, 'norm').statistic on a sample):
+        //   rng = numpy.random.default_rng(20261224); n = 100; i = numpy.arange(1, n + 1)
+        //   20 times: x = numpy.sort(rng.standard_normal((100_000, n)), axis=1)
+        //     z = (x - x.mean(axis=1, keepdims=True)) / x.std(axis=1, ddof=1, keepdims=True)
+        //     a2 = -n - ((2*i - 1) / n * (log_ndtr(z) + log_ndtr(-z[:, ::-1]))).sum(axis=1)
+        //     count a2 * (1 + 0.75/n + 2.25/n**2) > a   (log_ndtr: scipy.special)
+        // Their standard error is below 0.0004; the formula, fitted to Stephens' tables,
+        // lies within 0.027 of them (at a = 0.3, the middle of its third piece): within
+        // 0.03.
+        for (a, simulated) in [
+            (0.1, 0.999_045_5),
+            (0.15, 0.973_611_5),
+            (0.2, 0.886_76),
+            (0.25, 0.753_497),
+            (0.3, 0.609_280_5),
+            (0.4, 0.367_288_5),
+            (0.5, 0.210_828_5),
+        ] {
+            let p = anderson_darling_p(a);
+            assert!(
+                (p - simulated).abs() < 0.03,
+                "p({a}) = {p}, simulated {simulated}"
+            );
+        }
     }
 }
