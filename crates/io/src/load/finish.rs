@@ -50,7 +50,7 @@ impl TrialLoader {
             {
                 // Exact integer nanoseconds from the epoch, then one rounding.
                 Some(TimeFormat::Utc) => {
-                    *time_s = (origin.utc_ns - epoch * NS_PER_S) as f64 / NS_PER_S as f64
+                    *time_s = (origin.utc_ns - epoch * NS_PER_S) as f64 / NS_PER_S as f64;
                 }
                 Some(TimeFormat::Unix) => *time_s -= epoch as f64,
                 _ => {}
