@@ -210,6 +210,7 @@ pub fn acceptance(report: &Report, limits: &Limits) -> Vec<AcceptanceRow> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::within;
 
     #[test]
     fn the_bias_is_within_exceeds_or_not_shown_by_its_intervals() {
@@ -236,14 +237,8 @@ mod tests {
     fn the_precision_is_judged_by_its_chi_square_interval() {
         // n = 101: χ²₀.₀₅(100) = 77.929, χ²₀.₉₅(100) = 124.342 (tables).
         let ((lower, upper), _) = precision_verdict(2.0, 101, 10.0);
-        assert!(
-            (upper - 2.0 * (100.0_f64 / 77.929).sqrt()).abs() < 1e-3,
-            "{upper}"
-        );
-        assert!(
-            (lower - 2.0 * (100.0_f64 / 124.342).sqrt()).abs() < 1e-3,
-            "{lower}"
-        );
+        assert!(within(upper, 2.0 * (100.0_f64 / 77.929).sqrt(), 1e-3), "{upper}");
+        assert!(within(lower, 2.0 * (100.0_f64 / 124.342).sqrt(), 1e-3), "{lower}");
         assert_eq!(precision_verdict(2.0, 101, 2.3).1, Tolerance::Within);
         assert_eq!(precision_verdict(2.0, 101, 1.7).1, Tolerance::Exceeds);
         assert_eq!(precision_verdict(2.0, 101, 2.0).1, Tolerance::NotShown);

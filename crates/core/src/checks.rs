@@ -169,6 +169,7 @@ pub(crate) fn coverage_warning(trial: &Trial, report: &Report) -> Option<String>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::within;
     use crate::trial::Sample;
 
     fn series(points: &[(f64, f64)]) -> Series {
@@ -209,7 +210,7 @@ mod tests {
             panic!("merged track not found");
         };
         assert_eq!((jumps, time_s), (19, 0.5));
-        assert!((step_m - 2500.0).abs() < 1e-6, "{step_m}");
+        assert!(within(step_m, 2500.0, 1e-6), "{step_m}");
         // 1 km/s closing with 30 m noise at 10 Hz: steps of about 100 m, no jump.
         let fast: Vec<(f64, f64)> = (0..200)
             .map(|i| {

@@ -569,6 +569,7 @@ impl AzimuthUnwrapper {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::within;
 
     #[test]
     fn the_whitener_gives_the_forward_substitution_norms() {
@@ -597,7 +598,7 @@ mod tests {
         }
         // Σ h_i over the fitted points is the trace of the hat matrix, L + 1.
         let trace: f64 = times.iter().map(|&t| whitener.norm2_at(t)).sum();
-        assert!((trace - 10.0).abs() < 1e-9, "trace {trace}");
+        assert!(within(trace, 10.0, 1e-9), "trace {trace}");
     }
 
     #[test]
@@ -632,8 +633,8 @@ mod tests {
         let system = NormalSystem::new(&times, 3).unwrap();
         let poly = system.fit(&times, &values);
         for &t in &times {
-            assert!((poly.value(t) - truth(t)).abs() < 1e-9);
-            assert!((poly.rate(t) - (-2.0 + 0.5 * t)).abs() < 1e-9);
+            assert!(within(poly.value(t), truth(t), 1e-9));
+            assert!(within(poly.rate(t), -2.0 + 0.5 * t, 1e-9));
         }
     }
 
@@ -771,10 +772,10 @@ mod tests {
         let system = NormalSystem::new(&[0.0, 1.0, 2.0], 1).unwrap();
         let poly = system.fit(&[0.0, 1.0, 2.0], &[0.0, 1.0, 3.0]);
         assert!((poly.value(0.0) + 1.0 / 6.0).abs() < 1e-14);
-        assert!((poly.rate(0.7) - 1.5).abs() < 1e-14);
+        assert!(within(poly.rate(0.7), 1.5, 1e-14));
         // u = t - 1 here, so the coefficients are (4/3, 3/2).
-        assert!((poly.coefficients[0] - 4.0 / 3.0).abs() < 1e-14);
-        assert!((poly.coefficients[1] - 1.5).abs() < 1e-14);
+        assert!(within(poly.coefficients[0], 4.0 / 3.0, 1e-14));
+        assert!(within(poly.coefficients[1], 1.5, 1e-14));
     }
 
     #[test]
@@ -789,7 +790,7 @@ mod tests {
         let out = unwrap_azimuths(&[deg(358.0), deg(359.5), deg(0.5), deg(2.0), deg(-1.0)]);
         let expected = [358.0, 359.5, 360.5, 362.0, 359.0];
         for (o, e) in out.iter().zip(expected) {
-            assert!((o.to_degrees() - e).abs() < 1e-9, "{} vs {e}", o.to_degrees());
+            assert!(within(o.to_degrees(), e, 1e-9), "{} vs {e}", o.to_degrees());
         }
     }
 }

@@ -218,6 +218,7 @@ const ANTENNA_SIGN: f64 = 1.0;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::within;
 
     fn at(latitude_deg: f64, longitude_deg: f64, height_m: f64) -> GeodeticPosition {
         GeodeticPosition {
@@ -234,13 +235,13 @@ mod tests {
         // 3885735.291) m.
         let q = ecef_from_geodetic(at(37.7749, -122.4194, 16.0));
         for (got, published) in q.iter().zip([-2_706_181.627, -4_261_070.165, 3_885_735.291]) {
-            assert!((got - published).abs() < 1e-3, "{got} vs {published}");
+            assert!(within(*got, published, 1e-3), "{got} vs {published}");
         }
         // On the equator at Greenwich the point is a from the centre; at the pole it is
         // b = a(1 − f) (WGS-84 defining constants).
         assert_eq!(ecef_from_geodetic(at(0.0, 0.0, 0.0)), [WGS84_A, 0.0, 0.0]);
         let pole = ecef_from_geodetic(at(90.0, 0.0, 0.0));
-        assert!((pole[2] - 6_356_752.314_245).abs() < 1e-6, "{}", pole[2]);
+        assert!(within(pole[2], 6_356_752.314_245, 1e-6), "{}", pole[2]);
     }
 
     #[test]
@@ -252,9 +253,9 @@ mod tests {
             at(0.0, 179.999, 0.0),
         ] {
             let back = geodetic_from_ecef(ecef_from_geodetic(p));
-            assert!((back.latitude_deg - p.latitude_deg).abs() < 1e-11, "{back:?}");
-            assert!((back.longitude_deg - p.longitude_deg).abs() < 1e-11, "{back:?}");
-            assert!((back.height_m - p.height_m).abs() < 1e-6, "{back:?}");
+            assert!(within(back.latitude_deg, p.latitude_deg, 1e-11), "{back:?}");
+            assert!(within(back.longitude_deg, p.longitude_deg, 1e-11), "{back:?}");
+            assert!(within(back.height_m, p.height_m, 1e-6), "{back:?}");
         }
     }
 
@@ -265,7 +266,7 @@ mod tests {
         let (a, b) = (ecef_from_geodetic(origin), ecef_from_geodetic(p));
         let enu = enu_from_ecef_difference([b[0] - a[0], b[1] - a[1], b[2] - a[2]], origin);
         for (got, want) in enu.iter().zip([1200.0, -3400.0, 900.0]) {
-            assert!((got - want).abs() < 1e-6, "{enu:?}");
+            assert!(within(*got, want, 1e-6), "{enu:?}");
         }
     }
 
@@ -282,7 +283,7 @@ mod tests {
         let east = enu(at(45.0, 10.001, 0.0));
         assert!(east[0] > 78.0 && east[1].abs() < 0.01, "{east:?}");
         let up = enu(at(45.0, 10.0, 100.0));
-        assert!((up[2] - 100.0).abs() < 1e-6, "{up:?}");
+        assert!(within(up[2], 100.0, 1e-6), "{up:?}");
     }
 
     fn ship(at_s: &[(f64, f64, f64)]) -> Vec<OwnshipSample> {
@@ -298,8 +299,8 @@ mod tests {
     fn the_antenna_is_interpolated_across_the_date_line_and_not_extrapolated() {
         let track = ship(&[(0.0, 10.0, 179.0), (10.0, 11.0, -179.0)]);
         let mid = antenna_at(&track, 5.0).unwrap();
-        assert!((mid.latitude_deg - 10.5).abs() < 1e-12);
-        assert!((mid.longitude_deg - 180.0).abs() < 1e-12, "{}", mid.longitude_deg);
+        assert!(within(mid.latitude_deg, 10.5, 1e-12));
+        assert!(within(mid.longitude_deg, 180.0, 1e-12), "{}", mid.longitude_deg);
         assert_eq!(antenna_at(&track, 10.0).unwrap().longitude_deg, -179.0);
         assert!(antenna_at(&track, 10.5).is_none());
         assert!(antenna_at(&track, -0.1).is_none());
@@ -319,8 +320,8 @@ mod tests {
         };
         let m = truth_measurement(&track, 5.0, above, heading_east, [0.0, 0.0, 30.0]).unwrap();
         let q = cartesian_from_polar(m.range_m, m.azimuth_rad, m.elevation_rad);
-        assert!((q[0] - 30.0).abs() < 1e-6 && q[2].abs() < 1e-6, "{q:?}");
-        assert!((q[1] - 1000.0).abs() < 1e-6, "{q:?}");
+        assert!(within(q[0], 30.0, 1e-6) && q[2].abs() < 1e-6, "{q:?}");
+        assert!(within(q[1], 1000.0, 1e-6), "{q:?}");
         // Starboard on a ship heading east is south: a starboard antenna puts the
         // target north of nothing but south of the reference point by the arm.
         let m = truth_measurement(&track, 5.0, above, heading_east, [10.0, 0.0, 0.0]).unwrap();
@@ -335,7 +336,7 @@ mod tests {
         let m = truth_measurement(&track, 5.0, above, rolled, [10.0, 0.0, 0.0]).unwrap();
         let q = cartesian_from_polar(m.range_m, m.azimuth_rad, m.elevation_rad);
         assert!(
-            (q[1] - (1000.0 - 10.0 * 10f64.to_radians().sin())).abs() < 1e-6,
+            within(q[1], 1000.0 - 10.0 * 10f64.to_radians().sin(), 1e-6),
             "{q:?}"
         );
     }

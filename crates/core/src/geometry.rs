@@ -406,12 +406,12 @@ mod tests {
     fn hand_computed_polar_conversion() {
         // r = 1000, θ = 90° (east), φ = 30°: x = 1000·cos30 = 866.025..., y = 500, z = 0.
         let q = cartesian_from_polar(1000.0, 90f64.to_radians(), 30f64.to_radians());
-        assert!((q[0] - 866.025_403_784_438_6).abs() < 1e-9);
-        assert!((q[1] - 500.0).abs() < 1e-9);
+        assert!(within(q[0], 866.025_403_784_438_6, 1e-9));
+        assert!(within(q[1], 500.0, 1e-9));
         assert!(q[2].abs() < 1e-9);
         // Due west is 270°, not −90°.
         let (_, az, _) = polar_from_cartesian([-1.0, 0.0, 0.0]);
-        assert!((az - 270f64.to_radians()).abs() < 1e-15);
+        assert!(within(az, 270f64.to_radians(), 1e-15));
     }
 
     #[test]
@@ -433,9 +433,9 @@ mod tests {
         let (mid, outside) = attitude_at(&series, 1.0);
         assert!(!outside);
         assert!(
-            wrap_to_tau(mid.heading_rad).abs() < 1e-12 || (wrap_to_tau(mid.heading_rad) - TAU).abs() < 1e-12
+            wrap_to_tau(mid.heading_rad).abs() < 1e-12 || within(wrap_to_tau(mid.heading_rad), TAU, 1e-12)
         );
-        assert!((mid.pitch_rad - 2f64.to_radians()).abs() < 1e-15);
+        assert!(within(mid.pitch_rad, 2f64.to_radians(), 1e-15));
         assert!(mid.roll_rad.abs() < 1e-15);
         let (before, outside) = attitude_at(&series, -5.0);
         assert!(outside);
@@ -444,7 +444,7 @@ mod tests {
         for t in [-1.0, 0.0, 0.5, 1.0, 2.0, 3.0, 0.25, 1.5, -2.0, 1.75] {
             assert_eq!(cursor.at(&series, t), attitude_at(&series, t), "t = {t}");
         }
-        assert!((before.heading_rad - 350f64.to_radians()).abs() < 1e-15);
+        assert!(within(before.heading_rad, 350f64.to_radians(), 1e-15));
         let (_, at_end) = attitude_at(&series, 2.0);
         assert!(!at_end, "the last sample's own time is inside the span");
     }
@@ -479,7 +479,7 @@ mod tests {
         let predicted = polar_from_cartesian(target);
         let done = completion.correct(&seen, predicted);
         assert!(
-            (done.range_m - predicted.0).abs() < 1e-8,
+            within(done.range_m, predicted.0, 1e-8),
             "{} vs {}",
             done.range_m,
             predicted.0
@@ -495,8 +495,16 @@ mod tests {
 
     #[test]
     fn wraps() {
-        assert!((wrap_to_pi(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
-        assert!((wrap_to_pi(-std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
+        assert!(within(
+            wrap_to_pi(3.0 * std::f64::consts::PI),
+            std::f64::consts::PI,
+            1e-12
+        ));
+        assert!(within(
+            wrap_to_pi(-std::f64::consts::PI),
+            std::f64::consts::PI,
+            1e-12
+        ));
         // In range already: returned as it is, as the rounding formula gives it.
         for angle in [-3.1, -1e-300, 0.0, 0.5, std::f64::consts::PI - 1e-15] {
             let by_rounding = angle - TAU * (angle / TAU).round();
@@ -514,7 +522,7 @@ mod tests {
             let (r2, az2, el2) = polar_from_cartesian(cartesian_from_polar(r, az, el));
             prop_assert!((r2 - r).abs() <= 1e-9 * r);
             prop_assert!(wrap_to_pi(az2 - az).abs() < 1e-9);
-            prop_assert!((el2 - el).abs() < 1e-9);
+            prop_assert!(within(el2, el, 1e-9));
         }
 
         #[test]
@@ -524,19 +532,19 @@ mod tests {
                 for j in 0..3 {
                     let dot: f64 = (0..3).map(|k| m[i][k] * m[j][k]).sum();
                     let expected = if i == j { 1.0 } else { 0.0 };
-                    prop_assert!((dot - expected).abs() < 1e-12);
+                    prop_assert!(within(dot, expected, 1e-12));
                 }
             }
             let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
                 - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
                 + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-            prop_assert!((det - 1.0).abs() < 1e-12);
+            prop_assert!(within(det, 1.0, 1e-12));
         }
 
         #[test]
         fn azimuth_wrap_at_north(a in -0.1f64..0.1, b in -0.1f64..0.1) {
             let d = wrap_to_pi(wrap_to_tau(a) - wrap_to_tau(b));
-            prop_assert!((d - (a - b)).abs() < 1e-12);
+            prop_assert!(within(d, a - b, 1e-12));
         }
     }
 }

@@ -70,6 +70,7 @@ pub fn offset_rate(mount_body: Vec3, attitude: Attitude, rate: AttitudeRate) -> 
 mod tests {
     use super::*;
     use crate::geometry::offset_in_inertial;
+    use crate::test_support::within;
 
     fn sample(time_s: f64, heading_deg: f64, pitch_deg: f64, roll_deg: f64) -> AttitudeSample {
         AttitudeSample {
@@ -89,13 +90,17 @@ mod tests {
         ];
         let r = attitude_rate_at(&series, 1.0);
         assert!(
-            (r.heading - 1f64.to_radians()).abs() < 1e-15,
+            within(r.heading, 1f64.to_radians(), 1e-15),
             "2 deg over 2 s, the short way"
         );
-        assert!((r.pitch - 0.5f64.to_radians()).abs() < 1e-15);
-        assert!((r.roll - 1f64.to_radians()).abs() < 1e-15);
+        assert!(within(r.pitch, 0.5f64.to_radians(), 1e-15));
+        assert!(within(r.roll, 1f64.to_radians(), 1e-15));
         // At the last sample the index is capped at n − 2: the last interval's slope.
-        assert!((attitude_rate_at(&series, 3.0).heading - 1f64.to_radians()).abs() < 1e-15);
+        assert!(within(
+            attitude_rate_at(&series, 3.0).heading,
+            1f64.to_radians(),
+            1e-15
+        ));
         assert_eq!(attitude_rate_at(&series, 3.5), AttitudeRate::default());
         assert_eq!(attitude_rate_at(&series[..1], 0.0), AttitudeRate::default());
     }
@@ -120,7 +125,7 @@ mod tests {
         for k in 0..3 {
             let numeric = (ahead[k] - behind[k]) / (2.0 * dt);
             assert!(
-                (numeric - analytic[k]).abs() < 1e-7,
+                within(numeric, analytic[k], 1e-7),
                 "{k}: {numeric} vs {}",
                 analytic[k]
             );

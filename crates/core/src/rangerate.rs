@@ -224,6 +224,7 @@ pub(crate) fn range_rate_residuals(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::within;
 
     fn state() -> FitState {
         FitState {
@@ -293,6 +294,6 @@ mod tests {
         };
         let numeric = (distance(dt) - distance(-dt)) / (2.0 * dt);
         let predicted = predicted_rate(&state, state.range_rate, &arm);
-        assert!((numeric - predicted).abs() < 1e-5, "{numeric} vs {predicted}");
+        assert!(within(numeric, predicted, 1e-5), "{numeric} vs {predicted}");
     }
 }

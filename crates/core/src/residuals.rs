@@ -235,6 +235,7 @@ pub(crate) fn squared_residual_sums(covered: &[Sample], fit: &WindowFit) -> [f64
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::within;
     use crate::trial::Sample;
 
     fn sample(time_s: f64, range_m: f64, azimuth_deg: f64, elevation_deg: f64) -> Sample {
@@ -321,9 +322,9 @@ mod tests {
         };
         let r = residuals_in_window(&other, &window, &fit, None);
         assert_eq!(r.time_s, vec![0.0, 2.0], "t_a <= t <= t_b");
-        assert!((r.range_m[1] - 3.0).abs() < 1e-9);
+        assert!(within(r.range_m[1], 3.0, 1e-9));
         assert!((r.azimuth_deg[1] + 0.1).abs() < 1e-9, "{}", r.azimuth_deg[1]);
-        assert!((r.elevation_deg[0] - 0.1).abs() < 1e-9);
+        assert!(within(r.elevation_deg[0], 0.1, 1e-9));
         let own = residuals_in_window(&reference, &window, &fit, None);
         assert!(
             own.azimuth_deg.iter().all(|a| a.abs() < 1e-9),

@@ -459,6 +459,7 @@ pub(crate) fn robust_windows(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::within;
 
     #[test]
     fn a_point_the_fit_passes_through_is_neither_pooled_nor_scored() {
@@ -474,7 +475,7 @@ mod tests {
         // large its residual.
         let leverages = [0.75, 1.0 - 1e-13, 0.0];
         let eta = reference_values(&set, &leverages, 0, true).unwrap();
-        assert!((eta[0].unwrap() - 6.0).abs() < 1e-12 && (eta[1].unwrap() - 0.2).abs() < 1e-12);
+        assert!(within(eta[0].unwrap(), 6.0, 1e-12) && within(eta[1].unwrap(), 0.2, 1e-12));
         assert_eq!(eta[3], None, "no range rate");
         assert_eq!(reference_values(&set, &leverages, 1, true), None);
         assert_eq!(reference_values(&set, &leverages, 2, true).unwrap()[0], Some(2.0));
@@ -497,7 +498,7 @@ mod tests {
         let values = [1.0, 2.0, 3.0, 4.0, 100.0, 2.5];
         let rule = OutlierRule::of(values.into_iter()).unwrap();
         assert_eq!(rule.median, 2.75);
-        assert!((rule.limit - 5.0 * 1.4826).abs() < 1e-12);
+        assert!(within(rule.limit, 5.0 * 1.4826, 1e-12));
         assert!(rule.is_outlier(100.0));
         assert!(!rule.is_outlier(4.0));
         assert!(!rule.is_outlier(f64::NAN));

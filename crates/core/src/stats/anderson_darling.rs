@@ -111,7 +111,7 @@ pub(crate) fn anderson_darling_p(a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::test_support::close;
+    use crate::test_support::{close, within};
 
     const SAMPLE: [f64; 12] = [
         0.31, -1.2, 0.77, 2.05, -0.4, 0.12, -0.93, 1.4, 0.05, -0.61, 0.88, -1.7,
@@ -245,10 +245,7 @@ mod tests {
             (0.5, 0.210_828_5),
         ] {
             let p = anderson_darling_p(a);
-            assert!(
-                (p - simulated).abs() < 0.03,
-                "p({a}) = {p}, simulated {simulated}"
-            );
+            assert!(within(p, simulated, 0.03), "p({a}) = {p}, simulated {simulated}");
         }
     }
 }

@@ -71,6 +71,7 @@ mod tests {
     use super::*;
     use crate::stats::tests::SAMPLE;
     use crate::stats::{normalised_sorted, summarize};
+    use crate::test_support::within;
 
     #[test]
     fn chi2_bins_and_threshold() {
@@ -79,11 +80,11 @@ mod tests {
         let chi2 = chi2_test(&z).unwrap();
         // n = 24: k = 4 bins, edges norm.ppf([.25, .5, .75]); dof 1; chi2.ppf(0.99, 1).
         assert_eq!(chi2.dof, 1);
-        assert!((chi2.threshold - 6.634_896_601_021_214_5).abs() < 1e-12);
+        assert!(within(chi2.threshold, 6.634_896_601_021_214_5, 1e-12));
         // Counts per bin computed by hand from z: see the python below.
         // np.histogram(z, [-inf, -0.6745, 0, 0.6745, inf]) -> [6, 5, 7, 6]; E = 6
         assert!(
-            (chi2.statistic - (0.0 + 1.0 + 1.0 + 0.0) / 6.0).abs() < 1e-12,
+            within(chi2.statistic, (0.0 + 1.0 + 1.0 + 0.0) / 6.0, 1e-12),
             "{}",
             chi2.statistic
         );

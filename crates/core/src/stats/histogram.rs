@@ -115,6 +115,7 @@ impl Histogram {
 mod tests {
     use super::*;
     use crate::stats::tests::SAMPLE;
+    use crate::test_support::within;
 
     #[test]
     fn the_range_leaves_a_few_wild_values_out_and_keeps_zero() {
@@ -133,12 +134,12 @@ mod tests {
         assert_eq!(h.counts.iter().sum::<usize>(), SAMPLE.len());
         let max = SAMPLE.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         assert!(
-            (h.high() - max).abs() < 1e-12,
+            within(h.high(), max, 1e-12),
             "the largest value closes the last bin"
         );
         // At the mean, N · w · φ(0) / σ.
         let expected = 24.0 * h.bin_width / (2.0 * std::f64::consts::PI).sqrt() / 2.0;
-        assert!((h.expected_count(1.0, 1.0, 2.0) - expected).abs() < 1e-12);
+        assert!(within(h.expected_count(1.0, 1.0, 2.0), expected, 1e-12));
         assert_eq!(Histogram::of(&[], 5), None);
     }
 }

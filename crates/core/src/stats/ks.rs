@@ -83,6 +83,7 @@ mod tests {
     use super::*;
     use crate::stats::tests::SAMPLE;
     use crate::stats::{normalised_sorted, summarize};
+    use crate::test_support::within;
 
     #[test]
     fn the_blocked_ks_distance_is_the_distance_over_every_value() {
@@ -120,8 +121,8 @@ mod tests {
         let z = normalised_sorted(&SAMPLE, &s);
         // scipy.stats.kstest((x - x.mean()) / x.std(ddof=1), "norm").statistic
         let ks = ks_test(&z);
-        assert!((ks.d - 0.066_165_117_935_758_8).abs() < 1e-12, "{}", ks.d);
-        assert!((ks.threshold - 1.36 / 23f64.sqrt()).abs() < 1e-15);
+        assert!(within(ks.d, 0.066_165_117_935_758_8, 1e-12), "{}", ks.d);
+        assert!(within(ks.threshold, 1.36 / 23f64.sqrt(), 1e-15));
         assert!(ks.pass);
     }
 

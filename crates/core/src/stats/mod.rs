@@ -360,6 +360,7 @@ fn param_stats_of_parts(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::within;
     use proptest::strategy::Strategy as _;
 
     #[test]
@@ -437,10 +438,10 @@ mod tests {
     fn summary_matches_numpy() {
         // numpy: x.mean(), x.std(ddof=1); scipy.stats.t.ppf(0.975, 23)
         let s = summarize(&SAMPLE).unwrap();
-        assert!((s.bias - 0.133_333_333_333_333_36).abs() < 1e-15);
-        assert!((s.precision - 1.084_943_062_688_251).abs() < 1e-14);
+        assert!(within(s.bias, 0.133_333_333_333_333_36, 1e-15));
+        assert!(within(s.precision, 1.084_943_062_688_251, 1e-14));
         let half = 2.068_657_610_419_048_6 * 1.084_943_062_688_251 / 24f64.sqrt();
-        assert!((s.ci95_high - (s.bias + half)).abs() < 1e-12);
+        assert!(within(s.ci95_high, s.bias + half, 1e-12));
     }
 
     #[test]
@@ -449,15 +450,15 @@ mod tests {
         // scipy.stats.ttest_ind(other, x, equal_var=True)
         let t = t_test(&other, &SAMPLE).unwrap();
         assert_eq!(t.dof, 46);
-        assert!((t.t - 2.421_217_121_483_428).abs() < 1e-9, "{}", t.t);
+        assert!(within(t.t, 2.421_217_121_483_428, 1e-9), "{}", t.t);
         assert!(
-            (t.p_value - 0.019_471_347_451_795_025).abs() < 1e-12,
+            within(t.p_value, 0.019_471_347_451_795_025, 1e-12),
             "{}",
             t.p_value
         );
         // scipy.stats.t.ppf(0.995, 46) = 2.6870134922422158, t.ppf(0.9995, 46) = 3.5149572054818425
-        assert!((t.crit_01 - 2.687_013_492_242_215_8).abs() < 1e-11);
-        assert!((t.crit_001 - 3.514_957_205_481_842_5).abs() < 1e-11);
+        assert!(within(t.crit_01, 2.687_013_492_242_215_8, 1e-11));
+        assert!(within(t.crit_001, 3.514_957_205_481_842_5, 1e-11));
         assert_eq!(Verdict::from_t(t.t, t.crit_01, t.crit_001), Verdict::Unbiased);
         assert_eq!(Verdict::from_t(3.0, t.crit_01, t.crit_001), Verdict::Undetermined);
         assert_eq!(Verdict::from_t(-3.6, t.crit_01, t.crit_001), Verdict::Biased);
