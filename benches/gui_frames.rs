@@ -187,7 +187,7 @@ fn exclude_outliers(harness: &mut Harness<'_, Workbench>) -> String {
     let clicked = Instant::now();
     harness.step();
     assert!(
-        harness.state().settings.robust,
+        harness.state().settings.choice.robust,
         "the click missed Exclude outliers at {checkbox:?}: off screen?"
     );
     let frames = frames_until(harness, "the robust re-analysis", |app| {

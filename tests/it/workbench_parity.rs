@@ -131,7 +131,7 @@ fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
     let mut h = harness(workbench(Some(inputs.clone()), Some(session_path.clone())));
     h.get_by_label("Open…").click();
     h.run();
-    h.state_mut().settings.order = 5;
+    h.state_mut().settings.choice.order = 5;
     h.get_by_label("Manual").click();
     h.run();
     for (field, value) in [("from", "20"), ("to", "140")] {
@@ -169,7 +169,7 @@ fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
     h.get_by_label("Open session…").click();
     finish_jobs(&mut h);
     let settings = &h.state().settings;
-    assert_eq!((settings.order, settings.manual_windows), (5, true));
+    assert_eq!((settings.choice.order, settings.choice.manual_windows), (5, true));
     assert_eq!(settings.view, boresight_app::settings::View::Histograms);
     assert_eq!(results_csv(&h.state().trial.report.clone().unwrap()), saved_csv);
 

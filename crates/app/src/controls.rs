@@ -351,6 +351,7 @@ pub(crate) fn analysis_ui(
     let sensors = trial.sensors();
     let default_reference = trial.default_reference().unwrap_or_default().to_owned();
     let shown_reference = settings
+        .choice
         .reference
         .clone()
         .unwrap_or_else(|| format!("{default_reference} (default)"));
@@ -358,7 +359,7 @@ pub(crate) fn analysis_ui(
         .selected_text(shown_reference)
         .show_ui(ui, |ui| {
             ui.selectable_value(
-                &mut settings.reference,
+                &mut settings.choice.reference,
                 None,
                 format!("{default_reference} (default)"),
             );
@@ -366,7 +367,11 @@ pub(crate) fn analysis_ui(
                 // method §12: the reference must measure all three coordinates in every row.
                 match trial.coverage(sensor) {
                     None => {
-                        ui.selectable_value(&mut settings.reference, Some((*sensor).to_owned()), *sensor);
+                        ui.selectable_value(
+                            &mut settings.choice.reference,
+                            Some((*sensor).to_owned()),
+                            *sensor,
+                        );
                     }
                     Some(coverage) => {
                         ui.add_enabled(false, egui::Button::selectable(false, *sensor))
@@ -388,18 +393,18 @@ pub(crate) fn analysis_ui(
                 ui.selectable_value(&mut settings.target_filter, Some((*target).to_owned()), *target);
             }
         });
-    ui.add(egui::Slider::new(&mut settings.order, 0..=*SWEEP_ORDERS.end()).text("Order L"))
+    ui.add(egui::Slider::new(&mut settings.choice.order, 0..=*SWEEP_ORDERS.end()).text("Order L"))
         .on_hover_text("Polynomial order of the reference fit (paper: 7)");
     ui.add_enabled(
-        !settings.manual_windows,
-        egui::Slider::new(&mut settings.window_len, 3..=200).text("Window W"),
+        !settings.choice.manual_windows,
+        egui::Slider::new(&mut settings.choice.window_len, 3..=200).text("Window W"),
     )
     .on_hover_text("Reference points per tiled window (paper: 30-50)");
     ui.horizontal(|ui| {
-        ui.radio_value(&mut settings.manual_windows, false, "Tiled");
-        ui.radio_value(&mut settings.manual_windows, true, "Manual");
+        ui.radio_value(&mut settings.choice.manual_windows, false, "Tiled");
+        ui.radio_value(&mut settings.choice.manual_windows, true, "Manual");
     });
-    if settings.manual_windows {
+    if settings.choice.manual_windows {
         manual_windows_ui(ui, settings, form, &targets);
     }
     ui.horizontal(|ui| {
@@ -418,7 +423,7 @@ pub(crate) fn analysis_ui(
             actions.push(Action::Redo);
         }
     });
-    robust_checkbox_ui(ui, &mut settings.robust);
+    robust_checkbox_ui(ui, &mut settings.choice.robust);
     ui.horizontal(|ui| {
         ui.label("Angles:");
         ui.radio_value(&mut settings.angle_unit, AngleUnit::Degrees, "deg");
@@ -432,12 +437,12 @@ fn manual_windows_ui(ui: &mut egui::Ui, settings: &mut UiSettings, form: &mut Sp
         "Drag on the track plot adds a window",
     );
     let mut remove = None;
-    if settings.manual_spans.is_empty() {
+    if settings.choice.manual_spans.is_empty() {
         ui.label(NO_MANUAL_WINDOW_YET);
     }
     let mut select = None;
     egui::Grid::new("manual-windows").striped(true).show(ui, |ui| {
-        for (i, span) in settings.manual_spans.iter().enumerate() {
+        for (i, span) in settings.choice.manual_spans.iter().enumerate() {
             let number = i + 1;
             let text = format!(
                 "window {number}: {} {} – {} s",
@@ -467,7 +472,7 @@ fn manual_windows_ui(ui: &mut egui::Ui, settings: &mut UiSettings, form: &mut Sp
         settings.selected_window = Some(number);
     }
     if let Some(i) = remove {
-        settings.manual_spans.remove(i);
+        settings.choice.manual_spans.remove(i);
         settings.selected_window = None;
     }
     if form.target.is_empty() {
@@ -503,7 +508,7 @@ fn manual_windows_ui(ui: &mut egui::Ui, settings: &mut UiSettings, form: &mut Sp
         if ui.button("Add window").clicked() {
             match form.parse() {
                 Ok(span) => {
-                    settings.manual_spans.push(span);
+                    settings.choice.manual_spans.push(span);
                     form.error = None;
                 }
                 Err(e) => form.error = Some(e),

@@ -4,7 +4,7 @@
 //! slider across ten orders is undone in one step.
 
 use crate::settings::UiSettings;
-use boresight_core::ManualSpan;
+use boresight_core::AnalysisChoice;
 
 /// Steps kept; older ones are forgotten.
 const MAX_STEPS: usize = 200;
@@ -12,39 +12,24 @@ const MAX_STEPS: usize = 200;
 /// The settings one step restores.
 #[derive(Debug, Clone, PartialEq)]
 struct Edit {
-    reference: Option<String>,
-    order: usize,
-    window_len: usize,
-    manual_windows: bool,
-    manual_spans: Vec<ManualSpan>,
+    choice: AnalysisChoice,
     selected_window: Option<usize>,
     target_filter: Option<String>,
-    robust: bool,
 }
 
 impl Edit {
     fn of(settings: &UiSettings) -> Self {
         Edit {
-            reference: settings.reference.clone(),
-            order: settings.order,
-            window_len: settings.window_len,
-            manual_windows: settings.manual_windows,
-            manual_spans: settings.manual_spans.clone(),
+            choice: settings.choice.clone(),
             selected_window: settings.selected_window,
             target_filter: settings.target_filter.clone(),
-            robust: settings.robust,
         }
     }
 
     fn apply_to(self, settings: &mut UiSettings) {
-        settings.reference = self.reference;
-        settings.order = self.order;
-        settings.window_len = self.window_len;
-        settings.manual_windows = self.manual_windows;
-        settings.manual_spans = self.manual_spans;
+        settings.choice = self.choice;
         settings.selected_window = self.selected_window;
         settings.target_filter = self.target_filter;
-        settings.robust = self.robust;
     }
 
     /// Whether the two differ in more than the selection (selecting is not an edit).
@@ -120,6 +105,7 @@ impl History {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use boresight_core::ManualSpan;
 
     fn span(t0: f64) -> ManualSpan {
         ManualSpan {
@@ -134,21 +120,21 @@ mod tests {
         let mut settings = UiSettings::default();
         let mut history = History::default();
         history.record(&settings);
-        settings.manual_spans.push(span(1.0));
+        settings.choice.manual_spans.push(span(1.0));
         history.record(&settings);
-        settings.manual_spans.push(span(20.0));
-        settings.order = 3;
+        settings.choice.manual_spans.push(span(20.0));
+        settings.choice.order = 3;
         history.record(&settings);
         assert!(history.undo(&mut settings));
-        assert_eq!(settings.manual_spans, vec![span(1.0)]);
-        assert_eq!(settings.order, UiSettings::default().order);
+        assert_eq!(settings.choice.manual_spans, vec![span(1.0)]);
+        assert_eq!(settings.choice.order, UiSettings::default().choice.order);
         assert!(history.undo(&mut settings));
-        assert!(settings.manual_spans.is_empty());
+        assert!(settings.choice.manual_spans.is_empty());
         assert!(!history.undo(&mut settings), "nothing before the first state");
         assert!(history.redo(&mut settings));
         assert!(history.redo(&mut settings));
-        assert_eq!(settings.manual_spans.len(), 2);
-        assert_eq!(settings.order, 3);
+        assert_eq!(settings.choice.manual_spans.len(), 2);
+        assert_eq!(settings.choice.order, 3);
         assert!(!history.redo(&mut settings));
     }
 
@@ -157,23 +143,26 @@ mod tests {
         let mut settings = UiSettings::default();
         let mut history = History::default();
         history.record(&settings);
-        settings.order = 4;
+        settings.choice.order = 4;
         history.record(&settings);
         settings.selected_window = Some(2);
         history.record(&settings);
         assert!(history.undo(&mut settings));
         assert_eq!(
-            settings.order,
-            UiSettings::default().order,
+            settings.choice.order,
+            UiSettings::default().choice.order,
             "selection was no step"
         );
-        settings.robust = true;
+        settings.choice.robust = true;
         history.record(&settings);
         assert!(!history.can_redo());
         // A change not yet recorded is kept as a step before going back.
-        settings.window_len = 12;
+        settings.choice.window_len = 12;
         assert!(history.undo(&mut settings));
-        assert_eq!(settings.window_len, UiSettings::default().window_len);
-        assert!(settings.robust);
+        assert_eq!(
+            settings.choice.window_len,
+            UiSettings::default().choice.window_len
+        );
+        assert!(settings.choice.robust);
     }
 }

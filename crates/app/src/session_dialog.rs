@@ -9,7 +9,6 @@ use serde::{Deserialize, Serialize};
 use crate::live_trial::{LiveTrial, Source};
 use crate::palette;
 use crate::settings::{AngleUnit, PlanView, UiSettings, View};
-use boresight_core::WindowMode;
 use boresight_io::session_file::{InputState, SessionFile, SessionInput, SessionParts, session_folder};
 
 /// How many sessions the *Recent* menu keeps.
@@ -129,18 +128,7 @@ impl OpeningSession {
 
 /// Puts the session's settings and view into the workbench's settings.
 pub(crate) fn apply_settings(opening: &OpeningSession, settings: &mut UiSettings) {
-    let saved = &opening.file.settings;
-    settings.reference.clone_from(&saved.reference);
-    settings.order = saved.order;
-    settings.window_len = saved.window_len;
-    match &saved.windows {
-        WindowMode::Tiled => settings.manual_windows = false,
-        WindowMode::Manual(spans) => {
-            settings.manual_windows = true;
-            settings.manual_spans.clone_from(spans);
-        }
-    }
-    settings.robust = saved.robust;
+    settings.choice.take(&opening.file.settings);
     settings.method = opening.file.method;
     settings.import_profiles.clone_from(&opening.file.profiles);
     settings.load.date = opening

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use boresight_core::{ManualSpan, Parameter, Settings, WindowMode};
+use boresight_core::{AnalysisChoice, Parameter, Settings};
 
 /// How angles are shown on screen (exports stay in degrees).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -105,11 +105,8 @@ pub struct LoadFields {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct UiSettings {
-    pub reference: Option<String>,
-    pub order: usize,
-    pub window_len: usize,
-    pub manual_windows: bool,
-    pub manual_spans: Vec<ManualSpan>,
+    /// What the analysis runs with (reference, order, window length, windows, robust).
+    pub choice: AnalysisChoice,
     /// Only this target in the plots (`None`: all).
     pub target_filter: Option<String>,
     pub angle_unit: AngleUnit,
@@ -123,8 +120,6 @@ pub struct UiSettings {
     /// Dragging on the track plot adds a manual window instead of panning.
     pub drag_adds_window: bool,
     pub method: Method,
-    /// method §10.9 outlier exclusion.
-    pub robust: bool,
     pub plan_view: PlanView,
     /// Import profiles made in the import dialog, tried on every file opened.
     pub import_profiles: Vec<boresight_io::profile::ImportProfile>,
@@ -146,13 +141,8 @@ pub enum PlanView {
 
 impl Default for UiSettings {
     fn default() -> Self {
-        let analysis = Settings::default();
         UiSettings {
-            reference: None,
-            order: analysis.order,
-            window_len: analysis.window_len,
-            manual_windows: false,
-            manual_spans: Vec::new(),
+            choice: AnalysisChoice::default(),
             target_filter: None,
             angle_unit: AngleUnit::Degrees,
             view: View::Results,
@@ -161,7 +151,6 @@ impl Default for UiSettings {
             selected_window: None,
             drag_adds_window: false,
             method: Method::default(),
-            robust: false,
             plan_view: PlanView::AroundShip,
             import_profiles: Vec::new(),
             load: LoadFields::default(),
@@ -174,16 +163,6 @@ impl UiSettings {
     /// The analysis settings these UI settings ask for.
     #[must_use]
     pub fn analysis(&self) -> Settings {
-        Settings {
-            reference: self.reference.clone(),
-            order: self.order,
-            window_len: self.window_len,
-            windows: if self.manual_windows {
-                WindowMode::Manual(self.manual_spans.clone())
-            } else {
-                WindowMode::Tiled
-            },
-            robust: self.robust,
-        }
+        self.choice.settings()
     }
 }

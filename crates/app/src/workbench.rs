@@ -114,11 +114,12 @@ impl Workbench {
             // A remembered reference or target that this trial lacks falls back to the default.
             if self
                 .settings
+                .choice
                 .reference
                 .as_deref()
                 .is_some_and(|r| !trial.sensors().contains(&r))
             {
-                self.settings.reference = None;
+                self.settings.choice.reference = None;
             }
             if self
                 .settings
@@ -162,11 +163,11 @@ impl Workbench {
     /// The manual span behind the selected window: the report numbers manual windows
     /// in the side panel's order (target, then start), which the list keeps.
     pub(crate) fn selected_manual_span(&self) -> Option<usize> {
-        if !self.settings.manual_windows {
+        if !self.settings.choice.manual_windows {
             return None;
         }
         let number = self.settings.selected_window?;
-        (1..=self.settings.manual_spans.len())
+        (1..=self.settings.choice.manual_spans.len())
             .contains(&number)
             .then(|| number - 1)
     }
@@ -174,7 +175,7 @@ impl Workbench {
     /// Manual spans listed as the analysis numbers their windows (target, then time),
     /// so "window 2" on the plot is the second line in the side panel.
     fn keep_spans_in_window_order(&mut self) {
-        let spans = &mut self.settings.manual_spans;
+        let spans = &mut self.settings.choice.manual_spans;
         let in_order = spans
             .windows(2)
             .all(|pair| window_pick::span_order(&pair[0], &pair[1]).is_le());
@@ -210,8 +211,8 @@ impl Workbench {
     /// window, the target filter, the edit history and every view's cached points.
     /// The reference stays only if the new trial has it (see [`Workbench::refresh`]).
     pub(crate) fn start_new_trial(&mut self) {
-        self.settings.manual_spans.clear();
-        self.settings.manual_windows = false;
+        self.settings.choice.manual_spans.clear();
+        self.settings.choice.manual_windows = false;
         self.settings.selected_window = None;
         self.settings.target_filter = None;
         self.settings.focus_sensor = None;
@@ -289,7 +290,7 @@ impl Workbench {
             }
             Action::DeleteSelectedWindow => {
                 if let Some(i) = self.selected_manual_span() {
-                    self.settings.manual_spans.remove(i);
+                    self.settings.choice.manual_spans.remove(i);
                     self.settings.selected_window = None;
                 }
             }
@@ -545,7 +546,7 @@ impl Workbench {
     /// Manual windows asked for and none picked yet: nothing to analyse, and the last
     /// report (of other windows) is not shown as if it were this one's.
     pub(crate) fn awaiting_manual_window(&self) -> bool {
-        self.settings.manual_windows && self.settings.manual_spans.is_empty()
+        self.settings.choice.manual_windows && self.settings.choice.manual_spans.is_empty()
     }
 
     fn handle_dropped_files(&mut self, ctx: &egui::Context) {

@@ -38,5 +38,5 @@ pub use error::{AnalysisError, LoadError};
 pub use geometry::{CorrectedTrial, correct_trial};
 pub use quantity::{Parameter, RowKind};
 pub use report::Report;
-pub use settings::{ManualSpan, Settings, WindowMode};
+pub use settings::{AnalysisChoice, ManualSpan, Settings, WindowMode};
 pub use trial::Trial;

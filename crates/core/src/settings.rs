@@ -78,6 +78,71 @@ impl Settings {
     }
 }
 
+/// The analysis as a user picks it interactively: [`Settings`] with the manual spans
+/// kept while tiled windows are chosen, so switching back to manual finds them again.
+/// The workbench keeps one, its undo history steps through them, and a session file
+/// holds the [`Settings`] it gives: a new analysis setting is added here and in
+/// [`Settings`], nowhere else.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct AnalysisChoice {
+    pub reference: Option<String>,
+    pub order: usize,
+    pub window_len: usize,
+    pub manual_windows: bool,
+    pub manual_spans: Vec<ManualSpan>,
+    /// method §10.9 robust statistics.
+    pub robust: bool,
+}
+
+impl Default for AnalysisChoice {
+    fn default() -> Self {
+        let mut choice = AnalysisChoice {
+            reference: None,
+            order: 0,
+            window_len: 0,
+            manual_windows: false,
+            manual_spans: Vec::new(),
+            robust: false,
+        };
+        choice.take(&Settings::default());
+        choice
+    }
+}
+
+impl AnalysisChoice {
+    /// The settings an analysis runs with.
+    #[must_use]
+    pub fn settings(&self) -> Settings {
+        Settings {
+            reference: self.reference.clone(),
+            order: self.order,
+            window_len: self.window_len,
+            windows: if self.manual_windows {
+                WindowMode::Manual(self.manual_spans.clone())
+            } else {
+                WindowMode::Tiled
+            },
+            robust: self.robust,
+        }
+    }
+
+    /// Takes on `settings` (a session's, say); tiled windows keep the spans there were.
+    pub fn take(&mut self, settings: &Settings) {
+        self.reference.clone_from(&settings.reference);
+        self.order = settings.order;
+        self.window_len = settings.window_len;
+        match &settings.windows {
+            WindowMode::Tiled => self.manual_windows = false,
+            WindowMode::Manual(spans) => {
+                self.manual_windows = true;
+                self.manual_spans.clone_from(spans);
+            }
+        }
+        self.robust = settings.robust;
+    }
+}
+
 /// Which method's verdicts lead: the paper's (method §6) or the calibrated ones (§9).
 /// Both are always computed and shown; this picks the one shown first, on screen, in
 /// the report and in a session file.

@@ -161,7 +161,7 @@ impl Workbench {
         if let Some(sweep) = &self.trial.sweep
             && let Some(order) = sweep::sweep_ui(ui, sweep, self.settings.angle_unit)
         {
-            self.settings.order = order;
+            self.settings.choice.order = order;
         }
     }
 

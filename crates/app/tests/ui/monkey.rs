@@ -37,8 +37,12 @@ fn random_pos(rng: &mut ChaCha8Rng) -> egui::Pos2 {
 
 fn check_consistent(app: &Workbench) {
     let s = &app.settings;
-    assert!(s.order <= 12, "order {}", s.order);
-    assert!((3..=200).contains(&s.window_len), "window {}", s.window_len);
+    assert!(s.choice.order <= 12, "order {}", s.choice.order);
+    assert!(
+        (3..=200).contains(&s.choice.window_len),
+        "window {}",
+        s.choice.window_len
+    );
     if let (Some(report), Some(loaded)) = (&app.trial.report, &app.trial.loaded) {
         let sensors = loaded.corrected.trial.sensors();
         assert!(sensors.contains(&report.reference.as_str()));
@@ -50,7 +54,7 @@ fn check_consistent(app: &Workbench) {
                 .all(|(i, w)| w.window.number == i + 1)
         );
     }
-    for span in &s.manual_spans {
+    for span in &s.choice.manual_spans {
         assert!(span.t0 <= span.t1 && span.t0.is_finite() && span.t1.is_finite());
     }
 }

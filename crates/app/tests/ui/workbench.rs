@@ -272,7 +272,10 @@ fn every_view_draws_without_panicking() {
 #[test]
 fn dragging_across_the_track_plot_adds_a_manual_window() {
     let settings = UiSettings {
-        manual_windows: true,
+        choice: boresight_core::AnalysisChoice {
+            manual_windows: true,
+            ..Default::default()
+        },
         drag_adds_window: true,
         view: boresight_app::settings::View::Tracks,
         ..UiSettings::default()
@@ -286,7 +289,7 @@ fn dragging_across_the_track_plot_adds_a_manual_window() {
     ));
     // No target filter: the window goes to the track under the press.
     drag(&mut h, egui::pos2(650.0, 500.0), egui::pos2(850.0, 500.0));
-    let spans = h.state().settings.manual_spans.clone();
+    let spans = h.state().settings.choice.manual_spans.clone();
     assert_eq!(spans.len(), 1, "{spans:?}");
     assert!(spans[0].t0 < spans[0].t1);
     let report = h.state().trial.report.clone().unwrap();
@@ -328,7 +331,7 @@ fn the_order_sweep_shows_each_order_with_its_validity() {
     // Each other order can be taken from its column: the analysis moves to it.
     h.get_all_by_label("use").next().unwrap().click();
     h.run_steps(3);
-    assert_eq!(h.state().settings.order, 1, "the first column's order");
+    assert_eq!(h.state().settings.choice.order, 1, "the first column's order");
 }
 
 #[test]
@@ -459,7 +462,7 @@ fn the_error_model_view_shows_each_term_and_the_robust_toggle_marks_outliers() {
     assert!(h.query_by_label_contains("Outliers are kept").is_some(), "before");
     h.get_by_label("Exclude outliers").click();
     h.run();
-    assert!(h.state().settings.robust);
+    assert!(h.state().settings.choice.robust);
     let report = h.state().trial.report.clone().unwrap();
     let robust = report.robust.as_ref().expect("robust statistics ran");
     assert_eq!(robust.excluded_of("srch"), 3);
@@ -985,21 +988,21 @@ fn clear_demo_and_a_new_load_start_a_new_trial_clean() {
     let mut h = harness(workbench(Some(inputs), None));
     let leave_state = |h: &mut Harness<'_, Workbench>| {
         let settings = &mut h.state_mut().settings;
-        settings.manual_windows = true;
-        settings.manual_spans = vec![boresight_core::ManualSpan {
+        settings.choice.manual_windows = true;
+        settings.choice.manual_spans = vec![boresight_core::ManualSpan {
             target: "T3".into(),
             t0: 20.0,
             t1: 140.0,
         }];
         settings.selected_window = Some(1);
         settings.target_filter = Some("T3".into());
-        settings.reference = Some("srch".into());
+        settings.choice.reference = Some("srch".into());
         h.run();
     };
     let assert_clean = |h: &Harness<'_, Workbench>, what: &str| {
         let settings = &h.state().settings;
-        assert!(settings.manual_spans.is_empty(), "{what}: windows");
-        assert!(!settings.manual_windows, "{what}: tiled again");
+        assert!(settings.choice.manual_spans.is_empty(), "{what}: windows");
+        assert!(!settings.choice.manual_windows, "{what}: tiled again");
         assert_eq!(settings.selected_window, None, "{what}: selection");
         assert_eq!(settings.target_filter, None, "{what}: target filter");
         assert!(!h.state().history.can_undo(), "{what}: history");
@@ -1020,7 +1023,7 @@ fn clear_demo_and_a_new_load_start_a_new_trial_clean() {
     finish_jobs(&mut h);
     assert_clean(&h, "Demo");
     // The demo has srch: the reference stays.
-    assert_eq!(h.state().settings.reference.as_deref(), Some("srch"));
+    assert_eq!(h.state().settings.choice.reference.as_deref(), Some("srch"));
     leave_state(&mut h);
     h.get_by_label("Open…").click();
     finish_jobs(&mut h);
@@ -1032,7 +1035,10 @@ fn clear_demo_and_a_new_load_start_a_new_trial_clean() {
 /// The demo on the track plot, manual windows picked by dragging.
 fn picking_harness() -> Harness<'static, Workbench> {
     let settings = UiSettings {
-        manual_windows: true,
+        choice: boresight_core::AnalysisChoice {
+            manual_windows: true,
+            ..Default::default()
+        },
         drag_adds_window: true,
         target_filter: Some("T1".into()),
         view: boresight_app::settings::View::Tracks,
@@ -1069,7 +1075,7 @@ fn a_drag_starts_the_window_at_the_first_reference_point_after_the_press() {
     let t_press = transform.value_from_position(from).x;
     let t_release = transform.value_from_position(to).x;
     drag(&mut h, from, to);
-    let spans = h.state().settings.manual_spans.clone();
+    let spans = h.state().settings.choice.manual_spans.clone();
     assert_eq!(spans.len(), 1, "{spans:?}");
     let loaded = h.state().trial.loaded.as_ref().unwrap();
     let reference = loaded.corrected.trial.default_reference().unwrap().to_owned();
@@ -1103,29 +1109,29 @@ fn undo_and_redo_restore_the_windows() {
     let mut h = picking_harness();
     drag(&mut h, egui::pos2(640.0, 500.0), egui::pos2(760.0, 500.0));
     drag(&mut h, egui::pos2(900.0, 500.0), egui::pos2(1100.0, 500.0));
-    let two = h.state().settings.manual_spans.clone();
+    let two = h.state().settings.choice.manual_spans.clone();
     assert_eq!(two.len(), 2, "{two:?}");
     h.get_by_label("Undo").click();
     h.run();
-    assert_eq!(h.state().settings.manual_spans, two[..1].to_vec());
+    assert_eq!(h.state().settings.choice.manual_spans, two[..1].to_vec());
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run();
-    assert!(h.state().settings.manual_spans.is_empty());
+    assert!(h.state().settings.choice.manual_spans.is_empty());
     h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
     h.run();
-    assert_eq!(h.state().settings.manual_spans, two[..1].to_vec());
+    assert_eq!(h.state().settings.choice.manual_spans, two[..1].to_vec());
     h.get_by_label("Redo").click();
     h.run();
-    assert_eq!(h.state().settings.manual_spans, two);
+    assert_eq!(h.state().settings.choice.manual_spans, two);
     // Delete removes the selected window; undo brings it back.
     h.state_mut().settings.selected_window = Some(2);
     h.run();
     h.key_press(egui::Key::Delete);
     h.run();
-    assert_eq!(h.state().settings.manual_spans, two[..1].to_vec());
+    assert_eq!(h.state().settings.choice.manual_spans, two[..1].to_vec());
     h.get_by_label("Undo").click();
     h.run();
-    assert_eq!(h.state().settings.manual_spans, two);
+    assert_eq!(h.state().settings.choice.manual_spans, two);
 }
 
 #[test]

@@ -135,7 +135,7 @@ pub(crate) fn tracks_ui(
     settings: &mut UiSettings,
     cache: &mut TrackCache,
 ) -> Option<egui_plot::PlotTransform> {
-    let drag_adds = settings.drag_adds_window && settings.manual_windows;
+    let drag_adds = settings.drag_adds_window && settings.choice.manual_windows;
     ui.horizontal(|ui| {
         for (i, p) in Parameter::ALL.iter().enumerate() {
             ui.radio_value(&mut settings.track_parameter, i, p.name());
@@ -169,8 +169,8 @@ pub(crate) fn tracks_ui(
     let mut pick: Option<window_pick::Pick> = ui.data(|d| d.get_temp(pick_id));
     let pointer_screen = ui.input(|i| i.pointer.interact_pos());
     let press_screen = ui.input(|i| i.pointer.press_origin());
-    let needed = settings.order + 2;
-    let spans = settings.manual_spans.clone();
+    let needed = settings.choice.order + 2;
+    let spans = settings.choice.manual_spans.clone();
     let plot = Plot::new("tracks-plot")
         .legend(
             Legend::default()
@@ -402,7 +402,7 @@ pub(super) fn finish_pick(
     pick: &window_pick::Pick,
     settings: &mut UiSettings,
 ) {
-    let Some(span) = pick.span(&settings.manual_spans) else {
+    let Some(span) = pick.span(&settings.choice.manual_spans) else {
         return;
     };
     let Some(snapped) = corrected
@@ -412,16 +412,17 @@ pub(super) fn finish_pick(
         return;
     };
     match pick {
-        window_pick::Pick::New { .. } => settings.manual_spans.push(snapped.span.clone()),
+        window_pick::Pick::New { .. } => settings.choice.manual_spans.push(snapped.span.clone()),
         window_pick::Pick::Edge { index, .. } => {
-            if let Some(edited) = settings.manual_spans.get_mut(*index) {
+            if let Some(edited) = settings.choice.manual_spans.get_mut(*index) {
                 *edited = snapped.span.clone();
             }
         }
     }
     // The window just picked is the selected one, numbered as the side panel lists it.
-    settings.manual_spans.sort_by(window_pick::span_order);
+    settings.choice.manual_spans.sort_by(window_pick::span_order);
     settings.selected_window = settings
+        .choice
         .manual_spans
         .iter()
         .position(|s| *s == snapped.span)
