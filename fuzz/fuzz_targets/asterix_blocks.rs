@@ -18,7 +18,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     }
     let _ = AsterixClock::new(20_574).read("fuzz.ast", data);
     // The whole loader, which recognises the file by its content.
-    let mut loader = boresight_io::TrialLoader::default();
+    let mut loader = boresight_io::load::TrialLoader::default();
     loader.set_date(Some(20_574));
     if loader.add_bytes("fuzz.ast", "fuzz", data).is_ok() {
         let _ = loader.finish();

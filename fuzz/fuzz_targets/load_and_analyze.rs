@@ -4,12 +4,12 @@
 //! (method §9), error model (§10) — may hold a non-finite number.
 #![no_main]
 
-use boresight_io::TrialLoader;
+use boresight_io::load::TrialLoader;
 use boresight_core::error_model::error_models;
-use boresight_io::calibrated_table::calibrated_cells;
-use boresight_io::error_model_table::error_model_cells;
-use boresight_io::export::results_cells;
-use boresight_io::table::Cell;
+use boresight_io::tables::calibrated::calibrated_cells;
+use boresight_io::tables::error_model::error_model_cells;
+use boresight_io::tables::export::results_cells;
+use boresight_io::tables::model::Cell;
 use boresight_core::Parameter;
 use boresight_core::{Settings, analyze, correct_trial};
 

@@ -4,7 +4,7 @@
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let split = data.iter().position(|&b| b == 0).unwrap_or(data.len());
     let (truth, ownship) = data.split_at(split);
-    let mut loader = boresight_io::TrialLoader::default();
+    let mut loader = boresight_io::load::TrialLoader::default();
     let mut truth_file = b"time_utc,sensor,target,lat_deg,lon_deg,alt_ft\n".to_vec();
     truth_file.extend_from_slice(truth);
     let mut ownship_file = b"time_unix_s,ship_lat_deg,ship_lon_deg,ship_alt_m\n".to_vec();

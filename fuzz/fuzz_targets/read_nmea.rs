@@ -8,7 +8,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
         return;
     };
     let lines = text.split('\n').count() as u64;
-    let read = |date| boresight_io::nmea::read_nmea("fuzz.nmea", text, date);
+    let read = |date| boresight_io::load::nmea::read_nmea("fuzz.nmea", text, date);
     let (without, with) = (read(None), read(Some(20_574)));
     for result in [&without, &with] {
         if let Err(e) = result {

@@ -1,6 +1,6 @@
 //! Shared checks of the fuzz targets.
 
-use boresight_io::TrialLoader;
+use boresight_io::load::TrialLoader;
 
 /// Loads `header` followed by arbitrary `rows`; an error must name a line inside the input.
 pub fn load_rows_under_header(header: &[u8], rows: &[u8]) {

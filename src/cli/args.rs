@@ -78,7 +78,7 @@ pub fn parse_span(text: &str) -> Result<ManualSpan, String> {
         return Err(format!("`{text}` is not TARGET:T0:T1"));
     };
     let number = |s: &str| {
-        boresight_io::parse_plain_decimal(s.trim())
+        boresight_io::load::parse_plain_decimal(s.trim())
             .filter(|v| v.is_finite())
             .ok_or_else(|| format!("`{s}` in `{text}` is not a number"))
     };

@@ -18,12 +18,12 @@ use boresight_core::settings::Method;
 use boresight_core::settings::Settings;
 use boresight_core::stats::Verdict;
 use boresight_core::{Report, analyze};
-use boresight_io::export::write_atomically;
-use boresight_io::input_guard::InputGuard;
-use boresight_io::manifest::{ManifestTrial, read_manifest};
-use boresight_io::table::write_table;
-use boresight_io::table_export::{TableTag, write_table_export};
-use boresight_io::table_kind::TableKind;
+use boresight_io::output::input_guard::InputGuard;
+use boresight_io::output::write_atomically;
+use boresight_io::tables::kind::TableKind;
+use boresight_io::tables::model::write_table;
+use boresight_io::tables::{TableTag, export_file::write_table_export};
+use boresight_io::user_files::manifest::{ManifestTrial, read_manifest};
 
 /// Exit status when some trials of a batch failed (the others were written).
 pub const EXIT_SOME_TRIALS_FAILED: u8 = 5;

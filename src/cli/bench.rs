@@ -13,7 +13,7 @@ use boresight_core::window_analysis::analyze_window;
 use boresight_core::{
     CorrectedTrial, ManualSpan, Report, Settings, WindowMode, analyze, correct_trial, reanalyze,
 };
-use boresight_io::load_paths;
+use boresight_io::load::load_paths;
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {

@@ -26,13 +26,17 @@ use boresight_core::error_model::error_models;
 use boresight_core::settings::Method;
 use boresight_core::{CorrectedTrial, Report, analyze};
 use boresight_io::asterix::AsterixClock;
-use boresight_io::export::write_converted;
-use boresight_io::export::{write_atomically, write_results};
-use boresight_io::input_guard::{InputGuard, same_output_twice};
-use boresight_io::profile::ImportProfile;
-use boresight_io::session_file::session_name;
-use boresight_io::table_export::{TableTag, trial_name_of, write_table_export};
-use boresight_io::table_kind::TableKind;
+use boresight_io::asterix::convert::write_converted;
+use boresight_io::load::profile::ImportProfile;
+use boresight_io::output::input_guard::{InputGuard, same_output_twice};
+use boresight_io::output::write_atomically;
+use boresight_io::tables::export::write_results;
+use boresight_io::tables::kind::TableKind;
+use boresight_io::tables::{
+    TableTag,
+    export_file::{trial_name_of, write_table_export},
+};
+use boresight_io::user_files::session::session_name;
 use boresight_sim::simulate::{
     ASTERIX_EPOCH_S, ASTERIX_RENAME_FILE, Scenario, SimulationOptions, simulate_with,
 };
@@ -282,7 +286,7 @@ fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
 /// A skeleton import profile for one file, to stdout or a new file.
 fn run_profile(args: &ProfileArgs) -> Result<(), CliError> {
     use boresight_core::error::LoadError;
-    use boresight_io::profile::{Preview, skeleton_profile};
+    use boresight_io::load::profile::{Preview, skeleton_profile};
     let name = args.file.display().to_string();
     let bytes = std::fs::read(&args.file)
         .map_err(|e| CliError::load(&LoadError::file(&name, format!("cannot read file: {e}"))))?;
@@ -433,7 +437,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     let limits = plan
         .limits
         .as_deref()
-        .map(boresight_io::limits::read_limits)
+        .map(boresight_io::user_files::limits::read_limits)
         .transpose()
         .map_err(|e| CliError::load(&e))?;
     let corrected = plan.load()?;
@@ -473,7 +477,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         .map(|limits| boresight_core::acceptance::acceptance(&report, limits));
     if let (Some(path), Some(rows)) = (&args.acceptance, &acceptance) {
         export_table(path, &tag, |out| {
-            boresight_io::acceptance_table::write_acceptance(rows, out)
+            boresight_io::tables::acceptance::write_acceptance(rows, out)
         })?;
     }
     let notices = boresight_core::notices::notices(&corrected, &report, limits.as_ref());
@@ -584,7 +588,7 @@ fn trial_report(
     models: Option<&[boresight_core::error_model::SensorErrorModel]>,
     limits: Option<&boresight_core::acceptance::Limits>,
 ) -> Result<String, CliError> {
-    use boresight_io::report_html::{ReportInput, ReportRequest, build_report};
+    use boresight_io::report::html::{ReportInput, ReportRequest, build_report};
     let produced_by = std::iter::once("boresight".to_owned())
         .chain(std::env::args().skip(1))
         .collect::<Vec<_>>()

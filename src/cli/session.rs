@@ -9,10 +9,12 @@ use boresight_core::error::LoadError;
 use boresight_core::load_context::LoadContext;
 use boresight_core::settings::Method;
 use boresight_core::{CorrectedTrial, Settings, correct_trial};
-use boresight_io::profile::ImportProfile;
-use boresight_io::rename::Renames;
-use boresight_io::session_file::{InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder};
-use boresight_io::{LoadOptions, load_paths_with};
+use boresight_io::load::profile::ImportProfile;
+use boresight_io::load::rename::Renames;
+use boresight_io::load::{LoadOptions, load_paths_with};
+use boresight_io::user_files::session::{
+    InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder,
+};
 
 /// Everything one analysis runs on.
 #[derive(Debug, Clone)]

@@ -186,7 +186,7 @@ fn paper_set1_prints_the_table_with_biased_verdicts() {
     let (header, rows) = common::parse_table(&String::from_utf8(out.stdout.clone()).unwrap());
     assert_eq!(
         header.join(","),
-        boresight_io::table::column_names(&boresight_io::export::RESULTS_COLUMNS).join(",")
+        boresight_io::tables::model::column_names(&boresight_io::tables::export::RESULTS_COLUMNS).join(",")
     );
     let verdicts: Vec<(&str, &str, &str)> = rows
         .iter()
@@ -223,7 +223,8 @@ fn calibrated_table_is_written_and_the_summary_shows_both_modes() {
     let (header, rows) = common::parse_table(&std::fs::read_to_string(&calibrated).unwrap());
     assert_eq!(
         header.join(","),
-        boresight_io::table::column_names(&boresight_io::calibrated_table::CALIBRATED_COLUMNS).join(",")
+        boresight_io::tables::model::column_names(&boresight_io::tables::calibrated::CALIBRATED_COLUMNS)
+            .join(",")
     );
     let verdict = header.iter().position(|h| h == "verdict_cal").unwrap();
     let verdicts: Vec<&str> = rows.iter().map(|r| r[verdict].as_str()).collect();
@@ -267,7 +268,7 @@ fn exports_are_written_and_consistent() {
     let (header, residual_rows) = common::parse_table(&std::fs::read_to_string(&residuals).unwrap());
     assert_eq!(
         header.join(","),
-        boresight_io::export::RESIDUALS_COLUMNS.join(",")
+        boresight_io::tables::export::RESIDUALS_COLUMNS.join(",")
     );
     // Every covered measurement once per window: the range rows' n add up to the residual rows.
     let total: usize = result_rows

@@ -30,7 +30,7 @@ pub fn csv_files(scenario: Scenario, seed: u64, dir: &std::path::Path) -> Vec<St
 
 pub fn results_csv(report: &Report) -> String {
     let mut out = Vec::new();
-    boresight_io::export::write_results(report, &mut out).expect("write to memory");
+    boresight_io::tables::export::write_results(report, &mut out).expect("write to memory");
     String::from_utf8(out).expect("utf-8")
 }
 

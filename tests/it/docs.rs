@@ -18,7 +18,7 @@ fn the_input_docs_name_exactly_the_columns_the_loader_accepts() {
     let start = text.find("<!-- columns").unwrap();
     let end = text.find("<!-- /columns -->").unwrap();
     let named = code_spans(&text[start..end]);
-    let accepted: BTreeSet<String> = boresight_io::ACCEPTED_COLUMNS
+    let accepted: BTreeSet<String> = boresight_io::load::ACCEPTED_COLUMNS
         .iter()
         .map(|c| (*c).to_owned())
         .collect();
@@ -31,8 +31,8 @@ fn the_input_docs_name_exactly_the_columns_the_loader_accepts() {
 #[test]
 fn the_export_docs_name_every_column_of_every_export() {
     use boresight_core::error_model::Term;
-    use boresight_io::calibrated_table::CALIBRATED_COLUMNS;
-    use boresight_io::export::{FIT_COLUMNS, RESIDUALS_COLUMNS, RESULTS_COLUMNS};
+    use boresight_io::tables::calibrated::CALIBRATED_COLUMNS;
+    use boresight_io::tables::export::{FIT_COLUMNS, RESIDUALS_COLUMNS, RESULTS_COLUMNS};
     let named = code_spans(&doc("exports.md"));
     let mut columns: Vec<String> = RESULTS_COLUMNS
         .iter()
@@ -46,7 +46,7 @@ fn the_export_docs_name_every_column_of_every_export() {
         )
         .collect();
     columns.extend(["range_rate_residual_mps", "excluded", "window", "target"].map(str::to_owned));
-    for column in boresight_io::error_model_table::error_model_columns() {
+    for column in boresight_io::tables::error_model::error_model_columns() {
         // `<term>_se` and the like are documented as the term and the suffix.
         let suffixes = ["_se", "_dof", "_ci95_low", "_ci95_high", "_t", "_p", "_verdict"];
         let term = Term::ALL

@@ -6,9 +6,9 @@ use std::fmt::Write as _;
 use boresight_core::Parameter;
 use boresight_core::stats::Verdict;
 use boresight_core::{AnalysisError, CorrectedTrial, Report, Settings, analyze, correct_trial};
-use boresight_io::TrialLoader;
-use boresight_io::export::results_cells;
-use boresight_io::table::Cell;
+use boresight_io::load::TrialLoader;
+use boresight_io::tables::export::results_cells;
+use boresight_io::tables::model::Cell;
 
 const HEADER: &str = "sensor,target,time_s,range_m,azimuth_deg,elevation_deg\n";
 

@@ -8,7 +8,7 @@ use boresight_core::calibrated::CalibratedSensor;
 use boresight_core::error_model::{SensorErrorModel, Term, error_models};
 use boresight_core::stats::Verdict;
 use boresight_core::{CorrectedTrial, Report, Settings, analyze, correct_trial};
-use boresight_io::TrialLoader;
+use boresight_io::load::TrialLoader;
 use boresight_sim::simulate::{Scenario, simulate};
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
@@ -223,6 +223,6 @@ fn an_order_zero_fit_has_no_rates_so_the_time_bias_is_dropped_without_nan() {
     assert_eq!(fit.dropped[0].term, Term::TimeBias);
     assert!(fit.range_gain_ident.is_some_and(f64::is_finite));
     let mut out = Vec::new();
-    boresight_io::error_model_table::write_error_model(&[model], &mut out).unwrap();
+    boresight_io::tables::error_model::write_error_model(&[model], &mut out).unwrap();
     assert!(!String::from_utf8(out).unwrap().contains("NaN"));
 }

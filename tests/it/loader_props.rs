@@ -1,6 +1,6 @@
 //! Property tests: the loaders never panic, and errors point inside the file.
 
-use boresight_io::TrialLoader;
+use boresight_io::load::TrialLoader;
 use proptest::prelude::*;
 
 const VALID: &str = "sensor,target,time_s,range_km,azimuth_deg,elevation_deg,range_rate_mps\n\
@@ -124,7 +124,7 @@ proptest! {
     #[test]
     fn arbitrary_nmea_never_panics(text in "((\\$[A-Z]{2,5}(,[0-9A-Z.\\-]{0,12}){0,12}(\\*[0-9A-F]{2})?|[a-z #]{0,12})\r?\n){0,8}") {
         let lines = text.split('\n').count() as u64;
-        let read = |date| boresight_io::nmea::read_nmea("fuzz.nmea", &text, date);
+        let read = |date| boresight_io::load::nmea::read_nmea("fuzz.nmea", &text, date);
         let (without, with) = (read(None), read(Some(20_574)));
         for result in [&without, &with] {
             if let Err(e) = result {
@@ -146,7 +146,7 @@ proptest! {
     fn untimed_sentences_land_between_their_timed_neighbours(
         kinds in proptest::collection::vec(0usize..5, 1..60),
     ) {
-        use boresight_io::nmea::{read_nmea, sentence};
+        use boresight_io::load::nmea::{read_nmea, sentence};
         let mut second = 0;
         let mut text = String::new();
         for kind in &kinds {

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use boresight_core::{LoadError, Trial};
-use boresight_io::TrialLoader;
+use boresight_io::load::TrialLoader;
 
 /// About 6 MB of tracks with comments, blank lines, CRLF ends and quoted targets
 /// scattered through it, so part boundaries fall everywhere.

@@ -7,7 +7,7 @@ use std::process::Command;
 use boresight_core::error::AnalysisError;
 use boresight_core::error_model::error_models;
 use boresight_core::{Parameter, Settings, analyze, correct_trial};
-use boresight_io::TrialLoader;
+use boresight_io::load::TrialLoader;
 use boresight_sim::simulate::{SURVEILLANCE_RADAR, Scenario, simulate};
 
 fn load(files: &[(&str, &str)]) -> boresight_core::trial::Trial {
@@ -133,18 +133,18 @@ fn statistics_are_per_parameter_and_unmeasured_parameters_have_no_rows() {
     }
     // The tables: no surv elevation row in either method.
     let mut results = Vec::new();
-    boresight_io::export::write_results(&report, &mut results).unwrap();
+    boresight_io::tables::export::write_results(&report, &mut results).unwrap();
     let results = String::from_utf8(results).unwrap();
     assert!(results.contains("\nsurv,azimuth,"));
     assert!(!results.contains("\nsurv,elevation,"));
     let mut calibrated = Vec::new();
-    boresight_io::calibrated_table::write_calibrated(&report, &mut calibrated).unwrap();
+    boresight_io::tables::calibrated::write_calibrated(&report, &mut calibrated).unwrap();
     let calibrated = String::from_utf8(calibrated).unwrap();
     assert!(calibrated.contains("\nsurv,azimuth,") && !calibrated.contains("\nsurv,elevation,"));
     // The residual export: empty fields where a row did not measure; as many range
     // residuals as the results' n.
     let mut residuals = Vec::new();
-    boresight_io::export::write_residuals(&report, &mut residuals).unwrap();
+    boresight_io::tables::export::write_residuals(&report, &mut residuals).unwrap();
     let residuals = String::from_utf8(residuals).unwrap();
     let rows: Vec<Vec<&str>> = residuals
         .lines()

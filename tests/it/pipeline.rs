@@ -82,7 +82,8 @@ fn results_agree_with_the_independent_numpy_implementation() {
 fn partial_sensor_residuals_agree_with_the_independent_numpy_implementation() {
     let expected = include_str!("../data/peer/ship-partial-seed1-L7-W40-residuals.csv");
     let mut out = Vec::new();
-    boresight_io::export::write_residuals(&report(Scenario::ShipPartial, 1, 7, 40), &mut out).unwrap();
+    boresight_io::tables::export::write_residuals(&report(Scenario::ShipPartial, 1, 7, 40), &mut out)
+        .unwrap();
     let ours = String::from_utf8(out).unwrap();
     let mut lines = ours.lines();
     let mut filtered = format!("{}\n", lines.next().unwrap());
@@ -184,7 +185,7 @@ fn simulated_files_reload_to_the_same_trial_from_disk() {
         .into_iter()
         .filter(|p| p.extension().is_some_and(|e| e == "csv"))
         .collect();
-    let from_disk = boresight_io::load_paths(&csvs).unwrap();
+    let from_disk = boresight_io::load::load_paths(&csvs).unwrap();
     let in_memory = simulation.load().unwrap();
     assert_eq!(from_disk.series, in_memory.series);
     assert_eq!(from_disk.mounts, in_memory.mounts);
@@ -246,7 +247,7 @@ fn one_window_reanalysed_alone_matches_the_full_run() {
 
 fn window_stats_csv(report: &boresight_core::Report) -> String {
     let mut out = Vec::new();
-    boresight_io::export::write_window_stats(report, &mut out).unwrap();
+    boresight_io::tables::export::write_window_stats(report, &mut out).unwrap();
     String::from_utf8(out).unwrap()
 }
 
@@ -304,7 +305,7 @@ fn calibrated_tables_agree_with_the_independent_numpy_implementation() {
         let name = path.file_stem().unwrap().to_str().unwrap().to_owned();
         let (trial, settings) = golden_trial(&name);
         let mut ours = Vec::new();
-        boresight_io::calibrated_table::write_calibrated(&analyze(&trial, &settings).unwrap(), &mut ours)
+        boresight_io::tables::calibrated::write_calibrated(&analyze(&trial, &settings).unwrap(), &mut ours)
             .unwrap();
         let expected = std::fs::read_to_string(&path).unwrap();
         assert_tables_agree(&String::from_utf8(ours).unwrap(), &expected, &name);
@@ -398,7 +399,7 @@ fn error_model_tables_and_range_rate_rows_agree_with_the_independent_numpy_imple
         } else {
             let models = boresight_core::error_model::error_models(&trial, &report);
             let mut out = Vec::new();
-            boresight_io::error_model_table::write_error_model(&models, &mut out).unwrap();
+            boresight_io::tables::error_model::write_error_model(&models, &mut out).unwrap();
             String::from_utf8(out).unwrap()
         };
         assert_tables_agree(&ours, &expected, &name);
@@ -430,7 +431,7 @@ fn robust_statistics_agree_with_the_independent_numpy_implementation() {
     }
     fn residuals_csv(report: &boresight_core::Report) -> String {
         let mut out = Vec::new();
-        boresight_io::export::write_residuals(report, &mut out).unwrap();
+        boresight_io::tables::export::write_residuals(report, &mut out).unwrap();
         String::from_utf8(out).unwrap()
     }
     fn excluded_rows(csv: &str) -> String {

@@ -327,7 +327,7 @@ fn truth_in_the_ship_frame_agrees_with_the_independent_python_implementation() {
         .iter()
         .map(|f| dir.join(f))
         .collect();
-    let trial = boresight_io::load_paths(&files).unwrap();
+    let trial = boresight_io::load::load_paths(&files).unwrap();
     assert_eq!(trial.truth_sensors, vec!["tspi".to_owned()]);
     assert_eq!(
         trial
@@ -428,7 +428,7 @@ fn a_file_read_through_a_profile_gives_the_trial_of_the_same_data_with_our_names
     );
 }
 
-use boresight_io::nmea::sentence as nmea;
+use boresight_io::load::nmea::sentence as nmea;
 
 #[test]
 fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {

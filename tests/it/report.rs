@@ -332,7 +332,7 @@ fn the_first_table_gives_each_bias_with_its_interval_and_the_tolerance_verdicts(
     for row in rows.iter().filter(|r| !r[column("std_error_cal")].is_empty()) {
         let number = |name: &str| row[column(name)].parse::<f64>().unwrap();
         let half = (number("ci95_high_cal") - number("ci95_low_cal")) / 2.0;
-        let (bias, half) = boresight_io::report_html::rounded_pair(number("bias"), half);
+        let (bias, half) = boresight_io::report::html::rounded_pair(number("bias"), half);
         let unit = &row[column("unit")];
         assert!(
             html.contains(&format!("{bias} ± {half} {unit}")),

@@ -51,7 +51,7 @@ fn run(simulation: &Simulation, robust: bool) -> (CorrectedTrial, Report) {
 
 fn results(report: &Report) -> String {
     let mut out = Vec::new();
-    boresight_io::export::write_results(report, &mut out).unwrap();
+    boresight_io::tables::export::write_results(report, &mut out).unwrap();
     String::from_utf8(out).unwrap()
 }
 
@@ -107,7 +107,7 @@ fn a_sensors_outliers_are_excluded_from_every_parameter_and_counted() {
     let srch = models.iter().find(|m| m.sensor == "srch").unwrap();
     assert_eq!(srch.excluded, Some(spoiled_rows));
     let mut out = Vec::new();
-    boresight_io::export::write_residuals(&report, &mut out).unwrap();
+    boresight_io::tables::export::write_residuals(&report, &mut out).unwrap();
     let text = String::from_utf8(out).unwrap();
     assert!(
         text.lines()

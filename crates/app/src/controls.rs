@@ -78,7 +78,7 @@ pub(crate) struct SpanForm {
 impl SpanForm {
     fn parse(&self) -> Result<ManualSpan, String> {
         let number = |s: &str, what: &str| {
-            boresight_io::parse_plain_decimal(s.trim())
+            boresight_io::load::parse_plain_decimal(s.trim())
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| format!("{what}: `{s}` is not a number"))
         };

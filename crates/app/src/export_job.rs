@@ -17,9 +17,9 @@ use boresight_core::quantity::{Parameter, RowKind};
 use boresight_core::settings::Method;
 use boresight_core::sweep::Sweep;
 use boresight_core::{CorrectedTrial, Report};
-use boresight_io::export::{write_fit, write_residuals, write_results};
-use boresight_io::report_plots::{PlotKind, sensor_plots_svg};
-use boresight_io::table_export::{TableTag, write_table_export};
+use boresight_io::report::plots::{PlotKind, sensor_plots_svg};
+use boresight_io::tables::export::{write_fit, write_residuals, write_results};
+use boresight_io::tables::{TableTag, export_file::write_table_export};
 
 /// Everything a trial report is made from, shared with the workbench.
 pub struct ReportWork {
@@ -159,12 +159,12 @@ fn write(path: &std::path::Path, work: Work, stage: &AtomicU8) -> std::io::Resul
             });
             let svg = sensor_plots_svg(&report, &trial, &sensor, kind, bounds);
             stage.store(WRITING, Ordering::Relaxed);
-            boresight_io::export::write_atomically(path, |out| out.write_all(svg.as_bytes()))
+            boresight_io::output::write_atomically(path, |out| out.write_all(svg.as_bytes()))
         }
         Work::Report(work) => {
             let html = report_html(&work, stage)?;
             stage.store(WRITING, Ordering::Relaxed);
-            boresight_io::export::write_atomically(path, |out| out.write_all(html.as_bytes()))
+            boresight_io::output::write_atomically(path, |out| out.write_all(html.as_bytes()))
         }
     }
 }
@@ -172,7 +172,7 @@ fn write(path: &std::path::Path, work: Work, stage: &AtomicU8) -> std::io::Resul
 /// The trial report as `boresight analyze --report` writes it: with the order sweep
 /// (run now if the workbench had none) and the error models when they were computed.
 fn report_html(work: &ReportWork, stage: &AtomicU8) -> std::io::Result<String> {
-    use boresight_io::report_html::{ReportInput, ReportRequest, ReportStage, build_report};
+    use boresight_io::report::html::{ReportInput, ReportRequest, ReportStage, build_report};
     let inputs = work
         .sources
         .iter()

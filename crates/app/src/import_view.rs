@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use super::palette;
-use boresight_io::ACCEPTED_COLUMNS;
-use boresight_io::profile::{ImportProfile, Preview};
+use boresight_io::load::ACCEPTED_COLUMNS;
+use boresight_io::load::profile::{ImportProfile, Preview};
 use boresight_io::time_style::{TIME_FORMATS, TimeStyle};
 
 /// Rows of the file shown.

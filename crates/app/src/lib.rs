@@ -32,9 +32,9 @@ use dialogs::{FileDialogs, RfdDialogs};
 use session::{LoadEnd, Session};
 use settings::{PlanView, UiSettings, View};
 
-use boresight_io::export::write_atomically;
-use boresight_io::input_guard::InputGuard;
-use boresight_io::report_plots::PlotKind;
+use boresight_io::output::input_guard::InputGuard;
+use boresight_io::output::write_atomically;
+use boresight_io::report::plots::PlotKind;
 
 pub use session::DEMO_SEED;
 
@@ -140,7 +140,7 @@ pub struct Workbench {
     /// The session file last saved or opened (no export may replace it).
     session_file: Option<PathBuf>,
     /// The profile a save dialog is choosing a path for.
-    profile_to_save: Option<boresight_io::profile::ImportProfile>,
+    profile_to_save: Option<boresight_io::load::profile::ImportProfile>,
     /// Where the current view was drawn, for plot screenshots (points).
     view_rect: Option<egui::Rect>,
     pending_shot: Option<(PathBuf, ShotKind)>,
@@ -231,7 +231,7 @@ impl Workbench {
                 if let Some((opening, _)) = self.opening_load.take() {
                     session_dialog::apply_settings(&opening, &mut self.settings);
                     self.use_session_limits(&opening);
-                    self.session_name = Some(boresight_io::session_file::session_name(&opening.path));
+                    self.session_name = Some(boresight_io::user_files::session::session_name(&opening.path));
                     self.session_file = Some(opening.path);
                 }
                 self.notify(format!("Loaded {files} file(s)."), false);
@@ -445,7 +445,7 @@ impl Workbench {
     /// Reads a session file and opens it, or shows its dialog when an input moved or
     /// changed. A damaged file is reported and nothing changes.
     pub fn open_session(&mut self, path: &std::path::Path) {
-        match boresight_io::session_file::SessionFile::read(path) {
+        match boresight_io::user_files::session::SessionFile::read(path) {
             Ok(file) => {
                 let opening = session_dialog::OpeningSession::of(path.to_path_buf(), file);
                 if opening.intact() {
@@ -528,7 +528,7 @@ impl Workbench {
                     .session
                     .profiles
                     .iter()
-                    .map(boresight_io::profile::ImportProfile::shown_name)
+                    .map(boresight_io::load::profile::ImportProfile::shown_name)
                     .collect(),
                 rename_file: self.session.renames.as_ref().map(|r| r.file().to_owned()),
             },
@@ -538,7 +538,7 @@ impl Workbench {
 
     /// What Parquet exports carry: the session's name (else the folder of the first
     /// input file) and the trial's epoch.
-    fn table_tag(&self) -> boresight_io::table_export::TableTag {
+    fn table_tag(&self) -> boresight_io::tables::TableTag {
         let loaded = self.session.loaded.as_ref();
         let first_file = loaded.and_then(|l| {
             l.sources.iter().find_map(|s| match s {
@@ -546,11 +546,11 @@ impl Workbench {
                 session::Source::Memory { .. } => None,
             })
         });
-        boresight_io::table_export::TableTag {
+        boresight_io::tables::TableTag {
             trial: self
                 .session_name
                 .clone()
-                .unwrap_or_else(|| boresight_io::table_export::trial_name_of(first_file)),
+                .unwrap_or_else(|| boresight_io::tables::export_file::trial_name_of(first_file)),
             epoch_unix_s: loaded.and_then(|l| l.corrected.trial.epoch_unix_s),
         }
     }
@@ -560,9 +560,9 @@ impl Workbench {
         let Some(input) = &opening.file.limits else {
             return;
         };
-        let folder = boresight_io::session_file::session_folder(&opening.path);
+        let folder = boresight_io::user_files::session::session_folder(&opening.path);
         let resolved = input.resolve(&folder);
-        if resolved.state == boresight_io::session_file::InputState::Same {
+        if resolved.state == boresight_io::user_files::session::InputState::Same {
             self.use_limits(&resolved.path);
         } else {
             self.notify(
@@ -577,7 +577,7 @@ impl Workbench {
 
     /// Reads a limits file; a damaged one is reported and the limits in use stay.
     pub fn use_limits(&mut self, path: &std::path::Path) {
-        match boresight_io::limits::read_limits(path) {
+        match boresight_io::user_files::limits::read_limits(path) {
             Ok(limits) => {
                 let message = format!("Tolerances from {}.", limits.file);
                 self.session.limits = Some(std::sync::Arc::new(limits));
@@ -613,7 +613,7 @@ impl Workbench {
         };
         let renames = match fields.rename.trim() {
             "" => None,
-            path => match boresight_io::rename::Renames::from_path(std::path::Path::new(path)) {
+            path => match boresight_io::load::rename::Renames::from_path(std::path::Path::new(path)) {
                 Ok(renames) => Some(renames),
                 Err(e) => {
                     self.notify(format!("Renames: {e}"), true);
@@ -754,7 +754,7 @@ impl Workbench {
                     Ok(()) => {
                         session_dialog::remember(&mut self.settings.recent_sessions, &path);
                         self.session_file = Some(path.clone());
-                        self.session_name = Some(boresight_io::session_file::session_name(&path));
+                        self.session_name = Some(boresight_io::user_files::session::session_name(&path));
                         self.notify(format!("Wrote the session {}", path.display()), false);
                     }
                     Err(e) => self.notify(format!("Could not write {}: {e}", path.display()), true),

@@ -11,9 +11,9 @@ use boresight_core::calibrated::{CORRELATED_RATIO, CalibratedParam};
 use boresight_core::notices::{Notice, Severity};
 use boresight_core::stats::Verdict;
 use boresight_core::{Parameter, Report, RowKind};
-use boresight_io::calibrated_table::{CALIBRATED_COLUMNS, calibrated_cells};
-use boresight_io::export::{RESULTS_COLUMNS, results_cells};
-use boresight_io::table::{Cell, Column};
+use boresight_io::tables::calibrated::{CALIBRATED_COLUMNS, calibrated_cells};
+use boresight_io::tables::export::{RESULTS_COLUMNS, results_cells};
+use boresight_io::tables::model::{Cell, Column};
 
 fn short(value: f64) -> String {
     if value == 0.0 {

@@ -13,9 +13,9 @@ use boresight_core::notices::{Notice, result_notices, trial_notices_with};
 use boresight_core::settings::SWEEP_ORDERS;
 use boresight_core::sweep::{Sweep, SweepColumn, compute_sweep, orders_with_current};
 use boresight_core::{CorrectedTrial, LoadError, Report, Settings, WindowMode, correct_trial, reanalyze};
-use boresight_io::profile::ImportProfile;
-use boresight_io::rename::Renames;
-use boresight_io::{LoadOptions, TrialLoader};
+use boresight_io::load::profile::ImportProfile;
+use boresight_io::load::rename::Renames;
+use boresight_io::load::{LoadOptions, TrialLoader};
 use boresight_sim::simulate::{Scenario, simulate};
 
 /// The seed of the demo trial the window opens on.

@@ -10,7 +10,9 @@ use super::palette;
 use super::session::{Session, Source};
 use super::settings::{AngleUnit, PlanView, UiSettings, View};
 use boresight_core::WindowMode;
-use boresight_io::session_file::{InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder};
+use boresight_io::user_files::session::{
+    InputState, SCHEMA_VERSION, SessionFile, SessionInput, session_folder,
+};
 
 /// How many sessions the *Recent* menu keeps.
 pub(crate) const RECENT_SESSIONS: usize = 8;

@@ -127,7 +127,7 @@ pub struct UiSettings {
     pub robust: bool,
     pub plan_view: PlanView,
     /// Import profiles made in the import dialog, tried on every file opened.
-    pub import_profiles: Vec<boresight_io::profile::ImportProfile>,
+    pub import_profiles: Vec<boresight_io::load::profile::ImportProfile>,
     /// The date of times of day and the rename file, as typed.
     pub load: LoadFields,
     /// Session files saved or opened, newest first.

@@ -1,39 +1,18 @@
-//! Every file format Boresight reads and writes: the CSV loader with its header
-//! recognition, import profiles and renames, NMEA, ASTERIX, the exports (CSV and, with
-//! the `parquet` feature, Parquet), session files, batch manifests and, with the
-//! `report` feature, the trial report (HTML with SVG plots). The method itself is in
-//! `boresight-core`.
+//! Every file format Boresight reads and writes. `load/`: the trial loader with its CSV
+//! rows, header recognition, import profiles, renames and NMEA; `asterix/`: ASTERIX
+//! CAT048 recordings (and `boresight convert`'s writer); `tables/`: the table model and
+//! every table export (CSV and, with the `parquet` feature, Parquet); `report/` (the
+//! `report` feature): the trial report, HTML with SVG plots; `user_files/`: the files a
+//! user writes and reads back (sessions, batch manifests, limits) and the input hashes
+//! they name files by; `output/`: how every file is written (atomically, never over an
+//! input). The method itself is in `boresight-core`.
 
-pub mod acceptance_table;
 pub mod asterix;
-pub mod calibrated_table;
-mod csv_rows;
-pub mod error_model_table;
-pub mod export;
-mod header;
-pub mod input_guard;
-pub mod input_hash;
-pub mod limits;
-mod load;
-pub mod manifest;
-pub mod nmea;
+pub mod load;
+pub mod output;
 pub mod palette;
-#[cfg(feature = "parquet")]
-pub mod parquet_table;
-pub mod profile;
-pub mod rename;
 #[cfg(feature = "report")]
-pub mod report_html;
-#[cfg(feature = "report")]
-pub mod report_plots;
-#[cfg(feature = "report")]
-pub mod report_svg;
-mod rows;
-pub mod session_file;
-pub mod table;
-pub mod table_export;
-pub mod table_kind;
+pub mod report;
+pub mod tables;
 pub mod time_style;
-mod truth_span;
-
-pub use load::*;
+pub mod user_files;

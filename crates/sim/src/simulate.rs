@@ -9,7 +9,7 @@ use rand_distr::{Distribution, StandardNormal};
 
 use boresight_core::geometry::{Attitude, Vec3, offset_in_inertial, polar_from_cartesian};
 use boresight_core::motion::{AttitudeRate, offset_rate};
-use boresight_io::table::format_number;
+use boresight_io::tables::model::format_number;
 
 pub use crate::simulation::{
     ASTERIX_RENAME_FILE, SensorTruth, Simulation, SimulationOptions, TargetTruth, Truth,

@@ -14,7 +14,7 @@ use crate::simulation::{SensorTruth, Simulation, SimulationOptions, TargetTruth,
 use boresight_core::geodesy::{offset_geodetic, truth_measurement};
 use boresight_core::geometry::{Attitude, cartesian_from_polar, offset_in_inertial, polar_from_cartesian};
 use boresight_core::trial::{GeodeticPosition, OwnshipSample};
-use boresight_io::table::format_number;
+use boresight_io::tables::model::format_number;
 
 /// 2026-05-01T10:00:00Z, the trial's t = 0.
 const START_UNIX_S: i64 = 1_777_629_600;
@@ -130,7 +130,7 @@ fn nmea_angle(value: f64, degree_digits: usize, positive: char, negative: char) 
 }
 
 fn nmea_sentence(body: &str) -> String {
-    boresight_io::nmea::sentence(body) + "\n"
+    boresight_io::load::nmea::sentence(body) + "\n"
 }
 
 /// `hhmmss.ss` of trial time `t` (10:00:00 at t = 0).

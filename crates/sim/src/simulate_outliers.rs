@@ -9,7 +9,7 @@ use rand::{Rng as _, SeedableRng as _};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use boresight_io::table::format_number;
+use boresight_io::tables::model::format_number;
 
 /// Gross errors planted per sensor at random rows.
 pub const GROSS_ERRORS_PER_SENSOR: usize = 3;

@@ -8,10 +8,10 @@ use serde::Serialize;
 
 use boresight_core::error::LoadError;
 use boresight_core::trial::Trial;
-use boresight_io::TrialLoader;
-use boresight_io::export::write_atomically;
-use boresight_io::profile::ImportProfile;
-use boresight_io::rename::Renames;
+use boresight_io::load::TrialLoader;
+use boresight_io::load::profile::ImportProfile;
+use boresight_io::load::rename::Renames;
+use boresight_io::output::write_atomically;
 
 /// The rename file `--asterix` writes beside the recording.
 pub const ASTERIX_RENAME_FILE: &str = "surv-rename.txt";

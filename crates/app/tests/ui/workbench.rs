@@ -403,7 +403,7 @@ fn loading_reports_progress_in_bytes() {
         .collect();
     let read = Arc::new(AtomicU64::new(0));
     let cancel = Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let options = boresight_io::LoadOptions::default();
+    let options = boresight_io::load::LoadOptions::default();
     boresight_app::session::load_sources(&sources, &read, &cancel, &options).unwrap();
     assert_eq!(read.load(Ordering::Relaxed), total);
     cancel.store(true, Ordering::Relaxed);
@@ -965,7 +965,7 @@ fn the_workbench_report_is_the_cli_report_of_the_same_settings() {
 
 fn results_csv(report: &boresight_core::Report) -> String {
     let mut out = Vec::new();
-    boresight_io::export::write_results(report, &mut out).unwrap();
+    boresight_io::tables::export::write_results(report, &mut out).unwrap();
     String::from_utf8(out).unwrap()
 }
 

@@ -1,8 +1,10 @@
 //! method §13: EUROCONTROL ASTERIX CAT048 recordings, raw or in a pcap capture, read as
 //! tracks of range and azimuth (method §12). The decoder is Boresight's own and
 //! table-driven (`cat048::UAP`): it walks over every item by its own length rule.
+//! `convert.rs` writes the tracks CSV `boresight convert` makes of them.
 
 pub mod cat048;
+pub mod convert;
 pub mod encode;
 pub mod pcap;
 

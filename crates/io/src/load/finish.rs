@@ -187,7 +187,7 @@ fn check_truth_on_the_ship_clock(
             times.clone().fold(f64::INFINITY, f64::min),
             times.fold(f64::NEG_INFINITY, f64::max),
         );
-        let off = crate::truth_span::TruthOffClock {
+        let off = super::truth_span::TruthOffClock {
             sensor,
             outside: outside.len(),
             rows: rows.len(),

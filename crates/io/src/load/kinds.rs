@@ -33,7 +33,7 @@ impl TrialLoader {
                 return Err(reader.invalid(index, "is negative; a range must be >= 0"));
             }
             range_m = range * unit.metres();
-            if range_m > crate::csv_rows::MAX_MAGNITUDE {
+            if range_m > super::csv_rows::MAX_MAGNITUDE {
                 return Err(reader.invalid(index, "is beyond 1e15 m, too large to be a measurement"));
             }
         }

@@ -1,33 +1,44 @@
 //! The trial loader: every input file of a trial, recognised by its header, read into
-//! one trial (method §1). The file kinds' rows are in `kinds.rs`, recordings that are
-//! not tables in `recordings.rs`, and the trial's assembly in `finish.rs`.
+//! one trial (method §1). The CSV rows with their physical lines are in `csv_rows.rs`,
+//! the kind and units from the header in `header.rs`, the rows gathered per series in
+//! `rows.rs`, the file kinds' rows in `kinds.rs`, recordings that are not tables in
+//! `recordings.rs` (NMEA in `nmea.rs`; ASTERIX in `crate::asterix`), and the trial's
+//! assembly in `finish.rs` (a truth on another clock: `truth_span.rs`). What a load is
+//! told about its files: import profiles (`profile.rs`) and renames (`rename.rs`).
 
+pub(crate) mod csv_rows;
 mod file_bytes;
 mod finish;
+mod header;
 mod kinds;
+pub mod nmea;
+pub mod profile;
 mod recordings;
+pub mod rename;
+mod rows;
+mod truth_span;
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::asterix::AsterixClock;
-use crate::csv_rows::{CsvRows, RowReader, cannot_read, spreadsheet_bytes};
-use crate::header::{
-    AngleUnit, AttitudeColumns, FileKind, GeodeticColumns, SensorsColumns, TimeColumn, TimeFormat,
-    TracksColumns,
-};
-use crate::profile::ImportProfile;
-use crate::rename::Renames;
-use crate::rows::{Origin, Place, Rows, Run};
 use boresight_core::error::LoadError;
 use boresight_core::geodesy::{GeodeticPosition, truth_measurement};
 use boresight_core::geometry::attitude_at;
 use boresight_core::quantity::Parameter;
 use boresight_core::trial::{AttitudeSample, Coverage, LoadNote, OwnshipSample, Sample, Series, Trial};
+use csv_rows::{CsvRows, RowReader, cannot_read, spreadsheet_bytes};
 use file_bytes::FileBytes;
+use header::{
+    AngleUnit, AttitudeColumns, FileKind, GeodeticColumns, SensorsColumns, TimeColumn, TimeFormat,
+    TracksColumns,
+};
+use profile::ImportProfile;
+use rename::Renames;
+use rows::{Origin, Place, Rows, Run};
 
-pub use crate::csv_rows::parse_plain_decimal;
-pub use crate::header::ACCEPTED_COLUMNS;
+pub use csv_rows::parse_plain_decimal;
+pub use header::ACCEPTED_COLUMNS;
 
 /// How one loaded file gives its times, for the all-or-none rule and the epoch.
 #[derive(Debug, Clone, Copy)]
@@ -209,7 +220,7 @@ fn read_header<R: std::io::BufRead>(
         .collect();
     let header_line = header_row.line;
     let profile = ImportProfile::apply(profiles, name, header_line, &mut header)?;
-    let mut kind = crate::header::detect_kind(name, header_line, &header)?;
+    let mut kind = header::detect_kind(name, header_line, &header)?;
     let mut names = RowNames {
         stem: stem.to_owned(),
         sensor: None,
@@ -367,7 +378,7 @@ impl TrialLoader {
             && !first.starts_with(&[0xFF, 0xFE])
             && !first.starts_with(&[0xFE, 0xFF])
             && first.contains(&b'\n')
-            && !crate::nmea::looks_like_nmea(first)
+            && !nmea::looks_like_nmea(first)
     }
 
     /// A large file parsed a block at a time: each block's complete lines in parallel
@@ -455,7 +466,7 @@ impl TrialLoader {
             });
         }
         let bytes = spreadsheet_bytes(name, bytes)?;
-        if crate::nmea::looks_like_nmea(&bytes) {
+        if nmea::looks_like_nmea(&bytes) {
             return self.add_nmea(name, &bytes);
         }
         if bytes.len() < PARALLEL_MIN_BYTES || rayon::current_num_threads() < 2 {

@@ -53,7 +53,7 @@ impl TrialLoader {
             let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() as u64 + 1;
             LoadError::at(name, line, 1, "an NMEA log must be ASCII text")
         })?;
-        let log = crate::nmea::read_nmea(name, text, self.date)?;
+        let log = super::nmea::read_nmea(name, text, self.date)?;
         if log.attitude.is_empty() && log.positions.is_empty() {
             return Err(LoadError::at(
                 name,

@@ -4,7 +4,7 @@
 
 use std::io::Write;
 
-use super::table::{format_number, write_table};
+use super::model::{format_number, write_table};
 use boresight_core::acceptance::{AcceptanceRow, Tolerance};
 
 pub(crate) const ACCEPTANCE_COLUMNS: [&str; 14] = [

@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::csv_rows::{CsvRows, spreadsheet_bytes};
+use crate::load::csv_rows::{CsvRows, spreadsheet_bytes};
 use boresight_core::error::LoadError;
 
 /// One trial of a manifest.

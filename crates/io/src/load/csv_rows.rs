@@ -1,6 +1,6 @@
 //! Physical-line-aware CSV rows on top of the `csv` crate (method §1 syntax rules).
 
-use super::time_style::TimeStyle;
+use crate::time_style::TimeStyle;
 use boresight_core::error::LoadError;
 
 /// One non-comment, non-blank record with its 1-based physical line. The fields

@@ -4,7 +4,7 @@
 //! band ±δ when a limit is given. The report shows them; the workbench exports them as
 //! SVG files.
 
-use crate::report_svg::{Mark, Panel, Series, colours, plot, stacked, thinned};
+use super::svg::{Mark, Panel, Series, colours, plot, stacked, thinned};
 use boresight_core::quantity::Parameter;
 use boresight_core::report::{Report, WindowBias};
 use boresight_core::residuals::SensorResiduals;

@@ -8,7 +8,7 @@
 use std::io::Write;
 use std::sync::Arc;
 
-use crate::table_export::TableTag;
+use super::TableTag;
 
 use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
 use parquet::file::properties::WriterProperties;

@@ -4,9 +4,9 @@
 
 use std::io::Write;
 
-use crate::calibrated_table::write_calibrated;
-use crate::error_model_table::write_error_model;
-use crate::export::{write_fit, write_per_target, write_residuals, write_results, write_window_stats};
+use super::calibrated::write_calibrated;
+use super::error_model::write_error_model;
+use super::export::{write_fit, write_per_target, write_residuals, write_results, write_window_stats};
 use boresight_core::error_model::SensorErrorModel;
 use boresight_core::report::Report;
 

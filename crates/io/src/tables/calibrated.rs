@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use crate::table::{Cell, Column, column_names, write_table};
+use super::model::{Cell, Column, column_names, write_table};
 use boresight_core::calibrated::{AD_CRIT_01, AD_CRIT_05, CalibratedParam};
 use boresight_core::quantity::Parameter;
 use boresight_core::report::Report;

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::input_hash::sha256_of;
-use crate::profile::ImportProfile;
+use super::input_hash::sha256_of;
+use crate::load::profile::ImportProfile;
 use boresight_core::error::LoadError;
 use boresight_core::settings::Method;
 use boresight_core::settings::Settings;

@@ -3,14 +3,8 @@
 
 use std::io::Write;
 
-/// What every row of a Parquet export carries besides its table's columns.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct TableTag {
-    /// The trial's name (a session's name, a manifest's `trial`, or `--trial`).
-    pub trial: String,
-    /// method §11.1 epoch: whole seconds since 1970 UTC, when the files carry clock time.
-    pub epoch_unix_s: Option<i64>,
-}
+use super::TableTag;
+use crate::output::write_atomically;
 
 /// Whether `path` asks for Parquet (it ends in `.parquet`, in any case).
 #[must_use]
@@ -23,7 +17,7 @@ pub(crate) fn is_parquet_path(path: &std::path::Path) -> bool {
 /// `.parquet`, else the CSV `write_csv` writes.
 ///
 /// # Errors
-/// As [`write_atomically`](crate::export::write_atomically), and the Parquet writer;
+/// As [`write_atomically`], and the Parquet writer;
 /// a build without the `parquet` feature refuses a `.parquet` path.
 pub fn write_table_export(
     path: &std::path::Path,
@@ -33,7 +27,7 @@ pub fn write_table_export(
     if is_parquet_path(path) {
         parquet_into(path, tag, write_csv)
     } else {
-        super::export::write_atomically(path, |out| write_csv(out))
+        write_atomically(path, |out| write_csv(out))
     }
 }
 
@@ -56,9 +50,7 @@ fn parquet_into(
     tag: &TableTag,
     write_csv: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
-    crate::export::write_atomically(path, |out| {
-        crate::parquet_table::write_parquet(out, tag, write_csv)
-    })
+    write_atomically(path, |out| super::parquet::write_parquet(out, tag, write_csv))
 }
 
 #[cfg(not(feature = "parquet"))]

@@ -5,15 +5,15 @@
 
 use std::path::Path;
 
-use crate::input_hash::sha256_of;
+use crate::user_files::input_hash::sha256_of;
 use maud::{DOCTYPE, Markup, PreEscaped, html};
 
-use crate::calibrated_table::{CALIBRATED_COLUMNS, calibrated_rows};
-use crate::export::{RESULTS_COLUMNS, results_rows};
+use super::plots::{PLOT_SIZE, ResidualPlots, sensor_residual_plots};
+use super::svg::{Mark, Series, colours, plot, thinned};
 use crate::palette::{self, css};
-use crate::report_plots::{PLOT_SIZE, ResidualPlots, sensor_residual_plots};
-use crate::report_svg::{Mark, Series, colours, plot, thinned};
-use crate::table::column_names;
+use crate::tables::calibrated::{CALIBRATED_COLUMNS, calibrated_rows};
+use crate::tables::export::{RESULTS_COLUMNS, results_rows};
+use crate::tables::model::column_names;
 use boresight_core::acceptance::{AcceptanceRow, Limits, Tolerance, precision_interval};
 use boresight_core::calibrated::CalibratedParam;
 use boresight_core::clock::epoch_text;

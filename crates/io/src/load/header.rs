@@ -1,7 +1,7 @@
 //! File-kind detection from the header row (method §1, §10.1, §11.1 time formats, §11.2
 //! geodetic kinds, §11.4 units and delimiters).
 
-use super::time_style::TimeStyle;
+use crate::time_style::TimeStyle;
 use boresight_core::error::LoadError;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -14,7 +14,7 @@
 
 use std::path::Path;
 
-use super::csv_rows::{CsvRows, RowReader, spreadsheet_bytes};
+use crate::load::csv_rows::{CsvRows, RowReader, spreadsheet_bytes};
 use boresight_core::acceptance::{Limit, Limits};
 use boresight_core::error::LoadError;
 use boresight_core::quantity::{Parameter, RowKind};

@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use crate::table::{Cell, write_table};
+use super::model::{Cell, write_table};
 use boresight_core::error_model::{SensorErrorModel, Term};
 
 const TERM_FIELDS: [&str; 8] = [

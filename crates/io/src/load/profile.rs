@@ -24,7 +24,7 @@ use std::path::Path;
 
 use super::csv_rows::{CsvRows, spreadsheet_bytes};
 use super::header::{ACCEPTED_COLUMNS, FileKind, TimeFormat, detect_kind};
-use super::time_style::TimeStyle;
+use crate::time_style::TimeStyle;
 use boresight_core::error::LoadError;
 
 #[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
