@@ -18,7 +18,7 @@ fn the_input_docs_name_exactly_the_columns_the_loader_accepts() {
     let start = text.find("<!-- columns").unwrap();
     let end = text.find("<!-- /columns -->").unwrap();
     let named = code_spans(&text[start..end]);
-    let accepted: BTreeSet<String> = boresight_io::load::ACCEPTED_COLUMNS
+    let accepted: BTreeSet<String> = boresight_io::load::columns::ACCEPTED_COLUMNS
         .iter()
         .map(|c| (*c).to_owned())
         .collect();

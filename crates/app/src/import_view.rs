@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use super::palette;
-use boresight_io::load::ACCEPTED_COLUMNS;
+use boresight_io::load::columns::{ACCEPTED_COLUMNS, COLUMN_GROUPS};
 use boresight_io::load::profile::{ImportProfile, Preview};
 use boresight_io::time_style::{TIME_FORMATS, TimeStyle};
 
@@ -17,58 +17,6 @@ const PREVIEW_ROWS: usize = 5;
 /// Width of one column of the preview grid (points): names longer than this are cut,
 /// with the whole name on hover.
 const COLUMN_WIDTH: f32 = 130.0;
-
-/// The roles a column can take, grouped as a user looks for them.
-const ROLE_GROUPS: [(&str, &[&str]); 5] = [
-    ("time", &["time_s", "time_utc", "time_unix_s"]),
-    ("identity", &["sensor", "target"]),
-    (
-        "measurement",
-        &[
-            "range_m",
-            "range_km",
-            "range_nmi",
-            "range_ft",
-            "azimuth_deg",
-            "azimuth_rad",
-            "azimuth_mil",
-            "elevation_deg",
-            "elevation_rad",
-            "elevation_mil",
-            "range_rate_mps",
-        ],
-    ),
-    (
-        "position",
-        &[
-            "x_m",
-            "y_m",
-            "z_m",
-            "lat_deg",
-            "lon_deg",
-            "alt_m",
-            "alt_ft",
-            "ship_lat_deg",
-            "ship_lon_deg",
-            "ship_alt_m",
-            "ship_alt_ft",
-        ],
-    ),
-    (
-        "attitude",
-        &[
-            "heading_deg",
-            "heading_rad",
-            "heading_mil",
-            "pitch_deg",
-            "pitch_rad",
-            "pitch_mil",
-            "roll_deg",
-            "roll_rad",
-            "roll_mil",
-        ],
-    ),
-];
 
 /// The loader's "a|b|c" lists said in words: "a time column (time_s, time_utc or
 /// time_unix_s)" when the names are one group's, else "one of a, b or c".
@@ -98,10 +46,10 @@ pub(crate) fn in_words(message: &str) -> String {
                 .flatten()
                 .map(|q| q.replace("alt", "height").replace('_', " "));
             let group = quantity.or_else(|| {
-                ROLE_GROUPS
+                COLUMN_GROUPS
                     .iter()
-                    .find(|(_, members)| names.iter().all(|n| members.contains(n)))
-                    .map(|(group, _)| (*group).to_owned())
+                    .find(|group| names.iter().all(|n| group.columns.iter().any(|c| c.name == *n)))
+                    .map(|group| group.name.to_owned())
             });
             let said = match group {
                 Some(group) => {
@@ -250,16 +198,17 @@ fn role_ui(ui: &mut egui::Ui, column: usize, role: &mut String, search: &mut Str
             ui.add(egui::TextEdit::singleline(search).hint_text("search roles"));
             ui.selectable_value(role, String::new(), "ignore");
             let needle = search.trim().to_ascii_lowercase();
-            for (group, members) in ROLE_GROUPS {
-                let matching: Vec<&str> = members
+            for group in COLUMN_GROUPS {
+                let matching: Vec<&str> = group
+                    .columns
                     .iter()
-                    .copied()
-                    .filter(|m| needle.is_empty() || m.contains(&needle) || group.contains(&needle))
+                    .map(|c| c.name)
+                    .filter(|m| needle.is_empty() || m.contains(&needle) || group.name.contains(&needle))
                     .collect();
                 if matching.is_empty() {
                     continue;
                 }
-                ui.weak(group);
+                ui.weak(group.name);
                 for member in matching {
                     ui.selectable_value(role, member.to_owned(), member);
                 }
@@ -416,7 +365,10 @@ mod tests {
 
     #[test]
     fn the_groups_hold_every_column_the_loader_reads_once() {
-        let mut grouped: Vec<&str> = ROLE_GROUPS.iter().flat_map(|(_, m)| m.iter().copied()).collect();
+        let mut grouped: Vec<&str> = COLUMN_GROUPS
+            .iter()
+            .flat_map(|g| g.columns.iter().map(|c| c.name))
+            .collect();
         grouped.sort_unstable();
         let mut accepted = ACCEPTED_COLUMNS.to_vec();
         accepted.sort_unstable();

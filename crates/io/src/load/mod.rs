@@ -1,11 +1,13 @@
 //! The trial loader: every input file of a trial, recognised by its header, read into
 //! one trial (method §1). The CSV rows with their physical lines are in `csv_rows.rs`,
-//! the kind and units from the header in `header.rs`, the rows gathered per series in
+//! the kind and units from the header in `header.rs` (every column name the loader
+//! reads, once, in `columns.rs`), the rows gathered per series in
 //! `rows.rs`, the file kinds' rows in `kinds.rs`, recordings that are not tables in
 //! `recordings.rs` (NMEA in `nmea.rs`; ASTERIX in `crate::asterix`), and the trial's
 //! assembly in `finish.rs` (a truth on another clock: `truth_span.rs`). What a load is
 //! told about its files: import profiles (`profile.rs`) and renames (`rename.rs`).
 
+pub mod columns;
 pub(crate) mod csv_rows;
 mod file_bytes;
 mod finish;
@@ -27,18 +29,15 @@ use boresight_core::geodesy::{GeodeticPosition, truth_measurement};
 use boresight_core::geometry::attitude_at;
 use boresight_core::quantity::Parameter;
 use boresight_core::trial::{AttitudeSample, Coverage, LoadNote, OwnshipSample, Sample, Series, Trial};
+use columns::{AngleUnit, TimeFormat};
 use csv_rows::{CsvRows, RowReader, cannot_read, spreadsheet_bytes};
 use file_bytes::FileBytes;
-use header::{
-    AngleUnit, AttitudeColumns, FileKind, GeodeticColumns, SensorsColumns, TimeColumn, TimeFormat,
-    TracksColumns,
-};
+use header::{AttitudeColumns, FileKind, GeodeticColumns, SensorsColumns, TimeColumn, TracksColumns};
 use profile::ImportProfile;
 use rename::Renames;
 use rows::{Origin, Place, Rows, Run};
 
 pub use csv_rows::parse_plain_decimal;
-pub use header::ACCEPTED_COLUMNS;
 
 /// How one loaded file gives its times, for the all-or-none rule and the epoch.
 #[derive(Debug, Clone, Copy)]

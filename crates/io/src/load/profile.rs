@@ -22,8 +22,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use super::columns::{ACCEPTED_COLUMNS, TimeFormat};
 use super::csv_rows::{CsvRows, spreadsheet_bytes};
-use super::header::{ACCEPTED_COLUMNS, FileKind, TimeFormat, detect_kind};
+use super::header::{FileKind, detect_kind};
 use crate::time_style::TimeStyle;
 use boresight_core::error::LoadError;
 
