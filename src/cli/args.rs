@@ -5,6 +5,7 @@ use clap::Args;
 
 use boresight_core::settings::{DEFAULT_ORDER, DEFAULT_WINDOW};
 use boresight_core::{ManualSpan, Settings, WindowMode};
+use boresight_io::manual_span::SpanError;
 use boresight_sim::simulate::Scenario;
 
 /// The reference fit's order and window length, shared by every command that analyses.
@@ -71,24 +72,13 @@ pub fn parse_scenario(text: &str) -> Result<Scenario, String> {
     })
 }
 
-/// `TARGET:T0:T1`; the target may itself contain `:`.
+/// `TARGET:T0:T1` (the target may itself contain `:`), read by the workbench's parser
+/// and its errors worded for the command line.
 pub fn parse_span(text: &str) -> Result<ManualSpan, String> {
-    let mut parts = text.rsplitn(3, ':');
-    let (Some(t1), Some(t0), Some(target)) = (parts.next(), parts.next(), parts.next()) else {
-        return Err(format!("`{text}` is not TARGET:T0:T1"));
-    };
-    let number = |s: &str| {
-        boresight_io::load::parse_plain_decimal(s.trim())
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("`{s}` in `{text}` is not a number"))
-    };
-    if target.is_empty() {
-        return Err(format!("`{text}` has no target"));
-    }
-    Ok(ManualSpan {
-        target: target.to_owned(),
-        t0: number(t0)?,
-        t1: number(t1)?,
+    boresight_io::manual_span::parse_span(text).map_err(|e| match e {
+        SpanError::NotThreeParts => format!("`{text}` is not TARGET:T0:T1"),
+        SpanError::NoTarget => format!("`{text}` has no target"),
+        SpanError::NotANumber { text: s, .. } => format!("`{s}` in `{text}` is not a number"),
     })
 }
 

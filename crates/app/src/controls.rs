@@ -9,6 +9,7 @@ use super::settings::{AngleUnit, UiSettings};
 use super::window_pick::seconds;
 use boresight_core::ManualSpan;
 use boresight_core::settings::SWEEP_ORDERS;
+use boresight_io::manual_span::{SpanError, span_of};
 
 /// What the user asked for; carried out by the workbench outside the drawing code.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,19 +78,15 @@ pub(crate) struct SpanForm {
 
 impl SpanForm {
     fn parse(&self) -> Result<ManualSpan, String> {
-        let number = |s: &str, what: &str| {
-            boresight_io::load::parse_plain_decimal(s.trim())
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("{what}: `{s}` is not a number"))
-        };
-        if self.target.is_empty() {
-            return Err("choose a target".into());
-        }
-        let span = ManualSpan {
-            target: self.target.clone(),
-            t0: number(&self.t0, "start")?,
-            t1: number(&self.t1, "end")?,
-        };
+        let span = span_of(&self.target, &self.t0, &self.t1).map_err(|e| match e {
+            SpanError::NoTarget | SpanError::NotThreeParts => "choose a target".to_owned(),
+            SpanError::NotANumber { start, text } => {
+                format!(
+                    "{}: `{text}` is not a number",
+                    if start { "start" } else { "end" }
+                )
+            }
+        })?;
         if span.t0 > span.t1 {
             return Err("the start is after the end".into());
         }

@@ -5,10 +5,12 @@
 //! `report` feature): the trial report, HTML with SVG plots; `user_files/`: the files a
 //! user writes and reads back (sessions, batch manifests, limits) and the input hashes
 //! they name files by; `output/`: how every file is written (atomically, never over an
-//! input). The method itself is in `boresight-core`.
+//! input); `manual_span.rs`: a manual window from the text a user types. The method
+//! itself is in `boresight-core`.
 
 pub mod asterix;
 pub mod load;
+pub mod manual_span;
 pub mod output;
 pub mod palette;
 #[cfg(feature = "report")]

@@ -37,8 +37,6 @@ use profile::ImportProfile;
 use rename::Renames;
 use rows::{Origin, Place, Rows, Run};
 
-pub use csv_rows::parse_plain_decimal;
-
 /// How one loaded file gives its times, for the all-or-none rule and the epoch.
 #[derive(Debug, Clone, Copy)]
 struct FileTimes {
