@@ -214,6 +214,6 @@ fn report_without_run_fields(html: &str) -> String {
 
 fn results_csv(report: &boresight_core::Report) -> String {
     let mut out = Vec::new();
-    boresight_io::export::write_results(report, &mut out).unwrap();
+    boresight_io::tables::export::write_results(report, &mut out).unwrap();
     String::from_utf8(out).unwrap()
 }

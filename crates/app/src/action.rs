@@ -2,8 +2,8 @@
 //! panel push [`Action`]s while they draw; the workbench carries them out after the
 //! frame's drawing, so no drawing code opens a dialog or starts a job.
 
-use boresight_io::report_plots::PlotKind;
-use boresight_io::table_kind::TableKind;
+use boresight_io::report::plots::PlotKind;
+use boresight_io::tables::kind::TableKind;
 
 /// What the user asked for; carried out by the workbench outside the drawing code.
 #[derive(Debug, Clone, PartialEq)]

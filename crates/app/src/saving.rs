@@ -13,11 +13,11 @@ use crate::save_prompt::{self, SavePrompt};
 use crate::settings::View;
 use crate::workbench::Workbench;
 use boresight_core::Report;
-use boresight_io::export::write_atomically;
-use boresight_io::input_guard::InputGuard;
-use boresight_io::profile::ImportProfile;
-use boresight_io::report_plots::PlotKind;
-use boresight_io::table_export::{TableTag, trial_name_of};
+use boresight_io::load::profile::ImportProfile;
+use boresight_io::output::input_guard::InputGuard;
+use boresight_io::output::write_atomically;
+use boresight_io::report::plots::PlotKind;
+use boresight_io::tables::{TableTag, export_file::trial_name_of};
 
 /// The saves in flight and the save prompt.
 #[derive(Default)]

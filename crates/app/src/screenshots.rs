@@ -12,7 +12,7 @@ use image::ImageEncoder as _;
 use crate::action::ShotKind;
 use crate::job::Job;
 use crate::workbench::Workbench;
-use boresight_io::export::write_atomically;
+use boresight_io::output::write_atomically;
 
 /// A screenshot from its request to its file.
 #[derive(Default)]

@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 use crate::live_trial::{LiveTrial, Source};
 use crate::palette;
 use crate::settings::{AngleUnit, PlanView, UiSettings, View};
-use boresight_io::session_file::{InputState, SessionFile, SessionInput, SessionParts, session_folder};
+use boresight_io::user_files::session::{
+    InputState, SessionFile, SessionInput, SessionParts, session_folder,
+};
 
 /// How many sessions the *Recent* menu keeps.
 pub(crate) const RECENT_SESSIONS: usize = 8;

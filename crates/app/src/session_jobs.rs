@@ -11,8 +11,8 @@ use crate::job::Job;
 use crate::session_dialog::{self, OpeningSession};
 use crate::settings::UiSettings;
 use crate::workbench::Workbench;
-use boresight_io::export::write_atomically;
-use boresight_io::session_file::{InputState, SessionFile, session_name};
+use boresight_io::output::write_atomically;
+use boresight_io::user_files::session::{InputState, SessionFile, session_name};
 
 /// How many of how many files a hashing job has read.
 #[derive(Default)]

@@ -313,7 +313,7 @@ impl Workbench {
 
     /// Reads a limits file; a damaged one is reported and the limits in use stay.
     pub fn use_limits(&mut self, path: &std::path::Path) {
-        match boresight_io::limits::read_limits(path) {
+        match boresight_io::user_files::limits::read_limits(path) {
             Ok(limits) => {
                 let message = format!("Tolerances from {}.", limits.file);
                 self.trial.limits = Some(std::sync::Arc::new(limits));
@@ -349,7 +349,7 @@ impl Workbench {
         };
         let renames = match fields.rename.trim() {
             "" => None,
-            path => match boresight_io::rename::Renames::from_path(std::path::Path::new(path)) {
+            path => match boresight_io::load::rename::Renames::from_path(std::path::Path::new(path)) {
                 Ok(renames) => Some(renames),
                 Err(e) => {
                     self.notify(format!("Renames: {e}"), true);

@@ -353,7 +353,7 @@ fn loading_reports_progress_in_bytes() {
         .collect();
     let read = Arc::new(AtomicU64::new(0));
     let cancel = Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let options = boresight_io::LoadOptions::default();
+    let options = boresight_io::load::LoadOptions::default();
     boresight_app::live_trial::load_sources(&sources, &read, &cancel, &options).unwrap();
     assert_eq!(read.load(Ordering::Relaxed), total);
     cancel.store(true, Ordering::Relaxed);
