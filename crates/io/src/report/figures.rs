@@ -17,17 +17,9 @@ use boresight_core::trial::Sample;
 const PLOT: (u32, u32) = PLOT_SIZE;
 const WIDE: (u32, u32) = (860, 300);
 
-/// A sensor's place in the report's order, which picks its colour.
-fn sensor_index(report: &Report, sensor: &str) -> usize {
-    report
-        .sensors
-        .iter()
-        .position(|s| s.sensor == sensor)
-        .unwrap_or(0)
-}
-
-fn sensor_colour(report: &Report, sensor: &str) -> plotters::style::RGBColor {
-    colours::sensor(sensor_index(report, sensor))
+/// `sensor`'s colour, the workbench's (the rule is [`palette::SensorColours`]).
+fn sensor_colour(colours: &palette::SensorColours<'_>, sensor: &str) -> plotters::style::RGBColor {
+    colours::of(colours.of(sensor))
 }
 
 /// A position limit in the results' units (m, deg), when one is given.
@@ -50,7 +42,7 @@ pub(super) fn plots_section(
     html! {
         h2 { "Plots" }
         h3 { "Tracks, the reference fit and its windows" }
-        (tracks_key(corrected, report))
+        (tracks_key(corrected))
         div.plots { @for p in Parameter::ALL { (PreEscaped(track_plot(corrected, report, p))) } }
         @for sensor in report.sensors.iter().skip(1) {
             h3 { "Residuals of " (sensor.sensor) " against the reference fit" }
@@ -73,12 +65,12 @@ pub(super) fn plots_section(
 }
 
 /// Each sensor's colour in the track plots, and the fit's.
-fn tracks_key(corrected: &CorrectedTrial, report: &Report) -> Markup {
-    let index = |sensor: &str| sensor_index(report, sensor);
+fn tracks_key(corrected: &CorrectedTrial) -> Markup {
+    let colours = palette::SensorColours::for_names(corrected.sensors());
     html! {
         p.note.key {
             @for sensor in corrected.sensors() {
-                span { i style={"background:" (css(palette::SENSORS[index(sensor) % palette::SENSORS.len()]))} {} (sensor) }
+                span { i style={"background:" (css(colours.of(sensor)))} {} (sensor) }
             }
             span { i style={"background:" (css(palette::on_light::FIT))} {} "the reference fit, one line per window" }
         }
@@ -121,6 +113,7 @@ fn track_plot(corrected: &CorrectedTrial, report: &Report, p: Parameter) -> Stri
         Parameter::Elevation => s.elevation_rad.to_degrees(),
     };
     let mut series: Vec<Series> = Vec::new();
+    let colours = palette::SensorColours::for_names(corrected.sensors());
     for sensor in corrected.sensors() {
         let points: Vec<(f64, f64)> = corrected
             .series()
@@ -132,7 +125,7 @@ fn track_plot(corrected: &CorrectedTrial, report: &Report, p: Parameter) -> Stri
         if !points.is_empty() {
             series.push(Series::new(
                 sensor,
-                sensor_colour(report, sensor),
+                sensor_colour(&colours, sensor),
                 Mark::Dots,
                 thinned(&points),
             ));

@@ -63,7 +63,7 @@ pub fn thinned(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 pub mod colours {
     use crate::palette::{self, Rgb, on_light};
     use plotters::style::RGBColor;
-    const fn of(c: Rgb) -> RGBColor {
+    pub(crate) const fn of(c: Rgb) -> RGBColor {
         RGBColor(c[0], c[1], c[2])
     }
     pub const DATA: RGBColor = of(palette::DATA);
@@ -75,11 +75,6 @@ pub mod colours {
     pub const THEORY: RGBColor = of(palette::THEORY);
     pub const GOOD: RGBColor = of(palette::UNBIASED);
     pub const BAD: RGBColor = of(palette::BIASED);
-    /// Sensors in name order cycle through these.
-    #[must_use]
-    pub fn sensor(index: usize) -> RGBColor {
-        of(palette::SENSORS[index % palette::SENSORS.len()])
-    }
 }
 
 /// A tick label with the decimals a tick step over `span` needs, never "-0.0".

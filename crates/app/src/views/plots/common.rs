@@ -90,12 +90,9 @@ pub(super) fn nice_step_at_least(minimum: f64) -> f64 {
         .unwrap_or(10.0 * decade)
 }
 
-/// One colour per sensor, kept by its name from trial to trial: each name has a
-/// preferred palette slot (from a hash of the name), and a name whose slot another
-/// sensor of the trial took first (in name order) takes the next free one. The names
-/// are gathered once per plot: gathering them for each of a day's thousands of tracks
-/// was most of a frame.
-pub(crate) struct SensorColours<'a>(Vec<(&'a str, usize)>);
+/// The sensors' colours as egui colours: the rule is io's, shared with the report
+/// ([`boresight_io::palette::SensorColours`]).
+pub(crate) struct SensorColours<'a>(boresight_io::palette::SensorColours<'a>);
 
 impl<'a> SensorColours<'a> {
     #[must_use]
@@ -106,69 +103,13 @@ impl<'a> SensorColours<'a> {
     /// The colours of these sensor names (all of a trial's, in name order).
     #[must_use]
     pub fn for_names(names: Vec<&'a str>) -> Self {
-        let slots = palette::SENSORS.len();
-        let mut taken = vec![false; slots];
-        let assigned = names
-            .into_iter()
-            .map(|name| {
-                let preferred = name_slot(name, slots);
-                let slot = (0..slots)
-                    .map(|k| (preferred + k) % slots)
-                    .find(|&s| !taken[s])
-                    .unwrap_or(preferred);
-                taken[slot] = true;
-                (name, slot)
-            })
-            .collect();
-        SensorColours(assigned)
+        SensorColours(boresight_io::palette::SensorColours::for_names(names))
     }
 
     #[must_use]
     pub fn colour(&self, sensor: &str) -> Color32 {
-        let slot = self
-            .0
-            .iter()
-            .find(|(s, _)| *s == sensor)
-            .map_or_else(|| name_slot(sensor, palette::SENSORS.len()), |(_, slot)| *slot);
-        palette::SENSORS[slot]
-    }
-}
-
-/// A name's preferred palette slot: FNV-1a of its bytes (the same on every run).
-pub(super) fn name_slot(name: &str, slots: usize) -> usize {
-    let hash = name.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    });
-    (hash % slots as u64) as usize
-}
-
-#[cfg(test)]
-mod colour_tests {
-    use super::*;
-
-    #[test]
-    fn a_sensor_keeps_its_colour_in_another_trial_and_no_two_share_one() {
-        let one = SensorColours::for_names(vec!["eo", "fcr", "srch", "surv"]);
-        let other = SensorColours::for_names(vec!["fcr", "nav", "srch"]);
-        let colours: Vec<Color32> = ["eo", "fcr", "srch", "surv"]
-            .iter()
-            .map(|s| one.colour(s))
-            .collect();
-        for (i, a) in colours.iter().enumerate() {
-            assert!(colours[i + 1..].iter().all(|b| b != a), "{colours:?}");
-        }
-        // Kept by name unless another name of the trial took the slot first.
-        for name in ["fcr", "srch"] {
-            let preferred = palette::SENSORS[name_slot(name, palette::SENSORS.len())];
-            if one.colour(name) == preferred && other.colour(name) == preferred {
-                continue;
-            }
-            panic!(
-                "{name} moved: {:?} then {:?}",
-                one.colour(name),
-                other.colour(name)
-            );
-        }
+        let [r, g, b] = self.0.of(sensor);
+        Color32::from_rgb(r, g, b)
     }
 }
 
