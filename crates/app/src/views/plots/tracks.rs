@@ -125,6 +125,33 @@ pub(super) fn markers_at_most(points: &[[f64; 2]], x_lo: f64, x_hi: f64, columns
     (end - start).min(by_columns) + 2
 }
 
+/// What one frame of the track view draws from: the trial, its report, the parameter
+/// and unit shown, the target filter and the selected window.
+struct TrackFrame<'a> {
+    corrected: &'a std::sync::Arc<CorrectedTrial>,
+    report: Option<&'a Report>,
+    p: Parameter,
+    unit: AngleUnit,
+    filter: Option<String>,
+    selected: Option<usize>,
+}
+
+impl TrackFrame<'_> {
+    fn keep(&self, target: &str) -> bool {
+        self.filter.as_deref().is_none_or(|f| f == target)
+    }
+
+    /// A window of a kept target that overlaps the plot's [x_lo, x_hi].
+    fn in_view(&self, w: &WindowAnalysis, (x_lo, x_hi): (f64, f64)) -> bool {
+        self.keep(&w.window.target)
+            && !(x_hi.is_finite() && (w.window.t_start > x_hi || w.window.t_end < x_lo))
+    }
+
+    fn value(&self, s: &boresight_core::trial::Sample) -> f64 {
+        track_value(self.p, s, self.unit)
+    }
+}
+
 /// Track view: the tracks, the reference fit and its windows; in manual mode a drag
 /// adds a window or moves a window's edge (see `window_pick`). Returns the plot's
 /// transform, so a caller (or a test) can tell which time a screen point shows.
@@ -136,31 +163,23 @@ pub(crate) fn tracks_ui(
     cache: &mut TrackCache,
 ) -> Option<egui_plot::PlotTransform> {
     let drag_adds = settings.drag_adds_window && settings.choice.manual_windows;
-    ui.horizontal(|ui| {
-        for (i, p) in Parameter::ALL.iter().enumerate() {
-            ui.radio_value(&mut settings.track_parameter, i, p.name());
-        }
-        ui.separator();
-        ui.label(if drag_adds {
-            "Drag along a target's track to add a window; drag a window's edge to move it; click a window to select it, Delete removes it."
-        } else {
-            "Click: select a window · legend: hide a sensor · drag, scroll: pan · Ctrl+scroll: zoom · right-drag: zoom to a box · double-click: reset"
-        });
-    });
-    let p = parameter_of(settings.track_parameter);
-    let unit = settings.angle_unit;
-    let filter = settings.target_filter.clone();
-    let keep = |target: &str| filter.as_deref().is_none_or(|f| f == target);
-    let selected = settings.selected_window;
-    let y_name = axis_label(p, unit);
-    let Some(track_points) = cache.get(ui.ctx(), corrected, p, unit) else {
+    track_controls_ui(ui, settings, drag_adds);
+    let frame = TrackFrame {
+        corrected,
+        report,
+        p: parameter_of(settings.track_parameter),
+        unit: settings.angle_unit,
+        filter: settings.target_filter.clone(),
+        selected: settings.selected_window,
+    };
+    let Some(track_points) = cache.get(ui.ctx(), corrected, frame.p, frame.unit) else {
         gathering_ui(ui, "tracks");
         return None;
     };
     let track_points = track_points.series.as_mut_slice();
-    let lookup = std::sync::Arc::clone(corrected);
-    let excluded = std::sync::Arc::new(excluded_track_points(corrected, report, settings, p, unit));
-    let excluded_hover = std::sync::Arc::clone(&excluded);
+    let excluded = std::sync::Arc::new(excluded_track_points(
+        corrected, report, settings, frame.p, frame.unit,
+    ));
     let reference = report
         .map(|r| r.reference.clone())
         .or_else(|| corrected.trial.default_reference().map(str::to_owned))
@@ -171,6 +190,7 @@ pub(crate) fn tracks_ui(
     let press_screen = ui.input(|i| i.pointer.press_origin());
     let needed = settings.choice.order + 2;
     let spans = settings.choice.manual_spans.clone();
+    let y_name = axis_label(frame.p, frame.unit);
     let plot = Plot::new("tracks-plot")
         .legend(
             Legend::default()
@@ -181,152 +201,28 @@ pub(crate) fn tracks_ui(
         .y_axis_label(y_name.clone())
         .allow_drag(!drag_adds)
         .allow_boxed_zoom(!drag_adds)
-        .label_formatter(move |pos| match pos {
-            egui_plot::HoverPosition::NearDataPoint {
-                plot_name, position, ..
-            } if *plot_name == EXCLUDED_POINTS => Some(why_excluded(&excluded_hover, position.x, position.y)),
-            egui_plot::HoverPosition::NearDataPoint {
-                plot_name, position, ..
-            } => {
-                let target = target_at(&lookup, plot_name, position.x, position.y, p, unit);
-                Some(match target {
-                    Some(target) => format!(
-                        "sensor {plot_name}\ntarget {target}\nt = {:.3} s\n{y_name} = {:.5}",
-                        position.x, position.y
-                    ),
-                    None => format!(
-                        "{plot_name}\nt = {:.3} s\n{y_name} = {:.5}",
-                        position.x, position.y
-                    ),
-                })
-            }
-            egui_plot::HoverPosition::Elsewhere { position } => Some(format!("t = {:.2} s", position.x)),
-        });
+        .label_formatter(hover_label(&frame, &excluded, y_name));
     let response = plot.show(ui, |plot_ui| {
         let bounds = plot_ui.plot_bounds();
-        let (x_lo, x_hi) = (bounds.min()[0], bounds.max()[0]);
+        let x_range = (bounds.min()[0], bounds.max()[0]);
         let columns = plot_ui.response().rect.width().max(1.0);
-        let in_view = |w: &&WindowAnalysis| {
-            keep(&w.window.target)
-                && !(x_hi.is_finite() && (w.window.t_start > x_hi || w.window.t_end < x_lo))
-        };
-        let visible_windows = report.map_or(0, |r| r.windows.iter().filter(in_view).count());
+        let visible_windows = report.map_or(0, |r| {
+            r.windows.iter().filter(|w| frame.in_view(w, x_range)).count()
+        });
         // With more than one window per four pixel columns, shading and fits would only
         // paint the plot over: they appear once the user zooms in.
         let shade = visible_windows as f32 <= columns / 4.0;
-        // Fit lines share the plot's pixel budget: fewer samples per window when many show.
-        let steps = ((2.0 * columns) as usize / visible_windows.max(1)).clamp(2, 60);
-        if let Some(report) = report.filter(|_| shade) {
-            for w in report.windows.iter().filter(in_view) {
-                let Some(series) = corrected.series_of(&report.reference, &w.window.target) else {
-                    continue;
-                };
-                let value = |s: &boresight_core::trial::Sample| track_value(p, s, unit);
-                let Some(y_box) = window_pick::track_box(series, w.window.first, w.window.last, value) else {
-                    continue;
-                };
-                let (fill, stroke) = if selected == Some(w.window.number) {
-                    (palette::SELECTED.gamma_multiply(0.25), palette::SELECTED)
-                } else {
-                    (
-                        palette::WINDOW.gamma_multiply(0.18),
-                        palette::WINDOW.gamma_multiply(0.7),
-                    )
-                };
-                window_pick::shade_box(plot_ui, (w.window.t_start, w.window.t_end), y_box, fill, stroke);
-            }
+        if shade {
+            shade_windows(plot_ui, &frame, x_range);
         }
         // Points first, fits on top, so the fitted line stays visible through dense tracks.
-        // Many tracks at once (a day of targets, zoomed out) would each get two markers
-        // per pixel column: past a budget the columns widen, so a frame draws about as
-        // many markers as the plot has pixels across, however many tracks there are.
-        let columns = columns as usize;
-        let drawn: usize = track_points
-            .iter()
-            .filter(|(_, t, _, _)| keep(t))
-            .map(|(_, _, points, _)| markers_at_most(points, x_lo, x_hi, columns))
-            .sum();
-        let budget = TRACK_MARKERS_PER_COLUMN * columns;
-        let track_columns = if drawn > budget {
-            (columns * budget / drawn).max(MIN_TRACK_COLUMNS)
-        } else {
-            columns
-        };
-        let colours = SensorColours::of(corrected);
-        for (sensor, target, points, kept) in track_points.iter_mut().filter(|(_, t, _, _)| keep(t)) {
-            let colour = colours.colour(sensor);
-            let (lo, hi, _) = view_of(plot_ui, points);
-            let shown_points = kept.of(points, lo, hi, track_columns).to_vec();
-            // One legend entry per sensor: items with the same name toggle together.
-            plot_ui.points(
-                Points::new(sensor.clone(), shown_points)
-                    .color(colour)
-                    .radius(1.8)
-                    .id(("pts", sensor, target)),
-            );
-        }
-        if !excluded.is_empty() {
-            let points: Vec<[f64; 2]> = excluded.iter().map(|(point, _)| *point).collect();
-            plot_ui.points(
-                Points::new(EXCLUDED_POINTS, points)
-                    .color(palette::EXCLUDED)
-                    .shape(egui_plot::MarkerShape::Cross)
-                    .radius(5.0),
-            );
-        }
-        if let Some(report) = report.filter(|_| shade) {
-            for w in report.windows.iter().filter(in_view) {
-                let mut segment: Vec<[f64; 2]> = Vec::new();
-                let mut last_y: Option<f64> = None;
-                for k in 0..=steps {
-                    let t = w.window.t_start + (w.window.t_end - w.window.t_start) * k as f64 / steps as f64;
-                    let y = match p {
-                        Parameter::Range => w.fit.range_m.value(t),
-                        Parameter::Azimuth => shown(p, wrap_to_tau(w.fit.azimuth_rad.value(t)), unit),
-                        Parameter::Elevation => shown(p, w.fit.elevation_rad.value(t), unit),
-                    };
-                    // A fitted azimuth crossing north is drawn as two pieces, not a jump.
-                    if p == Parameter::Azimuth
-                        && last_y.is_some_and(|l| (l - y).abs() > unit.from_degrees(180.0))
-                    {
-                        plot_ui.line(
-                            Line::new("reference fit", std::mem::take(&mut segment))
-                                .color(palette::FIT)
-                                .width(1.2),
-                        );
-                    }
-                    segment.push([t, y]);
-                    last_y = Some(y);
-                }
-                plot_ui.line(Line::new("reference fit", segment).color(palette::FIT).width(1.2));
-            }
-            if let Some(number) = selected
-                && let Some(w) = report
-                    .windows
-                    .iter()
-                    .find(|w| w.window.number == number && keep(&w.window.target))
-                && let Some(series) = corrected.series_of(&report.reference, &w.window.target)
-            {
-                let pts: Vec<[f64; 2]> = series.samples[w.window.first..=w.window.last]
-                    .iter()
-                    .map(|s| [s.time_s, track_value(p, s, unit)])
-                    .collect();
-                let top = pts.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max);
-                plot_ui.points(
-                    Points::new("selected window", pts)
-                        .color(palette::SELECTED)
-                        .radius(3.0),
-                );
-                plot_ui.text(
-                    Text::new(
-                        "",
-                        PlotPoint::new(w.window.t_start, top),
-                        egui::RichText::new(format!("window {number}")).strong(),
-                    )
-                    .color(palette::SELECTED)
-                    .anchor(egui::Align2::LEFT_BOTTOM),
-                );
-            }
+        track_points_ui(plot_ui, &frame, track_points, x_range, columns as usize);
+        excluded_points_ui(plot_ui, &excluded);
+        if shade {
+            // Fit lines share the plot's pixel budget: fewer samples per window when many show.
+            let steps = ((2.0 * columns) as usize / visible_windows.max(1)).clamp(2, 60);
+            fit_lines_ui(plot_ui, &frame, x_range, steps);
+            selected_window_ui(plot_ui, &frame);
         }
         // The rubber band of a drag under way, snapped to its target's reference points.
         if let Some(pick) = &mut pick {
@@ -337,7 +233,7 @@ pub(crate) fn tracks_ui(
                 && let Some(series) = corrected.series_of(&reference, &span.target)
                 && let Some(snapped) = window_pick::snap(series, &span)
             {
-                window_pick::draw_band(plot_ui, series, &snapped, needed, |s| track_value(p, s, unit));
+                window_pick::draw_band(plot_ui, series, &snapped, needed, |s| frame.value(s));
             }
         }
         press_screen.map(|at| plot_ui.plot_from_screen(at))
@@ -346,32 +242,15 @@ pub(crate) fn tracks_ui(
     let plot_response = &response.response;
     let transform = response.transform;
     if drag_adds {
-        if plot_response.drag_started()
-            && let (Some(press), Some(press_at)) = (press_screen, press_at)
-        {
-            let edge = window_pick::edge_under(&spans, keep, press.x, |t| transform.position_from_point_x(t));
-            pick = match edge {
-                Some((index, moving_start)) => Some(window_pick::Pick::Edge {
-                    index,
-                    moving_start,
-                    t_now: press_at.x,
-                }),
-                None => settings
-                    .target_filter
-                    .clone()
-                    .or_else(|| nearest_target(corrected, report, press_at.x, press_at.y, p, unit))
-                    .map(|target| window_pick::Pick::New {
-                        target,
-                        t_press: press_at.x,
-                        t_now: press_at.x,
-                    }),
-            };
-        }
-        if plot_response.drag_stopped()
-            && let Some(done) = pick.take()
-        {
-            finish_pick(corrected, &reference, &done, settings);
-        }
+        drag_pick(
+            &frame,
+            &mut pick,
+            plot_response,
+            (press_screen, press_at),
+            &transform,
+            settings,
+            &reference,
+        );
     } else {
         pick = None;
     }
@@ -387,11 +266,260 @@ pub(crate) fn tracks_ui(
         settings.selected_window = report
             .windows
             .iter()
-            .filter(|w| keep(&w.window.target))
+            .filter(|w| frame.keep(&w.window.target))
             .find(|w| w.window.t_start <= at.x && at.x <= w.window.t_end)
             .map(|w| w.window.number);
     }
     Some(transform)
+}
+
+/// The parameter shown, and what the mouse does on the plot.
+fn track_controls_ui(ui: &mut egui::Ui, settings: &mut UiSettings, drag_adds: bool) {
+    ui.horizontal(|ui| {
+        for (i, p) in Parameter::ALL.iter().enumerate() {
+            ui.radio_value(&mut settings.track_parameter, i, p.name());
+        }
+        ui.separator();
+        ui.label(if drag_adds {
+            "Drag along a target's track to add a window; drag a window's edge to move it; click a window to select it, Delete removes it."
+        } else {
+            "Click: select a window · legend: hide a sensor · drag, scroll: pan · Ctrl+scroll: zoom · right-drag: zoom to a box · double-click: reset"
+        });
+    });
+}
+
+/// The hover text: an excluded point's reason, a point's sensor, target and value.
+fn hover_label(
+    frame: &TrackFrame<'_>,
+    excluded: &std::sync::Arc<super::ExcludedPoints>,
+    y_name: String,
+) -> impl Fn(&egui_plot::HoverPosition<'_>) -> Option<String> + 'static {
+    let lookup = std::sync::Arc::clone(frame.corrected);
+    let excluded = std::sync::Arc::clone(excluded);
+    let (p, unit) = (frame.p, frame.unit);
+    move |pos| match pos {
+        egui_plot::HoverPosition::NearDataPoint {
+            plot_name, position, ..
+        } if *plot_name == EXCLUDED_POINTS => Some(why_excluded(&excluded, position.x, position.y)),
+        egui_plot::HoverPosition::NearDataPoint {
+            plot_name, position, ..
+        } => {
+            let target = target_at(&lookup, plot_name, position.x, position.y, p, unit);
+            Some(match target {
+                Some(target) => format!(
+                    "sensor {plot_name}\ntarget {target}\nt = {:.3} s\n{y_name} = {:.5}",
+                    position.x, position.y
+                ),
+                None => format!(
+                    "{plot_name}\nt = {:.3} s\n{y_name} = {:.5}",
+                    position.x, position.y
+                ),
+            })
+        }
+        egui_plot::HoverPosition::Elsewhere { position } => Some(format!("t = {:.2} s", position.x)),
+    }
+}
+
+/// Each window in view shaded over its span of its target's track, the selected one
+/// in the selection's colour.
+fn shade_windows(plot_ui: &mut egui_plot::PlotUi<'_>, frame: &TrackFrame<'_>, x_range: (f64, f64)) {
+    let Some(report) = frame.report else {
+        return;
+    };
+    for w in report.windows.iter().filter(|w| frame.in_view(w, x_range)) {
+        let Some(series) = frame.corrected.series_of(&report.reference, &w.window.target) else {
+            continue;
+        };
+        let Some(y_box) = window_pick::track_box(series, w.window.first, w.window.last, |s| frame.value(s))
+        else {
+            continue;
+        };
+        let (fill, stroke) = if frame.selected == Some(w.window.number) {
+            (palette::SELECTED.gamma_multiply(0.25), palette::SELECTED)
+        } else {
+            (
+                palette::WINDOW.gamma_multiply(0.18),
+                palette::WINDOW.gamma_multiply(0.7),
+            )
+        };
+        window_pick::shade_box(plot_ui, (w.window.t_start, w.window.t_end), y_box, fill, stroke);
+    }
+}
+
+/// Every kept track's points in its sensor's colour, decimated to the plot's columns.
+fn track_points_ui(
+    plot_ui: &mut egui_plot::PlotUi<'_>,
+    frame: &TrackFrame<'_>,
+    track_points: &mut [(String, String, Vec<[f64; 2]>, Decimated)],
+    (x_lo, x_hi): (f64, f64),
+    columns: usize,
+) {
+    // Many tracks at once (a day of targets, zoomed out) would each get two markers
+    // per pixel column: past a budget the columns widen, so a frame draws about as
+    // many markers as the plot has pixels across, however many tracks there are.
+    let drawn: usize = track_points
+        .iter()
+        .filter(|(_, t, _, _)| frame.keep(t))
+        .map(|(_, _, points, _)| markers_at_most(points, x_lo, x_hi, columns))
+        .sum();
+    let budget = TRACK_MARKERS_PER_COLUMN * columns;
+    let track_columns = if drawn > budget {
+        (columns * budget / drawn).max(MIN_TRACK_COLUMNS)
+    } else {
+        columns
+    };
+    let colours = SensorColours::of(frame.corrected);
+    for (sensor, target, points, kept) in track_points.iter_mut().filter(|(_, t, _, _)| frame.keep(t)) {
+        let colour = colours.colour(sensor);
+        let (lo, hi, _) = view_of(plot_ui, points);
+        let shown_points = kept.of(points, lo, hi, track_columns).to_vec();
+        // One legend entry per sensor: items with the same name toggle together.
+        plot_ui.points(
+            Points::new(sensor.clone(), shown_points)
+                .color(colour)
+                .radius(1.8)
+                .id(("pts", sensor, target)),
+        );
+    }
+}
+
+/// The points robust statistics left out, as crosses.
+fn excluded_points_ui(plot_ui: &mut egui_plot::PlotUi<'_>, excluded: &super::ExcludedPoints) {
+    if excluded.is_empty() {
+        return;
+    }
+    let points: Vec<[f64; 2]> = excluded.iter().map(|(point, _)| *point).collect();
+    plot_ui.points(
+        Points::new(EXCLUDED_POINTS, points)
+            .color(palette::EXCLUDED)
+            .shape(egui_plot::MarkerShape::Cross)
+            .radius(5.0),
+    );
+}
+
+/// The reference fit of each window in view, `steps` segments each.
+fn fit_lines_ui(
+    plot_ui: &mut egui_plot::PlotUi<'_>,
+    frame: &TrackFrame<'_>,
+    x_range: (f64, f64),
+    steps: usize,
+) {
+    let Some(report) = frame.report else {
+        return;
+    };
+    let (p, unit) = (frame.p, frame.unit);
+    for w in report.windows.iter().filter(|w| frame.in_view(w, x_range)) {
+        let mut segment: Vec<[f64; 2]> = Vec::new();
+        let mut last_y: Option<f64> = None;
+        for k in 0..=steps {
+            let t = w.window.t_start + (w.window.t_end - w.window.t_start) * k as f64 / steps as f64;
+            let y = match p {
+                Parameter::Range => w.fit.range_m.value(t),
+                Parameter::Azimuth => shown(p, wrap_to_tau(w.fit.azimuth_rad.value(t)), unit),
+                Parameter::Elevation => shown(p, w.fit.elevation_rad.value(t), unit),
+            };
+            // A fitted azimuth crossing north is drawn as two pieces, not a jump.
+            if p == Parameter::Azimuth && last_y.is_some_and(|l| (l - y).abs() > unit.from_degrees(180.0)) {
+                plot_ui.line(
+                    Line::new("reference fit", std::mem::take(&mut segment))
+                        .color(palette::FIT)
+                        .width(1.2),
+                );
+            }
+            segment.push([t, y]);
+            last_y = Some(y);
+        }
+        plot_ui.line(Line::new("reference fit", segment).color(palette::FIT).width(1.2));
+    }
+}
+
+/// The selected window's reference points, marked and numbered.
+fn selected_window_ui(plot_ui: &mut egui_plot::PlotUi<'_>, frame: &TrackFrame<'_>) {
+    let (Some(report), Some(number)) = (frame.report, frame.selected) else {
+        return;
+    };
+    let Some(w) = report
+        .windows
+        .iter()
+        .find(|w| w.window.number == number && frame.keep(&w.window.target))
+    else {
+        return;
+    };
+    let Some(series) = frame.corrected.series_of(&report.reference, &w.window.target) else {
+        return;
+    };
+    let pts: Vec<[f64; 2]> = series.samples[w.window.first..=w.window.last]
+        .iter()
+        .map(|s| [s.time_s, frame.value(s)])
+        .collect();
+    let top = pts.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max);
+    plot_ui.points(
+        Points::new("selected window", pts)
+            .color(palette::SELECTED)
+            .radius(3.0),
+    );
+    plot_ui.text(
+        Text::new(
+            "",
+            PlotPoint::new(w.window.t_start, top),
+            egui::RichText::new(format!("window {number}")).strong(),
+        )
+        .color(palette::SELECTED)
+        .anchor(egui::Align2::LEFT_BOTTOM),
+    );
+}
+
+/// A drag on the plot in manual mode: its start picks a window edge to move or a
+/// target to add a window on, its end adds or moves the window.
+fn drag_pick(
+    frame: &TrackFrame<'_>,
+    pick: &mut Option<window_pick::Pick>,
+    plot_response: &egui::Response,
+    (press_screen, press_at): (Option<egui::Pos2>, Option<PlotPoint>),
+    transform: &egui_plot::PlotTransform,
+    settings: &mut UiSettings,
+    reference: &str,
+) {
+    if plot_response.drag_started()
+        && let (Some(press), Some(press_at)) = (press_screen, press_at)
+    {
+        let edge = window_pick::edge_under(
+            &settings.choice.manual_spans,
+            |t| frame.keep(t),
+            press.x,
+            |t| transform.position_from_point_x(t),
+        );
+        *pick = match edge {
+            Some((index, moving_start)) => Some(window_pick::Pick::Edge {
+                index,
+                moving_start,
+                t_now: press_at.x,
+            }),
+            None => settings
+                .target_filter
+                .clone()
+                .or_else(|| {
+                    nearest_target(
+                        frame.corrected,
+                        frame.report,
+                        press_at.x,
+                        press_at.y,
+                        frame.p,
+                        frame.unit,
+                    )
+                })
+                .map(|target| window_pick::Pick::New {
+                    target,
+                    t_press: press_at.x,
+                    t_now: press_at.x,
+                }),
+        };
+    }
+    if plot_response.drag_stopped()
+        && let Some(done) = pick.take()
+    {
+        finish_pick(frame.corrected, reference, &done, settings);
+    }
 }
 
 /// Adds the window a drag picked, or moves the edge it dragged, snapped to the
