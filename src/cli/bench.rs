@@ -1,6 +1,8 @@
 //! `boresight bench`: times each analysis step on the given files (the fastest of
 //! several runs), the workbench's interactive edits among them. Never a timed test.
 
+use std::fmt::Write as _;
+
 use clap::Args;
 
 use super::args::AnalysisArgs;
@@ -107,32 +109,43 @@ pub fn run_bench(args: &BenchArgs) -> Result<(), CliError> {
         compute_sweep(&corrected, &settings, Some(&report)).columns.len()
     });
     let mb = bytes as f64 / 1e6;
-    println!("step,seconds,throughput");
-    println!(
+    let mut table = String::new();
+    let _ = writeln!(table, "step,seconds,throughput");
+    let _ = writeln!(
+        table,
         "load ({mb:.1} MB, {rows} rows),{load_s:.4},{:.1} MB/s {:.2} M rows/s",
         mb / load_s,
         rows as f64 / load_s / 1e6
     );
-    println!(
+    let _ = writeln!(
+        table,
         "position correction,{correct_s:.4},{:.2} M rows/s",
         rows as f64 / correct_s / 1e6
     );
-    println!(
+    let _ = writeln!(
+        table,
         "tiled analysis ({} windows),{analyze_s:.4},",
         report.windows.len()
     );
-    println!("change order 7 -> 5 (full re-analysis),{order_s:.4},");
-    println!("re-analyse one window,{window_s:.6},");
-    println!("re-pool all windows,{pool_s:.4},");
-    println!("edit one of {manual_windows} manual windows (re-fit it and re-pool),{edit_s:.6},");
-    println!("order sweep 3/5/7/9 (the current order's report reused),{sweep_s:.4},");
-    println!(
+    let _ = writeln!(table, "change order 7 -> 5 (full re-analysis),{order_s:.4},");
+    let _ = writeln!(table, "re-analyse one window,{window_s:.6},");
+    let _ = writeln!(table, "re-pool all windows,{pool_s:.4},");
+    let _ = writeln!(
+        table,
+        "edit one of {manual_windows} manual windows (re-fit it and re-pool),{edit_s:.6},"
+    );
+    let _ = writeln!(
+        table,
+        "order sweep 3/5/7/9 (the current order's report reused),{sweep_s:.4},"
+    );
+    let _ = writeln!(
+        table,
         "the workbench's order sweep {}..={},{full_sweep_s:.4},",
         SWEEP_ORDERS.start(),
         SWEEP_ORDERS.end()
     );
-    println!("error model of every sensor,{model_s:.4},");
-    Ok(())
+    let _ = writeln!(table, "error model of every sensor,{model_s:.4},");
+    super::print(&table)
 }
 
 /// Times what the workbench does when the user drags one of a few hand-picked windows:

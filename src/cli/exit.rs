@@ -72,4 +72,42 @@ impl CliError {
             message: format!("boresight: cannot write {what}: {error}"),
         }
     }
+
+    /// A failed write to stdout. A reader that closed it (`| head`) wants no more: the
+    /// command ends there, quietly and successfully, as the shell's own tools do (Rust
+    /// ignores SIGPIPE, so the write returns `BrokenPipe` instead of ending the process).
+    #[must_use]
+    pub fn stdout(error: &std::io::Error) -> Self {
+        if is_broken_pipe(error) {
+            CliError {
+                status: 0,
+                message: String::new(),
+            }
+        } else {
+            Self::write("to stdout", error)
+        }
+    }
+
+    /// Whether this is [`CliError::stdout`]'s quiet end, which `cli::run` neither prints
+    /// nor turns into a failure.
+    #[must_use]
+    pub fn is_quiet_end(&self) -> bool {
+        self.status == 0
+    }
+}
+
+/// Whether a write failed because its reader went away, also when a writer on the way
+/// (the CSV writer) wrapped the `BrokenPipe` in an error of its own.
+fn is_broken_pipe(error: &std::io::Error) -> bool {
+    let mut cause: Option<&(dyn std::error::Error + 'static)> = error.get_ref().map(|e| e as _);
+    if error.kind() == std::io::ErrorKind::BrokenPipe {
+        return true;
+    }
+    while let Some(inner) = cause {
+        if inner.downcast_ref::<std::io::Error>().is_some_and(is_broken_pipe) {
+            return true;
+        }
+        cause = inner.source();
+    }
+    false
 }

@@ -224,6 +224,7 @@ pub fn run(command: Command) -> ExitCode {
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
+        Err(error) if error.is_quiet_end() => ExitCode::SUCCESS,
         Err(error) => {
             eprintln!("{}", error.message);
             ExitCode::from(error.status)
@@ -301,7 +302,7 @@ fn run_profile(args: &ProfileArgs) -> Result<(), CliError> {
         .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
     let text = skeleton_profile(&stem, &preview);
     let Some(out) = &args.out else {
-        return export(Path::new("-"), |out| out.write_all(text.as_bytes()));
+        return print(&text);
     };
     refuse_overwrites(&InputGuard::of([&args.file]), &[out.as_path()])?;
     if out.exists() {
@@ -371,16 +372,25 @@ fn run_simulate(args: &SimulateArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Writes one export to `path`, or to stdout for `-`.
-fn export(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), CliError> {
+/// Writes one export to `path`, or to stdout for `-` (a closed stdout ends the command
+/// quietly: [`CliError::stdout`]).
+pub(crate) fn export(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), CliError> {
     if path == Path::new("-") {
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());
         return write(&mut out)
             .and_then(|()| out.flush())
-            .map_err(|e| CliError::write("to stdout", &e));
+            .map_err(|e| CliError::stdout(&e));
     }
     write_atomically(path, |out| write(out)).map_err(|e| CliError::write(&path.display().to_string(), &e))
+}
+
+/// Prints `text` to stdout, as [`export`] writes to `-`.
+pub(crate) fn print(text: &str) -> Result<(), CliError> {
+    export(Path::new("-"), |out| out.write_all(text.as_bytes()))
 }
 
 /// Writes one table export: as [`export`], but Parquet when `path` ends in `.parquet`.

@@ -36,6 +36,9 @@ pub struct ValidateArgs {
     pub reference: Option<String>,
 }
 
+/// The line under each study's title.
+const PERCENTAGES: &str = "Figures are percentages ± one binomial standard error.";
+
 pub fn run_validate(args: &ValidateArgs) -> Result<(), CliError> {
     if args.outliers {
         return run_outlier_study(args);
@@ -50,11 +53,10 @@ pub fn run_validate(args: &ValidateArgs) -> Result<(), CliError> {
         window_len: args.fit.window,
         ..Settings::default()
     };
-    println!(
-        "Validation study: {} trials without bias and {} with the scenario's biases per scenario, order {}, W = {}.",
+    super::print(&format!(
+        "Validation study: {} trials without bias and {} with the scenario's biases per scenario, order {}, W = {}.\n{PERCENTAGES}\n",
         args.seeds, args.seeds, args.fit.order, args.fit.window
-    );
-    println!("Figures are percentages ± one binomial standard error.");
+    ))?;
     for scenario in scenarios {
         let progress = AtomicUsize::new(0);
         let total = 2 * args.seeds;
@@ -69,7 +71,7 @@ pub fn run_validate(args: &ValidateArgs) -> Result<(), CliError> {
         show_progress(scenario.name(), total, total);
         eprintln!();
         match outcome {
-            Ok(Ok(figures)) => print!("{}", describe(&figures)),
+            Ok(Ok(figures)) => super::print(&describe(&figures))?,
             Ok(Err(e)) => return Err(failed(&e.to_string())),
             Err(_) => return Err(failed("a worker thread panicked")),
         }
@@ -85,16 +87,15 @@ fn run_outlier_study(args: &ValidateArgs) -> Result<(), CliError> {
         window_len: args.fit.window,
         ..Settings::default()
     };
-    println!(
-        "Outlier study: {} ship-outliers trials ({} gross errors of 30 to 60 sigma planted in each sensor at random, {} more in the reference on window end points at W = {}), robust statistics, order {}, W = {}.",
+    super::print(&format!(
+        "Outlier study: {} ship-outliers trials ({} gross errors of 30 to 60 sigma planted in each sensor at random, {} more in the reference on window end points at W = {}), robust statistics, order {}, W = {}.\n{PERCENTAGES}\n",
         args.seeds,
         boresight_sim::simulate_outliers::GROSS_ERRORS_PER_SENSOR,
         boresight_sim::simulate_outliers::END_POINT_ERRORS,
         Settings::default().window_len,
         args.fit.order,
         args.fit.window
-    );
-    println!("Figures are percentages ± one binomial standard error.");
+    ))?;
     let mut table = String::new();
     for (label, rule) in [
         ("studentized, one at a time", ReferenceRule::Studentized),
@@ -149,8 +150,7 @@ fn run_outlier_study(args: &ValidateArgs) -> Result<(), CliError> {
             percent(figures.coverage.calibrated),
         );
     }
-    print!("{table}");
-    Ok(())
+    super::print(&table)
 }
 
 fn failed(why: &str) -> CliError {

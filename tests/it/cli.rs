@@ -512,3 +512,50 @@ fn convert_refuses_to_write_over_its_recording() {
     assert!(stderr(&out).contains("would write over the input"));
     assert_eq!(std::fs::read(&recording).unwrap(), before);
 }
+
+/// Runs the binary with its stdout a pipe that is closed after its first line (or at
+/// once), and returns the status and stderr.
+fn with_stdout_closed(args: &[&str], first_line: bool) -> Output {
+    use std::io::BufRead as _;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_boresight"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary runs");
+    let stdout = child.stdout.take().expect("piped stdout");
+    if first_line {
+        let mut line = String::new();
+        std::io::BufReader::new(stdout).read_line(&mut line).unwrap();
+        assert!(!line.is_empty(), "a first line is written");
+    } else {
+        drop(stdout);
+    }
+    child.wait_with_output().expect("binary ends")
+}
+
+#[test]
+fn a_closed_stdout_ends_the_command_quietly() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = simulate("ship-trial", dir.path());
+    let mut analyze: Vec<&str> = vec!["analyze"];
+    analyze.extend(files.iter().map(String::as_str));
+    analyze.extend(["--residuals", "-"]);
+    let profile = ["profile", files[0].as_str()];
+    // The residuals are far more than a pipe holds, so the reader's going away is seen.
+    let residuals = boresight(&analyze);
+    assert!(
+        residuals.stdout.len() > 1 << 20,
+        "{} bytes",
+        residuals.stdout.len()
+    );
+    for (args, first_line) in [(&analyze[..], true), (&analyze[..], false), (&profile[..], false)] {
+        let out = with_stdout_closed(args, first_line);
+        let message = stderr(&out);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {message}");
+        for said in ["Broken pipe", "cannot write", "panicked"] {
+            assert!(!message.contains(said), "{args:?}: {message}");
+        }
+    }
+}
