@@ -73,12 +73,13 @@ impl CliError {
         }
     }
 
-    /// A failed write to stdout. A reader that closed it (`| head`) wants no more: the
-    /// command ends there, quietly and successfully, as the shell's own tools do (Rust
-    /// ignores SIGPIPE, so the write returns `BrokenPipe` instead of ending the process).
+    /// A failed write to stdout; `reader_gone` when stdout's reader closed it (`| head`).
+    /// That reader wants no more: the command ends there, quietly and successfully, as
+    /// the shell's own tools do (Rust ignores SIGPIPE, so the write returns `BrokenPipe`
+    /// instead of ending the process).
     #[must_use]
-    pub fn stdout(error: &std::io::Error) -> Self {
-        if is_broken_pipe(error) {
+    pub fn stdout(error: &std::io::Error, reader_gone: bool) -> Self {
+        if reader_gone {
             CliError {
                 status: 0,
                 message: String::new(),
@@ -94,20 +95,4 @@ impl CliError {
     pub fn is_quiet_end(&self) -> bool {
         self.status == 0
     }
-}
-
-/// Whether a write failed because its reader went away, also when a writer on the way
-/// (the CSV writer) wrapped the `BrokenPipe` in an error of its own.
-fn is_broken_pipe(error: &std::io::Error) -> bool {
-    let mut cause: Option<&(dyn std::error::Error + 'static)> = error.get_ref().map(|e| e as _);
-    if error.kind() == std::io::ErrorKind::BrokenPipe {
-        return true;
-    }
-    while let Some(inner) = cause {
-        if inner.downcast_ref::<std::io::Error>().is_some_and(is_broken_pipe) {
-            return true;
-        }
-        cause = inner.source();
-    }
-    false
 }

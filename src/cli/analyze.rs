@@ -1,0 +1,296 @@
+//! `boresight analyze`: load, analyse, write the asked exports and the results table,
+//! and print the summary.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use super::args::AnalysisArgs;
+use super::exit::{CliError, EXIT_USAGE};
+use super::summary::{self, summary};
+use super::{export, export_table, refuse_overwrites, session};
+
+use boresight_core::error_model::error_models;
+use boresight_core::settings::Method;
+use boresight_core::{CorrectedTrial, Report, analyze};
+use boresight_io::export::write_results;
+use boresight_io::input_guard::InputGuard;
+use boresight_io::profile::ImportProfile;
+use boresight_io::session_file::session_name;
+use boresight_io::table_export::{TableTag, trial_name_of};
+use boresight_io::table_kind::TableKind;
+
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    /// Input CSV files (tracks, sensors, attitude; the kind is read from the header).
+    /// With --session: files that replace the session's inputs (re-pointing them).
+    #[arg(required_unless_present = "session")]
+    pub files: Vec<PathBuf>,
+    /// Analyse as a saved session (`.boresight.json`) says: its inputs, every setting,
+    /// its manual windows, profiles, renames and date. Flags typed here win over it.
+    #[arg(long)]
+    pub session: Option<PathBuf>,
+    /// Save this analysis as a session file, its inputs relative to it.
+    #[arg(long = "save-session")]
+    pub save_session: Option<PathBuf>,
+    /// The trial's name in the summary, the report's title and Parquet exports (default: the session's name, else the
+    /// folder of the first input file).
+    #[arg(long)]
+    pub trial: Option<String>,
+    /// Analyse although the inputs do not fit together: a mounting position under a
+    /// name no sensor has while a sensor has none, or attitude or ownship covering
+    /// none of the tracks' times (otherwise exit 3). They stay warnings in the summary.
+    #[arg(long = "allow-unmounted")]
+    pub allow_unmounted: bool,
+    /// The session flags the user typed (filled in by [`super::parse_cli`]).
+    #[arg(skip)]
+    pub typed: Vec<String>,
+    #[command(flatten)]
+    pub analysis: AnalysisArgs,
+    /// Write the results table here instead of stdout. Every FILE may be `-` for stdout;
+    /// a table export whose FILE ends in `.parquet` is written as Parquet.
+    #[arg(long)]
+    pub results: Option<PathBuf>,
+    /// Write the residuals export here.
+    #[arg(long)]
+    pub residuals: Option<PathBuf>,
+    /// Write the fit export here.
+    #[arg(long)]
+    pub fit: Option<PathBuf>,
+    /// Write per-window statistics here (`window,target,` + results columns).
+    #[arg(long = "window-stats")]
+    pub window_stats: Option<PathBuf>,
+    /// Write statistics per target here (`target,` + results columns).
+    #[arg(long = "per-target")]
+    pub per_target: Option<PathBuf>,
+    /// Write the calibrated table (the reference fit's error in every interval) here.
+    #[arg(long)]
+    pub calibrated: Option<PathBuf>,
+    /// Write the error-model table (offsets, range gain, range-rate offset, time bias) here.
+    #[arg(long = "error-model")]
+    pub error_model: Option<PathBuf>,
+    /// Limits for acceptance against tolerances: a CSV
+    /// `sensor,parameter,unit,bias_limit,precision_limit` (`*` for every sensor but the
+    /// reference). The summary then says, per sensor, whether each bias and precision
+    /// is within its limit, exceeds it, or the trial cannot show either.
+    #[arg(long)]
+    pub limits: Option<PathBuf>,
+    /// Write the acceptance table here (it needs --limits, or a session with limits).
+    #[arg(long)]
+    pub acceptance: Option<PathBuf>,
+    /// Write the trial report here: one self-contained HTML file (verdicts, both
+    /// methods' tables, plots, settings, warnings, provenance). It runs the order sweep.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
+    /// The method whose table leads the report (the other is folded).
+    #[arg(long, value_parser = method_named, default_value = "calibrated")]
+    pub method: Method,
+    /// An import profile (JSON) mapping a file's own column names to Boresight's;
+    /// repeat for several. It applies to each file whose header has one of its columns.
+    #[arg(long = "profile")]
+    pub profiles: Vec<PathBuf>,
+    /// The UTC date (YYYY-MM-DD) of times of day: ASTERIX recordings, and NMEA
+    /// sentences when the log has no ZDA or RMC sentence (a log's own dates win).
+    #[arg(long, value_parser = boresight_core::clock::parse_date_days)]
+    pub date: Option<i64>,
+    /// A CSV of renames `sensor,target,as_sensor,as_target` (target `*`: any), applied
+    /// on load: a radar's `SAC-SIC` and track numbers become the trial's names.
+    #[arg(long)]
+    pub rename: Option<PathBuf>,
+}
+
+/// `--method paper|calibrated`.
+fn method_named(name: &str) -> Result<Method, String> {
+    Method::from_name(name).ok_or_else(|| format!("`{name}` is not a method: paper or calibrated"))
+}
+
+/// What `analyze` runs on: its own flags, or a session's values where it has one.
+fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
+    let own = session::Plan {
+        files: args.files.clone(),
+        settings: args.analysis.settings(),
+        method: args.method,
+        profiles: args
+            .profiles
+            .iter()
+            .map(|p| ImportProfile::from_path(p))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| CliError::load(&e))?,
+        date: args.date,
+        rename: args.rename.clone(),
+        limits: args.limits.clone(),
+        trial: args.trial.clone().unwrap_or_else(|| match &args.session {
+            Some(session) => session_name(session),
+            None => trial_name_of(args.files.first().map(PathBuf::as_path)),
+        }),
+    };
+    match &args.session {
+        Some(path) => session::with_session(own, path, &args.typed),
+        None => Ok(own),
+    }
+}
+
+pub(crate) fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
+    let plan = plan_of(args)?;
+    refuse_overwrites(&analyze_inputs(args, &plan), &analyze_outputs(args))?;
+    if args.acceptance.is_some() && plan.limits.is_none() {
+        return Err(CliError {
+            status: EXIT_USAGE,
+            message: "boresight: --acceptance needs the limits to judge against: give --limits FILE".into(),
+        });
+    }
+    let limits = plan
+        .limits
+        .as_deref()
+        .map(boresight_io::limits::read_limits)
+        .transpose()
+        .map_err(|e| CliError::load(&e))?;
+    let corrected = plan.load()?;
+    CliError::refuse_mismatched(&corrected.trial, args.allow_unmounted)?;
+    // Shared with the order sweep of `--report`, which reuses it for its order.
+    let report =
+        std::sync::Arc::new(analyze(&corrected, &plan.settings).map_err(|e| CliError::analysis(&e))?);
+    if let Some(path) = &args.save_session {
+        let json = session::session_of(path, &plan)?.to_json();
+        export(path, |out| out.write_all(json.as_bytes()))?;
+    }
+    let models = args
+        .error_model
+        .as_ref()
+        .map(|_| error_models(&corrected, &report));
+    let outputs = [
+        (args.calibrated.as_deref(), TableKind::Calibrated),
+        (args.per_target.as_deref(), TableKind::PerTarget),
+        (args.residuals.as_deref(), TableKind::Residuals),
+        (args.fit.as_deref(), TableKind::Fit),
+        (args.window_stats.as_deref(), TableKind::WindowStats),
+        (args.results.as_deref(), TableKind::Results),
+        (args.error_model.as_deref(), TableKind::ErrorModel),
+    ];
+    let tag = TableTag {
+        trial: plan.trial.clone(),
+        epoch_unix_s: corrected.trial.epoch_unix_s,
+    };
+    for (path, table) in outputs {
+        if let Some(path) = path {
+            let models = models.as_deref().unwrap_or_default();
+            export_table(path, &tag, |out| table.write(&report, models, out))?;
+        }
+    }
+    let acceptance = limits
+        .as_ref()
+        .map(|limits| boresight_core::acceptance::acceptance(&report, limits));
+    if let (Some(path), Some(rows)) = (&args.acceptance, &acceptance) {
+        export_table(path, &tag, |out| {
+            boresight_io::acceptance_table::write_acceptance(rows, out)
+        })?;
+    }
+    let notices = boresight_core::notices::notices(&corrected, &report, limits.as_ref());
+    if let Some(path) = &args.report {
+        let html = trial_report(&plan, &corrected, &report, models.as_deref(), limits.as_ref())?;
+        export(path, |out| out.write_all(html.as_bytes()))?;
+    }
+    if args.results.is_none() {
+        export(Path::new("-"), |out| write_results(&report, out))?;
+    }
+    eprint!(
+        "{}",
+        summary(&corrected, &report, &notices, &plan.context(), models.as_deref())
+    );
+    if let (Some(limits), Some(rows)) = (&limits, &acceptance) {
+        eprint!("{}", acceptance_summary(limits, rows, &report.reference));
+    }
+    // The process ends next and hands its memory back at once; freeing a day's trial
+    // and report block by block first took 0.18 s of a 10 s run at 17 M rows.
+    std::mem::forget(report);
+    std::mem::forget(corrected);
+    Ok(())
+}
+
+/// The summary's acceptance lines, one per sensor (limits for sensors the trial lacks
+/// are among the notices).
+fn acceptance_summary(
+    limits: &boresight_core::acceptance::Limits,
+    rows: &[boresight_core::acceptance::AcceptanceRow],
+    reference: &str,
+) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "acceptance against {} (bias: 90 % interval inside ± the limit; precision: 95 % interval below it):",
+        limits.file
+    );
+    if rows.is_empty() {
+        let _ = writeln!(s, "  no sensor of the trial has a limit");
+    }
+    for line in summary::acceptance_lines(rows, reference) {
+        let _ = writeln!(s, "  {line}");
+    }
+    s
+}
+
+/// Every file `analyze` reads: the trial's files, profiles, renames, limits and the
+/// session.
+fn analyze_inputs(args: &AnalyzeArgs, plan: &session::Plan) -> InputGuard {
+    let mut guard = InputGuard::of(plan.files.iter().chain(&args.files).chain(&args.profiles));
+    for path in plan
+        .rename
+        .iter()
+        .chain(&args.rename)
+        .chain(&args.session)
+        .chain(&args.limits)
+    {
+        guard.add(path);
+    }
+    guard
+}
+
+/// Every file `analyze` was asked to write.
+fn analyze_outputs(args: &AnalyzeArgs) -> Vec<&Path> {
+    [
+        &args.save_session,
+        &args.calibrated,
+        &args.per_target,
+        &args.residuals,
+        &args.fit,
+        &args.window_stats,
+        &args.results,
+        &args.error_model,
+        &args.acceptance,
+        &args.report,
+    ]
+    .into_iter()
+    .filter_map(|p| p.as_deref())
+    .collect()
+}
+
+/// The trial report of this analysis, with the order sweep and the command line.
+fn trial_report(
+    plan: &session::Plan,
+    corrected: &CorrectedTrial,
+    report: &std::sync::Arc<Report>,
+    models: Option<&[boresight_core::error_model::SensorErrorModel]>,
+    limits: Option<&boresight_core::acceptance::Limits>,
+) -> Result<String, CliError> {
+    use boresight_io::report_html::{ReportInput, ReportRequest, build_report};
+    let produced_by = std::iter::once("boresight".to_owned())
+        .chain(std::env::args().skip(1))
+        .collect::<Vec<_>>()
+        .join(" ");
+    build_report(
+        ReportRequest {
+            corrected,
+            report,
+            sweep: None,
+            error_models: models,
+            first: plan.method,
+            limits,
+            produced_by,
+            context: plan.context(),
+            inputs: plan.files.iter().map(|path| ReportInput::File(path)).collect(),
+        },
+        |_| {},
+    )
+    .map_err(|e| CliError::write("the report's input files", &e))
+}
