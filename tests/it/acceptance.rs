@@ -1,28 +1,14 @@
 //! Acceptance against tolerances on the command line: `--limits` and `--acceptance`,
 //! the verdicts recomputed here from the calibrated table with statrs' quantiles.
 
-use crate::common;
+use crate::common::{self, boresight, write_file};
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
 use statrs::distribution::{ChiSquared, ContinuousCDF, StudentsT};
 
-fn boresight(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boresight"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
 fn trial(dir: &Path) -> Vec<String> {
     common::csv_files(boresight_sim::simulate::Scenario::ShipTrial, 3, dir)
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
 }
 
 /// Rows of a CSV as maps from column name to field.
@@ -54,10 +40,10 @@ fn every_verdict_follows_from_the_calibrated_table() {
         .unwrap()["bias"]
         .parse::<f64>()
         .unwrap();
-    let limits = write(
+    let limits = write_file(
         dir.path(),
         "limits.csv",
-        &format!(
+        format!(
             "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,15,20\n*,azimuth,mrad,2,1\n*,elevation,deg,0.1,\neo,range,km,0.001,0.02\nsrch,range,m,{},\n",
             srch_range.abs()
         ),
@@ -208,7 +194,7 @@ fn acceptance_needs_limits_and_a_damaged_limits_file_names_its_place() {
     let mut without = args.clone();
     without.extend(["--acceptance", "/tmp/never.csv"]);
     assert_eq!(boresight(&without).status.code(), Some(64));
-    let damaged = write(
+    let damaged = write_file(
         dir.path(),
         "limits.csv",
         "sensor,parameter,unit,bias_limit,precision_limit\n*,range,deg,15,20\n",
@@ -222,7 +208,7 @@ fn acceptance_needs_limits_and_a_damaged_limits_file_names_its_place() {
     assert!(message.contains("limits.csv:2:3: "), "{message}");
     // The limits file is an input: nothing may write over it.
     let mut over = args.clone();
-    let fine = write(
+    let fine = write_file(
         dir.path(),
         "ok.csv",
         "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,15,\n",
@@ -240,7 +226,7 @@ fn acceptance_needs_limits_and_a_damaged_limits_file_names_its_place() {
 fn a_session_keeps_the_limits_file_with_its_hash() {
     let dir = tempfile::tempdir().unwrap();
     let files = trial(dir.path());
-    let limits = write(
+    let limits = write_file(
         dir.path(),
         "limits.csv",
         "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,15,20\n",
@@ -300,7 +286,7 @@ fn a_session_keeps_the_limits_file_with_its_hash() {
 fn a_limit_naming_the_reference_is_not_judged_and_the_summary_says_why() {
     let dir = tempfile::tempdir().unwrap();
     let files = trial(dir.path());
-    let limits = write(
+    let limits = write_file(
         dir.path(),
         "limits.csv",
         "sensor,parameter,unit,bias_limit,precision_limit\nfcr,range,m,10,10\n*,range,m,100,\n",

@@ -2,8 +2,9 @@
 //! the clock, duplicates, damage, and a trial read from CAT048 against the same data
 //! written as CSV.
 
+use crate::common::boresight;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use boresight_io::asterix::encode::{self, Extras};
 use boresight_io::asterix::{AsterixClock, CAT048, Container, Plot, read_plots, recognise};
@@ -198,13 +199,6 @@ fn text_files_are_not_taken_for_asterix() {
         None,
         "UTF-16 BOM"
     );
-}
-
-fn boresight(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boresight"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 /// The files of `dir` with extension `ext`, sorted.

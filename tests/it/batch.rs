@@ -3,35 +3,12 @@
 //! the broken one is reported in the summary and does not stop the others, and a
 //! damaged manifest is refused with its line and column.
 
+use crate::common::{boresight_in, simulated_files, stderr};
+
 use std::path::Path;
-use std::process::{Command, Output};
 
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
-
-fn boresight(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boresight"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn simulate(dir: &Path, scenario: &str, seed: &str, out: &str) -> Vec<String> {
-    let run = boresight(dir, &["simulate", scenario, "--seed", seed, "--out", out]);
-    assert!(run.status.success(), "{}", stderr(&run));
-    let mut files: Vec<String> = std::fs::read_dir(dir.join(out))
-        .unwrap()
-        .map(|e| format!("{out}/{}", e.unwrap().file_name().to_string_lossy()))
-        .filter(|f| Path::new(f).extension().is_some_and(|e| e == "csv"))
-        .collect();
-    files.sort();
-    files
-}
 
 /// The `bias` and `verdict` of every results row, in order, from a Parquet partition.
 fn parquet_results(path: &Path) -> Vec<(String, String, f64, String)> {
@@ -76,9 +53,9 @@ fn csv_results(text: &str) -> Vec<(String, String, f64, String)> {
 #[test]
 fn a_batch_of_three_trials_with_one_broken_writes_the_two_others_and_reports_the_third() {
     let dir = tempfile::tempdir().unwrap();
-    let ship = simulate(dir.path(), "ship-trial", "1", "t1");
-    let rates = simulate(dir.path(), "ship-rates", "2", "t2");
-    let broken = simulate(dir.path(), "ship-partial", "3", "t3");
+    let ship = simulated_files(dir.path(), "t1", &["ship-trial", "--seed", "1"], &["csv"]);
+    let rates = simulated_files(dir.path(), "t2", &["ship-rates", "--seed", "2"], &["csv"]);
+    let broken = simulated_files(dir.path(), "t3", &["ship-partial", "--seed", "3"], &["csv"]);
     let fcr = broken.iter().find(|f| f.ends_with("fcr.csv")).unwrap();
     let mut damaged = std::fs::read_to_string(dir.path().join(fcr)).unwrap();
     damaged.push_str("fcr,T1,not-a-time,1,2,3\n");
@@ -94,7 +71,7 @@ fn a_batch_of_three_trials_with_one_broken_writes_the_two_others_and_reports_the
         "--save-session",
         "t2/rates.boresight.json",
     ]);
-    let saved = boresight(dir.path(), &save);
+    let saved = boresight_in(dir.path(), &save);
     assert!(saved.status.success(), "{}", stderr(&saved));
     let manifest = format!(
         "trial,files,order,session\nsea-1,{},9,\nsea-2,,,t2/rates.boresight.json\nsea-3,{},,\n",
@@ -111,7 +88,7 @@ fn a_batch_of_three_trials_with_one_broken_writes_the_two_others_and_reports_the
     )
     .unwrap();
 
-    let out = boresight(
+    let out = boresight_in(
         dir.path(),
         &["batch", "fleet/manifest.csv", "--out", "out", "--jobs", "2"],
     );
@@ -143,7 +120,7 @@ fn a_batch_of_three_trials_with_one_broken_writes_the_two_others_and_reports_the
         let mut args = vec!["analyze"];
         args.extend(files.iter().map(String::as_str));
         args.extend(extra);
-        let alone = boresight(dir.path(), &args);
+        let alone = boresight_in(dir.path(), &args);
         assert!(alone.status.success(), "{}", stderr(&alone));
         let expected = csv_results(&String::from_utf8(alone.stdout).unwrap());
         let partition = dir
@@ -176,7 +153,7 @@ fn a_batch_of_three_trials_with_one_broken_writes_the_two_others_and_reports_the
 fn a_damaged_manifest_names_its_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("m.csv"), "trial,files,order\nsea-1,a.csv,seven\n").unwrap();
-    let out = boresight(dir.path(), &["batch", "m.csv", "--out", "out"]);
+    let out = boresight_in(dir.path(), &["batch", "m.csv", "--out", "out"]);
     assert_eq!(out.status.code(), Some(2));
     let message = stderr(&out);
     assert_eq!(message.lines().count(), 1, "{message}");
@@ -191,14 +168,19 @@ fn a_damaged_manifest_names_its_line_and_column() {
 fn a_batch_never_writes_over_or_empties_away_an_input() {
     let dir = tempfile::tempdir().unwrap();
     // The trial's recordings sit where its results partition would go.
-    let files = simulate(dir.path(), "paper-set1", "1", "out/results/trial=sea-1");
+    let files = simulated_files(
+        dir.path(),
+        "out/results/trial=sea-1",
+        &["paper-set1", "--seed", "1"],
+        &["csv"],
+    );
     let manifest = format!("trial,files\nsea-1,{}\n", files.join(";"));
     std::fs::write(dir.path().join("m.csv"), &manifest).unwrap();
     let before: Vec<Vec<u8>> = files
         .iter()
         .map(|f| std::fs::read(dir.path().join(f)).unwrap())
         .collect();
-    let out = boresight(dir.path(), &["batch", "m.csv", "--out", "out"]);
+    let out = boresight_in(dir.path(), &["batch", "m.csv", "--out", "out"]);
     assert_eq!(out.status.code(), Some(5), "the trial fails: {}", stderr(&out));
     let summary = std::fs::read_to_string(dir.path().join("out/summary.csv")).unwrap();
     assert!(summary.contains("holds the input"), "{summary}");
@@ -208,7 +190,7 @@ fn a_batch_never_writes_over_or_empties_away_an_input() {
         .collect();
     assert_eq!(before, after, "the inputs are where they were, unchanged");
     // The summary may not replace the manifest.
-    let out = boresight(
+    let out = boresight_in(
         dir.path(),
         &["batch", "m.csv", "--out", "out", "--summary", "m.csv"],
     );

@@ -1,35 +1,18 @@
 //! The command line: exit statuses, messages, outputs (issue: analysis engine).
 
-use crate::common;
+use crate::common::{self, boresight, simulated_files, stderr, write_file};
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 const TRACKS_HEADER: &str = "time_s,range_m,azimuth_deg,elevation_deg\n";
-
-fn boresight(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boresight"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn write(dir: &Path, name: &str, contents: &[u8]) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, contents).unwrap();
-    path
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 /// Runs `analyze` on files and checks exit 2 with one line `FILE:LINE:COLUMN: ...`.
 fn expect_load_error(files: &[(&str, &[u8])], at: (&str, u64, usize), fragment: &str) {
     let dir = tempfile::tempdir().unwrap();
     let paths: Vec<PathBuf> = files
         .iter()
-        .map(|(name, text)| write(dir.path(), name, text))
+        .map(|(name, text)| write_file(dir.path(), name, text))
         .collect();
     let args: Vec<String> = std::iter::once("analyze".to_owned())
         .chain(paths.iter().map(|p| p.display().to_string()))
@@ -98,11 +81,11 @@ fn every_malformed_file_in_the_corpus_gives_its_error() {
 fn oversized_fields_lines_and_column_counts_are_errors() {
     let dir = tempfile::tempdir().unwrap();
     let huge_field = format!("{TRACKS_HEADER}1,100,2,3\n2,{},2,3\n", "9".repeat(5 << 20));
-    let path = write(dir.path(), "huge-field.csv", huge_field.as_bytes());
+    let path = write_file(dir.path(), "huge-field.csv", huge_field.as_bytes());
     // The limit is crossed inside the second field, `range_m`.
     expect_load_error_at(&path, 3, 2, "longer than");
     let wide = format!("{TRACKS_HEADER}{}\n", vec!["1"; 100_000].join(","));
-    let path = write(dir.path(), "wide.csv", wide.as_bytes());
+    let path = write_file(dir.path(), "wide.csv", wide.as_bytes());
     expect_load_error_at(&path, 2, 1025, "more than 1024 fields");
 }
 
@@ -110,23 +93,29 @@ fn oversized_fields_lines_and_column_counts_are_errors() {
 fn an_unreadable_file_is_a_file_level_error() {
     use std::os::unix::fs::PermissionsExt as _;
     let dir = tempfile::tempdir().unwrap();
-    let path = write(
+    let secret = write_file(
         dir.path(),
         "secret.csv",
         format!("{TRACKS_HEADER}1,2,3,4\n").as_bytes(),
     );
-    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o000)).unwrap();
-    if std::fs::read(&path).is_ok() {
-        // Running as root: permissions do not stop reading, so there is nothing to test.
-        return;
+    // Files no one can read, root included (CI runs as root): one whose opening fails
+    // (a path through a file, ENOTDIR) and one that opens but whose reading fails
+    // (/proc/self/mem at offset 0, EIO).
+    let mut unreadable = vec![secret.join("inside.csv"), "/proc/self/mem".into()];
+    std::fs::set_permissions(&secret, std::fs::Permissions::from_mode(0o000)).unwrap();
+    if std::fs::read(&secret).is_err() {
+        // Not root: permissions stop reading too.
+        unreadable.push(secret);
     }
-    let out = boresight(&["analyze", &path.display().to_string()]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).starts_with(&format!("{}: cannot read file", path.display())),
-        "{}",
-        stderr(&out)
-    );
+    for path in unreadable {
+        let out = boresight(&["analyze", &path.display().to_string()]);
+        assert_eq!(out.status.code(), Some(2), "{}: {}", path.display(), stderr(&out));
+        assert!(
+            stderr(&out).starts_with(&format!("{}: cannot read file", path.display())),
+            "{}",
+            stderr(&out)
+        );
+    }
 }
 
 #[test]
@@ -154,30 +143,10 @@ fn missing_file_and_directory_are_file_level_errors() {
     assert!(stderr(&out).contains("is a directory"));
 }
 
-fn simulate(scenario: &str, dir: &Path) -> Vec<String> {
-    let out = boresight(&[
-        "simulate",
-        scenario,
-        "--out",
-        &dir.display().to_string(),
-        "--seed",
-        "1",
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
-    let mut files: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .map(|p| p.display().to_string())
-        .collect();
-    files.sort();
-    files
-}
-
 #[test]
 fn paper_set1_prints_the_table_with_biased_verdicts() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate("paper-set1", dir.path());
+    let files = simulated_files(dir.path(), dir.path(), &["paper-set1", "--seed", "1"], &["csv"]);
     assert!(dir.path().join("truth.json").exists());
     let mut args = vec!["analyze"];
     args.extend(files.iter().map(String::as_str));
@@ -213,7 +182,7 @@ fn paper_set1_prints_the_table_with_biased_verdicts() {
 #[test]
 fn calibrated_table_is_written_and_the_summary_shows_both_modes() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate("paper-set1", dir.path());
+    let files = simulated_files(dir.path(), dir.path(), &["paper-set1", "--seed", "1"], &["csv"]);
     let out_dir = tempfile::tempdir().unwrap();
     let calibrated = out_dir.path().join("calibrated.csv").display().to_string();
     let mut args = vec!["analyze", "--calibrated", &calibrated];
@@ -246,7 +215,7 @@ fn calibrated_table_is_written_and_the_summary_shows_both_modes() {
 #[test]
 fn exports_are_written_and_consistent() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate("ship-trial", dir.path());
+    let files = simulated_files(dir.path(), dir.path(), &["ship-trial", "--seed", "1"], &["csv"]);
     let out_dir = tempfile::tempdir().unwrap();
     let path = |n: &str| out_dir.path().join(n).display().to_string();
     let (results, residuals, fit) = (path("results.csv"), path("residuals.csv"), path("fit.csv"));
@@ -291,7 +260,7 @@ fn exports_are_written_and_consistent() {
 #[test]
 fn analysis_errors_exit_3() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate("paper-set1", dir.path());
+    let files = simulated_files(dir.path(), dir.path(), &["paper-set1", "--seed", "1"], &["csv"]);
     let run = |extra: &[&str]| {
         let mut args = vec!["analyze"];
         args.extend_from_slice(extra);
@@ -316,7 +285,7 @@ fn analysis_errors_exit_3() {
 #[test]
 fn a_failed_export_exits_4_and_leaves_existing_files_alone() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate("paper-set1", dir.path());
+    let files = simulated_files(dir.path(), dir.path(), &["paper-set1", "--seed", "1"], &["csv"]);
     let out_dir = tempfile::tempdir().unwrap();
     let existing = out_dir.path().join("results.csv");
     std::fs::write(&existing, "keep me").unwrap();
@@ -381,7 +350,7 @@ fn expect_refusal(dir: &Path, files: &[String], extra: &[String], input: &str) {
 #[test]
 fn no_export_of_analyze_may_write_over_an_input() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate("paper-set1", dir.path());
+    let files = simulated_files(dir.path(), dir.path(), &["paper-set1", "--seed", "1"], &["csv"]);
     let tracks = files[0].clone();
     for flag in [
         "--results",
@@ -413,7 +382,7 @@ fn no_export_of_analyze_may_write_over_an_input() {
 #[test]
 fn an_input_reached_through_dot_dot_or_a_symlink_is_refused_too() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate("paper-set1", dir.path());
+    let files = simulated_files(dir.path(), dir.path(), &["paper-set1", "--seed", "1"], &["csv"]);
     let first = PathBuf::from(&files[0]);
     let name = first.file_name().unwrap().to_string_lossy().into_owned();
     std::fs::create_dir(dir.path().join("sub")).unwrap();
@@ -440,8 +409,8 @@ fn an_input_reached_through_dot_dot_or_a_symlink_is_refused_too() {
 #[test]
 fn profiles_renames_and_the_session_file_are_inputs_too() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate("paper-set1", dir.path());
-    let profile = write(
+    let files = simulated_files(dir.path(), dir.path(), &["paper-set1", "--seed", "1"], &["csv"]);
+    let profile = write_file(
         dir.path(),
         "profile.json",
         br#"{"name":"p","columns":{"t":"time_s"}}"#,
@@ -459,7 +428,7 @@ fn profiles_renames_and_the_session_file_are_inputs_too() {
         ],
         &profile,
     );
-    let rename = write(dir.path(), "rename.csv", b"sensor,target,as_sensor,as_target\n")
+    let rename = write_file(dir.path(), "rename.csv", b"sensor,target,as_sensor,as_target\n")
         .display()
         .to_string();
     expect_refusal(
@@ -490,7 +459,7 @@ fn profiles_renames_and_the_session_file_are_inputs_too() {
 #[test]
 fn two_outputs_on_one_path_are_refused_before_anything_is_written() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate("paper-set1", dir.path());
+    let files = simulated_files(dir.path(), dir.path(), &["paper-set1", "--seed", "1"], &["csv"]);
     let out_path = dir.path().join("out.csv").display().to_string();
     let mut args: Vec<&str> = vec!["analyze"];
     args.extend(files.iter().map(String::as_str));
@@ -504,7 +473,7 @@ fn two_outputs_on_one_path_are_refused_before_anything_is_written() {
 #[test]
 fn convert_refuses_to_write_over_its_recording() {
     let dir = tempfile::tempdir().unwrap();
-    let recording = write(dir.path(), "surv.ast", b"\x30\x00\x03");
+    let recording = write_file(dir.path(), "surv.ast", b"\x30\x00\x03");
     let before = std::fs::read(&recording).unwrap();
     let path = recording.display().to_string();
     let out = boresight(&["convert", &path, "--date", "2026-01-01", "--out", &path]);
@@ -518,7 +487,7 @@ fn convert_refuses_to_write_over_its_recording() {
 fn with_stdout_closed(args: &[&str], first_line: bool) -> Output {
     use std::io::BufRead as _;
     use std::process::Stdio;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_boresight"))
+    let mut child = common::binary()
         .args(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -538,15 +507,16 @@ fn with_stdout_closed(args: &[&str], first_line: bool) -> Output {
 #[test]
 fn a_closed_stdout_ends_the_command_quietly() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate("ship-trial", dir.path());
+    let files = simulated_files(dir.path(), dir.path(), &["ship-trial", "--seed", "1"], &["csv"]);
     let mut analyze: Vec<&str> = vec!["analyze"];
     analyze.extend(files.iter().map(String::as_str));
     analyze.extend(["--residuals", "-"]);
     let profile = ["profile", files[0].as_str()];
-    // The residuals are far more than a pipe holds, so the reader's going away is seen.
+    // The residuals are more than a pipe holds (64 KiB on Linux), so the reader's going
+    // away is seen.
     let residuals = boresight(&analyze);
     assert!(
-        residuals.stdout.len() > 1 << 20,
+        residuals.stdout.len() > 1 << 17,
         "{} bytes",
         residuals.stdout.len()
     );

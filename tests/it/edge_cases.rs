@@ -1,6 +1,8 @@
 //! Numeric edge cases: each gives a correct result or a clear message, never NaN in
 //! the table and never a panic.
 
+use crate::common::load_texts;
+
 use std::fmt::Write as _;
 
 use boresight_core::Parameter;
@@ -11,17 +13,6 @@ use boresight_io::export::results_cells;
 use boresight_io::table::Cell;
 
 const HEADER: &str = "sensor,target,time_s,range_m,azimuth_deg,elevation_deg\n";
-
-/// A trial from (file name, CSV text) pairs.
-fn trial(files: &[(&str, String)]) -> CorrectedTrial {
-    let mut loader = TrialLoader::default();
-    for (name, text) in files {
-        loader
-            .add_bytes(name, name.trim_end_matches(".csv"), text.as_bytes())
-            .unwrap();
-    }
-    correct_trial(loader.finish().unwrap())
-}
 
 /// Rows of one sensor on one target: (t, r, az, el) from a function of the index.
 fn rows(sensor: &str, target: &str, n: usize, f: impl Fn(usize) -> (f64, f64, f64, f64)) -> String {
@@ -61,7 +52,7 @@ fn two_sensor_trial(n: usize, f: impl Fn(usize) -> (f64, f64, f64, f64) + Copy) 
             (el + 0.1 * wiggle(i, 7)).clamp(-90.0, 90.0),
         )
     });
-    trial(&[("a.csv", format!("{HEADER}{reference}{other}"))])
+    correct_trial(load_texts(&[("a.csv", format!("{HEADER}{reference}{other}"))]))
 }
 
 #[test]
@@ -98,7 +89,11 @@ fn elevation_exactly_plus_and_minus_90_loads_and_analyses() {
             if i % 2 == 0 { 90.0 } else { -90.0 }
         ))
     );
-    let report = analyze(&trial(&[("a.csv", text)]), &Settings::default()).unwrap();
+    let report = analyze(
+        &correct_trial(load_texts(&[("a.csv", text)])),
+        &Settings::default(),
+    )
+    .unwrap();
     assert_finite_table(&report);
 }
 
@@ -168,7 +163,7 @@ fn a_sensor_with_one_measurement_gets_only_n() {
     });
     let single = "lone,1,10.5,2003,30,2\n".to_owned();
     let report = analyze(
-        &trial(&[("a.csv", format!("{HEADER}{reference}{single}"))]),
+        &correct_trial(load_texts(&[("a.csv", format!("{HEADER}{reference}{single}"))])),
         &Settings::default(),
     )
     .unwrap();
@@ -184,7 +179,7 @@ fn constant_measurements_leave_the_tests_empty() {
     let reference = rows("ref", "1", 50, |i| (i as f64, 2000.0, 30.0, 2.0));
     let other = rows("other", "1", 20, |i| (i as f64 * 2.0 + 0.5, 2000.0, 30.0, 2.0));
     let report = analyze(
-        &trial(&[("a.csv", format!("{HEADER}{reference}{other}"))]),
+        &correct_trial(load_texts(&[("a.csv", format!("{HEADER}{reference}{other}"))])),
         &Settings::default(),
     )
     .unwrap();

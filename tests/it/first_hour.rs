@@ -2,24 +2,10 @@
 //! must give a warning, an error, or the same trial as the clean file (issue: no
 //! silent wrong answers).
 
+use crate::common::{analyze_files, boresight, stderr, stdout};
+
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn boresight(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boresight"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
 
 /// The ship trial's files, written by `simulate`.
 fn ship_trial(dir: &Path) -> Vec<PathBuf> {
@@ -39,14 +25,6 @@ fn ship_trial(dir: &Path) -> Vec<PathBuf> {
         .collect();
     files.sort();
     files
-}
-
-fn analyze(files: &[PathBuf], extra: &[&str]) -> Output {
-    let mut args: Vec<String> = vec!["analyze".into()];
-    args.extend(files.iter().map(|p| p.display().to_string()));
-    args.extend(extra.iter().map(|s| (*s).to_owned()));
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    boresight(&args)
 }
 
 /// A straight track seen from the origin, sampled every `step_s` from `t0`.
@@ -95,7 +73,7 @@ fn an_interleaved_log_without_a_target_column_is_warned_about_and_placed() {
     let files = [dir.path().join("reference.csv"), dir.path().join("radar.csv")];
     std::fs::write(&files[0], reference).unwrap();
     std::fs::write(&files[1], radar).unwrap();
-    let out = analyze(&files, &["--reference", "ref", "--window", "20"]);
+    let out = analyze_files(&files, &["--reference", "ref", "--window", "20"]);
     let text = stderr(&out);
     assert!(
         text.contains("radar.csv: no target column: every row is target 1; ignored columns: trk"),
@@ -107,7 +85,7 @@ fn an_interleaved_log_without_a_target_column_is_warned_about_and_placed() {
     );
     // The simulated trial, whose tracks are clean, has no such warning.
     let clean = tempfile::tempdir().unwrap();
-    let out = analyze(&ship_trial(clean.path()), &[]);
+    let out = analyze_files(&ship_trial(clean.path()), &[]);
     assert!(!stderr(&out).contains("jumps"), "{}", stderr(&out));
 }
 
@@ -118,14 +96,14 @@ fn lever_arms_without_attitude_are_named_in_the_summary() {
         .into_iter()
         .filter(|p| !p.ends_with("attitude.csv"))
         .collect();
-    let out = analyze(&files, &[]);
+    let out = analyze_files(&files, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(
         stderr(&out).contains("warning: no attitude: level ship, heading 0; 3 sensors have lever arms"),
         "{}",
         stderr(&out)
     );
-    let with_attitude = analyze(&ship_trial(dir.path()), &[]);
+    let with_attitude = analyze_files(&ship_trial(dir.path()), &[]);
     assert!(!stderr(&with_attitude).contains("no attitude"));
 }
 
@@ -137,7 +115,7 @@ fn targets_that_match_nothing_are_listed_and_nothing_compared_exits_3() {
     let srch = files.iter().find(|p| p.ends_with("srch.csv")).unwrap();
     let text = std::fs::read_to_string(srch).unwrap().replace(",T", ",S");
     std::fs::write(srch, text).unwrap();
-    let out = analyze(&files, &[]);
+    let out = analyze_files(&files, &[]);
     assert!(out.status.success(), "eo is still compared: {}", stderr(&out));
     let text = stderr(&out);
     assert!(
@@ -150,7 +128,7 @@ fn targets_that_match_nothing_are_listed_and_nothing_compared_exits_3() {
     let eo = files.iter().find(|p| p.ends_with("eo.csv")).unwrap();
     let text = std::fs::read_to_string(eo).unwrap().replace(",T", ",E");
     std::fs::write(eo, text).unwrap();
-    let out = analyze(&files, &[]);
+    let out = analyze_files(&files, &[]);
     assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
     assert!(stdout(&out).is_empty());
     let text = stderr(&out);
@@ -163,7 +141,7 @@ fn targets_that_match_nothing_are_listed_and_nothing_compared_exits_3() {
 
 /// The results table of `files`, which must load and analyse.
 fn results_of(files: &[PathBuf]) -> String {
-    let out = analyze(files, &[]);
+    let out = analyze_files(files, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     stdout(&out)
 }
@@ -193,7 +171,7 @@ fn spreadsheet_exports_give_the_results_of_the_clean_files() {
     // Trailing rows of empty fields, as a spreadsheet leaves them.
     let padded = rewrite("eo.csv", &|t| format!("{t},,,,,\n,,,,,\n").into_bytes());
     assert_eq!(results_of(&padded), clean);
-    assert!(stderr(&analyze(&padded, &[])).contains("eo.csv: skipped 2 lines of only empty fields"));
+    assert!(stderr(&analyze_files(&padded, &[])).contains("eo.csv: skipped 2 lines of only empty fields"));
     // "CSV (Macintosh)": CR alone ends each line.
     let mac = rewrite("fcr.csv", &|t| t.replace('\n', "\r").into_bytes());
     assert_eq!(results_of(&mac), clean);
@@ -222,7 +200,7 @@ fn a_header_with_two_delimiters_says_what_it_seems_to_be() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("mixed.csv");
     std::fs::write(&path, "time_s;range_m;azimuth_deg,elevation_deg\n1;2;3,4\n").unwrap();
-    let out = analyze(&[path], &[]);
+    let out = analyze_files(&[path], &[]);
     assert_eq!(out.status.code(), Some(2));
     let text = stderr(&out);
     assert!(
@@ -241,7 +219,7 @@ fn the_command_line_follows_the_usual_conventions() {
     // `-` is stdout, for every export.
     let dir = tempfile::tempdir().unwrap();
     let files = ship_trial(dir.path());
-    let out = analyze(&files, &["--results", "-", "--calibrated", "-"]);
+    let out = analyze_files(&files, &["--results", "-", "--calibrated", "-"]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(!Path::new("-").exists(), "no file named -");
     let text = stdout(&out);
@@ -267,12 +245,12 @@ fn the_command_line_follows_the_usual_conventions() {
     // The same file twice.
     let fcr = files.iter().find(|p| p.ends_with("fcr.csv")).unwrap();
     let again = fcr.parent().unwrap().join(".").join("fcr.csv");
-    let out = analyze(&[fcr.clone(), again], &[]);
+    let out = analyze_files(&[fcr.clone(), again], &[]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("is given twice"), "{}", stderr(&out));
     // A failed write names the file asked for, not a temporary one.
     let target = dir.path().join("no-such-folder").join("r.csv");
-    let out = analyze(&files, &["--results", target.to_str().unwrap()]);
+    let out = analyze_files(&files, &["--results", target.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(4));
     let text = stderr(&out);
     assert!(
@@ -287,7 +265,7 @@ fn the_summary_labels_its_numbers_and_summarises_every_method() {
     let dir = tempfile::tempdir().unwrap();
     let files = ship_trial(dir.path());
     let model = dir.path().join("model.csv");
-    let out = analyze(&files, &["--error-model", model.to_str().unwrap(), "--robust"]);
+    let out = analyze_files(&files, &["--error-model", model.to_str().unwrap(), "--robust"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = stderr(&out);
     assert!(

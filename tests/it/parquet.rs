@@ -2,8 +2,9 @@
 //! back, through the parquet crate's reader, to the values of the CSV export, cell by
 //! cell, with typed columns and the `trial` and `epoch` columns first.
 
+use crate::common::{boresight_in, simulated_files};
+
 use std::path::Path;
-use std::process::{Command, Output};
 
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
@@ -18,33 +19,6 @@ const EXPORTS: [&str; 7] = [
     "error-model",
 ];
 
-fn boresight(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boresight"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn simulate(dir: &Path, scenario: &[&str]) -> Vec<String> {
-    let mut args = vec!["simulate"];
-    args.extend(scenario);
-    args.extend(["--out", "trial"]);
-    let out = boresight(dir, &args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let mut files: Vec<String> = std::fs::read_dir(dir.join("trial"))
-        .unwrap()
-        .map(|e| format!("trial/{}", e.unwrap().file_name().to_string_lossy()))
-        .filter(|name| {
-            Path::new(name)
-                .extension()
-                .is_some_and(|e| e == "csv" || e == "ast")
-        })
-        .collect();
-    files.sort();
-    files
-}
-
 /// Runs `analyze` with every export as `<kind>.<extension>`.
 fn analyze(dir: &Path, files: &[String], extra: &[&str], extension: &str) {
     let mut args: Vec<String> = std::iter::once("analyze".to_owned())
@@ -56,7 +30,7 @@ fn analyze(dir: &Path, files: &[String], extra: &[&str], extension: &str) {
         args.push(format!("{kind}.{extension}"));
     }
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let out = boresight(dir, &args);
+    let out = boresight_in(dir, &args);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
 
@@ -76,7 +50,7 @@ fn same(text: &str, field: &Field) -> bool {
 
 fn check_trial(scenario: &[&str], extra: &[&str], trial: &str, epoch_expected: bool) {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate(dir.path(), scenario);
+    let files = simulated_files(dir.path(), "trial", scenario, &["csv", "ast"]);
     analyze(dir.path(), &files, extra, "csv");
     let mut with_name = extra.to_vec();
     with_name.extend(["--trial", trial]);
@@ -149,7 +123,12 @@ fn every_parquet_export_carries_the_trial_epoch_when_the_files_have_clock_time()
 #[test]
 fn an_unwritable_parquet_path_exits_4_and_leaves_the_old_file() {
     let dir = tempfile::tempdir().unwrap();
-    let files = simulate(dir.path(), &["ship-trial", "--seed", "1"]);
+    let files = simulated_files(
+        dir.path(),
+        "trial",
+        &["ship-trial", "--seed", "1"],
+        &["csv", "ast"],
+    );
     std::fs::create_dir(dir.path().join("out")).unwrap();
     std::fs::write(dir.path().join("out/results.parquet"), b"old").unwrap();
     let mut perms = std::fs::metadata(dir.path().join("out")).unwrap().permissions();
@@ -163,7 +142,7 @@ fn an_unwritable_parquet_path_exits_4_and_leaves_the_old_file() {
         let mut args = vec!["analyze"];
         args.extend(files.iter().map(String::as_str));
         args.extend(["--results", target]);
-        boresight(dir.path(), &args)
+        boresight_in(dir.path(), &args)
     };
     let out = run("missing/results.parquet");
     assert_eq!(

@@ -1,28 +1,18 @@
 //! Sensors that measure part of (r, θ, φ) (method §12): loading, the reference rule,
 //! per-parameter statistics and exports, and the summary.
 
+use crate::common::{self, load_texts};
+
 use std::path::Path;
-use std::process::Command;
 
 use boresight_core::error::AnalysisError;
 use boresight_core::error_model::error_models;
 use boresight_core::{Parameter, Settings, analyze, correct_trial};
-use boresight_io::TrialLoader;
 use boresight_sim::simulate::{SURVEILLANCE_RADAR, Scenario, simulate};
-
-fn load(files: &[(&str, &str)]) -> boresight_core::trial::Trial {
-    let mut loader = TrialLoader::default();
-    for (name, text) in files {
-        loader
-            .add_bytes(name, name.trim_end_matches(".csv"), text.as_bytes())
-            .unwrap();
-    }
-    loader.finish().unwrap()
-}
 
 #[test]
 fn absent_columns_and_empty_fields_are_not_measured() {
-    let trial = load(&[
+    let trial = load_texts(&[
         (
             "ref.csv",
             "time_s,range_m,azimuth_deg,elevation_deg\n1,1000,10,2\n2,1001,10,2\n",
@@ -60,7 +50,7 @@ fn absent_columns_and_empty_fields_are_not_measured() {
 
 #[test]
 fn a_partial_reference_is_refused_naming_its_first_incomplete_row_in_load_order() {
-    let trial = load(&[
+    let trial = load_texts(&[
         (
             "ref.csv",
             "time_s,range_m,azimuth_deg,elevation_deg\n1,1000,10,2\n2,1001,10,2\n",
@@ -87,7 +77,7 @@ fn a_partial_reference_is_refused_naming_its_first_incomplete_row_in_load_order(
             first_incomplete: "b.csv:3".into(),
         }
     );
-    let only_partial = load(&[("radar.csv", "time_s,range_m,azimuth_deg\n1,1000,10\n")]);
+    let only_partial = load_texts(&[("radar.csv", "time_s,range_m,azimuth_deg\n1,1000,10\n")]);
     let error = analyze(&correct_trial(only_partial), &Settings::default()).unwrap_err();
     assert!(matches!(error, AnalysisError::NoCompleteSensor { .. }), "{error}");
 }
@@ -181,7 +171,7 @@ fn the_command_line_refuses_a_partial_reference_with_exit_3_and_reports_coverage
         .map(|p| p.display().to_string())
         .collect();
     let run = |extra: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_boresight"))
+        common::binary()
             .arg("analyze")
             .args(&csvs)
             .args(extra)

@@ -1,37 +1,12 @@
 //! Real-trial inputs (method §11): clock time, GNSS truth with the ship's own position as
 //! the reference, foreign units, and every fault they bring.
 
-use crate::common;
+use crate::common::{self, analyze_files, boresight, stderr, write_file};
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use boresight_core::geodesy::{GeodeticPosition, ecef_from_geodetic, enu_from_ecef_difference};
-
-fn boresight(args: &[String]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boresight"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn analyze(files: &[PathBuf], extra: &[&str]) -> Output {
-    let mut args: Vec<String> = vec!["analyze".into()];
-    args.extend(files.iter().map(|p| p.display().to_string()));
-    args.extend(extra.iter().map(|s| (*s).to_owned()));
-    boresight(&args)
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
-}
 
 /// 2026-05-01T10:00:00Z plus `t` seconds, as RFC 3339 with milliseconds.
 fn utc(t: f64) -> String {
@@ -103,11 +78,11 @@ fn truth_trial(dir: &Path) -> Vec<PathBuf> {
         }
     }
     vec![
-        write(dir, "truth.csv", &truth),
-        write(dir, "ownship.csv", &ownship),
-        write(dir, "radar.csv", &radar),
-        write(dir, "attitude.csv", &attitude),
-        write(dir, "sensors.csv", "sensor,x_m,y_m,z_m\ngnss,0,0,0\n"),
+        write_file(dir, "truth.csv", &truth),
+        write_file(dir, "ownship.csv", &ownship),
+        write_file(dir, "radar.csv", &radar),
+        write_file(dir, "attitude.csv", &attitude),
+        write_file(dir, "sensors.csv", "sensor,x_m,y_m,z_m\ngnss,0,0,0\n"),
     ]
 }
 
@@ -115,7 +90,7 @@ fn truth_trial(dir: &Path) -> Vec<PathBuf> {
 fn a_truth_trial_on_the_clock_needs_no_flag_and_measures_the_radar_against_the_truth() {
     let dir = tempfile::tempdir().unwrap();
     let files = truth_trial(dir.path());
-    let out = analyze(&files, &[]);
+    let out = analyze_files(&files, &[]);
     let text = stderr(&out);
     assert!(out.status.success(), "{text}");
     let folder = dir.path().file_name().unwrap().to_string_lossy();
@@ -164,7 +139,7 @@ fn without_a_gnss_row_the_antenna_is_at_the_reference_point_with_a_warning() {
         .into_iter()
         .filter(|p| !p.ends_with("sensors.csv"))
         .collect();
-    let out = analyze(&files, &[]);
+    let out = analyze_files(&files, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(
         stderr(&out).contains("warning: no `gnss` row in the sensors file"),
@@ -185,7 +160,7 @@ fn truth_outside_the_ownship_span_is_left_out_and_counted() {
         acc
     });
     std::fs::write(&files[1], short).unwrap();
-    let out = analyze(&files, &[]);
+    let out = analyze_files(&files, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(
         stderr(&out).contains("warning: 50 truth rows lie outside the ownship's time span"),
@@ -201,7 +176,7 @@ fn truth_on_another_clock_stops_the_load_naming_both_spans() {
     // A pod logging local time (UTC+2) as UTC: every truth row is 2 h late.
     let truth = std::fs::read_to_string(&files[0]).unwrap();
     std::fs::write(&files[0], truth.replace("2026-05-01T10:", "2026-05-01T12:")).unwrap();
-    let out = analyze(&files, &[]);
+    let out = analyze_files(&files, &[]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     let text = stderr(&out);
     assert_eq!(text.lines().count(), 1, "{text}");
@@ -217,13 +192,13 @@ fn truth_on_another_clock_stops_the_load_naming_both_spans() {
         "{text}"
     );
     // Naming the truth as the reference does not get round it.
-    let out = analyze(&files, &["--reference", "truth"]);
+    let out = analyze_files(&files, &["--reference", "truth"]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
 }
 
 /// Each method §11 fault: a load error at FILE:LINE:COLUMN, exit 2.
 fn expect_fault(files: &[PathBuf], at: &str, fragment: &str) {
-    let out = analyze(files, &[]);
+    let out = analyze_files(files, &[]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     let text = stderr(&out);
     assert_eq!(text.lines().count(), 1, "{text}");
@@ -254,7 +229,7 @@ fn every_real_trial_fault_names_its_file_line_and_column() {
     expect_fault(&files, "radar.csv:3:1: ", "month");
     std::fs::write(radar, &original).unwrap();
 
-    let relative = write(
+    let relative = write_file(
         dir.path(),
         "eo.csv",
         "target,time_s,range_m,azimuth_deg,elevation_deg\nA1,6,12000,10,4\n",
@@ -296,7 +271,7 @@ fn every_real_trial_fault_names_its_file_line_and_column() {
 fn foreign_units_give_the_trial_of_the_same_data_in_metres_and_degrees() {
     let dir = tempfile::tempdir().unwrap();
     let files = truth_trial(dir.path());
-    let metric = String::from_utf8_lossy(&analyze(&files, &[]).stdout).into_owned();
+    let metric = String::from_utf8_lossy(&analyze_files(&files, &[]).stdout).into_owned();
     // The radar in nautical miles and mils; the truth's height is already in feet.
     let radar = std::fs::read_to_string(&files[2]).unwrap();
     let mut foreign = String::from("time_utc;target;range_nmi;azimuth_mil;elevation_mil\n");
@@ -315,7 +290,7 @@ fn foreign_units_give_the_trial_of_the_same_data_in_metres_and_degrees() {
         .unwrap();
     }
     std::fs::write(&files[2], foreign).unwrap();
-    let out = analyze(&files, &[]);
+    let out = analyze_files(&files, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     common::assert_tables_agree(&String::from_utf8_lossy(&out.stdout), &metric, "nmi and mils");
 }
@@ -377,7 +352,7 @@ fn truth_in_the_ship_frame_agrees_with_the_independent_python_implementation() {
 fn a_file_read_through_a_profile_gives_the_trial_of_the_same_data_with_our_names() {
     let dir = tempfile::tempdir().unwrap();
     let files = truth_trial(dir.path());
-    let clean = analyze(&files, &[]);
+    let clean = analyze_files(&files, &[]);
     assert!(clean.status.success(), "{}", stderr(&clean));
     // The radar as another tool exports it: its own names, `|`-separated.
     let radar = std::fs::read_to_string(&files[2]).unwrap();
@@ -389,7 +364,7 @@ fn a_file_read_through_a_profile_gives_the_trial_of_the_same_data_with_our_names
         )
         .replace(',', "|");
     std::fs::write(&files[2], foreign).unwrap();
-    let profile = write(
+    let profile = write_file(
         dir.path(),
         "acme.json",
         r#"{
@@ -405,21 +380,21 @@ fn a_file_read_through_a_profile_gives_the_trial_of_the_same_data_with_our_names
 }
 "#,
     );
-    let through = analyze(&files, &["--profile", profile.to_str().unwrap()]);
+    let through = analyze_files(&files, &["--profile", profile.to_str().unwrap()]);
     assert!(through.status.success(), "{}", stderr(&through));
     assert_eq!(
         through.stdout, clean.stdout,
         "the same results table, byte for byte"
     );
     // Without the profile the file fits no kind.
-    assert_eq!(analyze(&files, &[]).status.code(), Some(2));
+    assert_eq!(analyze_files(&files, &[]).status.code(), Some(2));
     // A profile that names a column the file lacks.
-    let wrong = write(
+    let wrong = write_file(
         dir.path(),
         "wrong.json",
         r#"{"name": "acme radar", "delimiter": "|", "columns": {"Zeit": "time_utc", "Speed": "range_rate_mps"}}"#,
     );
-    let out = analyze(&files, &["--profile", wrong.to_str().unwrap()]);
+    let out = analyze_files(&files, &["--profile", wrong.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(
         stderr(&out).contains("radar.csv:1:1: import profile `acme radar` names the column `speed`"),
@@ -434,7 +409,7 @@ use boresight_io::nmea::sentence as nmea;
 fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
     let dir = tempfile::tempdir().unwrap();
     let files = truth_trial(dir.path());
-    let csv = analyze(&files, &[]);
+    let csv = analyze_files(&files, &[]);
     assert!(csv.status.success(), "{}", stderr(&csv));
     // The same stationary ship as GGA (43° 06' N, 5° 54' E, 30 m above the ellipsoid:
     // altitude 20 m plus a geoid separation of 10 m), heading 0 as HDT, level as PHTRO,
@@ -459,14 +434,14 @@ fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
     log += "$GPGGA,100210.00,4306.000,N,00554.000,E,1,10,0.8,20.0,M,10.0,M,,*00\n";
     log += &nmea("GPGSV,3,1,11,03,03,111,00");
     log += "\n";
-    let nav = write(dir.path(), "nav.nmea", &log);
+    let nav = write_file(dir.path(), "nav.nmea", &log);
     let mut with_nmea: Vec<PathBuf> = files
         .iter()
         .filter(|p| !p.ends_with("ownship.csv") && !p.ends_with("attitude.csv"))
         .cloned()
         .collect();
     with_nmea.push(nav);
-    let out = analyze(&with_nmea, &[]);
+    let out = analyze_files(&with_nmea, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     common::assert_tables_agree(
         &String::from_utf8_lossy(&out.stdout),
@@ -485,7 +460,7 @@ fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
         format!("NAVLOG 2.1 recording started, port COM4\n{log}-- stopped --\n"),
     )
     .unwrap();
-    let out = analyze(&with_nmea, &[]);
+    let out = analyze_files(&with_nmea, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     common::assert_tables_agree(
         &String::from_utf8_lossy(&out.stdout),
@@ -500,11 +475,11 @@ fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
     // The log's RMC dates win over --date: the same table with the right date and with
     // a wrong one, which is named beside the log's own.
     for date in ["2026-05-01", "2026-06-12"] {
-        let out = analyze(&with_nmea, &["--date", date]);
+        let out = analyze_files(&with_nmea, &["--date", date]);
         assert!(out.status.success(), "{}", stderr(&out));
         assert_eq!(
             String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&analyze(&with_nmea, &[]).stdout),
+            String::from_utf8_lossy(&analyze_files(&with_nmea, &[]).stdout),
             "--date {date}"
         );
         let warned = stderr(&out).contains(
@@ -514,7 +489,7 @@ fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
     }
     // A file with no sentence at all is still a load error with its line.
     std::fs::write(&with_nmea[with_nmea.len() - 1], "$ not a log\nhello\n").unwrap();
-    let out = analyze(&with_nmea, &[]);
+    let out = analyze_files(&with_nmea, &[]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
 }
 
@@ -570,7 +545,7 @@ fn the_geo_trial_brings_every_input_kind_and_recovers_its_biases() {
 fn a_truth_sensor_named_like_a_tracks_sensor_is_an_error_at_the_later_file() {
     let dir = tempfile::tempdir().unwrap();
     let mut files = truth_trial(dir.path());
-    files.push(write(
+    files.push(write_file(
         dir.path(),
         "zz-tracks.csv",
         "time_utc,sensor,target,range_m,azimuth_deg,elevation_deg\n2026-05-01T10:00:06Z,truth,A1,12000,10,4\n",
@@ -606,12 +581,12 @@ fn a_mounting_position_under_another_name_is_refused_naming_both() {
     let dir = tempfile::tempdir().unwrap();
     let (files, flags) = geo_trial_in(dir.path());
     let flags: Vec<&str> = flags.iter().map(String::as_str).collect();
-    let right = analyze(&files, &flags);
+    let right = analyze_files(&files, &flags);
     assert!(right.status.success(), "{}", stderr(&right));
     let sensors = dir.path().join("sensors.csv");
     let text = std::fs::read_to_string(&sensors).unwrap();
     std::fs::write(&sensors, text.replace("\nfcr,", "\nFCR-1,")).unwrap();
-    let out = analyze(&files, &flags);
+    let out = analyze_files(&files, &flags);
     assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
     let message = stderr(&out);
     assert_eq!(message.lines().count(), 1, "{message}");
@@ -621,7 +596,7 @@ fn a_mounting_position_under_another_name_is_refused_naming_both() {
     );
     assert!(message.contains("--allow-unmounted"), "{message}");
     // Allowed, it analyses fcr uncorrected, and says so in the summary.
-    let allowed = analyze(&files, &[flags.as_slice(), &["--allow-unmounted"]].concat());
+    let allowed = analyze_files(&files, &[flags.as_slice(), &["--allow-unmounted"]].concat());
     assert!(allowed.status.success(), "{}", stderr(&allowed));
     assert!(
         stderr(&allowed).contains("warning: mounting position for `FCR-1` matches no sensor"),
@@ -631,12 +606,12 @@ fn a_mounting_position_under_another_name_is_refused_naming_both() {
     assert_ne!(allowed.stdout, right.stdout, "fcr is not corrected");
     // A rename of the tracks' sensor to the sensors file's name mends it: every other
     // sensor gives the table it gave.
-    let rename = write(
+    let rename = write_file(
         dir.path(),
         "rename.csv",
         "sensor,target,as_sensor,as_target\nfcr,*,FCR-1,*\n",
     );
-    let renamed = analyze(
+    let renamed = analyze_files(
         &files,
         &[flags.as_slice(), &["--rename", rename.to_str().unwrap()]].concat(),
     );
@@ -654,14 +629,14 @@ fn attitude_covering_none_of_the_tracks_is_refused_naming_both_spans() {
     // The attitude file written a day late.
     let attitude = std::fs::read_to_string(&files[3]).unwrap();
     std::fs::write(&files[3], attitude.replace("2026-05-01T", "2026-05-02T")).unwrap();
-    let out = analyze(&files, &[]);
+    let out = analyze_files(&files, &[]);
     assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
     assert!(
         stderr(&out).contains("the attitude series (2026-05-02 10:00:00Z–10:02:10Z) covers none of the tracks' times (10:00:05Z–10:02:04Z): another clock or another day?"),
         "{}",
         stderr(&out)
     );
-    assert!(analyze(&files, &["--allow-unmounted"]).status.success());
+    assert!(analyze_files(&files, &["--allow-unmounted"]).status.success());
 }
 
 /// `2026-05-01T10:mm:ss.fffZ` written as local time (UTC+2) in another layout.
@@ -685,7 +660,7 @@ fn as_local(text: &str, layout: &dyn Fn(&str, &str) -> String) -> String {
 fn a_profile_names_the_sensor_and_the_utc_offset_a_file_does_not_give() {
     let dir = tempfile::tempdir().unwrap();
     let files = truth_trial(dir.path());
-    let expected = analyze(&files, &[]);
+    let expected = analyze_files(&files, &[]);
     assert!(expected.status.success(), "{}", stderr(&expected));
     // The radar's export: another file name, no sensor column, local times without an
     // offset; the pod's truth in day.month.year, local time too.
@@ -701,14 +676,14 @@ fn a_profile_names_the_sensor_and_the_utc_offset_a_file_does_not_give() {
         "Datum Zeit,",
         1,
     );
-    let export = write(dir.path(), "export-0427.csv", &radar);
-    let pod = write(dir.path(), "pod-log.csv", &truth);
-    let radar_profile = write(
+    let export = write_file(dir.path(), "export-0427.csv", &radar);
+    let pod = write_file(dir.path(), "pod-log.csv", &truth);
+    let radar_profile = write_file(
         dir.path(),
         "radar.json",
         r#"{"name": "radar export", "columns": {"Zeit": "time_utc"}, "sensor": "radar", "utc_offset": "+02:00"}"#,
     );
-    let pod_profile = write(
+    let pod_profile = write_file(
         dir.path(),
         "pod.json",
         r#"{"name": "pod", "columns": {"Datum Zeit": "time_utc"}, "sensor": "truth", "utc_offset": "+02:00", "time_format": "%d.%m.%Y %H:%M:%S"}"#,
@@ -720,7 +695,7 @@ fn a_profile_names_the_sensor_and_the_utc_offset_a_file_does_not_give() {
         "--profile",
         pod_profile.to_str().unwrap(),
     ];
-    let out = analyze(&foreign, &profiles);
+    let out = analyze_files(&foreign, &profiles);
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(
         String::from_utf8_lossy(&out.stdout),
@@ -728,12 +703,12 @@ fn a_profile_names_the_sensor_and_the_utc_offset_a_file_does_not_give() {
         "the same table"
     );
     // Without a profile, times with no offset are an error that says how to give one.
-    let unprofiled = write(
+    let unprofiled = write_file(
         dir.path(),
         "export-0428.csv",
-        &radar.replacen("Zeit,", "time_utc,", 1),
+        radar.replacen("Zeit,", "time_utc,", 1),
     );
-    let out = analyze(
+    let out = analyze_files(
         &[files[0].clone(), files[1].clone(), unprofiled, files[3].clone()],
         &[],
     );
@@ -749,7 +724,7 @@ fn a_profile_names_the_sensor_and_the_utc_offset_a_file_does_not_give() {
 #[test]
 fn boresight_profile_writes_a_skeleton_that_loads_once_filled_in() {
     let dir = tempfile::tempdir().unwrap();
-    let export = write(
+    let export = write_file(
         dir.path(),
         "acme.csv",
         "Zeit;Entf_NM;Peilung;target\n2026-05-01T10:00:00Z;5,1;12,5;A\n",
@@ -777,7 +752,7 @@ fn boresight_profile_writes_a_skeleton_that_loads_once_filled_in() {
     assert_eq!(boresight(&args(&path)).status.code(), Some(4), "it exists");
     assert_eq!(boresight(&args(&export)).status.code(), Some(4), "the input");
     // An unfilled skeleton says what to do; filled in, the file loads.
-    let unfilled = analyze(
+    let unfilled = analyze_files(
         std::slice::from_ref(&export),
         &["--profile", path.to_str().unwrap()],
     );

@@ -3,7 +3,6 @@
 use crate::common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use boresight_core::stats::Verdict;
 use boresight_sim::simulate::{Scenario, simulate};
@@ -17,7 +16,7 @@ fn trial(dir: &Path) -> Vec<String> {
 fn run(dir: &Path, files: &[String], extra: &[&str]) -> (String, String, String) {
     let [report, results, calibrated]: [PathBuf; 3] =
         ["report.html", "results.csv", "calibrated.csv"].map(|n| dir.join(n));
-    let out = Command::new(env!("CARGO_BIN_EXE_boresight"))
+    let out = common::binary()
         .arg("analyze")
         .args(files)
         .args(["--report", report.to_str().unwrap()])
@@ -146,7 +145,7 @@ fn an_unwritable_report_exits_4_and_leaves_no_file() {
     let dir = tempfile::tempdir().unwrap();
     let files = trial(dir.path());
     let target = dir.path().join("missing-folder").join("report.html");
-    let out = Command::new(env!("CARGO_BIN_EXE_boresight"))
+    let out = common::binary()
         .arg("analyze")
         .args(&files)
         .args(["--report", target.to_str().unwrap()])
@@ -238,7 +237,7 @@ fn the_report_judges_a_truth_reference_as_the_summary_does() {
     .map(|n| path(n))
     .collect();
     let report = dir.path().join("report.html");
-    let out = Command::new(env!("CARGO_BIN_EXE_boresight"))
+    let out = common::binary()
         .arg("analyze")
         .args(&files)
         .args(["--profile", &path("srch-profile.json"), "--results", "/dev/null"])

@@ -1,5 +1,7 @@
 //! method §10.9 robust statistics on the seeded ship-rates trial with outliers put in.
 
+use crate::common::results_csv;
+
 use boresight_core::Parameter;
 use boresight_core::robust::ReferenceRule;
 use boresight_core::{
@@ -49,18 +51,12 @@ fn run(simulation: &Simulation, robust: bool) -> (CorrectedTrial, Report) {
     (corrected, report)
 }
 
-fn results(report: &Report) -> String {
-    let mut out = Vec::new();
-    boresight_io::export::write_results(report, &mut out).unwrap();
-    String::from_utf8(out).unwrap()
-}
-
 #[test]
 fn without_outliers_robust_statistics_change_nothing() {
     let simulation = simulate(Scenario::ShipRates, 3);
     let (_, plain) = run(&simulation, false);
     let (_, robust) = run(&simulation, true);
-    assert_eq!(results(&plain), results(&robust));
+    assert_eq!(results_csv(&plain), results_csv(&robust));
     let summary = robust.robust.unwrap();
     assert!(
         summary.excluded.iter().all(|(_, n)| *n == 0),

@@ -3,25 +3,15 @@
 //! damaged sessions are refused with exit 2.
 #![allow(clippy::case_sensitive_file_extension_comparisons)] // names the simulator wrote
 
+use crate::common::{boresight_in, stderr};
+
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn boresight(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boresight"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+use std::process::Command;
 
 /// A ship-partial trial with its surveillance radar as ASTERIX: every kind of session
 /// setting (date, renames, manual spans, robust) has something to do.
 fn asterix_trial(dir: &Path) -> Vec<String> {
-    let out = boresight(
+    let out = boresight_in(
         dir,
         &[
             "simulate",
@@ -84,7 +74,7 @@ fn a_saved_session_reproduces_its_results_to_the_byte_from_another_folder() {
         "--save-session",
         "sessions/s.boresight.json",
     ]);
-    let first = boresight(dir.path(), &args);
+    let first = boresight_in(dir.path(), &args);
     assert!(first.status.success(), "{}", stderr(&first));
     let session = std::fs::read_to_string(dir.path().join("sessions/s.boresight.json")).unwrap();
     assert!(
@@ -105,7 +95,7 @@ fn a_saved_session_reproduces_its_results_to_the_byte_from_another_folder() {
             .unwrap()
             .success()
     );
-    let again = boresight(
+    let again = boresight_in(
         &to,
         &[
             "analyze",
@@ -132,7 +122,7 @@ fn a_saved_session_reproduces_its_results_to_the_byte_from_another_folder() {
     assert!(results.lines().count() > 2, "{results}");
 
     // A flag typed beside the session wins over the session's value.
-    let order_3 = boresight(
+    let order_3 = boresight_in(
         &to,
         &[
             "analyze",
@@ -163,13 +153,13 @@ fn a_changed_or_missing_input_is_named_and_the_files_can_be_re_pointed() {
     let mut args = vec!["analyze"];
     args.extend(&csvs);
     args.extend(["--results", "r1.csv", "--save-session", "s.boresight.json"]);
-    assert!(boresight(dir.path(), &args).status.success());
+    assert!(boresight_in(dir.path(), &args).status.success());
 
     let changed = csvs[csvs.len() - 1];
     let mut text = std::fs::read_to_string(dir.path().join(changed)).unwrap();
     text.push('\n');
     std::fs::write(dir.path().join(changed), text).unwrap();
-    let out = boresight(dir.path(), &["analyze", "--session", "s.boresight.json"]);
+    let out = boresight_in(dir.path(), &["analyze", "--session", "s.boresight.json"]);
     assert_eq!(out.status.code(), Some(2));
     let message = stderr(&out);
     assert_eq!(message.lines().count(), 1, "{message}");
@@ -179,7 +169,7 @@ fn a_changed_or_missing_input_is_named_and_the_files_can_be_re_pointed() {
     );
 
     std::fs::rename(dir.path().join(changed), dir.path().join("moved.csv")).unwrap();
-    let out = boresight(dir.path(), &["analyze", "--session", "s.boresight.json"]);
+    let out = boresight_in(dir.path(), &["analyze", "--session", "s.boresight.json"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("is missing"), "{}", stderr(&out));
 
@@ -187,7 +177,7 @@ fn a_changed_or_missing_input_is_named_and_the_files_can_be_re_pointed() {
     let mut repointed = vec!["analyze", "--session", "s.boresight.json"];
     repointed.extend(&csvs[..csvs.len() - 1]);
     repointed.extend(["moved.csv", "--results", "r2.csv"]);
-    let out = boresight(dir.path(), &repointed);
+    let out = boresight_in(dir.path(), &repointed);
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(
         std::fs::read(dir.path().join("r1.csv")).unwrap(),
@@ -203,17 +193,17 @@ fn a_damaged_or_newer_session_is_refused_with_its_line_and_column() {
         "{\n  \"schema_version\": 1,\n  \"inputs\": [\n}\n",
     )
     .unwrap();
-    let out = boresight(dir.path(), &["analyze", "--session", "bad.json"]);
+    let out = boresight_in(dir.path(), &["analyze", "--session", "bad.json"]);
     assert_eq!(out.status.code(), Some(2));
     let message = stderr(&out);
     assert_eq!(message.lines().count(), 1, "{message}");
     assert!(message.starts_with("bad.json:4:1: "), "{message}");
 
     std::fs::write(dir.path().join("new.json"), "{\"schema_version\": 99}").unwrap();
-    let out = boresight(dir.path(), &["analyze", "--session", "new.json"]);
+    let out = boresight_in(dir.path(), &["analyze", "--session", "new.json"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("newer Boresight"), "{}", stderr(&out));
 
-    let out = boresight(dir.path(), &["analyze"]);
+    let out = boresight_in(dir.path(), &["analyze"]);
     assert_eq!(out.status.code(), Some(64), "files or a session are required");
 }
