@@ -8,6 +8,8 @@
 //! screen, each view's points until drawn, the click on *Exclude outliers* until its
 //! results are, the report export; then the CLI's `analyze` of the same files, and
 //! last the process's peak memory.
+// A measurement run, as a test is: a failed step ends it with its message.
+#![allow(clippy::expect_used, clippy::panic)]
 
 use std::time::{Duration, Instant};
 

@@ -1,7 +1,7 @@
 //! Every integration test of the command line and the library crates, as modules of one
 //! test binary: one link instead of one per file. The workbench's tests are in
 //! `crates/app/tests/`.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test helpers outside #[test] fns
 
 mod acceptance;
 mod architecture;

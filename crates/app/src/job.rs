@@ -1,5 +1,5 @@
 //! Work the workbench does off the UI thread when it could take longer than a frame:
-//! loading, analysis, the order sweep and the error models all go through [`Job`].
+//! loading, analysis, the order sweep and the error models all go through `Job`.
 //! A job started on a thread wakes the UI when it ends, so its result shows at once
 //! rather than at the next mouse move.
 

@@ -1,5 +1,5 @@
 //! The loaded trial and every result derived from it (report, order sweep, error
-//! models), each computed by a [`Job`]: inline when it fits in a frame, else on a thread.
+//! models), each computed by a `Job`: inline when it fits in a frame, else on a thread.
 
 use std::path::PathBuf;
 use std::sync::Arc;

@@ -3,7 +3,7 @@
 //! own. Input that does not fit together, load and check warnings, skipped windows,
 //! whether the reference fit holds, and the method's notes, each with its severity.
 //!
-//! Whether the fit holds is one rule ([`fit_notices`]): a truth reference is judged by
+//! Whether the fit holds is one rule (`fit_notices`): a truth reference is judged by
 //! adequacy alone (its residuals are quantisation, so the normality checks mean
 //! nothing); any other reference by both methods' fit checks, with the calibrated
 //! mode's lack-of-fit warnings.

@@ -61,7 +61,7 @@ impl Settings {
     /// Rejects settings no analysis can run with.
     ///
     /// # Errors
-    /// A window length of 0, or an order above [`MAX_ORDER`].
+    /// A window length of 0, or an order above `MAX_ORDER`.
     pub fn check(&self) -> Result<(), AnalysisError> {
         if self.window_len == 0 {
             return Err(AnalysisError::InvalidSetting(

@@ -23,7 +23,7 @@
 //!
 //! Sentences without a time (`HDT`, `THS`, `PHTRO`, a `PASHR` or `GGA` with an empty
 //! time field) are timed by interpolation between the timed sentences around them, in
-//! output cycles: see [`interpolate_untimed`]. Those before the first timed sentence or
+//! output cycles: see `interpolate_untimed`. Those before the first timed sentence or
 //! after the last are skipped and counted.
 //!
 //! A sentence with a bad checksum, a sentence of another kind and a line that is not a

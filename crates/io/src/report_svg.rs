@@ -46,7 +46,7 @@ impl Series {
     }
 }
 
-/// Every `stride`-th point, so that at most [`MAX_POINTS`] remain (the last kept).
+/// Every `stride`-th point, so that at most `MAX_POINTS` remain (the last kept).
 #[must_use]
 pub fn thinned(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     let stride = points.len().div_ceil(MAX_POINTS).max(1);

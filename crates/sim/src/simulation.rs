@@ -93,7 +93,7 @@ pub struct SimulationOptions {
     /// `false`: every sensor unbiased (the null hypothesis of the verdicts).
     pub biases: bool,
     /// ship-partial: the 2-D radar as an ASTERIX CAT048 recording (with a rename file
-    /// for its names), every other file on the clock from [`ASTERIX_EPOCH_S`].
+    /// for its names), every other file on the clock from [`ASTERIX_EPOCH_S`](crate::simulate::ASTERIX_EPOCH_S).
     pub asterix: bool,
 }
 

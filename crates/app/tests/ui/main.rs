@@ -1,5 +1,5 @@
 //! The workbench's tests, headless (egui_kittest), as modules of one test binary.
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test helpers outside #[test] fns
 
 mod monkey;
 mod workbench;
