@@ -410,7 +410,7 @@ fn error_model_tables_and_range_rate_rows_agree_with_the_independent_numpy_imple
 /// Robust statistics against `bench/peer/robust.py` on `ship-outliers` trials (three
 /// gross errors planted in every sensor, two more on the reference's window end
 /// points): the results tables, the residual export with its `excluded` column, and the
-/// excluded rows of three more trials (`scripts/golden_robust.sh` writes them).
+/// excluded rows of three more trials (`scripts/regenerate_golden.sh` writes them).
 #[test]
 fn robust_statistics_agree_with_the_independent_numpy_implementation() {
     fn robust_report(
