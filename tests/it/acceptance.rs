@@ -11,8 +11,11 @@ fn trial(dir: &Path) -> Vec<String> {
     common::csv_files(boresight_sim::simulate::Scenario::ShipTrial, 3, dir)
 }
 
+/// A CSV row by column name.
+type Record = std::collections::HashMap<String, String>;
+
 /// Rows of a CSV as maps from column name to field.
-fn records(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
+fn records(path: &Path) -> Vec<Record> {
     let (header, rows) = common::parse_table(&std::fs::read_to_string(path).unwrap());
     rows.into_iter()
         .map(|row| header.iter().cloned().zip(row).collect())
@@ -75,13 +78,35 @@ fn every_verdict_follows_from_the_calibrated_table() {
         sensors.len(),
         "a row per non-reference (sensor, parameter)"
     );
+    let seen = check_verdicts(&acc, &cal);
+    assert_eq!(seen.len(), 3, "every bias verdict occurs: {seen:?}");
+    // The summary's line per sensor and the report's first table say the same.
+    let summary = String::from_utf8_lossy(&out.stderr);
+    let html = std::fs::read_to_string(&report).unwrap();
+    check_summary_and_report(&acc, &summary, &html);
+    // eo's own range row wins over `*`, in metres.
+    let eo_range = acc
+        .iter()
+        .find(|r| r["sensor"] == "eo" && r["parameter"] == "range")
+        .unwrap();
+    assert_eq!(eo_range["bias_limit"], "1.0");
+    assert!(summary.contains("\n  eo: range bias "), "{summary}");
+    assert!(
+        summary.contains("±0.001 km (90 % interval"),
+        "limits as written: {summary}"
+    );
+}
+
+/// Each acceptance row's intervals and verdicts, recomputed from its calibrated row
+/// (method §14); the bias verdicts met.
+fn check_verdicts(acc: &[Record], cal: &[Record]) -> std::collections::HashSet<&'static str> {
     let mut seen = std::collections::HashSet::new();
-    for row in &acc {
+    for row in acc {
         let c = cal
             .iter()
             .find(|c| c["sensor"] == row["sensor"] && c["parameter"] == row["parameter"])
             .unwrap();
-        let number = |r: &std::collections::HashMap<String, String>, k: &str| r[k].parse::<f64>().unwrap();
+        let number = |r: &Record, k: &str| r[k].parse::<f64>().unwrap();
         let (b, se, dof) = (
             number(c, "bias"),
             number(c, "std_error_cal"),
@@ -125,12 +150,14 @@ fn every_verdict_follows_from_the_calibrated_table() {
         };
         assert_eq!(row["precision_verdict"], expected, "{row:?}");
     }
-    assert_eq!(seen.len(), 3, "every bias verdict occurs: {seen:?}");
-    // The summary's line per sensor and the report's first table say the same.
-    let summary = String::from_utf8_lossy(&out.stderr);
-    let html = std::fs::read_to_string(&report).unwrap();
+    seen
+}
+
+/// The summary's line per sensor and the report's first table say what each
+/// acceptance row says.
+fn check_summary_and_report(acc: &[Record], summary: &str, html: &str) {
     let first_table = &html[..html.find("<h2>Plots</h2>").unwrap()];
-    for row in &acc {
+    for row in acc {
         let line = summary
             .lines()
             .skip_while(|l| !l.starts_with("acceptance against"))
@@ -172,17 +199,6 @@ fn every_verdict_follows_from_the_calibrated_table() {
             );
         }
     }
-    // eo's own range row wins over `*`, in metres.
-    let eo_range = acc
-        .iter()
-        .find(|r| r["sensor"] == "eo" && r["parameter"] == "range")
-        .unwrap();
-    assert_eq!(eo_range["bias_limit"], "1.0");
-    assert!(summary.contains("\n  eo: range bias "), "{summary}");
-    assert!(
-        summary.contains("±0.001 km (90 % interval"),
-        "limits as written: {summary}"
-    );
 }
 
 #[test]

@@ -146,8 +146,28 @@ pub(crate) fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation 
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut noise = move || -> f64 { StandardNormal.sample(&mut rng) };
     let radars = radars(options.biases);
-    // The ownship the truth is placed with, sampled as densely as the NMEA log.
-    let ownship: Vec<OwnshipSample> = (0..=((END_S + 4.0) as usize))
+    // The truth's noise is drawn first, then the radars'.
+    let truth = truth_file(&mut noise);
+    let (fcr, srch) = radar_files(&radars, &ownship_track(), &mut noise);
+    let sensors = sensors_file(&radars);
+    Simulation {
+        binary_files: Vec::new(),
+        date_days: None,
+        files: vec![
+            ("srch-profile.json".into(), SRCH_PROFILE.into()),
+            ("truth.csv".into(), truth),
+            ("nav.nmea".into(), navigation_log()),
+            ("fcr.csv".into(), fcr),
+            ("srch-export.csv".into(), srch),
+            ("sensors.csv".into(), sensors),
+        ],
+        truth: geo_truth(seed, radars),
+    }
+}
+
+/// The ownship the truth is placed with, sampled as densely as the NMEA log.
+fn ownship_track() -> Vec<OwnshipSample> {
+    (0..=((END_S + 4.0) as usize))
         .map(|i| {
             let time_s = i as f64 - 2.0;
             OwnshipSample {
@@ -155,7 +175,12 @@ pub(crate) fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation 
                 position: antenna(time_s),
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The ship's navigation as NMEA 0183: a ZDA date, PASHR attitude at 10 Hz and GGA
+/// positions at 1 Hz, from 2 s before the trial to 2 s after.
+fn navigation_log() -> String {
     let mut nav = nmea_sentence("GPZDA,095958.00,01,05,2026,00,00");
     for i in 0..=((END_S as usize + 4) * 10) {
         let t = -2.0 + i as f64 / 10.0;
@@ -175,10 +200,16 @@ pub(crate) fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation 
             ));
         }
     }
-    // The truth pod: 5 Hz, a few decimetres of noise.
+    nav
+}
+
+/// The aircraft the geo trial flies.
+const TARGETS: [&str; 2] = ["A1", "A2"];
+
+/// The truth pod's file: 5 Hz, a few decimetres of noise.
+fn truth_file(noise: &mut impl FnMut() -> f64) -> String {
     let mut truth = String::from("time_utc,sensor,target,lat_deg,lon_deg,alt_m\n");
-    let targets = ["A1", "A2"];
-    for (k, id) in targets.iter().enumerate() {
+    for (k, id) in TARGETS.iter().enumerate() {
         for i in 0..=((END_S as usize) * 5) {
             let t = i as f64 / 5.0;
             let p = offset_geodetic(aircraft(k, t), [0.3 * noise(), 0.3 * noise(), 0.5 * noise()]);
@@ -192,15 +223,25 @@ pub(crate) fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation 
             );
         }
     }
+    truth
+}
+
+/// The radars' files: the fire-control radar's in Boresight's columns, the search
+/// radar's in another tool's dialect (semicolons, decimal commas, nautical miles, mils).
+fn radar_files(
+    radars: &[Radar],
+    ownship: &[OwnshipSample],
+    noise: &mut impl FnMut() -> f64,
+) -> (String, String) {
     let mut fcr = String::from("time_utc,sensor,target,range_m,azimuth_deg,elevation_deg\n");
     let mut srch = String::from("Zeitstempel;Radar;Spur;Entfernung_NM;Peilung_mil;Elevation_mil\n");
-    for radar in &radars {
+    for radar in radars {
         let step = 1.0 / radar.truth.rate_hz;
-        for (k, id) in targets.iter().enumerate() {
+        for (k, id) in TARGETS.iter().enumerate() {
             let count = ((END_S - radar.phase_s) / step).floor() as usize;
             for i in 0..=count {
                 let t = radar.phase_s + i as f64 * step;
-                let Some(m) = truth_measurement(&ownship, t, aircraft(k, t), attitude(t), GNSS_MOUNT) else {
+                let Some(m) = truth_measurement(ownship, t, aircraft(k, t), attitude(t), GNSS_MOUNT) else {
                     continue;
                 };
                 // From the ship's reference point to the radar's own centre.
@@ -235,8 +276,13 @@ pub(crate) fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation 
             }
         }
     }
+    (fcr, srch)
+}
+
+/// The lever arms: each radar's and the GNSS antenna's.
+fn sensors_file(radars: &[Radar]) -> String {
     let mut sensors = String::from("sensor,x_m,y_m,z_m\n");
-    for radar in &radars {
+    for radar in radars {
         let m = radar.truth.mount_m.unwrap_or([0.0; 3]);
         let _ = writeln!(sensors, "{},{},{},{}", radar.truth.name, m[0], m[1], m[2]);
     }
@@ -245,7 +291,11 @@ pub(crate) fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation 
         "gnss,{},{},{}",
         GNSS_MOUNT[0], GNSS_MOUNT[1], GNSS_MOUNT[2]
     );
-    let profile = r#"{
+    sensors
+}
+
+/// The import profile of the search radar's export.
+const SRCH_PROFILE: &str = r#"{
   "name": "search radar export",
   "columns": {
     "Zeitstempel": "time_utc",
@@ -257,6 +307,9 @@ pub(crate) fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation 
   }
 }
 "#;
+
+/// What the geo trial was made with (`truth.json`).
+fn geo_truth(seed: u64, radars: Vec<Radar>) -> Truth {
     let mut sensor_truths: Vec<SensorTruth> = vec![SensorTruth {
         name: "tspi".into(),
         kind: "the aircraft's own GNSS pod (truth, the reference)".into(),
@@ -264,40 +317,28 @@ pub(crate) fn simulate_geo(seed: u64, options: SimulationOptions) -> Simulation 
         ..SensorTruth::plain()
     }];
     sensor_truths.extend(radars.into_iter().map(|r| r.truth));
-    Simulation {
-        binary_files: Vec::new(),
-        date_days: None,
-        files: vec![
-            ("srch-profile.json".into(), profile.into()),
-            ("truth.csv".into(), truth),
-            ("nav.nmea".into(), nav),
-            ("fcr.csv".into(), fcr),
-            ("srch-export.csv".into(), srch),
-            ("sensors.csv".into(), sensors),
+    Truth {
+        gross_errors: Vec::new(),
+        scenario: "geo-trial".into(),
+        seed,
+        sensors: sensor_truths,
+        targets: vec![
+            TargetTruth {
+                id: "A1".into(),
+                description: "east-bound 11 km north of the ship's start, climbing from 1500 m".into(),
+                start_s: 0.0,
+                end_s: END_S,
+            },
+            TargetTruth {
+                id: "A2".into(),
+                description: "north-bound at 4000 m, passing 7 km east".into(),
+                start_s: 0.0,
+                end_s: END_S,
+            },
         ],
-        truth: Truth {
-            gross_errors: Vec::new(),
-            scenario: "geo-trial".into(),
-            seed,
-            sensors: sensor_truths,
-            targets: vec![
-                TargetTruth {
-                    id: "A1".into(),
-                    description: "east-bound 11 km north of the ship's start, climbing from 1500 m".into(),
-                    start_s: 0.0,
-                    end_s: END_S,
-                },
-                TargetTruth {
-                    id: "A2".into(),
-                    description: "north-bound at 4000 m, passing 7 km east".into(),
-                    start_s: 0.0,
-                    end_s: END_S,
-                },
-            ],
-            ship_motion: Some(format!(
-                "{SPEED_MPS} m/s on {COURSE_DEG}° from 43.05° N 6° E; heading ± 1.5° (60 s), pitch ± 2° (7 s), roll ± 6° (11 s); NMEA at 10 Hz (PASHR) and 1 Hz (GGA); GNSS antenna at (1.5, 28, -12) m"
-            )),
-        },
+        ship_motion: Some(format!(
+            "{SPEED_MPS} m/s on {COURSE_DEG}° from 43.05° N 6° E; heading ± 1.5° (60 s), pitch ± 2° (7 s), roll ± 6° (11 s); NMEA at 10 Hz (PASHR) and 1 Hz (GGA); GNSS antenna at (1.5, 28, -12) m"
+        )),
     }
 }
 
