@@ -69,7 +69,7 @@ fn every_verdict_follows_from_the_calibrated_table() {
         "/dev/null",
     ]);
     let out = boresight(&args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{}", common::stderr(&out));
     let cal = records(&calibrated);
     let acc = records(&accepted);
     let sensors: Vec<&str> = cal.iter().skip(3).map(|r| r["sensor"].as_str()).collect();
@@ -81,7 +81,7 @@ fn every_verdict_follows_from_the_calibrated_table() {
     let seen = check_verdicts(&acc, &cal);
     assert_eq!(seen.len(), 3, "every bias verdict occurs: {seen:?}");
     // The summary's line per sensor and the report's first table say the same.
-    let summary = String::from_utf8_lossy(&out.stderr);
+    let summary = common::stderr(&out);
     let html = std::fs::read_to_string(&report).unwrap();
     check_summary_and_report(&acc, &summary, &html);
     // eo's own range row wins over `*`, in metres.
@@ -219,7 +219,7 @@ fn acceptance_needs_limits_and_a_damaged_limits_file_names_its_place() {
     with.extend(["--limits", damaged.to_str().unwrap()]);
     let out = boresight(&with);
     assert_eq!(out.status.code(), Some(2));
-    let message = String::from_utf8_lossy(&out.stderr);
+    let message = common::stderr(&out);
     assert_eq!(message.lines().count(), 1, "{message}");
     assert!(message.contains("limits.csv:2:3: "), "{message}");
     // The limits file is an input: nothing may write over it.
@@ -277,7 +277,7 @@ fn a_session_keeps_the_limits_file_with_its_hash() {
         again.to_str().unwrap(),
     ];
     let out = boresight(&replay);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{}", common::stderr(&out));
     assert_eq!(
         std::fs::read(&first).unwrap(),
         std::fs::read(&again).unwrap(),
@@ -292,9 +292,9 @@ fn a_session_keeps_the_limits_file_with_its_hash() {
     let out = boresight(&replay);
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        String::from_utf8_lossy(&out.stderr).contains("limits.csv has changed"),
+        common::stderr(&out).contains("limits.csv has changed"),
         "{}",
-        String::from_utf8_lossy(&out.stderr)
+        common::stderr(&out)
     );
 }
 
@@ -319,8 +319,8 @@ fn a_limit_naming_the_reference_is_not_judged_and_the_summary_says_why() {
         "/dev/null",
     ]);
     let out = boresight(&args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let summary = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let summary = common::stderr(&out);
     let line = summary.lines().find(|l| l.starts_with("  fcr: ")).unwrap();
     assert!(
         line.contains("bias: not judged: it is the reference the others are measured against"),

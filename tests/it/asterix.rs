@@ -2,7 +2,7 @@
 //! the clock, duplicates, damage, and a trial read from CAT048 against the same data
 //! written as CSV.
 
-use crate::common::boresight;
+use crate::common::{self, boresight};
 
 use std::path::{Path, PathBuf};
 
@@ -238,18 +238,13 @@ fn a_cat048_radar_gives_the_results_of_the_same_data_written_as_csv() {
         "--out",
         &surv_csv,
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
     let text = std::fs::read_to_string(&surv_csv).unwrap();
     assert!(
         text.starts_with("time_utc,sensor,target,range_m,azimuth_deg\n"),
         "{text}"
     );
-    assert!(String::from_utf8_lossy(&out.stderr).contains("duplicates"));
+    assert!(common::stderr(&out).contains("duplicates"));
     let csvs = paths(dir.path(), "csv");
     let results_ast: PathBuf = dir.path().join("results-ast.out");
     let results_csv: PathBuf = dir.path().join("results-csv.out");
@@ -265,7 +260,7 @@ fn a_cat048_radar_gives_the_results_of_the_same_data_written_as_csv() {
     let mut args = vec!["analyze".to_owned()];
     args.extend(from_asterix);
     let out = boresight(&args.iter().map(String::as_str).collect::<Vec<_>>());
-    let summary = String::from_utf8_lossy(&out.stderr).into_owned();
+    let summary = common::stderr(&out);
     assert_eq!(out.status.code(), Some(0), "{summary}");
     assert!(
         summary.contains("surv: elevation not measured (2-D)"),
@@ -275,12 +270,7 @@ fn a_cat048_radar_gives_the_results_of_the_same_data_written_as_csv() {
     args.extend(csvs);
     args.extend([surv_csv, "--results".into(), results_csv.display().to_string()]);
     let out = boresight(&args.iter().map(String::as_str).collect::<Vec<_>>());
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_eq!(out.status.code(), Some(0), "{}", common::stderr(&out));
     let (a, c) = (
         std::fs::read_to_string(results_ast).unwrap(),
         std::fs::read_to_string(results_csv).unwrap(),
@@ -297,7 +287,7 @@ fn damaged_or_undated_recordings_are_load_errors_with_the_byte_offset() {
     std::fs::write(&cut, &bytes[..bytes.len() - 2]).unwrap();
     let cut = cut.display().to_string();
     let out = boresight(&["convert", &cut, "--date", "2026-05-01", "--out", "-"]);
-    let message = String::from_utf8_lossy(&out.stderr);
+    let message = common::stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{message}");
     assert_eq!(message.lines().count(), 1, "{message}");
     // The north marker is 10 bytes; the CAT048 block that runs past the end follows.
@@ -306,14 +296,14 @@ fn damaged_or_undated_recordings_are_load_errors_with_the_byte_offset() {
     std::fs::write(&whole, &bytes).unwrap();
     let whole = whole.display().to_string();
     let out = boresight(&["analyze", &whole]);
-    let message = String::from_utf8_lossy(&out.stderr);
+    let message = common::stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{message}");
     assert!(message.contains("--date"), "{message}");
     // A file named as a recording that is not one says so, not "header fits no kind".
     let text = dir.path().join("notes.ast");
     std::fs::write(&text, b"0\x00\x10abc").unwrap();
     let out = boresight(&["analyze", &text.display().to_string(), "--date", "2026-05-01"]);
-    let message = String::from_utf8_lossy(&out.stderr);
+    let message = common::stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{message}");
     assert!(message.contains(":@0: is not an ASTERIX recording"), "{message}");
 }

@@ -2,7 +2,7 @@
 //! back, through the parquet crate's reader, to the values of the CSV export, cell by
 //! cell, with typed columns and the `trial` and `epoch` columns first.
 
-use crate::common::{boresight_in, simulated_files};
+use crate::common::{self, boresight_in, simulated_files};
 
 use std::path::Path;
 
@@ -31,7 +31,7 @@ fn analyze(dir: &Path, files: &[String], extra: &[&str], extension: &str) {
     }
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let out = boresight_in(dir, &args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{}", common::stderr(&out));
 }
 
 /// The CSV cell `text` and the Parquet field hold the same value.
@@ -145,24 +145,14 @@ fn an_unwritable_parquet_path_exits_4_and_leaves_the_old_file() {
         boresight_in(dir.path(), &args)
     };
     let out = run("missing/results.parquet");
-    assert_eq!(
-        out.status.code(),
-        Some(4),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(String::from_utf8_lossy(&out.stderr).contains("missing/results.parquet"));
+    assert_eq!(out.status.code(), Some(4), "{}", common::stderr(&out));
+    assert!(common::stderr(&out).contains("missing/results.parquet"));
     // A folder it may not write to (unless this runs as root, who may).
     let out = run("out/results.parquet");
     let writable = std::fs::File::create(dir.path().join("out/probe")).is_ok();
     if !writable {
-        assert_eq!(
-            out.status.code(),
-            Some(4),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        assert!(String::from_utf8_lossy(&out.stderr).contains("out/results.parquet"));
+        assert_eq!(out.status.code(), Some(4), "{}", common::stderr(&out));
+        assert!(common::stderr(&out).contains("out/results.parquet"));
         assert!(std::fs::read(dir.path().join("out/results.parquet")).unwrap() == b"old");
     }
 }

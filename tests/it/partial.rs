@@ -179,14 +179,14 @@ fn the_command_line_refuses_a_partial_reference_with_exit_3_and_reports_coverage
             .unwrap()
     };
     let out = run(&["--reference", "eo"]);
-    let message = String::from_utf8_lossy(&out.stderr);
+    let message = common::stderr(&out);
     assert_eq!(out.status.code(), Some(3), "{message}");
     assert_eq!(message.lines().count(), 1, "{message}");
     let eo = Path::new(&csvs[0]).parent().unwrap().join("eo.csv");
     // eo's first row has its laser range; the second (line 3) does not.
     assert!(message.contains(&format!("{}:3", eo.display())), "{message}");
     let out = run(&[]);
-    let summary = String::from_utf8_lossy(&out.stderr);
+    let summary = common::stderr(&out);
     assert_eq!(out.status.code(), Some(0), "{summary}");
     assert!(
         summary.contains("surv: elevation not measured (2-D)"),

@@ -107,7 +107,7 @@ fn a_truth_trial_on_the_clock_needs_no_flag_and_measures_the_radar_against_the_t
     assert!(text.contains("reference `truth` (truth)"), "{text}");
     assert!(text.contains("reference fit (truth): adequate"), "{text}");
     assert!(!text.contains("NOT valid"), "{text}");
-    let table = String::from_utf8_lossy(&out.stdout).into_owned();
+    let table = common::stdout(&out);
     let (header, rows) = common::parse_table(&table);
     let column = |name: &str| header.iter().position(|h| h == name).unwrap();
     let radar_range = rows.iter().find(|r| r[0] == "radar" && r[1] == "range").unwrap();
@@ -292,7 +292,7 @@ fn foreign_units_give_the_trial_of_the_same_data_in_metres_and_degrees() {
     std::fs::write(&files[2], foreign).unwrap();
     let out = analyze_files(&files, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
-    common::assert_tables_agree(&String::from_utf8_lossy(&out.stdout), &metric, "nmi and mils");
+    common::assert_tables_agree(&common::stdout(&out), &metric, "nmi and mils");
 }
 
 #[test]
@@ -443,11 +443,7 @@ fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
     with_nmea.push(nav);
     let out = analyze_files(&with_nmea, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
-    common::assert_tables_agree(
-        &String::from_utf8_lossy(&out.stdout),
-        &String::from_utf8_lossy(&csv.stdout),
-        "NMEA against CSV",
-    );
+    common::assert_tables_agree(&common::stdout(&out), &common::stdout(&csv), "NMEA against CSV");
     assert!(
         stderr(&out).contains("nav.nmea: skipped 1 NMEA sentences with a bad checksum, 1 of other kinds"),
         "{}",
@@ -463,8 +459,8 @@ fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
     let out = analyze_files(&with_nmea, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     common::assert_tables_agree(
-        &String::from_utf8_lossy(&out.stdout),
-        &String::from_utf8_lossy(&csv.stdout),
+        &common::stdout(&out),
+        &common::stdout(&csv),
         "NMEA with a banner against CSV",
     );
     assert!(
@@ -478,7 +474,7 @@ fn an_nmea_log_gives_the_trial_of_the_same_ownship_and_attitude_in_csv() {
         let out = analyze_files(&with_nmea, &["--date", date]);
         assert!(out.status.success(), "{}", stderr(&out));
         assert_eq!(
-            String::from_utf8_lossy(&out.stdout),
+            common::stdout(&out),
             String::from_utf8_lossy(&analyze_files(&with_nmea, &[]).stdout),
             "--date {date}"
         );
@@ -617,8 +613,8 @@ fn a_mounting_position_under_another_name_is_refused_naming_both() {
     );
     assert!(renamed.status.success(), "{}", stderr(&renamed));
     assert_eq!(
-        String::from_utf8_lossy(&renamed.stdout).replace("FCR-1,", "fcr,"),
-        String::from_utf8_lossy(&right.stdout)
+        common::stdout(&renamed).replace("FCR-1,", "fcr,"),
+        common::stdout(&right)
     );
 }
 
@@ -697,11 +693,7 @@ fn a_profile_names_the_sensor_and_the_utc_offset_a_file_does_not_give() {
     ];
     let out = analyze_files(&foreign, &profiles);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert_eq!(
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&expected.stdout),
-        "the same table"
-    );
+    assert_eq!(common::stdout(&out), common::stdout(&expected), "the same table");
     // Without a profile, times with no offset are an error that says how to give one.
     let unprofiled = write_file(
         dir.path(),

@@ -26,7 +26,7 @@ fn run(dir: &Path, files: &[String], extra: &[&str]) -> (String, String, String)
         .env("SOURCE_DATE_EPOCH", "1780000000")
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{}", common::stderr(&out));
     let read = |p: &Path| std::fs::read_to_string(p).unwrap();
     (read(&report), read(&results), read(&calibrated))
 }
@@ -151,12 +151,7 @@ fn an_unwritable_report_exits_4_and_leaves_no_file() {
         .args(["--report", target.to_str().unwrap()])
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(4),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_eq!(out.status.code(), Some(4), "{}", common::stderr(&out));
     assert!(!target.exists());
 }
 
@@ -244,8 +239,8 @@ fn the_report_judges_a_truth_reference_as_the_summary_does() {
         .args(["--report", report.to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let summary = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let summary = common::stderr(&out);
     let html = std::fs::read_to_string(&report).unwrap();
     // Every notice of the summary (its warnings, notes and fit lines) is a notice of
     // the report's first page, and the fit lines are the summary's.
