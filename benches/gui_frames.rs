@@ -10,6 +10,8 @@
 //! `analyze` of the same files, and last the process's peak memory. With
 //! `--sessions-only`, only the session's save and open are timed (a 17 M-row trial
 //! loads once instead of once per view).
+// A measurement run, as a test is: a failed step ends it with its message.
+#![allow(clippy::expect_used, clippy::panic)]
 
 use std::time::{Duration, Instant};
 

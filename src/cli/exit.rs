@@ -72,4 +72,27 @@ impl CliError {
             message: format!("boresight: cannot write {what}: {error}"),
         }
     }
+
+    /// A failed write to stdout; `reader_gone` when stdout's reader closed it (`| head`).
+    /// That reader wants no more: the command ends there, quietly and successfully, as
+    /// the shell's own tools do (Rust ignores SIGPIPE, so the write returns `BrokenPipe`
+    /// instead of ending the process).
+    #[must_use]
+    pub fn stdout(error: &std::io::Error, reader_gone: bool) -> Self {
+        if reader_gone {
+            CliError {
+                status: 0,
+                message: String::new(),
+            }
+        } else {
+            Self::write("to stdout", error)
+        }
+    }
+
+    /// Whether this is [`CliError::stdout`]'s quiet end, which `cli::run` neither prints
+    /// nor turns into a failure.
+    #[must_use]
+    pub fn is_quiet_end(&self) -> bool {
+        self.status == 0
+    }
 }

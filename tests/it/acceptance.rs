@@ -1,32 +1,21 @@
 //! Acceptance against tolerances on the command line: `--limits` and `--acceptance`,
 //! the verdicts recomputed here from the calibrated table with statrs' quantiles.
 
-use crate::common;
+use crate::common::{self, boresight, write_file};
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
 use statrs::distribution::{ChiSquared, ContinuousCDF, StudentsT};
-
-fn boresight(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boresight"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 fn trial(dir: &Path) -> Vec<String> {
     common::csv_files(boresight_sim::simulate::Scenario::ShipTrial, 3, dir)
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
-}
+/// A CSV row by column name.
+type Record = std::collections::HashMap<String, String>;
 
 /// Rows of a CSV as maps from column name to field.
-fn records(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
+fn records(path: &Path) -> Vec<Record> {
     let (header, rows) = common::parse_table(&std::fs::read_to_string(path).unwrap());
     rows.into_iter()
         .map(|row| header.iter().cloned().zip(row).collect())
@@ -54,10 +43,10 @@ fn every_verdict_follows_from_the_calibrated_table() {
         .unwrap()["bias"]
         .parse::<f64>()
         .unwrap();
-    let limits = write(
+    let limits = write_file(
         dir.path(),
         "limits.csv",
-        &format!(
+        format!(
             "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,15,20\n*,azimuth,mrad,2,1\n*,elevation,deg,0.1,\neo,range,km,0.001,0.02\nsrch,range,m,{},\n",
             srch_range.abs()
         ),
@@ -80,7 +69,7 @@ fn every_verdict_follows_from_the_calibrated_table() {
         "/dev/null",
     ]);
     let out = boresight(&args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{}", common::stderr(&out));
     let cal = records(&calibrated);
     let acc = records(&accepted);
     let sensors: Vec<&str> = cal.iter().skip(3).map(|r| r["sensor"].as_str()).collect();
@@ -89,13 +78,35 @@ fn every_verdict_follows_from_the_calibrated_table() {
         sensors.len(),
         "a row per non-reference (sensor, parameter)"
     );
+    let seen = check_verdicts(&acc, &cal);
+    assert_eq!(seen.len(), 3, "every bias verdict occurs: {seen:?}");
+    // The summary's line per sensor and the report's first table say the same.
+    let summary = common::stderr(&out);
+    let html = std::fs::read_to_string(&report).unwrap();
+    check_summary_and_report(&acc, &summary, &html);
+    // eo's own range row wins over `*`, in metres.
+    let eo_range = acc
+        .iter()
+        .find(|r| r["sensor"] == "eo" && r["parameter"] == "range")
+        .unwrap();
+    assert_eq!(eo_range["bias_limit"], "1.0");
+    assert!(summary.contains("\n  eo: range bias "), "{summary}");
+    assert!(
+        summary.contains("±0.001 km (90 % interval"),
+        "limits as written: {summary}"
+    );
+}
+
+/// Each acceptance row's intervals and verdicts, recomputed from its calibrated row
+/// (method §14); the bias verdicts met.
+fn check_verdicts(acc: &[Record], cal: &[Record]) -> std::collections::HashSet<&'static str> {
     let mut seen = std::collections::HashSet::new();
-    for row in &acc {
+    for row in acc {
         let c = cal
             .iter()
             .find(|c| c["sensor"] == row["sensor"] && c["parameter"] == row["parameter"])
             .unwrap();
-        let number = |r: &std::collections::HashMap<String, String>, k: &str| r[k].parse::<f64>().unwrap();
+        let number = |r: &Record, k: &str| r[k].parse::<f64>().unwrap();
         let (b, se, dof) = (
             number(c, "bias"),
             number(c, "std_error_cal"),
@@ -139,12 +150,14 @@ fn every_verdict_follows_from_the_calibrated_table() {
         };
         assert_eq!(row["precision_verdict"], expected, "{row:?}");
     }
-    assert_eq!(seen.len(), 3, "every bias verdict occurs: {seen:?}");
-    // The summary's line per sensor and the report's first table say the same.
-    let summary = String::from_utf8_lossy(&out.stderr);
-    let html = std::fs::read_to_string(&report).unwrap();
+    seen
+}
+
+/// The summary's line per sensor and the report's first table say what each
+/// acceptance row says.
+fn check_summary_and_report(acc: &[Record], summary: &str, html: &str) {
     let first_table = &html[..html.find("<h2>Plots</h2>").unwrap()];
-    for row in &acc {
+    for row in acc {
         let line = summary
             .lines()
             .skip_while(|l| !l.starts_with("acceptance against"))
@@ -186,17 +199,6 @@ fn every_verdict_follows_from_the_calibrated_table() {
             );
         }
     }
-    // eo's own range row wins over `*`, in metres.
-    let eo_range = acc
-        .iter()
-        .find(|r| r["sensor"] == "eo" && r["parameter"] == "range")
-        .unwrap();
-    assert_eq!(eo_range["bias_limit"], "1.0");
-    assert!(summary.contains("\n  eo: range bias "), "{summary}");
-    assert!(
-        summary.contains("±0.001 km (90 % interval"),
-        "limits as written: {summary}"
-    );
 }
 
 #[test]
@@ -208,7 +210,7 @@ fn acceptance_needs_limits_and_a_damaged_limits_file_names_its_place() {
     let mut without = args.clone();
     without.extend(["--acceptance", "/tmp/never.csv"]);
     assert_eq!(boresight(&without).status.code(), Some(64));
-    let damaged = write(
+    let damaged = write_file(
         dir.path(),
         "limits.csv",
         "sensor,parameter,unit,bias_limit,precision_limit\n*,range,deg,15,20\n",
@@ -217,12 +219,12 @@ fn acceptance_needs_limits_and_a_damaged_limits_file_names_its_place() {
     with.extend(["--limits", damaged.to_str().unwrap()]);
     let out = boresight(&with);
     assert_eq!(out.status.code(), Some(2));
-    let message = String::from_utf8_lossy(&out.stderr);
+    let message = common::stderr(&out);
     assert_eq!(message.lines().count(), 1, "{message}");
     assert!(message.contains("limits.csv:2:3: "), "{message}");
     // The limits file is an input: nothing may write over it.
     let mut over = args.clone();
-    let fine = write(
+    let fine = write_file(
         dir.path(),
         "ok.csv",
         "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,15,\n",
@@ -240,7 +242,7 @@ fn acceptance_needs_limits_and_a_damaged_limits_file_names_its_place() {
 fn a_session_keeps_the_limits_file_with_its_hash() {
     let dir = tempfile::tempdir().unwrap();
     let files = trial(dir.path());
-    let limits = write(
+    let limits = write_file(
         dir.path(),
         "limits.csv",
         "sensor,parameter,unit,bias_limit,precision_limit\n*,range,m,15,20\n",
@@ -275,7 +277,7 @@ fn a_session_keeps_the_limits_file_with_its_hash() {
         again.to_str().unwrap(),
     ];
     let out = boresight(&replay);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{}", common::stderr(&out));
     assert_eq!(
         std::fs::read(&first).unwrap(),
         std::fs::read(&again).unwrap(),
@@ -290,9 +292,9 @@ fn a_session_keeps_the_limits_file_with_its_hash() {
     let out = boresight(&replay);
     assert_eq!(out.status.code(), Some(2));
     assert!(
-        String::from_utf8_lossy(&out.stderr).contains("limits.csv has changed"),
+        common::stderr(&out).contains("limits.csv has changed"),
         "{}",
-        String::from_utf8_lossy(&out.stderr)
+        common::stderr(&out)
     );
 }
 
@@ -300,7 +302,7 @@ fn a_session_keeps_the_limits_file_with_its_hash() {
 fn a_limit_naming_the_reference_is_not_judged_and_the_summary_says_why() {
     let dir = tempfile::tempdir().unwrap();
     let files = trial(dir.path());
-    let limits = write(
+    let limits = write_file(
         dir.path(),
         "limits.csv",
         "sensor,parameter,unit,bias_limit,precision_limit\nfcr,range,m,10,10\n*,range,m,100,\n",
@@ -317,8 +319,8 @@ fn a_limit_naming_the_reference_is_not_judged_and_the_summary_says_why() {
         "/dev/null",
     ]);
     let out = boresight(&args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let summary = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let summary = common::stderr(&out);
     let line = summary.lines().find(|l| l.starts_with("  fcr: ")).unwrap();
     assert!(
         line.contains("bias: not judged: it is the reference the others are measured against"),

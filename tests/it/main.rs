@@ -2,7 +2,7 @@
 //! test binary: one link instead of one per file. The workbench's tests are in
 //! `crates/app/tests/`, but for the three that compare it with the command line
 //! (`workbench_parity.rs`).
-#![allow(clippy::unwrap_used)] // test helpers outside #[test] fns
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // test helpers outside #[test] fns
 
 mod acceptance;
 mod architecture;

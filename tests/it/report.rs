@@ -3,7 +3,6 @@
 use crate::common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use boresight_core::stats::Verdict;
 use boresight_sim::simulate::{Scenario, simulate};
@@ -17,7 +16,7 @@ fn trial(dir: &Path) -> Vec<String> {
 fn run(dir: &Path, files: &[String], extra: &[&str]) -> (String, String, String) {
     let [report, results, calibrated]: [PathBuf; 3] =
         ["report.html", "results.csv", "calibrated.csv"].map(|n| dir.join(n));
-    let out = Command::new(env!("CARGO_BIN_EXE_boresight"))
+    let out = common::binary()
         .arg("analyze")
         .args(files)
         .args(["--report", report.to_str().unwrap()])
@@ -27,7 +26,7 @@ fn run(dir: &Path, files: &[String], extra: &[&str]) -> (String, String, String)
         .env("SOURCE_DATE_EPOCH", "1780000000")
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{}", common::stderr(&out));
     let read = |p: &Path| std::fs::read_to_string(p).unwrap();
     (read(&report), read(&results), read(&calibrated))
 }
@@ -146,18 +145,13 @@ fn an_unwritable_report_exits_4_and_leaves_no_file() {
     let dir = tempfile::tempdir().unwrap();
     let files = trial(dir.path());
     let target = dir.path().join("missing-folder").join("report.html");
-    let out = Command::new(env!("CARGO_BIN_EXE_boresight"))
+    let out = common::binary()
         .arg("analyze")
         .args(&files)
         .args(["--report", target.to_str().unwrap()])
         .output()
         .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(4),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_eq!(out.status.code(), Some(4), "{}", common::stderr(&out));
     assert!(!target.exists());
 }
 
@@ -238,15 +232,15 @@ fn the_report_judges_a_truth_reference_as_the_summary_does() {
     .map(|n| path(n))
     .collect();
     let report = dir.path().join("report.html");
-    let out = Command::new(env!("CARGO_BIN_EXE_boresight"))
+    let out = common::binary()
         .arg("analyze")
         .args(&files)
         .args(["--profile", &path("srch-profile.json"), "--results", "/dev/null"])
         .args(["--report", report.to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let summary = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let summary = common::stderr(&out);
     let html = std::fs::read_to_string(&report).unwrap();
     // Every notice of the summary (its warnings, notes and fit lines) is a notice of
     // the report's first page, and the fit lines are the summary's.
