@@ -13,12 +13,12 @@ use super::{export, export_table, refuse_overwrites, session};
 use boresight_core::error_model::error_models;
 use boresight_core::settings::Method;
 use boresight_core::{CorrectedTrial, Report, analyze};
-use boresight_io::tables::export::write_results;
-use boresight_io::output::input_guard::InputGuard;
 use boresight_io::load::profile::ImportProfile;
-use boresight_io::user_files::session::session_name;
-use boresight_io::tables::{TableTag, export_file::trial_name_of};
+use boresight_io::output::input_guard::InputGuard;
+use boresight_io::tables::export::write_results;
 use boresight_io::tables::kind::TableKind;
+use boresight_io::tables::{TableTag, export_file::trial_name_of};
+use boresight_io::user_files::session::session_name;
 
 #[derive(Debug, Args)]
 pub struct AnalyzeArgs {

@@ -30,8 +30,8 @@ pub use profile::ProfileArgs;
 pub use simulate::SimulateArgs;
 pub use summary::summary;
 
-use boresight_io::output::write_atomically;
 use boresight_io::output::input_guard::{InputGuard, same_output_twice};
+use boresight_io::output::write_atomically;
 use boresight_io::tables::{TableTag, export_file::write_table_export};
 
 #[derive(Debug, Parser)]

@@ -2,7 +2,7 @@
 //! The state and the frame are in [`workbench`]; what the user can ask for is an
 //! [`action::Action`], carried out after the frame's drawing; the views are in
 //! [`views`]. Everything slower than a frame (loads, analyses, exports, session files,
-//! screenshots) runs through [`job`] on a thread.
+//! screenshots) runs through `job` on a thread.
 
 pub mod action;
 mod controls;

@@ -1,6 +1,6 @@
 //! method §6's K-S distance and chi-square counts of a large sample without sorting it:
 //! the same numbers as `stats::ks_test` and `stats::chi2_test` give on the sorted sample,
-//! and [`ks_and_chi2`], which takes one way or the other by the sample's size.
+//! and `ks_and_chi2`, which takes one way or the other by the sample's size.
 //!
 //! One pass puts each value in a bucket of a fixed z grid and keeps each bucket's
 //! count, smallest and largest value. The counts give each bucket's ranks, and Φ at
