@@ -273,9 +273,14 @@ fn session_frames(paths: &[std::path::PathBuf]) -> [String; 2] {
     });
     harness.get_by_label("Save session…").click();
     let started = Instant::now();
-    let mut frames = frames_until(&mut harness, "the session save", Workbench::idle);
+    // The click is seen in the next frame: until then the workbench is idle.
+    let mut frames = vec![timed_step(&mut harness)];
+    frames.extend(frames_until(&mut harness, "the session save", Workbench::idle));
     assert!(session.exists(), "{:?}", harness.state().status);
     let save = timed_line("session save", started.elapsed(), &frames);
+    // The trial leaves memory before the session loads it again (17 M rows twice
+    // would measure the swap, not the workbench).
+    drop(harness);
 
     let mut app = Workbench::with(
         UiSettings::default(),
@@ -291,11 +296,19 @@ fn session_frames(paths: &[std::path::PathBuf]) -> [String; 2] {
     harness.run_steps(3);
     harness.get_by_label("Open session…").click();
     let started = Instant::now();
-    frames = frames_until(&mut harness, "the session open", |app| {
+    frames = vec![timed_step(&mut harness)];
+    frames.extend(frames_until(&mut harness, "the session open", |app| {
         app.idle() && app.trial.loaded.as_ref().is_some_and(|l| !l.is_demo) && app.trial.report.is_some()
-    });
+    }));
     let open = timed_line("session open to results on screen", started.elapsed(), &frames);
     [save, open]
+}
+
+/// One frame, and its time in ms.
+fn timed_step(harness: &mut Harness<'_, Workbench>) -> f64 {
+    let frame = Instant::now();
+    harness.step();
+    frame.elapsed().as_secs_f64() * 1e3
 }
 
 /// The process's peak resident memory (Linux), in KB.

@@ -106,10 +106,12 @@ run_gui() {
     outliers_s=$(grep "^workbench exclude outliers" "$gui" | cut -d, -f2)
     # Every frame timed: the views' slowest and those during the load, the click and
     # the export.
-    slowest=$(awk -F, '/^view,|^workbench (CLI|peak)/ {next} {v = /^workbench/ ? $3 : $4} v + 0 > m {m = v + 0} END {print m}' "$gui")
+    slowest=$(awk -F, '/^view,|^workbench (CLI|peak|session)/ {next} {v = /^workbench/ ? $3 : $4} v + 0 > m {m = v + 0} END {print m}' "$gui")
+    session_slowest=$(awk -F, '/^workbench session/ && $3 + 0 > m {m = $3 + 0} END {print m}' "$gui")
     echo "$n rows: workbench load to results on screen,$load_s s ($(ratio "$load_s" "$cli_s") the CLI's $cli_s s),,<= 1.3x the CLI's at 1 M" >>"$summary"
     echo "$n rows: workbench Exclude outliers to results on screen,$outliers_s s,,<= 0.5 s at 1 M" >>"$summary"
     echo "$n rows: workbench slowest frame (views; load; the click; report export),$slowest ms,,<= 50 ms at 1 M" >>"$summary"
+    echo "$n rows: workbench slowest frame while a session is saved and opened,$session_slowest ms,,<= 100 ms" >>"$summary"
 }
 
 run_gui "$rows" "$cli_kb"

@@ -2,39 +2,12 @@
 //! `boresight` makes of the same input. Here rather than in the workbench's own tests
 //! because they run the binary, which only this package builds.
 
-use std::path::PathBuf;
-
-use boresight_app::Workbench;
-use boresight_app::dialogs::FixedDialogs;
-use boresight_app::settings::UiSettings;
 use egui::accesskit::Role;
-use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
-fn workbench(open: Option<Vec<PathBuf>>, save: Option<PathBuf>) -> Workbench {
-    Workbench::with(UiSettings::default(), Box::new(FixedDialogs { open, save }))
-}
-
-fn harness(app: Workbench) -> Harness<'static, Workbench> {
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1500.0, 950.0))
-        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
-    harness.run();
-    harness
-}
-
-/// Steps frames until every export and job has ended (they run on threads).
-fn finish_jobs(h: &mut Harness<'_, Workbench>) {
-    for _ in 0..2000 {
-        h.step();
-        if h.state().idle() {
-            h.run_steps(3);
-            return;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    panic!("jobs still running");
-}
+#[path = "../../crates/app/tests/ui/harness.rs"]
+mod harness;
+use harness::{demo_files, finish_jobs, harness, workbench};
 
 #[test]
 fn exporting_the_results_writes_the_same_bytes_as_the_cli() {
@@ -77,16 +50,7 @@ fn exporting_the_results_writes_the_same_bytes_as_the_cli() {
 #[test]
 fn the_workbench_report_is_the_cli_report_of_the_same_settings() {
     let dir = tempfile::tempdir().unwrap();
-    let simulation = boresight_sim::simulate::simulate(
-        boresight_sim::simulate::Scenario::ShipPartial,
-        boresight_app::DEMO_SEED,
-    );
-    let inputs: Vec<PathBuf> = simulation
-        .write_to(&dir.path().join("inputs"))
-        .unwrap()
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .collect();
+    let inputs = demo_files(&dir.path().join("inputs"));
     let exported = dir.path().join("gui-report.html");
     let mut h = harness(workbench(Some(inputs.clone()), Some(exported.clone())));
     h.get_by_label("Open…").click();
@@ -117,16 +81,7 @@ fn the_workbench_report_is_the_cli_report_of_the_same_settings() {
 #[test]
 fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
     let dir = tempfile::tempdir().unwrap();
-    let simulation = boresight_sim::simulate::simulate(
-        boresight_sim::simulate::Scenario::ShipPartial,
-        boresight_app::DEMO_SEED,
-    );
-    let inputs: Vec<PathBuf> = simulation
-        .write_to(&dir.path().join("inputs"))
-        .unwrap()
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .collect();
+    let inputs = demo_files(&dir.path().join("inputs"));
     let session_path = dir.path().join("s.boresight.json");
     let mut h = harness(workbench(Some(inputs.clone()), Some(session_path.clone())));
     h.get_by_label("Open…").click();

@@ -12,44 +12,7 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 
-fn workbench(open: Option<Vec<PathBuf>>, save: Option<PathBuf>) -> Workbench {
-    Workbench::with(UiSettings::default(), Box::new(FixedDialogs { open, save }))
-}
-
-fn harness(app: Workbench) -> Harness<'static, Workbench> {
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1500.0, 950.0))
-        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
-    harness.run();
-    harness
-}
-
-/// Steps frames until every export and job has ended (they run on threads).
-fn finish_jobs(h: &mut Harness<'_, Workbench>) {
-    for _ in 0..2000 {
-        h.step();
-        if h.state().idle() {
-            h.run_steps(3);
-            return;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    panic!("jobs still running");
-}
-
-/// The ship-partial demo trial written as files, and their paths.
-fn demo_files(dir: &std::path::Path) -> Vec<PathBuf> {
-    let simulation = boresight_sim::simulate::simulate(
-        boresight_sim::simulate::Scenario::ShipPartial,
-        boresight_app::DEMO_SEED,
-    );
-    simulation
-        .write_to(dir)
-        .unwrap()
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .collect()
-}
+use crate::harness::{demo_files, finish_jobs, harness, workbench};
 
 /// SHA-256 of each file.
 fn hashes(paths: &[PathBuf]) -> Vec<String> {

@@ -1,0 +1,51 @@
+//! What the workbench's headless tests share: a workbench with fixed dialogs, its
+//! harness, stepping until every job has ended, and the demo trial as files. Also
+//! compiled into the root package's tests (`tests/it/workbench_parity.rs`), which run
+//! the command line beside the workbench.
+#![allow(dead_code)] // each test binary uses its own part
+
+use std::path::PathBuf;
+
+use boresight_app::Workbench;
+use boresight_app::dialogs::FixedDialogs;
+use boresight_app::settings::UiSettings;
+use egui_kittest::Harness;
+
+pub fn workbench(open: Option<Vec<PathBuf>>, save: Option<PathBuf>) -> Workbench {
+    Workbench::with(UiSettings::default(), Box::new(FixedDialogs { open, save }))
+}
+
+pub fn harness(app: Workbench) -> Harness<'static, Workbench> {
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1500.0, 950.0))
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    harness.run();
+    harness
+}
+
+/// Steps frames until every export and job has ended (they run on threads).
+pub fn finish_jobs(h: &mut Harness<'_, Workbench>) {
+    for _ in 0..2000 {
+        h.step();
+        if h.state().idle() {
+            h.run_steps(3);
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    panic!("jobs still running");
+}
+
+/// The ship-partial demo trial written as files, and their paths.
+pub fn demo_files(dir: &std::path::Path) -> Vec<PathBuf> {
+    let simulation = boresight_sim::simulate::simulate(
+        boresight_sim::simulate::Scenario::ShipPartial,
+        boresight_app::DEMO_SEED,
+    );
+    simulation
+        .write_to(dir)
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect()
+}
