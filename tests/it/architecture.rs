@@ -127,3 +127,111 @@ fn architecture_names_every_source_file() {
     }
     assert!(missing.is_empty(), "ARCHITECTURE.md does not name: {missing:#?}");
 }
+
+/// The top-level module a source file of `crate_src` belongs to (`load` for
+/// `load/kinds.rs`, `palette` for `palette.rs`), and the text of every such file.
+fn modules_of(crate_src: &Path) -> Vec<(String, String)> {
+    source_files()
+        .into_iter()
+        .filter_map(|file| {
+            let relative = file.strip_prefix(crate_src).ok()?.to_path_buf();
+            let first = relative
+                .components()
+                .next()?
+                .as_os_str()
+                .to_string_lossy()
+                .into_owned();
+            let module = first.trim_end_matches(".rs").to_owned();
+            (module != "lib").then(|| (module, std::fs::read_to_string(&file).unwrap()))
+        })
+        .collect()
+}
+
+/// The modules `text` names as `crate::NAME`.
+fn crate_paths(text: &str) -> Vec<String> {
+    text.split("crate::")
+        .skip(1)
+        .map(|rest| {
+            rest.chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect()
+        })
+        .collect()
+}
+
+/// Depth-first from `at`: a module met again on the path is an import cycle.
+fn visit(
+    at: &str,
+    edges: &std::collections::BTreeMap<String, std::collections::BTreeSet<String>>,
+    path: &mut Vec<String>,
+) {
+    if let Some(start) = path.iter().position(|m| m == at) {
+        panic!("import cycle: {} -> {at}", path[start..].join(" -> "));
+    }
+    path.push(at.to_owned());
+    for next in edges.get(at).into_iter().flatten() {
+        visit(next, edges, path);
+    }
+    path.pop();
+}
+
+/// No two top-level modules of the formats crate import each other, directly or
+/// through others: each folder (load, tables, report, user_files, output, …) is a
+/// layer of its own.
+#[test]
+fn the_formats_crates_modules_import_in_no_cycle() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/io/src");
+    let mut edges: std::collections::BTreeMap<String, std::collections::BTreeSet<String>> =
+        std::collections::BTreeMap::new();
+    let modules = modules_of(&src);
+    let names: std::collections::BTreeSet<String> = modules.iter().map(|(m, _)| m.clone()).collect();
+    for (module, text) in &modules {
+        for used in crate_paths(text) {
+            if used != *module && names.contains(&used) {
+                edges.entry(module.clone()).or_default().insert(used);
+            }
+        }
+    }
+    assert!(edges.values().map(std::collections::BTreeSet::len).sum::<usize>() > 5);
+    for module in &names {
+        visit(module, &edges, &mut Vec::new());
+    }
+}
+
+/// In the workbench, no view imports another view, and the side panel imports none:
+/// what they share is in `views/common.rs`, `widgets.rs` or `action.rs`.
+#[test]
+fn no_view_imports_another_and_the_side_panel_imports_none() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/app/src");
+    let views = ["results", "sweep", "error_model", "import", "plots"];
+    let view_of = |file: &Path| {
+        let relative = file.strip_prefix(src.join("views")).ok()?;
+        let first = relative
+            .components()
+            .next()?
+            .as_os_str()
+            .to_string_lossy()
+            .into_owned();
+        Some(first.trim_end_matches(".rs").to_owned())
+    };
+    for file in source_files().into_iter().filter(|f| f.starts_with(&src)) {
+        let text = std::fs::read_to_string(&file).unwrap();
+        let own = view_of(&file);
+        if own.as_deref() == Some("mod") {
+            continue; // the dispatch draws every view
+        }
+        let is_view = own.as_deref().is_some_and(|v| views.contains(&v));
+        let is_side_panel = file.ends_with("controls.rs");
+        if !(is_view || is_side_panel) {
+            continue;
+        }
+        for view in views {
+            let named = text.contains(&format!("views::{view}")) || text.contains(&format!("super::{view}"));
+            assert!(
+                own.as_deref() == Some(view) || !named,
+                "{} imports the {view} view",
+                file.display()
+            );
+        }
+    }
+}

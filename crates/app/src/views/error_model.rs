@@ -8,7 +8,7 @@ use egui_plot::{Legend, Line, Plot, Points};
 
 use crate::palette::{self, BIASED, UNDETERMINED};
 use crate::settings::{AngleUnit, UiSettings};
-use crate::views::plots::{focus_sensor_ui, nice_grid, tick_label};
+use crate::views::common::{focus_sensor_ui, nice_grid, tick_label};
 use boresight_core::Report;
 use boresight_core::error_model::{ModelFit, RegressorRow, SensorErrorModel, Term, regressor_rows};
 

@@ -6,6 +6,7 @@
 //! dialog, a copy, a save) it pushes as an [`Action`] for the workbench to carry out
 //! after the frame.
 
+mod common;
 pub mod error_model;
 pub mod import;
 pub mod plots;

@@ -166,7 +166,7 @@ fn sweep_plots(ui: &mut egui::Ui, sweep: &Sweep, first: &Report, unit: AngleUnit
     let width = (ui.available_width() / 3.0 - 8.0).max(160.0);
     let mut names: Vec<&str> = first.sensors.iter().map(|s| s.sensor.as_str()).collect();
     names.sort_unstable();
-    let colours = crate::views::plots::SensorColours::for_names(names);
+    let colours = crate::views::common::SensorColours::for_names(names);
     // The key once above the plots: their own legends covered the lines.
     ui.horizontal_wrapped(|ui| {
         for sensor in first.sensors.iter().filter(|s| s.sensor != first.reference) {
@@ -183,9 +183,9 @@ fn sweep_plots(ui: &mut egui::Ui, sweep: &Sweep, first: &Report, unit: AngleUnit
                 .height(220.0)
                 .x_axis_label("order L")
                 .y_axis_label(format!("{} ({})", p.name(), unit.unit_of(p)))
-                .x_grid_spacer(crate::views::plots::nice_grid)
-                .x_axis_formatter(crate::views::plots::tick_label)
-                .y_axis_formatter(crate::views::plots::tick_label)
+                .x_grid_spacer(crate::views::common::nice_grid)
+                .x_axis_formatter(crate::views::common::tick_label)
+                .y_axis_formatter(crate::views::common::tick_label)
                 .show(ui, |plot_ui| {
                     for sensor in first
                         .sensors

@@ -16,4 +16,5 @@ pub(crate) use plan::*;
 pub(crate) use residuals::*;
 pub(crate) use tracks::*;
 
+pub(crate) use super::common::{SensorColours, focus_sensor_ui, nice_grid, tick_label};
 pub(crate) use common::*;
