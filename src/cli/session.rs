@@ -12,6 +12,7 @@ use boresight_core::{CorrectedTrial, Settings, correct_trial};
 use boresight_io::load::profile::ImportProfile;
 use boresight_io::load::rename::Renames;
 use boresight_io::load::{LoadOptions, load_paths_with};
+use boresight_io::user_files::input_hash::KnownHashes;
 use boresight_io::user_files::session::{
     InputState, SessionFile, SessionInput, SessionParts, session_folder,
 };
@@ -181,7 +182,7 @@ pub fn with_session(own: Plan, session_path: &Path, typed: &[String]) -> Result<
 
 /// The session's input where it is now, if it is still the file that was saved.
 fn checked(session_path: &Path, folder: &Path, input: &SessionInput) -> Result<PathBuf, CliError> {
-    let resolved = input.resolve(folder);
+    let resolved = input.resolve(folder, &KnownHashes::default());
     let problem = match resolved.state {
         InputState::Same => return Ok(resolved.path),
         InputState::Missing => "is missing",
@@ -212,7 +213,7 @@ pub fn session_of(path: &Path, plan: &Plan) -> Result<SessionFile, CliError> {
         date: plan.date,
         view: serde_json::Value::Null,
     };
-    SessionFile::of(path, parts, |_, _| {}).map_err(|unreadable| {
+    SessionFile::of(path, parts, &KnownHashes::default(), |_, _| {}).map_err(|unreadable| {
         CliError::load(&LoadError::file(
             &unreadable.path.display().to_string(),
             format!("cannot read for the session's hash: {}", unreadable.error),

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::live_trial::{LiveTrial, Source};
 use crate::palette;
 use crate::settings::{AngleUnit, PlanView, UiSettings, View};
+use boresight_io::user_files::input_hash::KnownHashes;
 use boresight_io::user_files::session::{
     InputState, SessionFile, SessionInput, SessionParts, session_folder,
 };
@@ -85,16 +86,21 @@ pub struct OpeningSession {
 }
 
 impl OpeningSession {
-    /// Resolves the session's inputs against its folder, reading each for its hash;
-    /// `hashed` is told how many of how many files are done.
+    /// Resolves the session's inputs against its folder, reading each for its hash
+    /// unless `known` has it; `hashed` is told how many of how many files are done.
     #[must_use]
-    pub fn of(path: PathBuf, file: SessionFile, mut hashed: impl FnMut(usize, usize)) -> Self {
+    pub fn of(
+        path: PathBuf,
+        file: SessionFile,
+        known: &KnownHashes,
+        mut hashed: impl FnMut(usize, usize),
+    ) -> Self {
         let folder = session_folder(&path);
         let total =
             file.inputs.len() + usize::from(file.renames.is_some()) + usize::from(file.limits.is_some());
         let mut done = 0;
         let mut pending = |input: &SessionInput| {
-            let resolved = input.resolve(&folder);
+            let resolved = input.resolve(&folder, known);
             done += 1;
             hashed(done, total);
             PendingInput {

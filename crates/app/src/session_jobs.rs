@@ -12,6 +12,7 @@ use crate::session_dialog::{self, OpeningSession};
 use crate::settings::UiSettings;
 use crate::workbench::Workbench;
 use boresight_io::output::write_atomically;
+use boresight_io::user_files::input_hash::KnownHashes;
 use boresight_io::user_files::session::{InputState, SessionFile, session_name};
 
 /// How many of how many files a hashing job has read.
@@ -71,6 +72,8 @@ pub(crate) struct SessionFiles {
     /// A session whose files are loading, and the settings to give back if they fail.
     loading: Option<(OpeningSession, UiSettings)>,
     saving: Option<Hashing<Result<(), String>>>,
+    /// The inputs' hashes, kept between saves and opens while the files are unchanged.
+    known: KnownHashes,
     checking: Option<Hashing<Result<OpeningSession, String>>>,
 }
 
@@ -121,8 +124,9 @@ impl Workbench {
             }
         };
         let job_path = path.clone();
+        let known = self.sessions.known.clone();
         self.sessions.saving = Some(Hashing::start(path, self.trial.waker(), move |hashed| {
-            let file = SessionFile::of(&job_path, parts, hashed).map_err(|unreadable| {
+            let file = SessionFile::of(&job_path, parts, &known, hashed).map_err(|unreadable| {
                 format!(
                     "cannot read {} for its hash: {}",
                     unreadable.path.display(),
@@ -141,10 +145,11 @@ impl Workbench {
         match SessionFile::read(path) {
             Ok(file) => {
                 let session_path = path.to_path_buf();
+                let known = self.sessions.known.clone();
                 self.sessions.checking = Some(Hashing::start(
                     path.to_path_buf(),
                     self.trial.waker(),
-                    move |hashed| Ok(OpeningSession::of(session_path, file, hashed)),
+                    move |hashed| Ok(OpeningSession::of(session_path, file, &known, hashed)),
                 ));
             }
             Err(e) => self.notify(format!("Could not open the session: {e}"), true),

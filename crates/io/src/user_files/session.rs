@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::input_hash::sha256_of;
+use super::input_hash::KnownHashes;
 use crate::load::profile::ImportProfile;
 use boresight_core::error::LoadError;
 use boresight_core::settings::Method;
@@ -71,24 +71,26 @@ impl SessionInput {
     /// `path` as the session names it: relative to `folder` when it lies below it or
     /// beside it, else absolute.
     ///
+    /// Its hash is read from `known` when the file has not changed since it was hashed.
+    ///
     /// # Errors
     /// The file cannot be read (for its hash).
-    pub fn of(path: &Path, folder: &Path) -> std::io::Result<Self> {
+    pub fn of(path: &Path, folder: &Path, known: &KnownHashes) -> std::io::Result<Self> {
         let absolute = std::path::absolute(path)?;
         let folder = std::path::absolute(folder)?;
         Ok(SessionInput {
             path: relative_to(&absolute, &folder).display().to_string(),
-            sha256: sha256_of(&std::fs::read(path)?),
+            sha256: known.of_file(path)?,
         })
     }
 
-    /// Where the file is now and whether it is the one saved.
+    /// Where the file is now and whether it is the one saved (hashed through `known`).
     #[must_use]
-    pub fn resolve(&self, folder: &Path) -> ResolvedInput {
+    pub fn resolve(&self, folder: &Path, known: &KnownHashes) -> ResolvedInput {
         let path = folder.join(&self.path);
-        let state = match std::fs::read(&path) {
+        let state = match known.of_file(&path) {
             Err(_) => InputState::Missing,
-            Ok(bytes) if sha256_of(&bytes) == self.sha256 => InputState::Same,
+            Ok(sha) if sha == self.sha256 => InputState::Same,
             Ok(_) => InputState::Changed,
         };
         ResolvedInput { path, state }
@@ -158,7 +160,7 @@ pub struct UnreadableInput {
 
 impl SessionFile {
     /// The session file of `parts` to be written at `session_path`: each file named
-    /// relative to it and hashed. `hashed` is called after each file, with how many of
+    /// relative to it and hashed (through `known`). `hashed` is called after each file, with how many of
     /// how many are done, so a caller on a thread can show progress (a day's recordings
     /// take seconds to hash).
     ///
@@ -167,6 +169,7 @@ impl SessionFile {
     pub fn of(
         session_path: &Path,
         parts: SessionParts,
+        known: &KnownHashes,
         mut hashed: impl FnMut(usize, usize),
     ) -> Result<Self, UnreadableInput> {
         let folder = session_folder(session_path);
@@ -174,7 +177,7 @@ impl SessionFile {
             parts.inputs.len() + usize::from(parts.renames.is_some()) + usize::from(parts.limits.is_some());
         let mut done = 0;
         let mut input = |path: &Path| {
-            let named = SessionInput::of(path, &folder).map_err(|error| UnreadableInput {
+            let named = SessionInput::of(path, &folder, known).map_err(|error| UnreadableInput {
                 path: path.to_path_buf(),
                 error,
             });
