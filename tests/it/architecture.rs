@@ -134,17 +134,23 @@ fn modules_of(crate_src: &Path) -> Vec<(String, String)> {
     source_files()
         .into_iter()
         .filter_map(|file| {
-            let relative = file.strip_prefix(crate_src).ok()?.to_path_buf();
-            let first = relative
-                .components()
-                .next()?
-                .as_os_str()
-                .to_string_lossy()
-                .into_owned();
-            let module = first.trim_end_matches(".rs").to_owned();
+            let module = top_module(&file, crate_src)?;
             (module != "lib").then(|| (module, std::fs::read_to_string(&file).unwrap()))
         })
         .collect()
+}
+
+/// The module `file` is part of, below `folder`: `load` for `load/kinds.rs`, `palette`
+/// for `palette.rs`.
+fn top_module(file: &Path, folder: &Path) -> Option<String> {
+    let first = file.strip_prefix(folder).ok()?.components().next()?;
+    Some(
+        first
+            .as_os_str()
+            .to_string_lossy()
+            .trim_end_matches(".rs")
+            .to_owned(),
+    )
 }
 
 /// The modules `text` names as `crate::NAME`.
@@ -204,16 +210,7 @@ fn the_formats_crates_modules_import_in_no_cycle() {
 fn no_view_imports_another_and_the_side_panel_imports_none() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/app/src");
     let views = ["results", "sweep", "error_model", "import", "plots"];
-    let view_of = |file: &Path| {
-        let relative = file.strip_prefix(src.join("views")).ok()?;
-        let first = relative
-            .components()
-            .next()?
-            .as_os_str()
-            .to_string_lossy()
-            .into_owned();
-        Some(first.trim_end_matches(".rs").to_owned())
-    };
+    let view_of = |file: &Path| top_module(file, &src.join("views"));
     for file in source_files().into_iter().filter(|f| f.starts_with(&src)) {
         let text = std::fs::read_to_string(&file).unwrap();
         let own = view_of(&file);

@@ -2,12 +2,11 @@
 //! `boresight` makes of the same input. Here rather than in the workbench's own tests
 //! because they run the binary, which only this package builds.
 
-use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
 
 #[path = "../../crates/app/tests/ui/harness.rs"]
 mod harness;
-use harness::{demo_files, finish_jobs, harness, workbench};
+use harness::{add_manual_window, demo_files, finish_jobs, harness, workbench};
 
 #[test]
 fn exporting_the_results_writes_the_same_bytes_as_the_cli() {
@@ -87,16 +86,7 @@ fn a_saved_session_opens_again_with_its_settings_and_the_cli_reproduces_it() {
     h.get_by_label("Open…").click();
     h.run();
     h.state_mut().settings.choice.order = 5;
-    h.get_by_label("Manual").click();
-    h.run();
-    for (field, value) in [("from", "20"), ("to", "140")] {
-        h.get_by_role_and_label(Role::TextInput, field).focus();
-        h.run();
-        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
-        h.run();
-    }
-    h.get_by_label("Add window").click();
-    h.run();
+    add_manual_window(&mut h, "20", "140");
     h.get_by_label("Histograms").click();
     h.run();
     h.get_by_label("Save session…").click();

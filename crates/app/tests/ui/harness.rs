@@ -9,7 +9,9 @@ use std::path::PathBuf;
 use boresight_app::Workbench;
 use boresight_app::dialogs::FixedDialogs;
 use boresight_app::settings::UiSettings;
+use egui::accesskit::Role;
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
 
 pub fn workbench(open: Option<Vec<PathBuf>>, save: Option<PathBuf>) -> Workbench {
     Workbench::with(UiSettings::default(), Box::new(FixedDialogs { open, save }))
@@ -48,4 +50,19 @@ pub fn demo_files(dir: &std::path::Path) -> Vec<PathBuf> {
         .into_iter()
         .filter(|p| p.extension().is_some_and(|e| e == "csv"))
         .collect()
+}
+
+/// Switches to manual windows and adds one from `from` to `to` (s) through the side
+/// panel's form, as a user types it.
+pub fn add_manual_window(h: &mut Harness<'_, Workbench>, from: &str, to: &str) {
+    h.get_by_label("Manual").click();
+    h.run();
+    for (field, value) in [("from", from), ("to", to)] {
+        h.get_by_role_and_label(Role::TextInput, field).focus();
+        h.run();
+        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
+        h.run();
+    }
+    h.get_by_label("Add window").click();
+    h.run();
 }

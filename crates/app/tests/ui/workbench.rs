@@ -12,7 +12,7 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 
-use crate::harness::{demo_files, finish_jobs, harness, workbench};
+use crate::harness::{add_manual_window, demo_files, finish_jobs, harness, workbench};
 
 /// SHA-256 of each file.
 fn hashes(paths: &[PathBuf]) -> Vec<String> {
@@ -160,16 +160,7 @@ fn typing_a_manual_window_changes_n() {
         .stats("fcr", Parameter::Range)
         .unwrap()
         .n;
-    h.get_by_label("Manual").click();
-    h.run();
-    for (field, value) in [("from", "20"), ("to", "40")] {
-        h.get_by_role_and_label(Role::TextInput, field).focus();
-        h.run();
-        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
-        h.run();
-    }
-    h.get_by_label("Add window").click();
-    h.run();
+    add_manual_window(&mut h, "20", "40");
     let report = h.state().trial.report.clone().unwrap();
     assert_eq!(report.windows.len(), 1);
     let window = &report.windows[0].window;
