@@ -691,9 +691,21 @@ fn a_profile_names_the_sensor_and_the_utc_offset_a_file_does_not_give() {
         "--profile",
         pod_profile.to_str().unwrap(),
     ];
-    let out = analyze_files(&foreign, &profiles);
+    let session = dir.path().join("local.boresight.json");
+    let mut with_session = profiles.to_vec();
+    with_session.extend(["--save-session", session.to_str().unwrap()]);
+    let out = analyze_files(&foreign, &with_session);
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(common::stdout(&out), common::stdout(&expected), "the same table");
+    // The profiles' time format and UTC offset travel in the session: it reopens to
+    // the same table, with no profile given.
+    let reopened = boresight(&["analyze", "--session", session.to_str().unwrap()]);
+    assert!(reopened.status.success(), "{}", stderr(&reopened));
+    assert_eq!(
+        common::stdout(&reopened),
+        common::stdout(&expected),
+        "the session's table"
+    );
     // Without a profile, times with no offset are an error that says how to give one.
     let unprofiled = write_file(
         dir.path(),

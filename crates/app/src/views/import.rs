@@ -163,9 +163,8 @@ impl ImportDialog {
         let given = |text: &str| (!text.trim().is_empty()).then(|| text.trim().to_owned());
         let time_format = (self.time_format > 0).then(|| TIME_FORMATS[self.time_format].to_owned());
         let (utc_offset, date) = (given(&self.utc_offset), given(&self.date));
-        let time_style =
-            TimeStyle::of_profile(time_format.as_deref(), utc_offset.as_deref(), date.as_deref())
-                .map_err(|(field, why)| format!("{}: {why}", field.replace('_', " ")))?;
+        TimeStyle::of_profile(time_format.as_deref(), utc_offset.as_deref(), date.as_deref())
+            .map_err(|(field, why)| format!("{}: {why}", field.replace('_', " ")))?;
         Ok(ImportProfile {
             name: self.name.clone(),
             delimiter: (!self.delimiter.is_empty()).then(|| self.delimiter.clone()),
@@ -176,7 +175,6 @@ impl ImportDialog {
             utc_offset,
             date,
             note: None,
-            time_style,
         })
     }
 

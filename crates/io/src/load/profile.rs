@@ -59,12 +59,24 @@ pub struct ImportProfile {
     /// Words for whoever fills the profile in; the loader does not read them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
-    /// `time_format`, `utc_offset` and `date`, checked.
-    #[serde(skip)]
-    pub time_style: TimeStyle,
 }
 
 impl ImportProfile {
+    /// How the profile's `time_utc` is written: `time_format`, `utc_offset` and `date`,
+    /// read. Derived each time rather than kept beside them, so a profile that comes
+    /// back from a session file or the workbench's settings reads its times as the one
+    /// it was saved from did.
+    ///
+    /// # Errors
+    /// The field that does not read, and why.
+    pub fn time_style(&self) -> Result<TimeStyle, (&'static str, String)> {
+        TimeStyle::of_profile(
+            self.time_format.as_deref(),
+            self.utc_offset.as_deref(),
+            self.date.as_deref(),
+        )
+    }
+
     /// Reads and checks a profile file.
     ///
     /// # Errors
@@ -125,12 +137,9 @@ impl ImportProfile {
                 format!("the delimiter must be one character, not `{d}`"),
             ));
         }
-        profile.time_style = TimeStyle::of_profile(
-            profile.time_format.as_deref(),
-            profile.utc_offset.as_deref(),
-            profile.date.as_deref(),
-        )
-        .map_err(|(field, why)| LoadError::at(name, line_of(field), 1, format!("`{field}`: {why}")))?;
+        profile
+            .time_style()
+            .map_err(|(field, why)| LoadError::at(name, line_of(field), 1, format!("`{field}`: {why}")))?;
         for (field, value) in [("sensor", &profile.sensor), ("target", &profile.target)] {
             if value.as_deref().is_some_and(|v| v.trim().is_empty()) {
                 return Err(LoadError::at(
@@ -216,8 +225,11 @@ impl ImportProfile {
                 format!("import profile `{}`: {message}", self.name),
             )
         };
+        let time_style = self
+            .time_style()
+            .map_err(|(field, why)| fault(format!("`{field}`: {why}")))?;
         if let Some(time) = kind.time()
-            && !self.time_style.is_plain()
+            && !time_style.is_plain()
             && time.format != TimeFormat::Utc
         {
             return Err(fault(format!(
@@ -241,7 +253,7 @@ impl ImportProfile {
                 )));
             }
         }
-        Ok(kind.with_time_style(self.time_style))
+        Ok(kind.with_time_style(time_style))
     }
 }
 
@@ -378,7 +390,11 @@ mod tests {
         assert_eq!(profile.delimiter_byte(), Some(b';'));
         assert_eq!(profile.columns.get("alt_m").map(String::as_str), Some("alt_m"));
         assert_eq!(profile.sensor.as_deref(), Some("pod"));
-        assert_eq!(profile.time_style.offset_s, Some(7200));
+        assert_eq!(profile.time_style().unwrap().offset_s, Some(7200));
+        // Saved and read back as a session file or the workbench's settings do (plain
+        // serde, not from_text): the same style.
+        let again: ImportProfile = serde_json::from_str(&serde_json::to_string(&profile).unwrap()).unwrap();
+        assert_eq!(again.time_style(), profile.time_style());
         let bad_offset = ImportProfile::from_text(
             "p.json",
             "{\n\"columns\": {\"a\": \"time_utc\"},\n\"utc_offset\": \"CEST\"\n}",
