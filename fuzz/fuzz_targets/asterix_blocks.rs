@@ -16,7 +16,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
         Err(LoadError::AtByte { offset, .. }) => assert!(offset as usize <= data.len()),
         Err(e) => panic!("not a byte-offset error: {e}"),
     }
-    let _ = AsterixClock::new(20_574).read("fuzz.ast", data);
+    let _ = AsterixClock::new(Some(20_574)).read("fuzz.ast", data);
     // The whole loader, which recognises the file by its content.
     let mut loader = boresight_io::load::TrialLoader::default();
     loader.set_date(Some(20_574));

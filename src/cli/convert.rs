@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::exit::CliError;
+use super::exit::{CliError, EXIT_ANALYSIS_ERROR};
 use super::{export, refuse_overwrites, session};
 
 use boresight_io::asterix::AsterixClock;
@@ -16,9 +16,10 @@ pub struct ConvertArgs {
     /// ASTERIX recordings (raw blocks or pcap captures), in time order.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// The UTC date (YYYY-MM-DD) of the first record's time of day.
+    /// The UTC date (YYYY-MM-DD) of the first record's time of day (default for a pcap
+    /// capture: the date its packet time stamps give).
     #[arg(long, value_parser = boresight_core::clock::parse_date_days)]
-    pub date: i64,
+    pub date: Option<i64>,
     /// The tracks CSV to write (`time_utc,sensor,target,range_m,azimuth_deg`).
     #[arg(long)]
     pub out: PathBuf,
@@ -54,8 +55,30 @@ pub(crate) fn run_convert(args: &ConvertArgs) -> Result<(), CliError> {
             }));
         }
         let (file_rows, counts) = clock.read(&name, &bytes).map_err(|e| CliError::load(&e))?;
+        if let (Some(dated), Some(captured)) = (counts.dated_days, counts.capture_date_days)
+            && dated != captured
+        {
+            let note = boresight_core::trial::LoadNote::AsterixDateDisagrees {
+                file: name.clone(),
+                dated,
+                captured,
+            };
+            eprintln!("warning: {note}");
+        }
         rows.extend(file_rows);
         reports.push(counts);
+    }
+    // An empty table would be a file that looks converted and holds nothing: say what
+    // each recording held instead, and write nothing.
+    if rows.is_empty() {
+        let held: Vec<String> = reports.iter().map(ToString::to_string).collect();
+        return Err(CliError {
+            status: EXIT_ANALYSIS_ERROR,
+            message: format!(
+                "boresight: no CAT048 plot to convert, nothing written: {}",
+                held.join("; ")
+            ),
+        });
     }
     if let Some(renames) = &renames {
         for row in &mut rows {

@@ -123,7 +123,7 @@ fn other_udp_traffic_in_a_capture_is_counted_not_decoded() {
 fn times_are_exact_and_the_date_moves_on_after_midnight() {
     // 23:59:59.5, then 00:00:00.0078125 of the next day.
     let plots = [plot(1, 86_399 * 128 + 64, 10, 10), plot(1, 1, 11, 11)];
-    let mut clock = AsterixClock::new(DATE);
+    let mut clock = AsterixClock::new(Some(DATE));
     let (rows, _) = clock.read("m.ast", &raw_file(&plots)).unwrap();
     let day_ns = DATE * 86_400 * 1_000_000_000;
     assert_eq!(rows[0].utc_ns, day_ns + 86_399_500_000_000);
@@ -141,14 +141,14 @@ fn repeats_are_kept_once_and_conflicting_repeats_name_both_records() {
     let a = plot(5, 1000, 10, 10);
     let mut bytes = raw_file(&[a]);
     bytes.extend(raw_file(&[a]));
-    let (rows, counts) = AsterixClock::new(DATE).read("d.ast", &bytes).unwrap();
+    let (rows, counts) = AsterixClock::new(Some(DATE)).read("d.ast", &bytes).unwrap();
     assert_eq!(
         (rows.len(), counts.records, counts.duplicates, counts.kept),
         (1, 2, 1, 1)
     );
     let mut conflicting = raw_file(&[a]);
     conflicting.extend(raw_file(&[plot(5, 1000, 10, 11)]));
-    let error = AsterixClock::new(DATE)
+    let error = AsterixClock::new(Some(DATE))
         .read("d.ast", &conflicting)
         .unwrap_err()
         .to_string();
@@ -306,4 +306,72 @@ fn damaged_or_undated_recordings_are_load_errors_with_the_byte_offset() {
     let message = common::stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{message}");
     assert!(message.contains(":@0: is not an ASTERIX recording"), "{message}");
+}
+
+#[test]
+fn a_conversion_that_keeps_no_plot_writes_nothing_and_says_why() {
+    let dir = tempfile::tempdir().unwrap();
+    // One record of I048/010 and /140 only: decoded, skipped, nothing to write.
+    let mut block = vec![CAT048, 0, 0, 0xC0, 25, 201, 0, 0, 128];
+    block[2] = u8::try_from(block.len()).unwrap();
+    let file = dir.path().join("empty.ast");
+    std::fs::write(&file, &block).unwrap();
+    let out_path = dir.path().join("empty.csv");
+    let out = boresight(&[
+        "convert",
+        &file.display().to_string(),
+        "--date",
+        "2026-05-01",
+        "--out",
+        &out_path.display().to_string(),
+    ]);
+    let message = common::stderr(&out);
+    assert_eq!(out.status.code(), Some(3), "{message}");
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(
+        message.contains("no CAT048 plot to convert, nothing written")
+            && message.contains("1 without I048/040"),
+        "{message}"
+    );
+    assert!(!out_path.exists());
+}
+
+#[test]
+fn a_capture_is_dated_by_its_packets_and_a_date_that_disagrees_is_warned_about() {
+    let dir = tempfile::tempdir().unwrap();
+    // Plots at 23:59:59.5 in packets stamped just after midnight, 2026-05-02: the day
+    // that puts them nearest their stamps is 2026-05-01.
+    let late = 86_399 * 128 + 64;
+    let plots = [plot(7, late, 100, 200), plot(8, late, 300, 400)];
+    let block = encode::block(CAT048, &plots.map(|p| encode::record(&p, Extras::default())));
+    let midnight = u32::try_from((DATE + 1) * 86_400).unwrap();
+    let capture = dir.path().join("radar.pcap");
+    std::fs::write(&capture, encode::pcap_stamped(&[(8600, block)], midnight + 1)).unwrap();
+    let capture = capture.display().to_string();
+    let convert = |extra: &[&str]| {
+        let out_path = dir.path().join(format!("out{}.csv", extra.len()));
+        let mut args = vec!["convert", &capture, "--out"];
+        let out_text = out_path.display().to_string();
+        args.push(&out_text);
+        args.extend(extra);
+        let out = boresight(&args);
+        assert!(out.status.success(), "{}", common::stderr(&out));
+        (std::fs::read_to_string(out_path).unwrap(), common::stderr(&out))
+    };
+    let (rows, said) = convert(&[]);
+    assert!(rows.contains("2026-05-01T23:59:59.5Z"), "{rows}");
+    assert!(
+        said.contains("dated 2026-05-01 by its packet time stamps"),
+        "{said}"
+    );
+    let (rows, said) = convert(&["--date", "2026-05-03"]);
+    assert!(
+        rows.contains("2026-05-03T23:59:59.5Z"),
+        "the date given is used: {rows}"
+    );
+    assert!(
+        said.contains("warning: ")
+            && said.contains("dated 2026-05-03 by --date, but its packets were captured on 2026-05-01"),
+        "{said}"
+    );
 }

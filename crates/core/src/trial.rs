@@ -218,6 +218,9 @@ pub enum LoadNote {
     NmeaLevel { file: String },
     /// Rename rules (by line) that matched no sensor or target: misspelt names?
     RenameUnused { file: String, lines: Vec<u64> },
+    /// An ASTERIX capture dated by `--date` on another day than its packets' time
+    /// stamps say it was captured (days since 1970).
+    AsterixDateDisagrees { file: String, dated: i64, captured: i64 },
 }
 
 impl std::fmt::Display for LoadNote {
@@ -293,6 +296,16 @@ impl std::fmt::Display for LoadNote {
             LoadNote::NoGnssMount => write!(
                 f,
                 "no `gnss` row in the sensors file: the GNSS antenna is taken at the ship's reference point"
+            ),
+            LoadNote::AsterixDateDisagrees {
+                file,
+                dated,
+                captured,
+            } => write!(
+                f,
+                "{file}: its plots are dated {} by --date, but its packets were captured on {}: a wrong --date? (leave it out to date them by the capture)",
+                crate::clock::date_text(*dated),
+                crate::clock::date_text(*captured)
             ),
         }
     }
@@ -461,6 +474,13 @@ pub struct FileCounts {
     pub other_categories: std::collections::BTreeMap<u8, usize>,
     /// Capture packets that were not IPv4/UDP (or were fragments).
     pub other_packets: usize,
+    /// The UTC date (days since 1970) a pcap capture's packet time stamps give its first
+    /// plot; `None` for a raw recording.
+    pub capture_date_days: Option<i64>,
+    /// The date its times of day were put on (days since 1970).
+    pub dated_days: Option<i64>,
+    /// No date was given: the capture's packet time stamps gave it.
+    pub dated_by_capture: bool,
 }
 
 impl std::fmt::Display for FileCounts {
@@ -488,6 +508,13 @@ impl std::fmt::Display for FileCounts {
                 f,
                 "; {} packets without ASTERIX over UDP/IPv4",
                 self.other_packets
+            )?;
+        }
+        if let (true, Some(dated)) = (self.dated_by_capture, self.dated_days) {
+            write!(
+                f,
+                "; dated {} by its packet time stamps",
+                crate::clock::date_text(dated)
             )?;
         }
         Ok(())

@@ -135,6 +135,13 @@ pub fn pcap(payloads: &[Vec<u8>]) -> Vec<u8> {
 /// [`pcap`] with each datagram's destination port.
 #[must_use]
 pub fn pcap_to_ports(payloads: &[(u16, Vec<u8>)]) -> Vec<u8> {
+    pcap_stamped(payloads, 0)
+}
+
+/// [`pcap_to_ports`] with the packets stamped a second apart from `first_unix_s` (a
+/// capture's clock, which dates the ASTERIX times of day inside).
+#[must_use]
+pub fn pcap_stamped(payloads: &[(u16, Vec<u8>)], first_unix_s: u32) -> Vec<u8> {
     let mut out = Vec::new();
     out.extend(0xA1B2_C3D4u32.to_le_bytes());
     out.extend(2u16.to_le_bytes());
@@ -161,7 +168,7 @@ pub fn pcap_to_ports(payloads: &[(u16, Vec<u8>)]) -> Vec<u8> {
         frame.extend(udp_len.to_be_bytes());
         frame.extend([0x00, 0x00]);
         frame.extend(payload);
-        let seconds = u32::try_from(i).unwrap_or(u32::MAX);
+        let seconds = first_unix_s.saturating_add(u32::try_from(i).unwrap_or(u32::MAX));
         out.extend(seconds.to_le_bytes());
         out.extend(0u32.to_le_bytes());
         let len = u32::try_from(frame.len()).unwrap_or(u32::MAX);

@@ -154,6 +154,10 @@ fn at_byte(file: &str, offset: u64, message: impl Into<String>) -> LoadError {
     }
 }
 
+/// Data blocks to decode: their byte offset in the file, the bytes, and the capture
+/// time stamp of the packet that carried them (none in a raw recording).
+type Payload<'a> = (u64, &'a [u8], Option<i64>);
+
 /// Every CAT048 record of a file with the four items, in file order; the counts of the
 /// rest. Duplicates are not removed here.
 ///
@@ -165,7 +169,7 @@ pub fn read_plots(file: &str, bytes: &[u8]) -> Result<(Vec<Plot>, FileCounts), L
         file: file.to_owned(),
         ..FileCounts::default()
     };
-    let payloads: Vec<(u64, &[u8])> = match recognise_named(file, bytes) {
+    let payloads: Vec<Payload<'_>> = match recognise_named(file, bytes) {
         Some(Container::Pcap) => {
             let capture = pcap::udp_payloads(bytes).map_err(|e| at_byte(file, e.offset, e.message))?;
             let (asterix, other) = asterix_datagrams(&capture.udp);
@@ -179,10 +183,10 @@ pub fn read_plots(file: &str, bytes: &[u8]) -> Result<(Vec<Plot>, FileCounts), L
             counts.other_packets = capture.other_packets + other;
             asterix
         }
-        _ => vec![(0, bytes)],
+        _ => vec![(0, bytes, None)],
     };
     let mut plots = Vec::new();
-    for (base, payload) in payloads {
+    for (base, payload, captured_unix_s) in payloads {
         let mut at = 0;
         while at < payload.len() {
             let offset = base + at as u64;
@@ -210,7 +214,17 @@ pub fn read_plots(file: &str, bytes: &[u8]) -> Result<(Vec<Plot>, FileCounts), L
             }
             let block = &payload[at + 3..at + len];
             if category == CAT048 {
+                let before = plots.len();
                 read_block(file, offset, block, &mut plots, &mut counts)?;
+                // The capture's date: the day that puts the first plot's time of day
+                // nearest its packet's time stamp (a packet stamped just after midnight
+                // may carry a plot of 23:59:59).
+                if let (None, Some(captured), Some(first)) =
+                    (counts.capture_date_days, captured_unix_s, plots.get(before))
+                {
+                    let time_of_day_s = i64::from(first.time_of_day) / 128;
+                    counts.capture_date_days = Some((captured - time_of_day_s + 43_200).div_euclid(86_400));
+                }
             } else {
                 *counts.other_categories.entry(category).or_default() += 1;
             }
@@ -225,7 +239,7 @@ pub fn read_plots(file: &str, bytes: &[u8]) -> Result<(Vec<Plot>, FileCounts), L
 /// other traffic (DNS, NTP, …), which is counted, not decoded; a damaged datagram on an
 /// ASTERIX port is still decoded, so its damage is reported. Returns them and how many
 /// others there were.
-fn asterix_datagrams<'a>(datagrams: &[pcap::Datagram<'a>]) -> (Vec<(u64, &'a [u8])>, usize) {
+fn asterix_datagrams<'a>(datagrams: &[pcap::Datagram<'a>]) -> (Vec<Payload<'a>>, usize) {
     let chains = |payload: &[u8]| {
         let mut at = 0;
         while at + 3 <= payload.len() {
@@ -246,7 +260,10 @@ fn asterix_datagrams<'a>(datagrams: &[pcap::Datagram<'a>]) -> (Vec<(u64, &'a [u8
         .iter()
         .partition(|d| ports.contains(&d.destination_port));
     (
-        asterix.into_iter().map(|d| (d.offset, d.payload)).collect(),
+        asterix
+            .into_iter()
+            .map(|d| (d.offset, d.payload, Some(d.captured_unix_s)))
+            .collect(),
         other.len(),
     )
 }
@@ -315,10 +332,11 @@ struct FirstRecord {
 
 /// Puts CAT048 plots on the clock and removes repeats, over all the files of a load in
 /// the order given (method §13): each sensor's date starts at `date` and moves on a day
-/// when its time of day falls by more than 12 h.
+/// when its time of day falls by more than 12 h. Without a date given, the first pcap
+/// capture's packet time stamps date it.
 #[derive(Debug)]
 pub struct AsterixClock {
-    date_days: i64,
+    date_days: Option<i64>,
     /// Per sensor: the last time of day and the days added so far.
     last: HashMap<(u8, u8), (u32, i64)>,
     /// The first record of each (sensor, track, time).
@@ -327,7 +345,7 @@ pub struct AsterixClock {
 
 impl AsterixClock {
     #[must_use]
-    pub fn new(date_days: i64) -> Self {
+    pub fn new(date_days: Option<i64>) -> Self {
         AsterixClock {
             date_days,
             last: HashMap::new(),
@@ -340,8 +358,20 @@ impl AsterixClock {
     /// # Errors
     /// As [`read_plots`], and a record repeating another's sensor, track and time with
     /// another position (both byte offsets named).
+    ///
+    /// Without a date, a raw recording (no packet time stamps) is an error that asks
+    /// for one.
     pub fn read(&mut self, file: &str, bytes: &[u8]) -> Result<(Vec<TrackRow>, FileCounts), LoadError> {
         let (plots, mut counts) = read_plots(file, bytes)?;
+        let Some(date_days) = self.date_days.or(counts.capture_date_days) else {
+            return Err(LoadError::file(
+                file,
+                "is an ASTERIX recording, whose times are times of day, without packet time stamps to date them: give their UTC date (--date YYYY-MM-DD, or the workbench's date field)",
+            ));
+        };
+        counts.dated_by_capture = self.date_days.is_none();
+        self.date_days = Some(date_days);
+        counts.dated_days = Some(date_days);
         let mut rows = Vec::with_capacity(plots.len());
         for plot in plots {
             let sensor = (plot.sac, plot.sic);
@@ -351,7 +381,7 @@ impl AsterixClock {
                 None => 0,
             };
             self.last.insert(sensor, (plot.time_of_day, day));
-            let utc_ns = (self.date_days + day) * NS_PER_DAY + i64::from(plot.time_of_day) * NS_PER_TICK;
+            let utc_ns = (date_days + day) * NS_PER_DAY + i64::from(plot.time_of_day) * NS_PER_TICK;
             let key = (sensor, plot.track, utc_ns);
             if let Some(first) = self.seen.get(&key) {
                 if (first.rho, first.theta) == (plot.rho, plot.theta) {

@@ -35,6 +35,9 @@ pub(crate) struct Datagram<'a> {
     pub offset: u64,
     pub destination_port: u16,
     pub payload: &'a [u8],
+    /// The packet's capture time stamp, whole seconds since 1970 (the capturing
+    /// machine's clock): it dates the ASTERIX times of day inside.
+    pub captured_unix_s: i64,
 }
 
 /// A capture's UDP payloads, and how many packets carried something else.
@@ -103,6 +106,7 @@ pub(crate) fn udp_payloads(bytes: &[u8]) -> Result<Payloads<'_>, CaptureError> {
                     offset: offset as u64,
                     destination_port,
                     payload,
+                    captured_unix_s: word(at).map_or(0, i64::from),
                 });
             }
             None => out.other_packets += 1,

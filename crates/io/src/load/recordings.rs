@@ -10,14 +10,18 @@ impl TrialLoader {
     /// method §13: an ASTERIX recording, raw or in a pcap capture; its CAT048 plots
     /// become tracks rows of range and azimuth, on the clock.
     pub(super) fn add_asterix(&mut self, name: &str, bytes: &[u8]) -> Result<(), LoadError> {
-        let Some(date) = self.date else {
-            return Err(LoadError::file(
-                name,
-                "is an ASTERIX recording, whose times are times of day: give their UTC date (--date YYYY-MM-DD, or the workbench's date field)",
-            ));
-        };
+        let date = self.date;
         let clock = self.asterix_clock.get_or_insert_with(|| AsterixClock::new(date));
         let (rows, counts) = clock.read(name, bytes)?;
+        if let (Some(dated), Some(captured)) = (counts.dated_days, counts.capture_date_days)
+            && dated != captured
+        {
+            self.notes.push(LoadNote::AsterixDateDisagrees {
+                file: name.to_owned(),
+                dated,
+                captured,
+            });
+        }
         if let Some(progress) = &self.progress {
             progress.fetch_add(bytes.len() as u64, std::sync::atomic::Ordering::Relaxed);
         }
