@@ -42,6 +42,10 @@ pub struct AnalyzeArgs {
     /// none of the tracks' times (otherwise exit 3). They stay warnings in the summary.
     #[arg(long = "allow-unmounted")]
     pub allow_unmounted: bool,
+    /// The ship was level and pointed north throughout: analyse an ownship that moves
+    /// without an attitude file (otherwise exit 3, as every angle would be wrong).
+    #[arg(long = "level-ship")]
+    pub level_ship: bool,
     /// The session flags the user typed (filled in by [`super::parse_cli`]).
     #[arg(skip)]
     pub typed: Vec<String>,
@@ -146,7 +150,7 @@ pub(crate) fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         .transpose()
         .map_err(|e| CliError::load(&e))?;
     let corrected = plan.load()?;
-    CliError::refuse_mismatched(&corrected.trial, args.allow_unmounted)?;
+    CliError::refuse_mismatched(&corrected.trial, args.allow_unmounted, args.level_ship)?;
     // Shared with the order sweep of `--report`, which reuses it for its order.
     let report =
         std::sync::Arc::new(analyze(&corrected, &plan.settings).map_err(|e| CliError::analysis(&e))?);
@@ -154,10 +158,11 @@ pub(crate) fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
         let json = session::session_of(path, &plan)?.to_json();
         export(path, |out| out.write_all(json.as_bytes()))?;
     }
-    let models = args
-        .error_model
-        .as_ref()
-        .map(|_| error_models(&corrected, &report));
+    // Every analysis runs the error model: its time bias is what tells a clock error
+    // from a poor sensor (docs/method.md, "Plausibility checks"). The summary prints
+    // its table only when asked.
+    let all_models = error_models(&corrected, &report);
+    let models = args.error_model.as_ref().map(|_| all_models.as_slice());
     let outputs = [
         (args.calibrated.as_deref(), TableKind::Calibrated),
         (args.per_target.as_deref(), TableKind::PerTarget),
@@ -173,8 +178,7 @@ pub(crate) fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     };
     for (path, table) in outputs {
         if let Some(path) = path {
-            let models = models.as_deref().unwrap_or_default();
-            export_table(path, &tag, |out| table.write(&report, models, out))?;
+            export_table(path, &tag, |out| table.write(&report, &all_models, out))?;
         }
     }
     let acceptance = limits
@@ -185,9 +189,9 @@ pub(crate) fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
             boresight_io::tables::acceptance::write_acceptance(rows, out)
         })?;
     }
-    let notices = boresight_core::notices::notices(&corrected, &report, limits.as_ref());
+    let notices = boresight_core::notices::notices(&corrected, &report, limits.as_ref(), Some(&all_models));
     if let Some(path) = &args.report {
-        let html = trial_report(&plan, &corrected, &report, models.as_deref(), limits.as_ref())?;
+        let html = trial_report(&plan, &corrected, &report, &all_models, limits.as_ref())?;
         export(path, |out| out.write_all(html.as_bytes()))?;
     }
     if args.results.is_none() {
@@ -195,10 +199,14 @@ pub(crate) fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
     }
     eprint!(
         "{}",
-        summary(&corrected, &report, &notices, &plan.context(), models.as_deref())
+        summary(&corrected, &report, &notices, &plan.context(), models)
     );
     if let (Some(limits), Some(rows)) = (&limits, &acceptance) {
-        eprint!("{}", acceptance_summary(limits, rows, &report.reference));
+        let dropped = boresight_core::acceptance::not_assessed(&corrected.trial, &report, limits);
+        eprint!(
+            "{}",
+            acceptance_summary(limits, rows, &dropped, &report.reference)
+        );
     }
     // The process ends next and hands its memory back at once; freeing a day's trial
     // and report block by block first took 0.18 s of a 10 s run at 17 M rows.
@@ -212,6 +220,7 @@ pub(crate) fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
 fn acceptance_summary(
     limits: &boresight_core::acceptance::Limits,
     rows: &[boresight_core::acceptance::AcceptanceRow],
+    not_assessed: &[(String, String)],
     reference: &str,
 ) -> String {
     use std::fmt::Write as _;
@@ -221,11 +230,14 @@ fn acceptance_summary(
         "acceptance against {} (bias: 90 % interval inside ± the limit; precision: 95 % interval below it):",
         limits.file
     );
-    if rows.is_empty() {
+    if rows.is_empty() && not_assessed.is_empty() {
         let _ = writeln!(s, "  no sensor of the trial has a limit");
     }
     for line in summary::acceptance_lines(rows, reference) {
         let _ = writeln!(s, "  {line}");
+    }
+    for (sensor, why) in not_assessed {
+        let _ = writeln!(s, "  {sensor}: not assessed: {why}");
     }
     s
 }
@@ -270,7 +282,7 @@ fn trial_report(
     plan: &session::Plan,
     corrected: &CorrectedTrial,
     report: &std::sync::Arc<Report>,
-    models: Option<&[boresight_core::error_model::SensorErrorModel]>,
+    models: &[boresight_core::error_model::SensorErrorModel],
     limits: Option<&boresight_core::acceptance::Limits>,
 ) -> Result<String, CliError> {
     use boresight_io::report::html::{ReportInput, ReportRequest, build_report};
@@ -283,7 +295,7 @@ fn trial_report(
             corrected,
             report,
             sweep: None,
-            error_models: models,
+            error_models: Some(models),
             first: plan.method,
             limits,
             produced_by,

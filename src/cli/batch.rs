@@ -50,6 +50,10 @@ pub struct BatchArgs {
     /// (otherwise such a trial fails).
     #[arg(long = "allow-unmounted")]
     pub allow_unmounted: bool,
+    /// Analyse trials whose ship moves without an attitude file, as `analyze
+    /// --level-ship`.
+    #[arg(long = "level-ship")]
+    pub level_ship: bool,
 }
 
 /// How one trial went, for the summary.
@@ -102,7 +106,12 @@ pub fn run_batch(args: &BatchArgs) -> Result<(), CliError> {
             .par_iter()
             .map(|trial| {
                 let started = Instant::now();
-                let result = run_trial(trial, &args.out, args.robust, args.allow_unmounted);
+                let result = run_trial(
+                    trial,
+                    &args.out,
+                    args.robust,
+                    (args.allow_unmounted, args.level_ship),
+                );
                 let outcome = TrialOutcome {
                     id: trial.id.clone(),
                     seconds: started.elapsed().as_secs_f64(),
@@ -197,7 +206,7 @@ fn run_trial(
     trial: &ManifestTrial,
     out: &Path,
     robust: bool,
-    allow_unmounted: bool,
+    (allow_unmounted, level_ship): (bool, bool),
 ) -> Result<Analysed, CliError> {
     let partitions: Vec<PathBuf> = TableKind::ALL
         .iter()
@@ -235,7 +244,7 @@ fn run_trial(
     }
     let plan = plan?;
     let corrected = plan.load()?;
-    CliError::refuse_mismatched(&corrected.trial, allow_unmounted)?;
+    CliError::refuse_mismatched(&corrected.trial, allow_unmounted, level_ship)?;
     let report = analyze(&corrected, &plan.settings).map_err(|e| CliError::analysis(&e))?;
     let models = error_models(&corrected, &report);
     let tag = TableTag {

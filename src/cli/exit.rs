@@ -39,29 +39,41 @@ impl CliError {
     }
 
     /// Inputs that do not fit together, refused: every mismatch on the one line, and
-    /// the flag that accepts them.
+    /// the flag that accepts them (the under-way ship's message names its own).
     #[must_use]
     pub fn mismatched(mismatches: &[InputMismatch]) -> Self {
         let all: Vec<String> = mismatches.iter().map(ToString::to_string).collect();
+        let flag = if mismatches.iter().all(InputMismatch::needs_level_ship) {
+            ""
+        } else {
+            ". Give --allow-unmounted to analyse anyway"
+        };
         CliError {
             status: EXIT_ANALYSIS_ERROR,
-            message: format!(
-                "boresight: analysis error: {}. Give --allow-unmounted to analyse anyway",
-                all.join("; ")
-            ),
+            message: format!("boresight: analysis error: {}{flag}", all.join("; ")),
         }
     }
 
-    /// [`CliError::mismatched`] unless there are none or they are allowed.
+    /// [`CliError::mismatched`] for the mismatches not allowed: names and clocks by
+    /// `allow_unmounted`, a ship under way without attitude by `level_ship`.
     ///
     /// # Errors
-    /// The trial's inputs do not fit together and `allowed` is false.
-    pub fn refuse_mismatched(trial: &Trial, allowed: bool) -> Result<(), Self> {
-        let mismatches = input_mismatches(trial);
-        if allowed || mismatches.is_empty() {
+    /// The trial's inputs do not fit together and that is not allowed.
+    pub fn refuse_mismatched(trial: &Trial, allow_unmounted: bool, level_ship: bool) -> Result<(), Self> {
+        let refused: Vec<InputMismatch> = input_mismatches(trial)
+            .into_iter()
+            .filter(|m| {
+                if m.needs_level_ship() {
+                    !level_ship
+                } else {
+                    !allow_unmounted
+                }
+            })
+            .collect();
+        if refused.is_empty() {
             Ok(())
         } else {
-            Err(Self::mismatched(&mismatches))
+            Err(Self::mismatched(&refused))
         }
     }
 

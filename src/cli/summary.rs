@@ -155,7 +155,13 @@ pub fn summary(
         report.windows.len(),
         report.skipped.len()
     );
-    for notice in notices {
+    // A notice about one sensor is printed under its verdicts instead.
+    let covered = |n: &Notice| {
+        n.sensor
+            .as_ref()
+            .is_some_and(|sensor| report.sensors.iter().skip(1).any(|s| s.sensor == *sensor))
+    };
+    for notice in notices.iter().filter(|n| !covered(n)) {
         let _ = writeln!(s, "{}{}", notice.severity.prefix(), notice.text);
     }
     let _ = writeln!(s, "verdicts (paper / calibrated):");
@@ -190,6 +196,12 @@ pub fn summary(
             })
             .collect();
         let _ = writeln!(s, "  {}: {}", sensor.sensor, verdicts.join(", "));
+        for notice in notices
+            .iter()
+            .filter(|n| n.sensor.as_deref() == Some(sensor.sensor.as_str()))
+        {
+            let _ = writeln!(s, "    {}{}", notice.severity.prefix(), notice.text);
+        }
     }
     if let Some(models) = models {
         error_model_lines(&mut s, models);

@@ -244,6 +244,12 @@ pub fn describe(figures: &ScenarioFigures) -> String {
     );
     let _ = writeln!(
         out,
+        "  {:<44} {:>17}",
+        "plausibility warning per trial (any check)",
+        percent(figures.implausible_per_trial)
+    );
+    let _ = writeln!(
+        out,
         "  {:<36} {:>9} {:>17} {:>17} {:>17}  recovered (biased trials)",
         "term", "estimated", "covers set value", "false \"biased\"", "power"
     );

@@ -119,8 +119,8 @@ fn targets_that_match_nothing_are_listed_and_nothing_compared_exits_3() {
     assert!(out.status.success(), "eo is still compared: {}", stderr(&out));
     let text = stderr(&out);
     assert!(
-        text.contains("no window covers any measurement of `srch` (targets `S1`, `S2`, `S3`, `S4`)")
-            && text.contains("the reference `fcr` has targets `T1`, `T2`, `T3`, `T4`")
+        text.contains("no window of the reference `fcr` covers any measurement of one sensor")
+            && text.contains("`srch`: its targets `S1`, `S2`, `S3`, `S4` match none of the reference's (`T1`, `T2`, `T3`, `T4`)")
             && text.contains("whose id matches"),
         "{text}"
     );

@@ -19,6 +19,7 @@ mod parallel_load;
 mod parquet;
 mod partial;
 mod pipeline;
+mod plausibility;
 mod real_trial;
 mod report;
 mod robust;

@@ -285,8 +285,9 @@ fn failed_sweep(settings: Settings) -> Sweep {
     }
 }
 
-/// A report and a limits file (0 for none), each by its address.
-type NoticesKey = (usize, usize);
+/// A report, a limits file (0 for none), each by its address, and whether the
+/// report's error models were in.
+type NoticesKey = (usize, usize, bool);
 
 /// Identifies a report for as long as it lives.
 fn report_key(report: &Arc<Report>) -> usize {
@@ -296,10 +297,18 @@ fn report_key(report: &Arc<Report>) -> usize {
 impl LiveTrial {
     /// What the user must be told about `report` on `corrected` with the current limits
     /// (the list the CLI summary and the report show): the trial's notices, found at
-    /// load, then the result's, found once per report and limits.
+    /// load, then the result's, found once per report and limits. The time-bias checks
+    /// need the report's error models: they are started here, and the notices are
+    /// found again once they are in.
     pub fn notices(&mut self, corrected: &CorrectedTrial, report: &Arc<Report>) -> Arc<Vec<Notice>> {
+        self.ensure_error_models();
+        let models = self
+            .error_models
+            .as_ref()
+            .filter(|m| Arc::ptr_eq(&m.report, report))
+            .map(|m| Arc::clone(&m.models));
         let limits = self.limits.as_ref().map_or(0, |l| Arc::as_ptr(l) as usize);
-        let key = (report_key(report), limits);
+        let key = (report_key(report), limits, models.is_some());
         match &self.notices {
             Some((cached, notices)) if *cached == key => Arc::clone(notices),
             _ => {
@@ -308,7 +317,12 @@ impl LiveTrial {
                     .as_ref()
                     .map(|loaded| loaded.trial_notices.clone())
                     .unwrap_or_default();
-                all.extend(result_notices(corrected, report, self.limits.as_deref()));
+                all.extend(result_notices(
+                    corrected,
+                    report,
+                    self.limits.as_deref(),
+                    models.as_ref().map(|m| m.as_slice()),
+                ));
                 let notices = Arc::new(all);
                 self.notices = Some((key, Arc::clone(&notices)));
                 notices

@@ -11,9 +11,11 @@
 //!   most π, *exceeds* when its lower end is above π, otherwise *not shown*.
 
 use crate::calibrated::CalibratedParam;
+use crate::checks::uncovered_reason;
 use crate::quantity::RowKind;
 use crate::report::Report;
 use crate::stats::distributions::{chi2_quantile, t_quantile};
+use crate::trial::Trial;
 
 /// What a tolerance test shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -185,6 +187,32 @@ fn row_of(sensor: &str, kind: RowKind, calibrated: Option<&CalibratedParam>, lim
         limit_unit: limit.unit.clone(),
         limit_scale: limit.scale,
     }
+}
+
+/// The sensors the limits ask about (by name, or every sensor but the reference through
+/// a `*` row) that have no results row, each with why: the page to sign lists them as
+/// not assessed rather than leaving them off.
+#[must_use]
+pub fn not_assessed(trial: &Trial, report: &Report, limits: &Limits) -> Vec<(String, String)> {
+    let mut asked: Vec<String> = limits.rows.iter().filter_map(|l| l.sensor.clone()).collect();
+    if limits.rows.iter().any(|l| l.sensor.is_none()) {
+        asked.extend(trial.sensors().into_iter().map(str::to_owned));
+    }
+    asked.sort();
+    asked.dedup();
+    let present = trial.sensors();
+    asked
+        .into_iter()
+        .filter(|s| *s != report.reference && !report.sensors.iter().any(|r| r.sensor == *s))
+        .map(|sensor| {
+            let why = if present.contains(&sensor.as_str()) {
+                uncovered_reason(trial, &sensor, &report.reference)
+            } else {
+                "no input file has this sensor".to_owned()
+            };
+            (sensor, why)
+        })
+        .collect()
 }
 
 /// One row per (sensor, parameter) of the results that has a limit, in results order.

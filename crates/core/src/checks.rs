@@ -32,6 +32,25 @@ pub enum TrialWarning {
     OutsideAttitude {
         measurements: usize,
     },
+    /// Sensors without a mounting position while others have one, on a ship whose
+    /// attitude is loaded: their rows are used as loaded, neither levelled nor moved
+    /// to the reference point.
+    UnmountedWithAttitude {
+        unmounted: Vec<String>,
+        mounted: Vec<String>,
+        /// The largest |roll| and |pitch| of the attitude series, degrees.
+        roll_deg: f64,
+        pitch_deg: f64,
+    },
+    /// A truth target never nearer than the radar horizon for its height: no sensor on
+    /// the ship could have seen it (a wrong truth or ownship file, swapped columns).
+    BeyondHorizon {
+        sensor: String,
+        target: String,
+        nearest_m: f64,
+        horizon_m: f64,
+        height_m: f64,
+    },
     /// A (sensor, target) series that jumps between consecutive rows (two tracks merged
     /// into one?): the first jump and how many there are.
     MergedTrack {
@@ -58,6 +77,43 @@ impl fmt::Display for TrialWarning {
             TrialWarning::OutsideAttitude { measurements } => write!(
                 f,
                 "{measurements} measurements lie outside the attitude series; the nearest attitude sample was used"
+            ),
+            TrialWarning::UnmountedWithAttitude {
+                unmounted,
+                mounted,
+                roll_deg,
+                pitch_deg,
+            } => {
+                let quoted = |names: &[String]| {
+                    names
+                        .iter()
+                        .map(|n| format!("`{n}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                write!(
+                    f,
+                    "{} {} no mounting position while {} {} one, on a ship that rolls up to {roll_deg:.1}° and pitches up to {pitch_deg:.1}°: {} measurements are used as loaded, neither levelled nor moved to the reference point, so {} biases include the lever arm. Add {} row to the sensors file (all zeros if it already reports from the reference point, stabilised)",
+                    quoted(unmounted),
+                    if unmounted.len() == 1 { "has" } else { "have" },
+                    quoted(mounted),
+                    if mounted.len() == 1 { "has" } else { "have" },
+                    if unmounted.len() == 1 { "its" } else { "their" },
+                    if unmounted.len() == 1 { "its" } else { "their" },
+                    if unmounted.len() == 1 { "its" } else { "their" },
+                )
+            }
+            TrialWarning::BeyondHorizon {
+                sensor,
+                target,
+                nearest_m,
+                horizon_m,
+                height_m,
+            } => write!(
+                f,
+                "truth `{sensor}` target `{target}` is never nearer than {:.0} km to the ship, beyond the radar horizon ({:.0} km for a target at {height_m:.0} m): no sensor aboard could have seen it. A wrong truth or ownship file, latitude and longitude swapped, or a wrong unit?",
+                nearest_m / 1000.0,
+                horizon_m / 1000.0
             ),
             TrialWarning::MergedTrack {
                 sensor,
@@ -100,6 +156,8 @@ pub fn trial_warnings(corrected: &CorrectedTrial) -> Vec<TrialWarning> {
             out.push(TrialWarning::LeverArmsWithoutAttitude { sensors });
         }
     }
+    out.extend(unmounted_with_attitude(trial));
+    out.extend(beyond_horizon(corrected));
     // Series are independent, and a day's recording has millions of steps to check.
     let merged: Vec<TrialWarning> = {
         use rayon::prelude::*;
@@ -107,6 +165,81 @@ pub fn trial_warnings(corrected: &CorrectedTrial) -> Vec<TrialWarning> {
     };
     out.extend(merged);
     out
+}
+
+/// [`TrialWarning::UnmountedWithAttitude`], unless the sensors file's names match no
+/// sensor at all (that is the mounting-name mismatch, refused on its own).
+fn unmounted_with_attitude(trial: &Trial) -> Option<TrialWarning> {
+    if trial.attitude.is_empty() {
+        return None;
+    }
+    let tracks = trial.tracks_sensors();
+    if trial.mounts.keys().any(|name| !tracks.contains(&name.as_str())) {
+        return None;
+    }
+    let unmounted: Vec<String> = trial.unmounted_sensors().into_iter().map(str::to_owned).collect();
+    let mounted: Vec<String> = tracks
+        .iter()
+        .filter(|s| trial.mounts.contains_key(**s))
+        .map(|s| (*s).to_owned())
+        .collect();
+    if unmounted.is_empty() || mounted.is_empty() {
+        return None;
+    }
+    let largest = |angle: fn(&crate::trial::AttitudeSample) -> f64| {
+        trial.attitude.iter().map(|a| angle(a).abs()).fold(0.0, f64::max)
+    };
+    Some(TrialWarning::UnmountedWithAttitude {
+        unmounted,
+        mounted,
+        roll_deg: largest(|a| a.roll_deg),
+        pitch_deg: largest(|a| a.pitch_deg),
+    })
+}
+
+/// Earth's mean radius and the standard 4/3 factor of radio refraction: the radar
+/// horizon of an antenna h metres high is √(2·k·R·h).
+const EARTH_RADIUS_M: f64 = 6_371_000.0;
+const REFRACTION_K: f64 = 4.0 / 3.0;
+/// Taller than any ship's mast: the horizon is computed for an antenna this far above
+/// the ownship antenna's own height, so that only the impossible is warned about.
+const ANTENNA_ALLOWANCE_M: f64 = 100.0;
+
+/// [`TrialWarning::BeyondHorizon`] for every truth series that stays beyond it.
+fn beyond_horizon(corrected: &CorrectedTrial) -> Vec<TrialWarning> {
+    let trial = &corrected.trial;
+    let antenna_m = trial
+        .ownship
+        .iter()
+        .map(|s| s.position.height_m)
+        .fold(0.0, f64::max)
+        + ANTENNA_ALLOWANCE_M;
+    let horizon = |height_m: f64| (2.0 * REFRACTION_K * EARTH_RADIUS_M * height_m.max(0.0)).sqrt();
+    trial
+        .series
+        .iter()
+        .filter(|s| trial.truth_sensors.contains(&s.sensor))
+        .filter_map(|series| {
+            let nearest = series
+                .samples
+                .iter()
+                .min_by(|a, b| a.range_m.total_cmp(&b.range_m))?;
+            // The ship frame is the antenna's tangent plane: over a sphere, a point
+            // `ground` along the plane and `up` above it stands this high above the sea.
+            let ground = nearest.range_m * nearest.elevation_rad.cos();
+            let up = nearest.range_m * nearest.elevation_rad.sin();
+            let height_m =
+                ground.hypot(EARTH_RADIUS_M + up) - EARTH_RADIUS_M + antenna_m - ANTENNA_ALLOWANCE_M;
+            let horizon_m = horizon(antenna_m) + horizon(height_m);
+            (nearest.range_m > horizon_m).then(|| TrialWarning::BeyondHorizon {
+                sensor: series.sensor.clone(),
+                target: series.target.clone(),
+                nearest_m: nearest.range_m,
+                horizon_m,
+                height_m: height_m.max(0.0),
+            })
+        })
+        .collect()
 }
 
 /// The jumps of one series (see [`JUMP_MIN_M`], [`JUMP_SPEED_MPS`]).
@@ -137,32 +270,105 @@ fn merged_track(series: &Series) -> Option<TrialWarning> {
     })
 }
 
-/// Why some sensors have no results row: their targets and the reference's, and that
-/// ids must match. `None` when every sensor is covered.
+/// A sensor's spans and the reference's, for the same target ids, lie apart: the
+/// offset between them (the sensor's start less the reference's, seconds) and the
+/// targets. `None` when no target id matches or the spans overlap.
+fn time_offset(trial: &Trial, sensor: &str, reference: &str) -> Option<(f64, Vec<String>)> {
+    let span = |series: &Series| Some((series.samples.first()?.time_s, series.samples.last()?.time_s));
+    let mut offsets = Vec::new();
+    let mut targets = Vec::new();
+    for own in trial.series.iter().filter(|s| s.sensor == sensor) {
+        let Some(theirs) = trial
+            .series
+            .iter()
+            .find(|s| s.sensor == reference && s.target == own.target)
+        else {
+            continue;
+        };
+        let (Some(a), Some(b)) = (span(own), span(theirs)) else {
+            continue;
+        };
+        if a.1 < b.0 || a.0 > b.1 {
+            offsets.push(a.0 - b.0);
+            targets.push(own.target.clone());
+        }
+    }
+    let offset = crate::stats::median(&mut offsets)?;
+    Some((offset, targets))
+}
+
+/// What an offset between clocks most likely is: whole hours are a UTC offset, whole
+/// days a date, GPS − UTC a GNSS logger's clock.
+fn offset_cause(offset_s: f64) -> &'static str {
+    let magnitude = offset_s.abs();
+    let near = |unit: f64, tolerance: f64| {
+        let whole = (magnitude / unit).round();
+        whole >= 1.0 && (magnitude - whole * unit).abs() <= tolerance
+    };
+    if near(86_400.0, 1800.0) {
+        "a wrong date (--date, or the profile's `date`)?"
+    } else if near(3600.0, 300.0) {
+        "a wrong UTC offset (the profile's `utc_offset`) or time zone?"
+    } else if (magnitude - crate::plausibility::GPS_MINUS_UTC_S).abs() <= 2.0 {
+        "GPS time labelled UTC (GPS runs 18 s ahead since 2017)?"
+    } else {
+        "another clock, or another day's file?"
+    }
+}
+
+/// Why `sensor` has no results row: its times lie apart from the reference's for the
+/// same targets (with the offset and its likely cause), or its target ids match none of
+/// the reference's.
+#[must_use]
+pub fn uncovered_reason(trial: &Trial, sensor: &str, reference: &str) -> String {
+    if let Some((offset, targets)) = time_offset(trial, sensor, reference) {
+        return format!(
+            "its times lie {} {} the reference's for the same target{} (`{}`): {}",
+            crate::plausibility::seconds_text(offset),
+            if offset < 0.0 { "before" } else { "after" },
+            if targets.len() == 1 { "" } else { "s" },
+            targets.join("`, `"),
+            offset_cause(offset)
+        );
+    }
+    format!(
+        "its targets {} match none of the reference's ({}): to join ids that name the same target, rename them on load (--rename, or Rename… in the workbench)",
+        targets_of(trial, sensor),
+        targets_of(trial, reference)
+    )
+}
+
+fn targets_of(trial: &Trial, sensor: &str) -> String {
+    let names: Vec<&str> = trial
+        .series
+        .iter()
+        .filter(|s| s.sensor == sensor)
+        .map(|s| s.target.as_str())
+        .collect();
+    format!("`{}`", names.join("`, `"))
+}
+
+/// Why some sensors have no results row, each with its reason ([`uncovered_reason`]).
+/// `None` when every sensor is covered.
 #[must_use]
 pub(crate) fn coverage_warning(trial: &Trial, report: &Report) -> Option<String> {
     if report.uncovered.is_empty() {
         return None;
     }
-    let targets_of = |sensor: &str| -> String {
-        let names: Vec<&str> = trial
-            .series
-            .iter()
-            .filter(|s| s.sensor == sensor)
-            .map(|s| s.target.as_str())
-            .collect();
-        format!("`{}`", names.join("`, `"))
-    };
     let sensors: Vec<String> = report
         .uncovered
         .iter()
-        .map(|s| format!("`{s}` (targets {})", targets_of(s)))
+        .map(|s| format!("`{s}`: {}", uncovered_reason(trial, s, &report.reference)))
         .collect();
     Some(format!(
-        "no window covers any measurement of {}; the reference `{}` has targets {}. A sensor is compared only on targets whose id matches a reference target and only inside the reference's windows; to join ids that name the same target, rename them on load (--rename, or Rename… in the workbench)",
-        sensors.join(", "),
+        "no window of the reference `{}` covers any measurement of {} (a sensor is compared only on targets whose id matches a reference target, inside the reference's windows) — {}",
         report.reference,
-        targets_of(&report.reference)
+        if sensors.len() == 1 {
+            "one sensor"
+        } else {
+            "these sensors"
+        },
+        sensors.join("; ")
     ))
 }
 

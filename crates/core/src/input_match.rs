@@ -24,6 +24,25 @@ pub enum InputMismatch {
         tracks: (f64, f64),
         epoch_unix_s: Option<i64>,
     },
+    /// An ownship series that shows the ship under way, and no attitude: every angle
+    /// would be taken as if the ship pointed north. Refused unless the user says the
+    /// ship was level and north-aligned (`--level-ship`).
+    UnderWayWithoutAttitude { speed_mps: f64, course_deg: f64 },
+}
+
+/// A ship is under way when its median speed over ground exceeds this (2 knots): a GNSS
+/// antenna's noise moves a moored ship by a few metres, well under 1 m/s over
+/// [`UNDER_WAY_STEP_S`].
+pub const UNDER_WAY_MPS: f64 = 1.0;
+/// Speeds over ground are taken between positions at least this far apart in time.
+const UNDER_WAY_STEP_S: f64 = 30.0;
+
+impl InputMismatch {
+    /// Whether `--level-ship` (rather than `--allow-unmounted`) accepts it.
+    #[must_use]
+    pub fn needs_level_ship(&self) -> bool {
+        matches!(self, InputMismatch::UnderWayWithoutAttitude { .. })
+    }
 }
 
 fn names(names: &[String]) -> String {
@@ -62,8 +81,47 @@ impl fmt::Display for InputMismatch {
                 span_text(*epoch_unix_s, *span),
                 span_text(*epoch_unix_s, *tracks)
             ),
+            InputMismatch::UnderWayWithoutAttitude {
+                speed_mps,
+                course_deg,
+            } => write!(
+                f,
+                "the ownship moves at {speed_mps:.1} m/s ({:.1} kn) on {course_deg:03.0}° but no attitude file was given: every angle would be taken as if the ship pointed north and lay level. Load the ship's attitude (heading, pitch, roll: a gyro's HDT or PHTRO sentences, or an attitude CSV), or give --level-ship if it truly was level and north-aligned",
+                speed_mps / KNOT_MPS
+            ),
         }
     }
+}
+
+/// One knot in m/s.
+const KNOT_MPS: f64 = 1852.0 / 3600.0;
+
+/// The ownship's median speed over ground and its mean course (degrees from north),
+/// from positions [`UNDER_WAY_STEP_S`] or more apart; `None` for a span too short to tell.
+#[must_use]
+pub fn ownship_motion(ownship: &[crate::trial::OwnshipSample]) -> Option<(f64, f64)> {
+    const EARTH_RADIUS_M: f64 = 6_371_000.0;
+    let mut speeds = Vec::new();
+    let (mut east, mut north) = (0.0, 0.0);
+    let mut from = ownship.first()?;
+    for sample in &ownship[1..] {
+        let dt = sample.time_s - from.time_s;
+        if dt < UNDER_WAY_STEP_S {
+            continue;
+        }
+        let (a, b) = (from.position, sample.position);
+        let latitude = (0.5 * (a.latitude_deg + b.latitude_deg)).to_radians();
+        let dn = (b.latitude_deg - a.latitude_deg).to_radians() * EARTH_RADIUS_M;
+        let de = crate::geometry::wrap_degrees_180(b.longitude_deg - a.longitude_deg).to_radians()
+            * EARTH_RADIUS_M
+            * latitude.cos();
+        speeds.push(de.hypot(dn) / dt);
+        east += de;
+        north += dn;
+        from = sample;
+    }
+    let speed = crate::stats::median(&mut speeds)?;
+    Some((speed, east.atan2(north).to_degrees().rem_euclid(360.0)))
 }
 
 /// Every mismatch of `trial`'s inputs, mounting positions first.
@@ -108,6 +166,15 @@ pub fn input_mismatches(trial: &Trial) -> Vec<InputMismatch> {
                 .map(|(a, b)| (a.time_s, b.time_s)),
         ),
     ];
+    if trial.attitude.is_empty()
+        && let Some((speed_mps, course_deg)) = ownship_motion(&trial.ownship)
+        && speed_mps > UNDER_WAY_MPS
+    {
+        out.push(InputMismatch::UnderWayWithoutAttitude {
+            speed_mps,
+            course_deg,
+        });
+    }
     for (what, span) in navigation {
         if let Some(span) = span
             && (span.1 < tracks.0 || span.0 > tracks.1)

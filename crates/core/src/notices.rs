@@ -11,7 +11,10 @@
 use crate::acceptance::Limits;
 use crate::calibrated::AD_CRIT_01;
 use crate::checks::{TrialWarning, coverage_warning, trial_warnings};
+use crate::error_model::SensorErrorModel;
 use crate::geometry::CorrectedTrial;
+use crate::left_out::{LeftOut, left_out};
+use crate::plausibility::implausible_results;
 use crate::report::{Report, TRUTH_RMS_SHARE};
 
 /// How a notice reads: the fit passes, fails, a warning to weigh, or a note.
@@ -27,6 +30,8 @@ pub enum Severity {
 pub struct Notice {
     pub severity: Severity,
     pub text: String,
+    /// The sensor it is about, when it is one sensor's (shown beside its verdicts too).
+    pub sensor: Option<String>,
 }
 
 impl Notice {
@@ -41,7 +46,11 @@ impl Notice {
 }
 
 fn notice(severity: Severity, text: String) -> Notice {
-    Notice { severity, text }
+    Notice {
+        severity,
+        text,
+        sensor: None,
+    }
 }
 
 /// How many skipped windows a notice names before it counts the rest.
@@ -127,9 +136,14 @@ pub fn fit_holds(report: &Report) -> bool {
 /// Every notice of `report` on `corrected`, in the order they are shown: the trial's
 /// own ([`trial_notices`]), then the result's ([`result_notices`]).
 #[must_use]
-pub fn notices(corrected: &CorrectedTrial, report: &Report, limits: Option<&Limits>) -> Vec<Notice> {
+pub fn notices(
+    corrected: &CorrectedTrial,
+    report: &Report,
+    limits: Option<&Limits>,
+    models: Option<&[SensorErrorModel]>,
+) -> Vec<Notice> {
     let mut out = trial_notices(corrected);
-    out.extend(result_notices(corrected, report, limits));
+    out.extend(result_notices(corrected, report, limits, models));
     out
 }
 
@@ -166,16 +180,29 @@ pub fn trial_notices_with(corrected: &CorrectedTrial, warnings: &[TrialWarning])
     out
 }
 
-/// What one analysis adds: uncovered sensors, skipped windows, the reference fit, the
+/// What one analysis adds: implausible results (the time-bias checks only with the
+/// sensors' error `models`), uncovered sensors, skipped windows, the reference fit, the
 /// method's notes, and limits for sensors the trial lacks.
 #[must_use]
-pub fn result_notices(corrected: &CorrectedTrial, report: &Report, limits: Option<&Limits>) -> Vec<Notice> {
+pub fn result_notices(
+    corrected: &CorrectedTrial,
+    report: &Report,
+    limits: Option<&Limits>,
+    models: Option<&[SensorErrorModel]>,
+) -> Vec<Notice> {
     let trial = &corrected.trial;
-    let mut out: Vec<Notice> = coverage_warning(trial, report)
-        .map(|text| notice(Severity::Warning, text))
+    let truth = trial.truth_sensors.contains(&report.reference);
+    let mut out: Vec<Notice> = implausible_results(report, models.unwrap_or_default(), truth)
         .into_iter()
+        .map(|implausible| Notice {
+            severity: Severity::Warning,
+            text: implausible.to_string(),
+            sensor: implausible.sensor().map(str::to_owned),
+        })
         .collect();
+    out.extend(coverage_warning(trial, report).map(|text| notice(Severity::Warning, text)));
     out.extend(skipped_notice(report));
+    out.extend(left_out(corrected, report).iter().map(left_out_notice));
     out.extend(fit_notices(report));
     out.extend(
         [report.range_rate_note(), report.robust_note()]
@@ -197,6 +224,37 @@ pub fn result_notices(corrected: &CorrectedTrial, report: &Report, limits: Optio
         }
     }
     out
+}
+
+/// One sensor's measurements that no window covers, by why.
+fn left_out_notice(count: &LeftOut) -> Notice {
+    let reasons: Vec<String> = [
+        (
+            count.between_windows,
+            "between consecutive windows (a window covers its first to its last reference point)",
+        ),
+        (count.in_skipped, "in skipped windows"),
+        (
+            count.outside_reference,
+            "before the first or after the last window of their target",
+        ),
+    ]
+    .into_iter()
+    .filter(|(n, _)| *n > 0)
+    .map(|(n, why)| format!("{n} {why}"))
+    .collect();
+    Notice {
+        severity: Severity::Note,
+        text: format!(
+            "windows leave out {} of {} `{}` measurements ({:.1} %): {}",
+            count.total(),
+            count.measurements,
+            count.sensor,
+            100.0 * count.total() as f64 / count.measurements.max(1) as f64,
+            reasons.join(", ")
+        ),
+        sensor: None,
+    }
 }
 
 /// The windows left out of the analysis, the first few by name.

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 
 use crate::simulate::{Scenario, SensorTruth, SimulationOptions, Truth, simulate_with};
 use boresight_core::error_model::{SensorErrorModel, Term, error_models};
+use boresight_core::plausibility::plausibility_warnings;
 use boresight_core::quantity::Parameter;
 use boresight_core::stats::{Verdict, mean_and_sd};
 use boresight_core::{AnalysisError, LoadError, Report, Settings, analyze, correct_trial};
@@ -43,6 +44,8 @@ struct TrialOutcome {
     terms: Vec<[Option<TermOutcome>; 6]>,
     paper_valid: bool,
     calibrated_valid: bool,
+    /// Some plausibility check warned (none of its mistakes is in a simulated trial).
+    implausible: bool,
 }
 
 /// A proportion with the number of cases it is out of.
@@ -144,6 +147,9 @@ pub struct ScenarioFigures {
     pub error_model_false_per_trial: Rate,
     /// The same for the terms beyond the paper: time bias, range gain, range-rate offset.
     pub extended_false_per_trial: Rate,
+    /// Trials, with and without biases, on which a plausibility check warned (their
+    /// false alarms: a simulated trial has none of the mistakes they look for).
+    pub implausible_per_trial: Rate,
     pub terms: Vec<TermFigures>,
 }
 
@@ -195,7 +201,10 @@ pub fn validate(
                 })?;
                 let models = error_models(&corrected, &report);
                 progress.fetch_add(1, Ordering::Relaxed);
-                Ok(trial_outcome(&report, &models, &simulation.truth))
+                Ok(TrialOutcome {
+                    implausible: !plausibility_warnings(&corrected, &report, &models).is_empty(),
+                    ..trial_outcome(&report, &models, &simulation.truth)
+                })
             })
             .collect()
     };
@@ -287,6 +296,7 @@ pub fn validate(
         Term::RangeRateOffset as usize,
     ];
     Ok(ScenarioFigures {
+        implausible_per_trial: Rate::count(unbiased.iter().chain(&biased).map(|t| t.implausible)),
         extended_false_per_trial: Rate::count(unbiased.iter().map(|t| {
             t.terms
                 .iter()
@@ -391,5 +401,6 @@ fn trial_outcome(report: &Report, models: &[SensorErrorModel], truth: &Truth) ->
             .truth_fit
             .as_ref()
             .map_or(report.calibrated_validity.valid, |t| t.adequate),
+        implausible: false,
     }
 }

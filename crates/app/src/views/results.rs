@@ -357,7 +357,14 @@ fn tolerance_ui(ui: &mut egui::Ui, row: Option<&AcceptanceRow>, has_limits: bool
 
 /// Both methods' verdicts side by side for every sensor other than the reference,
 /// the chosen method's first.
-fn verdicts_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: AngleUnit, limits: Option<&Limits>) {
+fn verdicts_ui(
+    ui: &mut egui::Ui,
+    report: &Report,
+    notices: &[Notice],
+    method: Method,
+    unit: AngleUnit,
+    limits: Option<&Limits>,
+) {
     let (first, second) = (method, method.other());
     let accepted = limits.map(|l| acceptance(report, l)).unwrap_or_default();
     egui::Grid::new("verdicts-side-by-side")
@@ -423,7 +430,17 @@ fn verdicts_ui(ui: &mut egui::Ui, report: &Report, method: Method, unit: AngleUn
                             .find(|r| r.sensor == sensor.sensor && r.kind == RowKind::Position(p)),
                         limits.is_some(),
                     );
-                    ui.label(row_note(paper.verdict, cal));
+                    // A warning about this sensor (its clock) stands beside its verdicts.
+                    let warned = notices
+                        .iter()
+                        .find(|n| n.sensor.as_deref() == Some(sensor.sensor.as_str()));
+                    ui.horizontal(|ui| {
+                        ui.label(row_note(paper.verdict, cal));
+                        if let Some(notice) = warned {
+                            ui.colored_label(severity_colour(notice.severity), "see the warning above")
+                                .on_hover_text(notice.sentence());
+                        }
+                    });
                     ui.end_row();
                 }
             }
@@ -524,7 +541,7 @@ pub(crate) fn results_ui(
                     report.settings.order
                 ));
             });
-            verdicts_ui(ui, report, method, unit, limits);
+            verdicts_ui(ui, report, notices, method, unit, limits);
             if let Some(number) = settings.selected_window {
                 selected_window_ui(ui, report, number);
             }
@@ -550,11 +567,13 @@ mod tests {
             .map(|i| Notice {
                 severity: Severity::Warning,
                 text: format!("target T{i:04} jumps"),
+                sensor: None,
             })
             .collect();
         notices.push(Notice {
             severity: Severity::Good,
             text: "reference fit: valid".into(),
+            sensor: None,
         });
         let mut harness = Harness::builder()
             .with_size(egui::vec2(800.0, 400.0))

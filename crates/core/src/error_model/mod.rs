@@ -23,7 +23,7 @@ use crate::window_analysis::WindowAnalysis;
 use equations::{Regressors, WindowEquations, window_equations};
 use identifiability::identify;
 use uncertainty::uncertainty;
-use weighted_sums::{WeightedSums, kind_dof, residual_variances};
+use weighted_sums::{WeightedSums, kind_dof, residual_variances, summed};
 
 /// The model's terms, in method §10.10's order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -136,6 +136,18 @@ pub struct ModelFit {
     pub time_bias_ident: Option<f64>,
     pub range_gain_ident: Option<f64>,
     pub dropped: Vec<DroppedTerm>,
+    /// The time bias's regressor in each kind of equation (range, azimuth, elevation,
+    /// range rate; `None` for a kind the sensor has no equation of): τ moves that
+    /// kind's mean residual by τ × its mean and widens its scatter by τ × its standard
+    /// deviation, which is how the plausibility checks tell whether τ changes a verdict.
+    pub time_bias_regressors: [Option<RegressorMoments>; 4],
+}
+
+/// Mean and (population) standard deviation of one regressor over a kind's equations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegressorMoments {
+    pub mean: f64,
+    pub sd: f64,
 }
 
 impl ModelFit {
@@ -184,6 +196,27 @@ pub fn regressor_rows(report: &Report, sensor: &str) -> Vec<RegressorRow> {
         }
     }
     rows
+}
+
+/// [`ModelFit::time_bias_regressors`]: one pass over the equations, x_τ's count, sum
+/// and sum of squares per kind.
+fn time_bias_regressors(equations: &[WindowEquations<'_>]) -> [Option<RegressorMoments>; 4] {
+    let sums = summed::<12>(equations, |sums, e| {
+        let k = e.kind.index();
+        sums[k] += 1.0;
+        sums[4 + k] += e.x_tau;
+        sums[8 + k] += e.x_tau * e.x_tau;
+    });
+    std::array::from_fn(|k| {
+        let n = sums[k];
+        (n > 0.0).then(|| {
+            let mean = sums[4 + k] / n;
+            RegressorMoments {
+                mean,
+                sd: (sums[8 + k] / n - mean * mean).max(0.0).sqrt(),
+            }
+        })
+    })
 }
 
 /// The error model of every sensor other than the reference with results rows, in
@@ -308,6 +341,7 @@ fn sensor_model(corrected: &CorrectedTrial, report: &Report, sensor: &str) -> Se
         time_bias_ident: idents[TAU],
         range_gain_ident: idents[GAIN],
         dropped,
+        time_bias_regressors: time_bias_regressors(&equations),
     });
     model
 }

@@ -121,6 +121,8 @@ struct ReportInputs<'a> {
     pub provenance: Provenance,
     /// Acceptance against tolerances, when limits were given.
     pub acceptance: Option<Vec<AcceptanceRow>>,
+    /// Sensors the limits ask about that have no results row, and why.
+    pub not_assessed: Vec<(String, String)>,
     /// What the user must be told about the result (the summary's warnings and notes).
     pub notices: Vec<Notice>,
 }
@@ -203,7 +205,10 @@ pub fn build_report(
         error_models,
         first,
         acceptance: limits.map(|limits| boresight_core::acceptance::acceptance(report, limits)),
-        notices: boresight_core::notices::notices(corrected, report, limits),
+        not_assessed: limits.map_or_else(Vec::new, |limits| {
+            boresight_core::acceptance::not_assessed(&corrected.trial, report, limits)
+        }),
+        notices: boresight_core::notices::notices(corrected, report, limits, error_models),
         provenance: Provenance {
             produced_by,
             context,
@@ -269,6 +274,7 @@ fn report_html(inputs: &ReportInputs<'_>) -> String {
         first,
         provenance,
         acceptance,
+        not_assessed,
         notices,
     } = inputs;
     let title = format!(
@@ -289,7 +295,7 @@ fn report_html(inputs: &ReportInputs<'_>) -> String {
                 section.first {
                     (trial_table(corrected, report, provenance))
                     (notices_list(notices))
-                    (verdicts_section(report, acceptance.as_deref()))
+                    (verdicts_section(report, acceptance.as_deref(), not_assessed))
                 }
                 section { (plots_section(corrected, report, *sweep, acceptance.as_deref())) (error_model_part(*error_models)) }
                 section { (settings_section(corrected, report, *first, &provenance.context)) }
@@ -338,7 +344,11 @@ pub fn rounded_pair(value: f64, half_width: f64) -> (String, String) {
 /// The table an engineer signs: per sensor and parameter the calibrated bias with its
 /// 95 % half-width, the precision with its 95 % interval, both verdicts and, with
 /// limits, the tolerance verdicts, every number rounded to what its interval supports.
-fn signing_table(report: &Report, acceptance: Option<&[AcceptanceRow]>) -> Markup {
+fn signing_table(
+    report: &Report,
+    acceptance: Option<&[AcceptanceRow]>,
+    not_assessed: &[(String, String)],
+) -> Markup {
     html! {
         table.signing {
             tr {
@@ -365,6 +375,13 @@ fn signing_table(report: &Report, acceptance: Option<&[AcceptanceRow]>) -> Marku
                             (tolerance_cell(row.and_then(|r| r.precision_verdict), row.and_then(|r| r.precision_limit)))
                         }
                     }
+                }
+            }
+            // A sensor the limits name that dropped out is on the page, not missing from it.
+            @for (sensor, why) in not_assessed {
+                tr {
+                    td.text { (sensor) }
+                    td.text.undetermined colspan=(if acceptance.is_some() { 7 } else { 5 }) { "not assessed: " (why) }
                 }
             }
         }
@@ -448,10 +465,14 @@ fn notices_list(notices: &[Notice]) -> Markup {
     }
 }
 
-fn verdicts_section(report: &Report, acceptance: Option<&[AcceptanceRow]>) -> Markup {
+fn verdicts_section(
+    report: &Report,
+    acceptance: Option<&[AcceptanceRow]>,
+    not_assessed: &[(String, String)],
+) -> Markup {
     html! {
         h2 { "Verdicts" }
-        (signing_table(report, acceptance))
+        (signing_table(report, acceptance, not_assessed))
         p.note {
             "Bias: the calibrated bias ± its 95 % half-width; precision: the calibrated precision and its 95 % interval, "
             "each rounded to its interval's second significant digit. "
