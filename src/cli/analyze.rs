@@ -86,9 +86,10 @@ pub struct AnalyzeArgs {
     #[arg(long, value_parser = method_named, default_value = "calibrated")]
     pub method: Method,
     /// An import profile (JSON) mapping a file's own column names to Boresight's;
-    /// repeat for several. It applies to each file whose header has one of its columns.
-    #[arg(long = "profile")]
-    pub profiles: Vec<PathBuf>,
+    /// repeat for several. It applies to each file whose header has one of its own
+    /// columns, or that its `files` names; `FILE=PROFILE` binds it to FILE alone.
+    #[arg(long = "profile", value_name = "[FILE=]PROFILE", value_parser = profile_arg)]
+    pub profiles: Vec<ProfileArg>,
     /// The UTC date (YYYY-MM-DD) of times of day: ASTERIX recordings, and NMEA
     /// sentences when the log has no ZDA or RMC sentence (a log's own dates win).
     #[arg(long, value_parser = boresight_core::clock::parse_date_days)]
@@ -97,6 +98,59 @@ pub struct AnalyzeArgs {
     /// on load: a radar's `SAC-SIC` and track numbers become the trial's names.
     #[arg(long)]
     pub rename: Option<PathBuf>,
+}
+
+/// One `--profile`: the profile's file, and the one input file it is bound to.
+#[derive(Debug, Clone)]
+pub struct ProfileArg {
+    pub file: Option<PathBuf>,
+    pub profile: PathBuf,
+}
+
+/// `--profile PROFILE` or `--profile FILE=PROFILE`.
+#[allow(clippy::unnecessary_wraps)] // clap's value parsers return a Result
+fn profile_arg(text: &str) -> Result<ProfileArg, String> {
+    let unbound = || ProfileArg {
+        file: None,
+        profile: text.into(),
+    };
+    if Path::new(text).is_file() {
+        return Ok(unbound());
+    }
+    // File names may hold `=` too: the first split whose profile is a file, else the
+    // first `=` (and the profile's read error names what was not found).
+    let splits: Vec<(&str, &str)> = text
+        .match_indices('=')
+        .map(|(i, _)| (&text[..i], &text[i + 1..]))
+        .filter(|(file, _)| !file.is_empty())
+        .collect();
+    let chosen = splits
+        .iter()
+        .find(|(_, profile)| Path::new(profile).is_file())
+        .or(splits.first());
+    Ok(chosen.map_or_else(unbound, |(file, profile)| ProfileArg {
+        file: Some(file.into()),
+        profile: profile.into(),
+    }))
+}
+
+/// `profile` bound to the one file of `files` that `file` names (compared as the file
+/// system resolves them): its `files` is that file as the load names it.
+fn bind(mut profile: ImportProfile, file: &Path, files: &[PathBuf]) -> Result<ImportProfile, CliError> {
+    let key = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    let Some(input) = files.iter().find(|f| key(f) == key(file)) else {
+        return Err(CliError {
+            status: EXIT_USAGE,
+            message: format!(
+                "boresight: --profile {}={}: {} is not one of the files analysed; give it among them",
+                file.display(),
+                profile.origin.clone().unwrap_or_default(),
+                file.display()
+            ),
+        });
+    };
+    profile.files = vec![input.display().to_string()];
+    Ok(profile)
 }
 
 /// `--method paper|calibrated`.
@@ -113,7 +167,7 @@ fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
         profiles: args
             .profiles
             .iter()
-            .map(|p| ImportProfile::from_path(p))
+            .map(|p| ImportProfile::from_path(&p.profile))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| CliError::load(&e))?,
         date: args.date,
@@ -124,10 +178,27 @@ fn plan_of(args: &AnalyzeArgs) -> Result<session::Plan, CliError> {
             None => trial_name_of(args.files.first().map(PathBuf::as_path)),
         }),
     };
-    match &args.session {
-        Some(path) => session::with_session(own, path, &args.typed),
-        None => Ok(own),
+    let mut plan = match &args.session {
+        Some(path) => session::with_session(own, path, &args.typed)?,
+        None => own,
+    };
+    // The profiles typed are the plan's (a session's give way to them): bind them to
+    // their files among the plan's, which a session may have given.
+    if args.session.is_none() || args.typed.iter().any(|t| t == "profiles") {
+        let profiles = std::mem::take(&mut plan.profiles);
+        plan.profiles = profiles
+            .into_iter()
+            .zip(&args.profiles)
+            .map(|(profile, arg)| {
+                if let Some(file) = &arg.file {
+                    return bind(profile, file, &plan.files);
+                }
+                profile.check_applies().map_err(|e| CliError::load(&e))?;
+                Ok(profile)
+            })
+            .collect::<Result<_, _>>()?;
     }
+    Ok(plan)
 }
 
 pub(crate) fn run_analyze(args: &AnalyzeArgs) -> Result<(), CliError> {
@@ -233,7 +304,8 @@ fn acceptance_summary(
 /// Every file `analyze` reads: the trial's files, profiles, renames, limits and the
 /// session.
 fn analyze_inputs(args: &AnalyzeArgs, plan: &session::Plan) -> InputGuard {
-    let mut guard = InputGuard::of(plan.files.iter().chain(&args.files).chain(&args.profiles));
+    let profiles = args.profiles.iter().map(|p| &p.profile);
+    let mut guard = InputGuard::of(plan.files.iter().chain(&args.files).chain(profiles));
     for path in plan
         .rename
         .iter()

@@ -19,6 +19,7 @@ mod parallel_load;
 mod parquet;
 mod partial;
 mod pipeline;
+mod real_exports;
 mod real_trial;
 mod report;
 mod robust;

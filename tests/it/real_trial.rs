@@ -24,7 +24,7 @@ const SHIP: GeodeticPosition = GeodeticPosition {
 /// An aircraft flying east 12 km north of a stationary, level ship heading north, whose
 /// antenna and radar sit at its reference point; the radar reads 20 m long and 0.1°
 /// clockwise, with a deterministic scatter of a few metres and hundredths of a degree.
-fn truth_trial(dir: &Path) -> Vec<PathBuf> {
+pub(crate) fn truth_trial(dir: &Path) -> Vec<PathBuf> {
     let (mut truth, mut ownship, mut radar, mut attitude) = (
         String::from("time_utc,target,lat_deg,lon_deg,alt_ft\n"),
         String::from("time_utc,ship_lat_deg,ship_lon_deg,ship_alt_m\n"),

@@ -100,6 +100,36 @@ impl TimeStyle {
         self == TimeStyle::default()
     }
 
+    /// [`TimeStyle::parse_ns`] of a time in a file whose decimal mark is a comma (`;`-
+    /// or tab-separated, method §11.4): its seconds may be written `50,110`.
+    ///
+    /// # Errors
+    /// As [`TimeStyle::parse_ns`].
+    pub fn parse_ns_in(self, text: &str, decimal_comma: bool) -> Result<i64, String> {
+        if decimal_comma && let Some(with_point) = self.fraction_with_point(text) {
+            return self.parse_ns(&with_point);
+        }
+        self.parse_ns(text)
+    }
+
+    /// `text` with the comma of its seconds' fraction made a point, when it has one
+    /// comma and that is where it stands: right after the seconds (`:50,110`, or
+    /// `36000,25` for seconds of the day) and before a digit. A comma anywhere else is
+    /// left for the parser to refuse, so a damaged date is never read as another.
+    fn fraction_with_point(self, text: &str) -> Option<String> {
+        let bytes = text.as_bytes();
+        let comma = text.find(',')?;
+        if text[comma + 1..].contains(',') || !bytes.get(comma + 1).is_some_and(u8::is_ascii_digit) {
+            return None;
+        }
+        let digit = |i: usize| bytes.get(i).is_some_and(u8::is_ascii_digit);
+        let after_seconds = match self.pattern {
+            TimePattern::SecondsOfDay { .. } => comma >= 1 && digit(comma - 1),
+            _ => comma >= 3 && digit(comma - 1) && digit(comma - 2) && bytes[comma - 3] == b':',
+        };
+        after_seconds.then(|| format!("{}.{}", &text[..comma], &text[comma + 1..]))
+    }
+
     /// A time as nanoseconds since 1970-01-01T00:00:00Z.
     ///
     /// # Errors
@@ -273,6 +303,45 @@ mod tests {
             style("seconds_of_day", "UTC", Some("2026-05-01"))
                 .parse_ns("-3")
                 .is_err()
+        );
+    }
+
+    #[test]
+    fn a_decimal_comma_file_may_write_the_seconds_with_a_comma_and_only_there() {
+        let style = |format: &str, date: Option<&str>| {
+            TimeStyle::of_profile(Some(format), Some("+02:00"), date).unwrap()
+        };
+        let at = rfc("2018-05-30T15:40:50.11Z");
+        let day_month = style("%d.%m.%Y %H:%M:%S", None);
+        assert_eq!(day_month.parse_ns_in("30.05.2018 17:40:50,110", true), Ok(at));
+        assert_eq!(day_month.parse_ns_in("30.05.2018 17:40:50.110", true), Ok(at));
+        assert!(
+            day_month.parse_ns_in("30.05.2018 17:40:50,110", false).is_err(),
+            "a comma-separated file's decimal mark is the point"
+        );
+        for damaged in [
+            "30,05.2018 17:40:50",
+            "30.05.2018 17:40,50",
+            "30.05.2018 17:40:50,",
+            "30.05.2018 17:40:50,1,1",
+        ] {
+            assert!(day_month.parse_ns_in(damaged, true).is_err(), "{damaged}");
+        }
+        assert_eq!(
+            style("%m/%d/%Y %H:%M:%S", None).parse_ns_in("05/30/2018 17:40:50,11", true),
+            Ok(at)
+        );
+        assert_eq!(
+            style("rfc3339", None).parse_ns_in("2018-05-30T17:40:50,11", true),
+            Ok(at)
+        );
+        assert_eq!(
+            TimeStyle::default().parse_ns_in("2018-05-30T15:40:50,11Z", true),
+            Ok(at)
+        );
+        assert_eq!(
+            style("seconds_of_day", Some("2018-05-30")).parse_ns_in("63650,11", true),
+            Ok(at)
         );
     }
 

@@ -8,7 +8,8 @@ use std::path::PathBuf;
 
 use crate::palette;
 use boresight_io::load::columns::{ACCEPTED_COLUMNS, COLUMN_GROUPS};
-use boresight_io::load::profile::{ImportProfile, Preview};
+use boresight_io::load::profile::{ImportProfile, Preview, TextLayout, detect_skip_lines, guess_encoding};
+use boresight_io::load::text_encoding::TextEncoding;
 use boresight_io::time_style::{TIME_FORMATS, TimeStyle};
 
 /// Rows of the file shown.
@@ -90,6 +91,11 @@ pub struct ImportDialog {
     pub time_format: usize,
     /// The day of seconds-of-day times.
     pub date: String,
+    /// Lines before the header (a vendor's preamble): found on opening, then as typed.
+    pub skip_lines: u64,
+    /// The file's text encoding; empty for UTF-8. Windows-1252 when the file is not
+    /// UTF-8 on opening.
+    pub encoding: String,
 }
 
 /// What the user asked the dialog for.
@@ -123,15 +129,42 @@ impl ImportDialog {
             utc_offset: String::new(),
             time_format: 0,
             date: String::new(),
+            skip_lines: 0,
+            encoding: String::new(),
         };
+        let encoding = guess_encoding(&dialog.bytes);
+        dialog.encoding = encoding.map(|e| e.name().to_owned()).unwrap_or_default();
+        let layout = TextLayout {
+            encoding,
+            ..TextLayout::default()
+        };
+        let name = dialog.path.display().to_string();
+        dialog.skip_lines = detect_skip_lines(&name, &dialog.bytes, layout).unwrap_or(0);
         dialog.read();
         Some(dialog)
     }
 
+    /// The encoding typed, checked.
+    fn text_encoding(&self) -> Result<Option<TextEncoding>, String> {
+        let label = self.encoding.trim();
+        if label.is_empty() {
+            return Ok(None);
+        }
+        TextEncoding::named(label)
+            .map(Some)
+            .map_err(|why| format!("encoding: {why}"))
+    }
+
     fn read(&mut self) {
-        let delimiter = self.delimiter.bytes().next();
         let name = self.path.display().to_string();
-        self.preview = Preview::of(&name, &self.bytes, delimiter, PREVIEW_ROWS).map_err(|e| e.to_string());
+        self.preview = self.text_encoding().and_then(|encoding| {
+            let layout = TextLayout {
+                delimiter: self.delimiter.bytes().next(),
+                skip_lines: self.skip_lines,
+                encoding,
+            };
+            Preview::of(&name, &self.bytes, layout, PREVIEW_ROWS).map_err(|e| e.to_string())
+        });
         if let Ok(preview) = &self.preview
             && self.roles.len() != preview.header.len()
         {
@@ -166,9 +199,21 @@ impl ImportDialog {
         let time_style =
             TimeStyle::of_profile(time_format.as_deref(), utc_offset.as_deref(), date.as_deref())
                 .map_err(|(field, why)| format!("{}: {why}", field.replace('_', " ")))?;
+        let text_encoding = self.text_encoding()?;
+        // A mapping of Boresight's names alone would claim every file with them.
+        let files = self
+            .preview
+            .as_ref()
+            .map(|p| p.files_to_name(&columns))
+            .unwrap_or_default();
         Ok(ImportProfile {
             name: self.name.clone(),
             delimiter: (!self.delimiter.is_empty()).then(|| self.delimiter.clone()),
+            skip_lines: (self.skip_lines > 0).then_some(self.skip_lines),
+            encoding: text_encoding.map(|e| e.name().to_owned()),
+            files,
+            text_encoding,
+            origin: None,
             columns,
             sensor: given(&self.sensor),
             target: given(&self.target),
@@ -284,6 +329,20 @@ pub(crate) fn import_ui(ctx: &egui::Context, dialog: &mut ImportDialog) -> Optio
                 let label = ui.label("Profile name");
                 ui.add(egui::TextEdit::singleline(&mut dialog.name).desired_width(160.0))
                     .labelled_by(label.id);
+                let label = ui.label("Lines before the header");
+                reread |= ui
+                    .add(egui::DragValue::new(&mut dialog.skip_lines).range(0..=1000))
+                    .labelled_by(label.id)
+                    .changed();
+                let label = ui.label("Encoding (empty: UTF-8)");
+                reread |= ui
+                    .add(
+                        egui::TextEdit::singleline(&mut dialog.encoding)
+                            .hint_text("windows-1252")
+                            .desired_width(100.0),
+                    )
+                    .labelled_by(label.id)
+                    .changed();
             });
             file_facts_ui(ui, dialog);
             match &dialog.preview {
@@ -390,5 +449,43 @@ mod tests {
             "needs one of a range column (range_m or range_km), an azimuth column (azimuth_deg or azimuth_mil) and a ship height column (ship_alt_m or ship_alt_ft)"
         );
         assert_eq!(in_words("header fits no file kind"), "header fits no file kind");
+    }
+
+    #[test]
+    fn a_dialog_reads_past_a_preamble_in_windows_1252_and_its_profile_claims_only_such_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let export = dir.path().join("export-0427.csv");
+        std::fs::write(
+            &export,
+            b"ACME FCR export 30.05.2018\nZeit;Spur;Entf_m;Peilung_deg;H\xF6he_deg\n2026-05-01T10:00:00Z;A1;1000;10;1\n",
+        )
+        .unwrap();
+        let mut dialog = ImportDialog::open(export.clone()).unwrap();
+        assert_eq!((dialog.skip_lines, dialog.encoding.as_str()), (1, "windows-1252"));
+        assert_eq!(
+            dialog.preview.as_ref().unwrap().header,
+            ["Zeit", "Spur", "Entf_m", "Peilung_deg", "Höhe_deg"]
+        );
+        dialog.roles = ["time_utc", "target", "range_m", "azimuth_deg", "elevation_deg"]
+            .map(str::to_owned)
+            .to_vec();
+        dialog.sensor = "fcr".into();
+        assert_eq!(dialog.status(), Ok("tracks"));
+        let profile = dialog.profile().unwrap();
+        assert!(profile.files.is_empty(), "its own columns tell its files");
+        // A file of Boresight's own names is not claimed: it keeps its own sensor.
+        let ours = dir.path().join("radar.csv");
+        std::fs::write(
+            &ours,
+            "time_utc,target,range_m,azimuth_deg,elevation_deg\n2026-05-01T10:00:00Z,A1,1000,10,1\n",
+        )
+        .unwrap();
+        let mut loader = boresight_io::load::TrialLoader::default();
+        loader.use_profiles(vec![profile]);
+        loader.add_path(&export).unwrap();
+        loader.add_path(&ours).unwrap();
+        let trial = loader.finish().unwrap();
+        let sensors: Vec<&str> = trial.series.iter().map(|s| s.sensor.as_str()).collect();
+        assert_eq!(sensors, ["fcr", "radar"]);
     }
 }

@@ -140,6 +140,8 @@ pub(crate) struct CsvRows<'a, R> {
     empty_rows: usize,
     /// A profile's delimiter, taken when the first row contains it.
     preferred: Option<u8>,
+    /// A profile's `skip_lines`: physical lines read past unparsed before the header.
+    skip_lines: u64,
 }
 
 const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
@@ -170,7 +172,16 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
             row: Row::default(),
             empty_rows: 0,
             preferred: None,
+            skip_lines: 0,
         }
+    }
+
+    /// Reads the first `lines` physical lines past without parsing them: a vendor's
+    /// preamble before the header may be anything. They still count as lines.
+    #[must_use]
+    pub fn skipping(mut self, lines: u64) -> Self {
+        self.skip_lines = lines;
+        self
     }
 
     /// Takes `delimiter` (a profile's) for a file whose first row contains it.
@@ -241,6 +252,9 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
                 return Ok(None);
             }
             self.line_number += 1;
+            if self.line_number <= self.skip_lines {
+                continue;
+            }
             if self.line.last() == Some(&b'\r') {
                 self.line.pop();
             }
@@ -316,8 +330,8 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
         for (index, &end) in self.ends[..field_count].iter().enumerate() {
             let raw = self.output[start..end].trim_ascii();
             start = end;
-            let text = std::str::from_utf8(raw)
-                .map_err(|_| LoadError::at(self.file, line, index + 1, "field is not valid UTF-8"))?;
+            let text =
+                std::str::from_utf8(raw).map_err(|_| LoadError::at(self.file, line, index + 1, NOT_UTF8))?;
             self.row.starts.push(self.row.text.len());
             self.row.text.push_str(text);
             self.row.ends.push(self.row.text.len());
@@ -325,6 +339,9 @@ impl<'a, R: std::io::BufRead> CsvRows<'a, R> {
         Ok(())
     }
 }
+
+/// A field that is not UTF-8 is most often a Windows export: say how to read it.
+pub(crate) const NOT_UTF8: &str = "field is not valid UTF-8; a file in another encoding (Windows-1252, Latin-1, ...) loads through an import profile that names it in `encoding`";
 
 fn too_many_fields(file: &str, line: u64) -> LoadError {
     LoadError::at(
@@ -557,7 +574,7 @@ impl RowReader<'_> {
         if value.is_empty() {
             return Err(self.error(index, format!("column `{}` is empty", self.header[index])));
         }
-        style.parse_ns(value).map_err(|why| {
+        style.parse_ns_in(value, self.row.decimal_comma).map_err(|why| {
             let hint = if style.is_plain() && why.contains("offset") {
                 "; for times written without one, give their UTC offset in a profile (`boresight profile FILE`, then `--profile`)"
             } else {

@@ -18,8 +18,10 @@ pub mod profile;
 mod recordings;
 pub mod rename;
 mod rows;
+pub mod text_encoding;
 mod truth_span;
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -205,9 +207,19 @@ fn read_header<R: std::io::BufRead>(
     name: &str,
     stem: &str,
     rows: &mut CsvRows<'_, R>,
-    profiles: &[ImportProfile],
+    profile: Option<&ImportProfile>,
 ) -> Result<(Vec<String>, u64, FileKind, RowNames), LoadError> {
     let Some(header_row) = rows.next_row()? else {
+        let skip = profile.map_or(0, |p| p.layout().skip_lines);
+        if skip > 0 {
+            return Err(LoadError::file(
+                name,
+                format!(
+                    "import profile `{}` skips {skip} lines before the header, and the file has no header after them",
+                    profile.map(ImportProfile::shown_name).unwrap_or_default()
+                ),
+            ));
+        }
         return Err(LoadError::at(name, 1, 1, "file is empty (no header row)"));
     };
     let mut header: Vec<String> = header_row
@@ -216,7 +228,9 @@ fn read_header<R: std::io::BufRead>(
         .map(|f| f.to_ascii_lowercase())
         .collect();
     let header_line = header_row.line;
-    let profile = ImportProfile::apply(profiles, name, header_line, &mut header)?;
+    if let Some(profile) = profile {
+        profile.rename_header(name, header_line, &mut header)?;
+    }
     let mut kind = header::detect_kind(name, header_line, &header)?;
     let mut names = RowNames {
         stem: stem.to_owned(),
@@ -335,9 +349,10 @@ impl TrialLoader {
         self.profiles.extend(profiles);
     }
 
-    /// A profile's delimiter, used for a file whose first row has it.
-    fn preferred_delimiter(&self) -> Option<u8> {
-        self.profiles.iter().find_map(ImportProfile::delimiter_byte)
+    /// The profile that applies to the file `name` whose text (before a profile's
+    /// encoding) starts with `text`.
+    fn profile_for(&self, name: &str, text: &[u8]) -> Result<Option<ImportProfile>, LoadError> {
+        profile::profile_for(&self.profiles, name, text).map(Option::<&ImportProfile>::cloned)
     }
 
     /// Reads one file from disk.
@@ -361,7 +376,11 @@ impl TrialLoader {
             && rayon::current_num_threads() >= 2
             && Self::plain_csv_start(&name, &bytes[..block])
         {
-            return self.add_file_in_blocks(&name, &stem, &contents);
+            let profile = self.profile_for(&name, bytes)?;
+            // A file in another encoding is decoded whole first: such exports are small.
+            if profile.as_ref().is_none_or(|p| p.text_encoding.is_none()) {
+                return self.add_file_in_blocks(&name, &stem, &contents, profile.as_ref());
+            }
         }
         self.add_bytes(&name, &stem, bytes)
     }
@@ -381,15 +400,24 @@ impl TrialLoader {
     /// A large file parsed a block at a time: each block's complete lines in parallel
     /// parts, the rows exactly those of [`TrialLoader::add_reader`] (the errors too,
     /// the first in file order). A block's pages are handed back once parsed.
-    fn add_file_in_blocks(&mut self, name: &str, stem: &str, contents: &FileBytes) -> Result<(), LoadError> {
+    fn add_file_in_blocks(
+        &mut self,
+        name: &str,
+        stem: &str,
+        contents: &FileBytes,
+        profile: Option<&ImportProfile>,
+    ) -> Result<(), LoadError> {
         let bytes = contents.bytes();
         let file_index = self.files.len();
-        let mut rows = CsvRows::new(name, bytes).preferring(self.preferred_delimiter());
-        let (header, header_line, kind, names) = read_header(name, stem, &mut rows, &self.profiles)?;
+        let mut rows = profile
+            .map(ImportProfile::layout)
+            .unwrap_or_default()
+            .rows(name, bytes);
+        let (header, header_line, kind, names) = read_header(name, stem, &mut rows, profile)?;
         let delimiter = rows.delimiter();
         let mut empty_rows = rows.empty_rows();
         if matches!(kind, FileKind::Sensors(_)) {
-            return self.add_reader(name, stem, bytes);
+            return self.add_reader_as(name, stem, bytes, profile);
         }
         let context = PartsOf {
             name,
@@ -466,10 +494,15 @@ impl TrialLoader {
         if nmea::looks_like_nmea(&bytes) {
             return self.add_nmea(name, &bytes);
         }
+        let profile = self.profile_for(name, &bytes)?;
+        let bytes = match profile.as_ref().and_then(|p| p.text_encoding) {
+            Some(encoding) => Cow::Owned(encoding.decode(name, &bytes)?.into_owned()),
+            None => bytes,
+        };
         if bytes.len() < PARALLEL_MIN_BYTES || rayon::current_num_threads() < 2 {
-            return self.add_reader(name, stem, &bytes[..]);
+            return self.add_reader_as(name, stem, &bytes[..], profile.as_ref());
         }
-        self.add_bytes_in_parts(name, stem, &bytes)
+        self.add_bytes_in_parts(name, stem, &bytes, profile.as_ref())
     }
 
     /// Reads one file from a buffered reader, streaming: memory grows with the rows
@@ -481,15 +514,38 @@ impl TrialLoader {
         &mut self,
         name: &str,
         stem: &str,
+        mut input: R,
+    ) -> Result<(), LoadError> {
+        // The profile is chosen on what the reader holds at first: a header comes
+        // within its buffer.
+        let start = input.fill_buf().map_err(|e| cannot_read(name, &e))?.to_vec();
+        let profile = self.profile_for(name, &start)?;
+        if profile.as_ref().is_some_and(|p| p.text_encoding.is_some()) {
+            let mut bytes = Vec::new();
+            input.read_to_end(&mut bytes).map_err(|e| cannot_read(name, &e))?;
+            return self.add_bytes(name, stem, &bytes);
+        }
+        self.add_reader_as(name, stem, input, profile.as_ref())
+    }
+
+    /// [`TrialLoader::add_reader`] through the profile already chosen for the file.
+    fn add_reader_as<R: std::io::BufRead>(
+        &mut self,
+        name: &str,
+        stem: &str,
         input: R,
+        profile: Option<&ImportProfile>,
     ) -> Result<(), LoadError> {
         let file_index = self.files.len();
         let input = CountingReader {
             inner: input,
             counter: self.progress.clone(),
         };
-        let mut rows = CsvRows::new(name, input).preferring(self.preferred_delimiter());
-        let (header, header_line, kind, names) = read_header(name, stem, &mut rows, &self.profiles)?;
+        let mut rows = profile
+            .map(ImportProfile::layout)
+            .unwrap_or_default()
+            .rows(name, input);
+        let (header, header_line, kind, names) = read_header(name, stem, &mut rows, profile)?;
         let data_rows = self.read_rows(&mut rows, name, kind, &header, &names, file_index)?;
         self.note_file(name, kind, &header, &names, rows.empty_rows());
         self.current_kind = Some(kind);
@@ -541,13 +597,22 @@ impl TrialLoader {
     /// A large file held in memory: the data lines are cut into parts at line ends and
     /// parsed in parallel, then merged in file order, so rows, origins and the first
     /// error are exactly those of [`TrialLoader::add_reader`].
-    fn add_bytes_in_parts(&mut self, name: &str, stem: &str, bytes: &[u8]) -> Result<(), LoadError> {
+    fn add_bytes_in_parts(
+        &mut self,
+        name: &str,
+        stem: &str,
+        bytes: &[u8],
+        profile: Option<&ImportProfile>,
+    ) -> Result<(), LoadError> {
         let file_index = self.files.len();
-        let mut rows = CsvRows::new(name, bytes).preferring(self.preferred_delimiter());
-        let (header, header_line, kind, names) = read_header(name, stem, &mut rows, &self.profiles)?;
+        let mut rows = profile
+            .map(ImportProfile::layout)
+            .unwrap_or_default()
+            .rows(name, bytes);
+        let (header, header_line, kind, names) = read_header(name, stem, &mut rows, profile)?;
         // Sensors files are small and check duplicates against earlier rows as they go.
         if matches!(kind, FileKind::Sensors(_)) {
-            return self.add_reader(name, stem, bytes);
+            return self.add_reader_as(name, stem, bytes, profile);
         }
         let context = PartsOf {
             name,
