@@ -20,6 +20,7 @@ mod parquet;
 mod partial;
 mod pipeline;
 mod plausibility;
+mod real_exports;
 mod real_trial;
 mod report;
 mod robust;
