@@ -1172,3 +1172,35 @@ fn the_import_dialog_loads_the_other_files_of_the_same_open_and_says_what_is_mis
         "both files of the Open loaded"
     );
 }
+
+#[test]
+fn a_sensor_clock_off_is_warned_about_above_the_views_and_beside_its_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut simulation = boresight_sim::simulate::simulate(boresight_sim::simulate::Scenario::ShipTrial, 2);
+    // eo's time stamps 0.25 s early (time_s is its third column).
+    let (_, text) = simulation.files.iter_mut().find(|(n, _)| n == "eo.csv").unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    for line in lines.iter_mut().skip(1) {
+        let mut fields: Vec<String> = line.split(',').map(str::to_owned).collect();
+        fields[2] = format!("{:?}", fields[2].parse::<f64>().unwrap() - 0.25);
+        *line = fields.join(",");
+    }
+    *text = lines.join("\n") + "\n";
+    let paths: Vec<PathBuf> = simulation
+        .write_to(dir.path())
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect();
+    let mut h = open_trial(paths);
+    finish_jobs(&mut h);
+    // The time-bias check needs the error models, computed off the UI thread.
+    h.run_steps(3);
+    finish_jobs(&mut h);
+    assert!(
+        h.query_all_by_label_contains("`eo`: time bias -0.2").count() >= 1,
+        "the warning among the notices"
+    );
+    // eo's three rows, and no other sensor's.
+    assert_eq!(h.query_all_by_label("see the warning above").count(), 3);
+}
