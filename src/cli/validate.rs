@@ -244,9 +244,13 @@ pub fn describe(figures: &ScenarioFigures) -> String {
     );
     let _ = writeln!(
         out,
-        "  {:<44} {:>17}",
-        "plausibility warning per trial (any check)",
-        percent(figures.implausible_per_trial)
+        "  {:<44} {:>17} {:>17}\n  {:<44} {:>17} {:>17}",
+        "plausibility warning per trial (any check):",
+        "no bias",
+        "biases set",
+        "",
+        percent(figures.implausible_per_trial.0),
+        percent(figures.implausible_per_trial.1)
     );
     let _ = writeln!(
         out,

@@ -47,6 +47,8 @@ pub enum Implausible {
         half_width_s: f64,
         /// The parameters whose bias or precision it moves.
         moved: Vec<Parameter>,
+        /// Robust statistics were on: gross errors are not what it is.
+        robust: bool,
     },
     /// Every sensor shows the same time bias: the reference is on another clock.
     ReferenceClock {
@@ -96,17 +98,23 @@ impl fmt::Display for Implausible {
                 tau_s,
                 half_width_s,
                 moved,
+                robust,
             } => {
                 let moved: Vec<&str> = moved.iter().map(|p| p.name()).collect();
+                let direction = if *tau_s < 0.0 {
+                    "early against"
+                } else {
+                    "late against"
+                };
+                let outliers = if *robust {
+                    ""
+                } else {
+                    " (gross errors in either track can mimic a small one: robust statistics, --robust, leave them out)"
+                };
                 write!(
                     f,
-                    "`{sensor}`: time bias {tau_s:.3} ± {half_width_s:.3} s (its time stamps run {} {} the reference's): the table's {} bias and precision include its effect; see the error model (--error-model, or the Error model view), and check the sensor's clock and latency",
+                    "`{sensor}`: time bias {tau_s:.3} ± {half_width_s:.3} s (its time stamps run {} {direction} the reference's): the table's {} bias and precision include its effect; see the error model (--error-model, or the Error model view), and check the sensor's clock and latency{outliers}",
                     seconds_text(*tau_s),
-                    if *tau_s < 0.0 {
-                        "early against"
-                    } else {
-                        "late against"
-                    },
                     moved.join(", ")
                 )
             }
@@ -307,6 +315,7 @@ fn sensor_time_bias(report: &Report, model: &SensorErrorModel, tau: f64, half: f
         tau_s: tau,
         half_width_s: half,
         moved,
+        robust: report.settings.robust,
     })
 }
 

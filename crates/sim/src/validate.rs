@@ -147,9 +147,10 @@ pub struct ScenarioFigures {
     pub error_model_false_per_trial: Rate,
     /// The same for the terms beyond the paper: time bias, range gain, range-rate offset.
     pub extended_false_per_trial: Rate,
-    /// Trials, with and without biases, on which a plausibility check warned (their
-    /// false alarms: a simulated trial has none of the mistakes they look for).
-    pub implausible_per_trial: Rate,
+    /// Trials without biases, then with the scenario's, on which a plausibility check
+    /// warned. A simulated trial has none of the mistakes they look for, except the
+    /// time biases `ship-rates` sets and the gross errors `ship-outliers` plants.
+    pub implausible_per_trial: (Rate, Rate),
     pub terms: Vec<TermFigures>,
 }
 
@@ -296,7 +297,10 @@ pub fn validate(
         Term::RangeRateOffset as usize,
     ];
     Ok(ScenarioFigures {
-        implausible_per_trial: Rate::count(unbiased.iter().chain(&biased).map(|t| t.implausible)),
+        implausible_per_trial: (
+            Rate::count(unbiased.iter().map(|t| t.implausible)),
+            Rate::count(biased.iter().map(|t| t.implausible)),
+        ),
         extended_false_per_trial: Rate::count(unbiased.iter().map(|t| {
             t.terms
                 .iter()
