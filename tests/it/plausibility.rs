@@ -5,6 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::common::{analyze_files, boresight, stderr, write_file};
+// The geo trial (truth, NMEA navigation, a foreign export) in a folder, its files and flags.
+use crate::real_trial::geo_trial_in as geo_trial;
 use boresight_core::clock::{parse_rfc3339_ns, utc_text};
 use boresight_sim::simulate::{Scenario, simulate};
 
@@ -23,23 +25,6 @@ fn no_check_warns(text: &str) {
     for words in CHECK_WORDS {
         assert!(!text.contains(words), "`{words}` on a clean trial: {text}");
     }
-}
-
-/// The geo trial (truth, NMEA navigation, a foreign export) in `dir`, its files and flags.
-fn geo_trial(dir: &Path) -> (Vec<PathBuf>, Vec<String>) {
-    simulate(Scenario::GeoTrial, 2).write_to(dir).unwrap();
-    let files = [
-        "fcr.csv",
-        "nav.nmea",
-        "sensors.csv",
-        "srch-export.csv",
-        "truth.csv",
-    ]
-    .iter()
-    .map(|name| dir.join(name))
-    .collect();
-    let profile = dir.join("srch-profile.json").display().to_string();
-    (files, vec!["--profile".into(), profile])
 }
 
 /// The ship trial (sensor reference, attitude file, mounting positions) in `dir`.

@@ -554,7 +554,7 @@ fn a_truth_sensor_named_like_a_tracks_sensor_is_an_error_at_the_later_file() {
 }
 
 /// The geo trial written to a folder, with its analyse command's files and flags.
-fn geo_trial_in(dir: &Path) -> (Vec<PathBuf>, Vec<String>) {
+pub(crate) fn geo_trial_in(dir: &Path) -> (Vec<PathBuf>, Vec<String>) {
     use boresight_sim::simulate::{Scenario, simulate};
     let simulation = simulate(Scenario::GeoTrial, 3);
     simulation.write_to(dir).unwrap();

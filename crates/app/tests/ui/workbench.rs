@@ -366,6 +366,39 @@ fn cancelling_a_load_keeps_the_trial_already_loaded() {
     assert!(h.state().trial.report.is_some(), "and its results");
 }
 
+/// A simulated trial's CSV files written to `dir`, with `edit` applied to the fields of
+/// each line of `file` that `lines` picks (0 is the header).
+fn simulated_with_edits(
+    dir: &std::path::Path,
+    scenario: boresight_sim::simulate::Scenario,
+    seed: u64,
+    file: &str,
+    lines: impl Fn(usize) -> bool,
+    edit: impl Fn(&mut Vec<String>),
+) -> Vec<PathBuf> {
+    let mut simulation = boresight_sim::simulate::simulate(scenario, seed);
+    let (_, text) = simulation.files.iter_mut().find(|(n, _)| n == file).unwrap();
+    let edited: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(i, line)| {
+            if !lines(i) {
+                return line.to_owned();
+            }
+            let mut fields: Vec<String> = line.split(',').map(str::to_owned).collect();
+            edit(&mut fields);
+            fields.join(",")
+        })
+        .collect();
+    *text = edited.join("\n") + "\n";
+    simulation
+        .write_to(dir)
+        .unwrap()
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect()
+}
+
 /// Opens files through the typed-path-free dialog stub and waits for the results.
 fn open_trial(paths: Vec<PathBuf>) -> Harness<'static, Workbench> {
     let mut h = harness(workbench(Some(paths), None));
@@ -377,26 +410,15 @@ fn open_trial(paths: Vec<PathBuf>) -> Harness<'static, Workbench> {
 #[test]
 fn the_error_model_view_shows_each_term_and_the_robust_toggle_marks_outliers() {
     let dir = tempfile::tempdir().unwrap();
-    let mut simulation = boresight_sim::simulate::simulate(boresight_sim::simulate::Scenario::ShipRates, 1);
     // Three gross azimuth errors in srch's track of T1 (its first rows, all covered).
-    let (_, text) = simulation
-        .files
-        .iter_mut()
-        .find(|(n, _)| n == "srch.csv")
-        .unwrap();
-    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
-    for line in lines.iter_mut().skip(5).step_by(15).take(3) {
-        let mut fields: Vec<String> = line.split(',').map(str::to_owned).collect();
-        fields[4] = format!("{:?}", fields[4].parse::<f64>().unwrap() + 30.0);
-        *line = fields.join(",");
-    }
-    *text = lines.join("\n") + "\n";
-    let paths: Vec<PathBuf> = simulation
-        .write_to(dir.path())
-        .unwrap()
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .collect();
+    let paths = simulated_with_edits(
+        dir.path(),
+        boresight_sim::simulate::Scenario::ShipRates,
+        1,
+        "srch.csv",
+        |line| line >= 5 && (line - 5) % 15 == 0 && line < 50,
+        |fields| fields[4] = format!("{:?}", fields[4].parse::<f64>().unwrap() + 30.0),
+    );
     let mut h = open_trial(paths);
     h.get_by_label("Error model").click();
     h.run();
@@ -1176,22 +1198,15 @@ fn the_import_dialog_loads_the_other_files_of_the_same_open_and_says_what_is_mis
 #[test]
 fn a_sensor_clock_off_is_warned_about_above_the_views_and_beside_its_rows() {
     let dir = tempfile::tempdir().unwrap();
-    let mut simulation = boresight_sim::simulate::simulate(boresight_sim::simulate::Scenario::ShipTrial, 2);
     // eo's time stamps 0.25 s early (time_s is its third column).
-    let (_, text) = simulation.files.iter_mut().find(|(n, _)| n == "eo.csv").unwrap();
-    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
-    for line in lines.iter_mut().skip(1) {
-        let mut fields: Vec<String> = line.split(',').map(str::to_owned).collect();
-        fields[2] = format!("{:?}", fields[2].parse::<f64>().unwrap() - 0.25);
-        *line = fields.join(",");
-    }
-    *text = lines.join("\n") + "\n";
-    let paths: Vec<PathBuf> = simulation
-        .write_to(dir.path())
-        .unwrap()
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .collect();
+    let paths = simulated_with_edits(
+        dir.path(),
+        boresight_sim::simulate::Scenario::ShipTrial,
+        2,
+        "eo.csv",
+        |line| line > 0,
+        |fields| fields[2] = format!("{:?}", fields[2].parse::<f64>().unwrap() - 0.25),
+    );
     let mut h = open_trial(paths);
     finish_jobs(&mut h);
     // The time-bias check needs the error models, computed off the UI thread.
