@@ -76,8 +76,9 @@ fn the_clean_trials_raise_no_check() {
     no_check_warns(&stderr(&out));
     // What the tiled windows leave out is counted, per sensor.
     assert!(
-        stderr(&out).contains("note: windows leave out ")
-            && stderr(&out).contains("between consecutive windows"),
+        stderr(&out).contains(
+            "note: measurements in no window (a window covers its first to its last reference point): `eo` "
+        ) && stderr(&out).contains(" between consecutive windows); `srch` "),
         "{}",
         stderr(&out)
     );

@@ -202,7 +202,7 @@ pub fn result_notices(
         .collect();
     out.extend(coverage_warning(trial, report).map(|text| notice(Severity::Warning, text)));
     out.extend(skipped_notice(report));
-    out.extend(left_out(corrected, report).iter().map(left_out_notice));
+    out.extend(left_out_notice(&left_out(corrected, report)));
     out.extend(fit_notices(report));
     out.extend(
         [report.range_rate_note(), report.robust_note()]
@@ -226,35 +226,44 @@ pub fn result_notices(
     out
 }
 
-/// One sensor's measurements that no window covers, by why.
-fn left_out_notice(count: &LeftOut) -> Notice {
-    let reasons: Vec<String> = [
-        (
-            count.between_windows,
-            "between consecutive windows (a window covers its first to its last reference point)",
-        ),
-        (count.in_skipped, "in skipped windows"),
-        (
-            count.outside_reference,
-            "before the first or after the last window of their target",
-        ),
-    ]
-    .into_iter()
-    .filter(|(n, _)| *n > 0)
-    .map(|(n, why)| format!("{n} {why}"))
-    .collect();
-    Notice {
-        severity: Severity::Note,
-        text: format!(
-            "windows leave out {} of {} `{}` measurements ({:.1} %): {}",
-            count.total(),
-            count.measurements,
-            count.sensor,
-            100.0 * count.total() as f64 / count.measurements.max(1) as f64,
-            reasons.join(", ")
-        ),
-        sensor: None,
+/// The measurements no window covers, one clause per sensor, by why: one line
+/// however many sensors lose some.
+fn left_out_notice(counts: &[LeftOut]) -> Option<Notice> {
+    if counts.is_empty() {
+        return None;
     }
+    let sensors: Vec<String> = counts
+        .iter()
+        .map(|count| {
+            let reasons: Vec<String> = [
+                (count.between_windows, "between consecutive windows"),
+                (count.in_skipped, "in skipped windows"),
+                (
+                    count.outside_reference,
+                    "outside the reference's windows of their target",
+                ),
+            ]
+            .into_iter()
+            .filter(|(n, _)| *n > 0)
+            .map(|(n, why)| format!("{n} {why}"))
+            .collect();
+            format!(
+                "`{}` {} of {} ({:.1} %: {})",
+                count.sensor,
+                count.total(),
+                count.measurements,
+                100.0 * count.total() as f64 / count.measurements.max(1) as f64,
+                reasons.join(", ")
+            )
+        })
+        .collect();
+    Some(notice(
+        Severity::Note,
+        format!(
+            "measurements in no window (a window covers its first to its last reference point): {}",
+            sensors.join("; ")
+        ),
+    ))
 }
 
 /// The windows left out of the analysis, the first few by name.

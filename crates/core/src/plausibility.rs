@@ -231,8 +231,17 @@ pub fn implausible_results(
     reference_is_truth: bool,
 ) -> Vec<Implausible> {
     let mut out = gross_disagreements(report);
-    // Against a reference that far off, the error model's linear terms mean nothing.
-    if !out.is_empty() {
+    // Against a reference that far off, the error model's linear terms mean nothing;
+    // and a reference fit that fails its own checks puts its errors into the model's
+    // regressors (a fit that cannot follow a target's azimuth near the zenith looks
+    // like a time bias), so that failure is what the user is told first. The
+    // calibrated check (Anderson–Darling) judges it: the paper's K-S and chi-square
+    // fail one clean trial in twenty by design.
+    let fit_fails = match &report.truth_fit {
+        Some(truth) => !truth.adequate,
+        None => !report.calibrated_validity.valid,
+    };
+    if !out.is_empty() || fit_fails {
         return out;
     }
     let biased: Vec<(&SensorErrorModel, f64, f64)> = models
