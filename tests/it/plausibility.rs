@@ -135,6 +135,10 @@ fn one_sensor_clock_a_quarter_second_early_is_said_beside_its_verdicts() {
     assert!(out.status.success(), "{}", stderr(&out));
     let html = std::fs::read_to_string(&report).unwrap();
     assert!(html.contains("`fcr`: time bias -0.2"), "the report's first page");
+    assert!(
+        html.contains("warning: `fcr`: time bias -0.2"),
+        "and among fcr's rows of the table to sign"
+    );
 }
 
 #[test]

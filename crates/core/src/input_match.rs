@@ -35,7 +35,7 @@ pub enum InputMismatch {
 /// [`UNDER_WAY_STEP_S`].
 pub const UNDER_WAY_MPS: f64 = 1.0;
 /// Speeds over ground are taken between positions at least this far apart in time.
-const UNDER_WAY_STEP_S: f64 = 30.0;
+pub const UNDER_WAY_STEP_S: f64 = 30.0;
 
 impl InputMismatch {
     /// Whether `--level-ship` (rather than `--allow-unmounted`) accepts it.

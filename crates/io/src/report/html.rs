@@ -295,7 +295,7 @@ fn report_html(inputs: &ReportInputs<'_>) -> String {
                 section.first {
                     (trial_table(corrected, report, provenance))
                     (notices_list(notices))
-                    (verdicts_section(report, acceptance.as_deref(), not_assessed))
+                    (verdicts_section(report, acceptance.as_deref(), not_assessed, notices))
                 }
                 section { (plots_section(corrected, report, *sweep, acceptance.as_deref())) (error_model_part(*error_models)) }
                 section { (settings_section(corrected, report, *first, &provenance.context)) }
@@ -348,7 +348,9 @@ fn signing_table(
     report: &Report,
     acceptance: Option<&[AcceptanceRow]>,
     not_assessed: &[(String, String)],
+    notices: &[Notice],
 ) -> Markup {
+    let columns = if acceptance.is_some() { 7 } else { 5 };
     html! {
         table.signing {
             tr {
@@ -376,12 +378,19 @@ fn signing_table(
                         }
                     }
                 }
+                // A warning about this sensor (its clock) is signed with its rows.
+                @for notice in notices.iter().filter(|n| n.sensor.as_deref() == Some(sensor.sensor.as_str())) {
+                    tr {
+                        td.text { (sensor.sensor) }
+                        td.text.undetermined colspan=(columns) { "warning: " (notice.text) }
+                    }
+                }
             }
             // A sensor the limits name that dropped out is on the page, not missing from it.
             @for (sensor, why) in not_assessed {
                 tr {
                     td.text { (sensor) }
-                    td.text.undetermined colspan=(if acceptance.is_some() { 7 } else { 5 }) { "not assessed: " (why) }
+                    td.text.undetermined colspan=(columns) { "not assessed: " (why) }
                 }
             }
         }
@@ -469,10 +478,11 @@ fn verdicts_section(
     report: &Report,
     acceptance: Option<&[AcceptanceRow]>,
     not_assessed: &[(String, String)],
+    notices: &[Notice],
 ) -> Markup {
     html! {
         h2 { "Verdicts" }
-        (signing_table(report, acceptance, not_assessed))
+        (signing_table(report, acceptance, not_assessed, notices))
         p.note {
             "Bias: the calibrated bias ± its 95 % half-width; precision: the calibrated precision and its 95 % interval, "
             "each rounded to its interval's second significant digit. "
