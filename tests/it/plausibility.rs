@@ -11,7 +11,8 @@ use boresight_core::clock::{parse_rfc3339_ns, utc_text};
 use boresight_sim::simulate::{Scenario, simulate};
 
 /// What each check's warning says, and so what a clean trial must never print.
-const CHECK_WORDS: [&str; 7] = [
+const CHECK_WORDS: [&str; 8] = [
+    "of the zenith",
     "time bias",
     "another clock",
     "disagrees with the reference",
@@ -292,5 +293,60 @@ fn an_asterix_recording_on_the_wrong_date_is_a_day_off() {
     assert!(
         text.contains("its times lie 24 h 00 m after the reference's") && text.contains("a wrong date"),
         "{text}"
+    );
+}
+
+#[test]
+fn reference_targets_near_the_zenith_are_named_and_no_other() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().display().to_string();
+    let out = boresight(&["simulate", "large", "--rows", "300000", "--out", &folder]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    // The peak elevation of each of the reference's targets, as the file gives it.
+    let fcr = std::fs::read_to_string(dir.path().join("fcr.csv")).unwrap();
+    let mut peaks: std::collections::BTreeMap<String, f64> = std::collections::BTreeMap::new();
+    for line in fcr.lines().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let elevation: f64 = fields[5].parse().unwrap();
+        let peak = peaks.entry(fields[1].to_owned()).or_insert(f64::NEG_INFINITY);
+        *peak = peak.max(elevation);
+    }
+    let files: Vec<PathBuf> = [
+        "attitude.csv",
+        "eo.csv",
+        "fcr.csv",
+        "nav.csv",
+        "sensors.csv",
+        "srch.csv",
+    ]
+    .iter()
+    .map(|name| dir.path().join(name))
+    .collect();
+    let results = dir.path().join("results.csv").display().to_string();
+    let out = run(&files, &["--results".into(), results]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stderr(&out);
+    let zenith = text
+        .lines()
+        .find(|l| l.contains("of the zenith"))
+        .unwrap_or_else(|| panic!("no zenith notice: {text}"));
+    // Corrected for the lever arm and the ship's motion the peaks move a little: a
+    // target well inside 10° is named, one well outside is not.
+    let overhead: Vec<&String> = peaks.iter().filter(|(_, p)| **p > 81.0).map(|(t, _)| t).collect();
+    assert!(overhead.len() >= 2, "the trial has targets overhead: {peaks:?}");
+    for (target, peak) in &peaks {
+        let named = zenith.contains(&format!("`{target}` (peak elevation"));
+        if *peak > 81.0 {
+            assert!(named, "{target} at {peak}° not named: {zenith}");
+        } else if *peak < 79.0 {
+            assert!(!named, "{target} at {peak}° named: {zenith}");
+        }
+    }
+    assert!(
+        zenith.starts_with(&format!(
+            "warning: {} targets of the reference `fcr` pass within 10° of the zenith",
+            overhead.len()
+        )),
+        "{zenith}"
     );
 }

@@ -14,7 +14,7 @@ use crate::checks::{TrialWarning, coverage_warning, trial_warnings};
 use crate::error_model::SensorErrorModel;
 use crate::geometry::CorrectedTrial;
 use crate::left_out::{LeftOut, left_out};
-use crate::plausibility::implausible_results;
+use crate::plausibility::{implausible_results, near_zenith, near_zenith_text};
 use crate::report::{Report, TRUTH_RMS_SHARE};
 
 /// How a notice reads: the fit passes, fails, a warning to weigh, or a note.
@@ -200,6 +200,7 @@ pub fn result_notices(
             sensor: implausible.sensor().map(str::to_owned),
         })
         .collect();
+    out.extend(near_zenith_text(&near_zenith(corrected, report)).map(|text| notice(Severity::Warning, text)));
     out.extend(coverage_warning(trial, report).map(|text| notice(Severity::Warning, text)));
     out.extend(skipped_notice(report));
     out.extend(left_out_notice(&left_out(corrected, report)));

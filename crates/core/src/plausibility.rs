@@ -33,6 +33,11 @@ const GROSS_BIAS_PRECISIONS: f64 = 10.0;
 const GROSS_RANGE_M: f64 = 1000.0;
 const GROSS_ANGLE_DEG: f64 = 5.0;
 
+/// A reference window whose track comes this close to the zenith (degrees) is named:
+/// near the zenith the azimuth of a target passing overhead turns at up to v/(r·cos φ)
+/// rad/s, which a low-order polynomial over 40 points cannot follow.
+pub const ZENITH_NOTICE_DEG: f64 = 10.0;
+
 /// GPS time runs this far ahead of UTC (since 1 January 2017).
 pub const GPS_MINUS_UTC_S: f64 = 18.0;
 
@@ -56,6 +61,17 @@ pub enum Implausible {
         truth: bool,
         /// (sensor, τ, 95 % half-width) for each sensor.
         sensors: Vec<(String, f64, f64)>,
+    },
+    /// A reference track that passes near the zenith: its azimuth turns faster than a
+    /// polynomial over the window can follow, so those windows' fits and every
+    /// sensor's azimuth residuals there are poor.
+    NearZenith {
+        reference: String,
+        target: String,
+        /// The window numbers that reach within [`ZENITH_NOTICE_DEG`] of the zenith.
+        windows: Vec<usize>,
+        peak_elevation_deg: f64,
+        peak_azimuth_rate_deg_s: f64,
     },
     /// Every sensor disagrees with the reference in one direction by far more than its
     /// scatter, or by more than any sensor could (a wrong unit, column or file).
@@ -136,6 +152,21 @@ impl fmt::Display for Implausible {
                     } else {
                         " (a wrong UTC offset, or a clock not synchronised)"
                     }
+                )
+            }
+            Implausible::NearZenith {
+                target,
+                windows,
+                peak_elevation_deg,
+                peak_azimuth_rate_deg_s,
+                ..
+            } => {
+                let numbers: Vec<String> = windows.iter().map(usize::to_string).collect();
+                write!(
+                    f,
+                    "`{target}` (peak elevation {peak_elevation_deg:.1}°, azimuth turning at up to {peak_azimuth_rate_deg_s:.0}°/s; window{} {})",
+                    if windows.len() == 1 { "" } else { "s" },
+                    numbers.join(", ")
                 )
             }
             Implausible::GrossDisagreement {
@@ -279,6 +310,85 @@ pub fn implausible_results(
     out
 }
 
+/// [`Implausible::NearZenith`], one per reference target that comes within
+/// [`ZENITH_NOTICE_DEG`] of the zenith in some window, in target order. The azimuth
+/// rate is the largest between consecutive reference points of those windows (its
+/// step wrapped into (−180°, 180°]).
+#[must_use]
+pub fn near_zenith(corrected: &crate::geometry::CorrectedTrial, report: &Report) -> Vec<Implausible> {
+    let mut out: Vec<Implausible> = Vec::new();
+    for w in &report.windows {
+        let window = &w.window;
+        let Some(series) = corrected.series_of(&report.reference, &window.target) else {
+            continue;
+        };
+        let Some(points) = series.samples.get(window.first..=window.last) else {
+            continue;
+        };
+        let peak = points
+            .iter()
+            .map(|p| p.elevation_rad.to_degrees())
+            .filter(|e| e.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
+        if peak < 90.0 - ZENITH_NOTICE_DEG {
+            continue;
+        }
+        let rate = points
+            .windows(2)
+            .filter(|pair| pair[1].time_s > pair[0].time_s)
+            .map(|pair| {
+                let step = crate::geometry::wrap_degrees_180(
+                    (pair[1].azimuth_rad - pair[0].azimuth_rad).to_degrees(),
+                );
+                step.abs() / (pair[1].time_s - pair[0].time_s)
+            })
+            .fold(0.0, f64::max);
+        let same_target = out.iter_mut().find_map(|i| match i {
+            Implausible::NearZenith {
+                target,
+                windows,
+                peak_elevation_deg,
+                peak_azimuth_rate_deg_s,
+                ..
+            } if *target == window.target => Some((windows, peak_elevation_deg, peak_azimuth_rate_deg_s)),
+            _ => None,
+        });
+        match same_target {
+            Some((windows, elevation, azimuth_rate)) => {
+                windows.push(window.number);
+                *elevation = elevation.max(peak);
+                *azimuth_rate = azimuth_rate.max(rate);
+            }
+            None => out.push(Implausible::NearZenith {
+                reference: report.reference.clone(),
+                target: window.target.clone(),
+                windows: vec![window.number],
+                peak_elevation_deg: peak,
+                peak_azimuth_rate_deg_s: rate,
+            }),
+        }
+    }
+    out
+}
+
+/// The one warning for every [`Implausible::NearZenith`]: which targets, where, why
+/// the fit fails there, and what to do. `None` when no target comes near the zenith.
+#[must_use]
+pub fn near_zenith_text(targets: &[Implausible]) -> Option<String> {
+    let reference = targets.iter().find_map(|t| match t {
+        Implausible::NearZenith { reference, .. } => Some(reference),
+        _ => None,
+    })?;
+    let each: Vec<String> = targets.iter().map(ToString::to_string).collect();
+    Some(format!(
+        "{} target{} of the reference `{reference}` {} within {ZENITH_NOTICE_DEG}° of the zenith: {}. The azimuth turns there faster than a polynomial over a window can follow, so those windows' fits and every sensor's azimuth residuals in them are poor: leave those windows out (Manual windows), shorten the windows, or use robust statistics",
+        targets.len(),
+        if targets.len() == 1 { "" } else { "s" },
+        if targets.len() == 1 { "passes" } else { "pass" },
+        each.join("; ")
+    ))
+}
+
 /// Whether every pair of time biases is the same (see [`SAME_TIME_BIAS_SE`]).
 fn all_same(biased: &[(&SensorErrorModel, f64, f64)]) -> bool {
     let se = |m: &SensorErrorModel| {
@@ -370,6 +480,82 @@ fn gross_disagreements(report: &Report) -> Vec<Implausible> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trial::{Sample, Series, Trial};
+
+    /// A target flying straight at 200 m/s and 3 km height over a point `offset_m` east
+    /// of the ship, seen every 0.25 s by `sensor` with a small deterministic scatter (a
+    /// noise-free track leaves the fit no residual to judge).
+    fn overflight(sensor: &str, target: &str, offset_m: f64) -> Series {
+        let samples = (0..400)
+            .map(|i| {
+                let t = 0.25 * f64::from(i);
+                let north = -10_000.0 + 200.0 * t;
+                let (r, azimuth, elevation) =
+                    crate::geometry::polar_from_cartesian([offset_m, 3000.0, north]);
+                let wiggle = (1.7 * f64::from(i)).sin();
+                Sample {
+                    time_s: t,
+                    range_m: r + 2.0 * wiggle,
+                    azimuth_rad: azimuth + 1e-5 * (2.3 * f64::from(i)).sin(),
+                    elevation_rad: elevation + 1e-5 * wiggle,
+                    range_rate_mps: f64::NAN,
+                }
+            })
+            .collect();
+        Series {
+            sensor: sensor.into(),
+            target: target.into(),
+            samples,
+        }
+    }
+
+    #[test]
+    fn only_a_target_within_ten_degrees_of_the_zenith_is_named() {
+        // 100 m east of overhead at 3 km: 88° peak elevation. 3 km east: 45°.
+        let trial = Trial {
+            // In (sensor, target) order, as the loader leaves a trial.
+            series: vec![
+                overflight("eo", "over", 100.0),
+                overflight("fcr", "over", 100.0),
+                overflight("fcr", "wide", 3000.0),
+            ],
+            ..Trial::default()
+        };
+        let corrected = crate::correct_trial(trial);
+        let settings = crate::Settings {
+            reference: Some("fcr".into()),
+            ..crate::Settings::default()
+        };
+        let report = crate::analyze(&corrected, &settings).unwrap();
+        let named = near_zenith(&corrected, &report);
+        assert_eq!(named.len(), 1, "{named:?}");
+        let Implausible::NearZenith {
+            target,
+            windows,
+            peak_elevation_deg,
+            peak_azimuth_rate_deg_s,
+            ..
+        } = &named[0]
+        else {
+            panic!("{named:?}");
+        };
+        assert_eq!(target, "over");
+        assert!((88.0..88.2).contains(peak_elevation_deg), "{peak_elevation_deg}");
+        // Overhead the azimuth turns at v/d = 200 m/s / 100 m = 2 rad/s = 115°/s; the
+        // rate between points 0.25 s apart is a little less.
+        assert!(
+            (100.0..115.0).contains(peak_azimuth_rate_deg_s),
+            "{peak_azimuth_rate_deg_s}"
+        );
+        // Above 80° for 2.6 s either side of t = 50 s (points 190–210): the windows of
+        // points 160–199 and 200–239, numbers 5 and 6.
+        assert_eq!(windows, &[5, 6]);
+        let text = near_zenith_text(&named).unwrap();
+        assert!(
+            text.starts_with("1 target of the reference `fcr` passes within 10° of the zenith: `over`"),
+            "{text}"
+        );
+    }
 
     #[test]
     fn offsets_read_as_a_person_writes_them() {
