@@ -326,6 +326,8 @@ fn reference_targets_near_the_zenith_are_named_and_no_other() {
     let out = run(&files, &["--results".into(), results]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = stderr(&out);
+    // The fcr's 0.05° of angle noise at up to 100 km is no jump (issue 42's 505–528 m).
+    assert!(!text.contains(" jumps "), "{text}");
     let zenith = text
         .lines()
         .find(|l| l.contains("of the zenith"))

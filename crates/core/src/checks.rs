@@ -8,7 +8,7 @@ use std::fmt;
 use crate::geometry::{CorrectedTrial, cartesian_from_polar};
 use crate::input_match::{InputMismatch, input_mismatches};
 use crate::report::Report;
-use crate::trial::{LoadNote, Sample, Series, Trial};
+use crate::trial::{LoadNote, Series, Trial};
 
 /// A step between consecutive rows of one series is a jump when the position moves by
 /// more than this much …
@@ -16,6 +16,13 @@ pub(crate) const JUMP_MIN_M: f64 = 500.0;
 /// … faster than this: no aircraft or missile a ship tracks moves at 3 km/s, while two
 /// tracks merged into one series alternate between places kilometres apart.
 pub(crate) const JUMP_SPEED_MPS: f64 = 3000.0;
+
+/// … and departs from the track's course (the straight line through the two rows
+/// before) by more than this many times the track's own scatter: the median of that
+/// departure over the track, or over every other row (where two interleaved tracks
+/// each follow their own course), whichever is smaller, both as shares of the range. A
+/// distant target's angle noise moves it hundreds of metres a row without being a jump.
+pub(crate) const JUMP_SCATTERS: f64 = 10.0;
 
 /// Something the user must be told about a trial that loaded.
 #[derive(Debug, Clone, PartialEq)]
@@ -60,6 +67,10 @@ pub enum TrialWarning {
         time_s: f64,
         step_m: f64,
         dt_s: f64,
+        /// The first jump's departure from the track's course, and the track's own
+        /// scatter at that range (see [`JUMP_SCATTERS`]), m; `None` for a track too
+        /// short to tell.
+        scatter: Option<(f64, f64)>,
     },
 }
 
@@ -122,11 +133,20 @@ impl fmt::Display for TrialWarning {
                 time_s,
                 step_m,
                 dt_s,
-            } => write!(
-                f,
-                "sensor `{sensor}` target `{target}` jumps {step_m:.0} m in {dt_s:.3} s at t = {time_s:.3} s ({jumps} jump{} of more than {JUMP_MIN_M} m at over {JUMP_SPEED_MPS} m/s between consecutive rows): two tracks merged into one? Give each track its own `target` id",
-                if *jumps == 1 { "" } else { "s" }
-            ),
+                scatter,
+            } => {
+                let beyond = scatter.map_or_else(String::new, |(off, scale)| {
+                    format!(
+                        ", {:.0} times the track's own scatter of {scale:.0} m",
+                        off / scale.max(f64::MIN_POSITIVE)
+                    )
+                });
+                write!(
+                    f,
+                    "sensor `{sensor}` target `{target}` jumps {step_m:.0} m in {dt_s:.3} s at t = {time_s:.3} s{beyond} ({jumps} jump{} of more than {JUMP_MIN_M} m at over {JUMP_SPEED_MPS} m/s between consecutive rows): two tracks merged into one? Give each track its own `target` id",
+                    if *jumps == 1 { "" } else { "s" }
+                )
+            }
         }
     }
 }
@@ -242,24 +262,64 @@ fn beyond_horizon(corrected: &CorrectedTrial) -> Vec<TrialWarning> {
         .collect()
 }
 
-/// The jumps of one series (see [`JUMP_MIN_M`], [`JUMP_SPEED_MPS`]).
+/// The jumps of one series (see [`JUMP_MIN_M`], [`JUMP_SPEED_MPS`], [`JUMP_SCATTERS`]).
 fn merged_track(series: &Series) -> Option<TrialWarning> {
+    let samples = &series.samples;
+    let positions: Vec<[f64; 3]> = samples
+        .iter()
+        .map(|s| cartesian_from_polar(s.range_m, s.azimuth_rad, s.elevation_rad))
+        .collect();
+    let distance = |a: [f64; 3], b: [f64; 3]| (0..3).map(|k| (b[k] - a[k]).powi(2)).sum::<f64>().sqrt();
+    // How far row `to` lies from the line through rows `before` and `from`, as a share
+    // of its range: a sensor's angle noise moves a target by its range times the noise,
+    // so one scale serves the whole track, near and far.
+    let departure = |before: usize, from: usize, to: usize| {
+        let (t0, t1, t2) = (samples[before].time_s, samples[from].time_s, samples[to].time_s);
+        let ratio = if t1 > t0 { (t2 - t1) / (t1 - t0) } else { 1.0 };
+        let (a, b) = (positions[before], positions[from]);
+        let predicted = std::array::from_fn(|k| b[k] + (b[k] - a[k]) * ratio);
+        distance(predicted, positions[to]) / samples[to].range_m.abs().max(1.0)
+    };
+    let n = positions.len();
+    let mut each_row: Vec<f64> = (2..n).map(|i| departure(i - 2, i - 1, i)).collect();
+    let mut every_other: Vec<f64> = (4..n).map(|i| departure(i - 4, i - 2, i)).collect();
+    let scale = match (
+        crate::stats::median(&mut each_row),
+        crate::stats::median(&mut every_other),
+    ) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        _ => None,
+    };
+    // The first jump's time, step and time step, and its scatter.
     let mut first: Option<(f64, f64, f64)> = None;
+    let mut first_scatter: Option<(f64, f64)> = None;
     let mut jumps = 0;
-    let position = |s: &Sample| cartesian_from_polar(s.range_m, s.azimuth_rad, s.elevation_rad);
-    let mut b = series.samples.first().map(position).unwrap_or_default();
-    for pair in series.samples.windows(2) {
-        // Each position once: it is the next pair's start.
-        let a = b;
-        b = position(&pair[1]);
-        let step_m = (0..3).map(|k| (b[k] - a[k]).powi(2)).sum::<f64>().sqrt();
-        let dt_s = pair[1].time_s - pair[0].time_s;
-        if step_m > JUMP_MIN_M && step_m > JUMP_SPEED_MPS * dt_s {
-            jumps += 1;
-            first.get_or_insert((pair[1].time_s, step_m, dt_s));
+    for i in 1..n {
+        let step_m = distance(positions[i - 1], positions[i]);
+        let dt_s = samples[i].time_s - samples[i - 1].time_s;
+        if !(step_m > JUMP_MIN_M && step_m > JUMP_SPEED_MPS * dt_s) {
+            continue;
+        }
+        let scatter = match scale {
+            Some(scale) if i >= 2 => {
+                let off = departure(i - 2, i - 1, i);
+                if off <= JUMP_SCATTERS * scale {
+                    continue;
+                }
+                // In metres at this row's range, for the message.
+                let range = samples[i].range_m.abs().max(1.0);
+                Some((off * range, scale * range))
+            }
+            _ => None,
+        };
+        jumps += 1;
+        if first.is_none() {
+            first = Some((samples[i].time_s, step_m, dt_s));
+            first_scatter = scatter;
         }
     }
     let (time_s, step_m, dt_s) = first?;
+    let scatter = first_scatter;
     Some(TrialWarning::MergedTrack {
         sensor: series.sensor.clone(),
         target: series.target.clone(),
@@ -267,6 +327,7 @@ fn merged_track(series: &Series) -> Option<TrialWarning> {
         time_s,
         step_m,
         dt_s,
+        scatter,
     })
 }
 
@@ -427,5 +488,80 @@ mod tests {
             })
             .collect();
         assert_eq!(merged_track(&series(&fast)), None);
+    }
+}
+
+#[cfg(test)]
+mod jump_scale_tests {
+    use super::*;
+    use crate::trial::Sample;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+
+    /// A target flying away at 250 m/s from `range_m`, every 0.1 s, with 5 m of range
+    /// noise and `angle_noise_deg` in azimuth and elevation (seeded).
+    fn noisy_track(range_m: f64, angle_noise_deg: f64, rows: u32) -> Series {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let range_noise = Normal::new(0.0, 5.0).unwrap();
+        let angle_noise = Normal::new(0.0, angle_noise_deg.to_radians()).unwrap();
+        Series {
+            sensor: "fcr".into(),
+            target: "T1".into(),
+            samples: (0..rows)
+                .map(|i| {
+                    let t = 0.1 * f64::from(i);
+                    Sample {
+                        time_s: t,
+                        range_m: range_m + 250.0 * t + range_noise.sample(&mut rng),
+                        azimuth_rad: 0.7 + angle_noise.sample(&mut rng),
+                        elevation_rad: 0.05 + angle_noise.sample(&mut rng),
+                        range_rate_mps: f64::NAN,
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn angle_noise_at_a_hundred_kilometres_is_no_jump() {
+        // 0.1° at 100 km is 175 m a row on each axis: steps beyond 500 m at 5 km/s occur,
+        // and were warned about before the scatter was taken into account.
+        let far = noisy_track(100_000.0, 0.1, 3000);
+        let steps_over_500 = far
+            .samples
+            .windows(2)
+            .filter(|p| {
+                let a = cartesian_from_polar(p[0].range_m, p[0].azimuth_rad, p[0].elevation_rad);
+                let b = cartesian_from_polar(p[1].range_m, p[1].azimuth_rad, p[1].elevation_rad);
+                (0..3).map(|k| (b[k] - a[k]).powi(2)).sum::<f64>().sqrt() > JUMP_MIN_M
+            })
+            .count();
+        assert!(steps_over_500 > 0, "the noise alone makes steps beyond 500 m");
+        assert_eq!(merged_track(&far), None);
+    }
+
+    #[test]
+    fn a_track_that_switches_to_another_target_jumps_beyond_its_scatter() {
+        // From 20 km out with 0.05° of noise (30 m a row at 33 km), the track takes
+        // another target's plots 3 km further from row 500 on.
+        let mut switched = noisy_track(20_000.0, 0.05, 1000);
+        for sample in &mut switched.samples[500..] {
+            sample.range_m += 3000.0;
+        }
+        let Some(TrialWarning::MergedTrack {
+            jumps,
+            time_s,
+            scatter: Some((off, scale)),
+            ..
+        }) = merged_track(&switched)
+        else {
+            panic!("the switch is not found");
+        };
+        // One jump: the rows after it follow their own course again.
+        assert_eq!(jumps, 1);
+        assert!((time_s - 50.0).abs() < 1e-9, "{time_s}");
+        // The departure is the 3 km of the switch; the scatter that of the noise.
+        assert!((off - 3000.0).abs() < 100.0, "{off}");
+        assert!(off / scale > JUMP_SCATTERS, "{off} m against {scale} m");
     }
 }
