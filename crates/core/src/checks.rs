@@ -22,7 +22,7 @@ pub(crate) const JUMP_SPEED_MPS: f64 = 3000.0;
 /// departure over the track, or over every other row (where two interleaved tracks
 /// each follow their own course), whichever is smaller, both as shares of the range. A
 /// distant target's angle noise moves it hundreds of metres a row without being a jump.
-pub(crate) const JUMP_SCATTERS: f64 = 10.0;
+pub const JUMP_SCATTERS: f64 = 10.0;
 
 /// Something the user must be told about a trial that loaded.
 #[derive(Debug, Clone, PartialEq)]
