@@ -58,11 +58,16 @@ pub fn add_manual_window(h: &mut Harness<'_, Workbench>, from: &str, to: &str) {
     h.get_by_label("Manual").click();
     h.run();
     for (field, value) in [("from", from), ("to", to)] {
-        h.get_by_role_and_label(Role::TextInput, field).focus();
-        h.run();
-        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
-        h.run();
+        type_into(h, field, value);
     }
     h.get_by_label("Add window").click();
+    h.run();
+}
+
+/// Types `value` into the text field labelled `field`, as a user clicks into it and types.
+pub fn type_into(h: &mut Harness<'_, Workbench>, field: &str, value: &str) {
+    h.get_by_role_and_label(Role::TextInput, field).focus();
+    h.run();
+    h.get_by_role_and_label(Role::TextInput, field).type_text(value);
     h.run();
 }

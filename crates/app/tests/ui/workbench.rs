@@ -12,7 +12,7 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 
-use crate::harness::{add_manual_window, demo_files, finish_jobs, harness, workbench};
+use crate::harness::{add_manual_window, demo_files, finish_jobs, harness, type_into, workbench};
 
 /// SHA-256 of each file.
 fn hashes(paths: &[PathBuf]) -> Vec<String> {
@@ -732,10 +732,7 @@ fn the_import_dialog_names_the_sensor_and_the_utc_offset_a_file_does_not_give() 
         ("Sensor (no sensor column)", "fcr"),
         ("UTC offset of times without one", "+02:00"),
     ] {
-        h.get_by_role_and_label(Role::TextInput, field).focus();
-        h.run();
-        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
-        h.run();
+        type_into(&mut h, field, value);
     }
     assert!(h.query_by_label("Reads as a tracks file.").is_some());
     h.get_by_label("Open with this mapping").click();
@@ -787,10 +784,7 @@ fn a_cat048_recording_loads_with_the_date_and_renames_from_the_side_panel() {
     assert!(h.state().trial.loaded.as_ref().unwrap().is_demo, "the demo stays");
     let rename = dir.path().join("surv-rename.txt").display().to_string();
     for (field, value) in [("Date", "2026-05-01"), ("Renames", rename.as_str())] {
-        h.get_by_role_and_label(Role::TextInput, field).focus();
-        h.run();
-        h.get_by_role_and_label(Role::TextInput, field).type_text(value);
-        h.run();
+        type_into(&mut h, field, value);
     }
     h.get_by_label("Reload").click();
     h.run();
