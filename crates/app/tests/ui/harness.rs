@@ -44,12 +44,48 @@ pub fn demo_files(dir: &std::path::Path) -> Vec<PathBuf> {
         boresight_sim::simulate::Scenario::ShipPartial,
         boresight_app::DEMO_SEED,
     );
+    csv_files_of(&simulation, dir)
+}
+
+/// `simulation` written to `dir`, and the paths of its CSV files.
+pub fn csv_files_of(
+    simulation: &boresight_sim::simulation::Simulation,
+    dir: &std::path::Path,
+) -> Vec<PathBuf> {
     simulation
         .write_to(dir)
         .unwrap()
         .into_iter()
         .filter(|p| p.extension().is_some_and(|e| e == "csv"))
         .collect()
+}
+
+/// A simulated trial's CSV files written to `dir`, with `edit` applied to the fields of
+/// each line of `file` that `lines` picks (0 is the header).
+pub fn simulated_with_edits(
+    dir: &std::path::Path,
+    scenario: boresight_sim::simulate::Scenario,
+    seed: u64,
+    file: &str,
+    lines: impl Fn(usize) -> bool,
+    edit: impl Fn(&mut Vec<String>),
+) -> Vec<PathBuf> {
+    let mut simulation = boresight_sim::simulate::simulate(scenario, seed);
+    let (_, text) = simulation.files.iter_mut().find(|(n, _)| n == file).unwrap();
+    let edited: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(i, line)| {
+            if !lines(i) {
+                return line.to_owned();
+            }
+            let mut fields: Vec<String> = line.split(',').map(str::to_owned).collect();
+            edit(&mut fields);
+            fields.join(",")
+        })
+        .collect();
+    *text = edited.join("\n") + "\n";
+    csv_files_of(&simulation, dir)
 }
 
 /// Switches to manual windows and adds one from `from` to `to` (s) through the side

@@ -12,7 +12,9 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 
-use crate::harness::{add_manual_window, demo_files, finish_jobs, harness, type_into, workbench};
+use crate::harness::{
+    add_manual_window, demo_files, finish_jobs, harness, simulated_with_edits, type_into, workbench,
+};
 
 /// SHA-256 of each file.
 fn hashes(paths: &[PathBuf]) -> Vec<String> {
@@ -364,39 +366,6 @@ fn cancelling_a_load_keeps_the_trial_already_loaded() {
         .measurement_count();
     assert_eq!(after, before, "the demo trial stays");
     assert!(h.state().trial.report.is_some(), "and its results");
-}
-
-/// A simulated trial's CSV files written to `dir`, with `edit` applied to the fields of
-/// each line of `file` that `lines` picks (0 is the header).
-fn simulated_with_edits(
-    dir: &std::path::Path,
-    scenario: boresight_sim::simulate::Scenario,
-    seed: u64,
-    file: &str,
-    lines: impl Fn(usize) -> bool,
-    edit: impl Fn(&mut Vec<String>),
-) -> Vec<PathBuf> {
-    let mut simulation = boresight_sim::simulate::simulate(scenario, seed);
-    let (_, text) = simulation.files.iter_mut().find(|(n, _)| n == file).unwrap();
-    let edited: Vec<String> = text
-        .lines()
-        .enumerate()
-        .map(|(i, line)| {
-            if !lines(i) {
-                return line.to_owned();
-            }
-            let mut fields: Vec<String> = line.split(',').map(str::to_owned).collect();
-            edit(&mut fields);
-            fields.join(",")
-        })
-        .collect();
-    *text = edited.join("\n") + "\n";
-    simulation
-        .write_to(dir)
-        .unwrap()
-        .into_iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
-        .collect()
 }
 
 /// Opens files through the typed-path-free dialog stub and waits for the results.
